@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.20)
+project(bapbench VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BAPBENCH_WERROR "Treat warnings as errors" ON)
+option(BAPBENCH_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(BAPBENCH_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(BAPBENCH_TESTS "Build the Catch2 tests" ON)
+
+add_compile_options(-Wall -Wextra)
+if(BAPBENCH_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(BAPBENCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+find_library(PFM_LIBRARY NAMES pfm REQUIRED)
+find_path(PFM_INCLUDE_DIR perfmon/pfmlib_perf_event.h REQUIRED)
+
+# Everything includes from the repository root: #include "codecs/motion/motion.h".
+set(BAPBENCH_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+# Compile flags are recorded in machine.json and profile reports.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
+set(BAPBENCH_CXX_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
+
+add_subdirectory(codecs)
+add_subdirectory(energy)
+add_subdirectory(reports)
+add_subdirectory(bench)
+
+if(BAPBENCH_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,20 @@
+#pragma once
+// Every bench/cli/cmd_*.cpp registers one `bapbench` subcommand with a static Registration.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace bap::cli {
+
+// Configures the subcommand's options and sets its callback. The callback throws InputError,
+// UsageError or IoError; main() prints `bapbench: <message>` and maps them to exit codes.
+using CommandSetup = std::function<void(CLI::App& sub)>;
+
+struct Registration {
+  Registration(std::string name, std::string help, CommandSetup setup, int order = 100);
+};
+
+// Set by the callback for commands whose result is a pass/fail check (exit code 1 on fail).
+void set_exit_code(int code);
+
+}  // namespace bap::cli

@@ -1,0 +1,72 @@
+// bapbench: one CLI, subcommands registered by bench/cli/cmd_*.cpp.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <vector>
+
+#include "bench/cli/command.h"
+#include "codecs/common/error.h"
+
+namespace bap::cli {
+namespace {
+struct Entry {
+  std::string name, help;
+  CommandSetup setup;
+  int order;
+};
+std::vector<Entry>& entries() {
+  static std::vector<Entry> e;
+  return e;
+}
+int g_exit_code = kExitOk;
+}  // namespace
+
+Registration::Registration(std::string name, std::string help, CommandSetup setup, int order) {
+  entries().push_back({std::move(name), std::move(help), std::move(setup), order});
+}
+void set_exit_code(int code) { g_exit_code = code; }
+
+}  // namespace bap::cli
+
+int main(int argc, char** argv) {
+  using namespace bap;
+  CLI::App app{"bapbench " BAPBENCH_VERSION
+               ": power-measurement benchmark harness for motion-capture codecs (BAP-Indexing vs MPEG-4-style)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(BAPBENCH_VERSION));
+  app.footer(
+      "Exit codes: 0 success; 1 a check failed (e.g. a profile regression); 2 usage error;\n"
+      "            3 bad input (bapbench: <file>:<line or byte offset>: <reason>); 4 I/O failure.");
+  auto& list = cli::entries();
+  std::stable_sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.order < b.order; });
+  for (auto& e : list) {
+    CLI::App* sub = app.add_subcommand(e.name, e.help);
+    e.setup(*sub);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUsage;
+  } catch (const InputError& e) {
+    fmt::print(stderr, "bapbench: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const UsageError& e) {
+    fmt::print(stderr, "bapbench: {}\n", e.what());
+    return kExitUsage;
+  } catch (const IoError& e) {
+    fmt::print(stderr, "bapbench: {}\n", e.what());
+    return kExitIo;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "bapbench: internal error: {}\n", e.what());
+    return kExitFailure;
+  }
+  return cli::g_exit_code;
+}

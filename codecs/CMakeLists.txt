@@ -1,0 +1,26 @@
+# One library per concern; each folder globs its own sources so adding a file needs no CMake edit.
+function(bap_library name dir)
+  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/impl/*.cpp)
+  add_library(${name} STATIC ${_src})
+  target_include_directories(${name} PUBLIC ${BAPBENCH_ROOT})
+endfunction()
+
+bap_library(bap_common common)
+target_link_libraries(bap_common PUBLIC fmt::fmt PRIVATE PkgConfig::XXHASH)
+
+bap_library(bap_motion motion)
+target_link_libraries(bap_motion PUBLIC bap_common Eigen3::Eigen)
+
+bap_library(bap_entropy entropy)
+target_link_libraries(bap_entropy PUBLIC bap_common)
+
+bap_library(bap_bapindex bapindex)
+target_link_libraries(bap_bapindex PUBLIC bap_motion PRIVATE OpenMP::OpenMP_CXX PkgConfig::XXHASH)
+
+bap_library(bap_mpeg4 mpeg4)
+target_link_libraries(bap_mpeg4 PUBLIC bap_motion bap_entropy PRIVATE PkgConfig::XXHASH)
+
+# The registry ties the codecs together by name.
+add_library(bap_codecs STATIC ${CMAKE_CURRENT_SOURCE_DIR}/registry.cpp)
+target_include_directories(bap_codecs PUBLIC ${BAPBENCH_ROOT})
+target_link_libraries(bap_codecs PUBLIC bap_bapindex bap_mpeg4)

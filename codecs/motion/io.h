@@ -1,0 +1,41 @@
+#pragma once
+// ASF/AMC/BVH readers and writers. Every reader throws InputError{file, line, reason} on bad input.
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "codecs/common/atomic_file.h"
+#include "codecs/motion/motion.h"
+
+namespace bap {
+
+struct ReadOptions {
+  double fps = 120.0;                 // AMC stores none; CMU captured at 120
+  LevelMap levels{};
+  std::size_t max_file_bytes = kDefaultMaxFileBytes;
+  std::size_t max_line_bytes = 1 << 16;
+};
+
+// Parsers on text already in memory (`name` is used in errors); the file versions read then parse.
+Skeleton parse_asf(std::string_view text, const std::string& name, const ReadOptions& opt = {});
+Motion parse_amc(std::string_view text, const std::string& name, const Skeleton& skeleton, const ReadOptions& opt = {});
+Motion parse_bvh(std::string_view text, const std::string& name, const ReadOptions& opt = {});
+
+Skeleton read_asf(const std::filesystem::path& path, const ReadOptions& opt = {});
+Motion read_amc(const std::filesystem::path& path, const Skeleton& skeleton, const ReadOptions& opt = {});
+Motion read_bvh(const std::filesystem::path& path, const ReadOptions& opt = {});
+
+// `SS.asf` beside `SS_TT.amc`; throws UsageError when it is not there.
+std::filesystem::path find_asf_for(const std::filesystem::path& amc);
+
+// Reads .amc (with `asf`, or the one found beside it) or .bvh by extension.
+Motion read_motion(const std::filesystem::path& path, const std::optional<std::filesystem::path>& asf = {},
+                   const ReadOptions& opt = {});
+
+// Writes AMC text (`:FULLY-SPECIFIED`, `:DEGREES`), with enough digits that reading it back gives the same floats.
+std::string format_amc(const Motion& m);
+void write_amc(const std::filesystem::path& path, const Motion& m);  // atomic
+
+}  // namespace bap

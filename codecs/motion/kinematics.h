@@ -1,0 +1,38 @@
+#pragma once
+// Forward kinematics in the ASF/AMC convention: R_world = R_parent · C · M · C⁻¹, and each joint
+// (the bone's end point) adds R_world · (length · direction) to its parent's.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "codecs/motion/motion.h"
+
+namespace bap {
+
+// n × 3J, row-major: joint j of frame i is (i, 3j..3j+2). Joint 0 is the root position; joint k is
+// the end point of bone k. Length units of the skeleton.
+using JointPositions = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Precomputed per-bone constants (C, C⁻¹, offsets), built once per skeleton.
+class ForwardKinematics {
+ public:
+  explicit ForwardKinematics(const Skeleton& s);
+  const Skeleton& skeleton() const { return *skeleton_; }
+  int joints() const { return static_cast<int>(skeleton_->bones.size()); }
+
+  // One frame: `row` holds the m values in Motion column order (m = skeleton.dof_count()).
+  void pose(const float* row, double* out_xyz) const;
+  // Every frame of X (n × m) into out (resized to n × 3J).
+  void positions(const MotionMatrix& X, JointPositions& out) const;
+  JointPositions positions(const MotionMatrix& X) const;
+
+ private:
+  const Skeleton* skeleton_;
+  std::vector<Eigen::Matrix3d> C_, Cinv_;
+  std::vector<Eigen::Vector3d> offset_;
+  std::vector<int> first_col_;  // first column of each bone
+};
+
+// Rotation for Euler angles in degrees applied in `order` ("XYZ": R = Rz·Ry·Rx, x applied first).
+Eigen::Matrix3d euler_to_matrix(const Eigen::Vector3d& deg_xyz, std::string_view order);
+
+}  // namespace bap

@@ -1,0 +1,61 @@
+#include <fmt/format.h>
+
+#include <cstring>
+
+#include "codecs/codec.h"
+#include "codecs/common/error.h"
+
+namespace bap {
+
+// Each codec folder provides its entry.
+CodecEntry bapindex_codec_entry();
+CodecEntry mpeg4_codec_entry();
+CodecEntry mpeg4_fast_codec_entry();
+
+const std::vector<CodecEntry>& codec_registry() {
+  static const std::vector<CodecEntry> entries = {bapindex_codec_entry(), mpeg4_codec_entry(),
+                                                  mpeg4_fast_codec_entry()};
+  return entries;
+}
+
+const CodecEntry& find_codec(const std::string& name) {
+  std::string known;
+  for (const auto& e : codec_registry()) {
+    if (e.name == name) return e;
+    known += (known.empty() ? "" : ", ") + e.name;
+  }
+  throw UsageError(fmt::format("unknown codec '{}' (known: {})", name, known));
+}
+
+const CodecEntry& codec_for_stream(std::span<const std::byte> bytes, const std::string& file) {
+  if (bytes.size() < 4) throw InputError::at_byte(file, 0, "too short to hold a codec's magic number");
+  std::uint32_t magic;
+  std::memcpy(&magic, bytes.data(), 4);
+  for (const auto& e : codec_registry())
+    if (e.magic == magic) return e;
+  throw InputError::at_byte(file, 0, fmt::format("unknown magic 0x{:08x}: not a bapbench stream", magic));
+}
+
+Motion decode_motion(std::span<const std::byte> bytes, const std::string& file, const Skeleton& skeleton,
+                     const LevelMap& levels) {
+  const auto& entry = codec_for_stream(bytes, file);
+  auto codec = entry.create({});
+  StreamInfo info = codec->probe(bytes, file);
+  if (info.skeleton_hash != skeleton.layout_hash())
+    throw InputError::at_byte(file, 0,
+                              fmt::format("stream was encoded for another skeleton layout (hash {:016x}, {} has {:016x})",
+                                          info.skeleton_hash, skeleton.source, skeleton.layout_hash()));
+  if (static_cast<std::size_t>(info.dofs) != skeleton.dof_count())
+    throw InputError::at_byte(file, 0, fmt::format("stream has {} dofs, skeleton {} has {}", info.dofs,
+                                                   skeleton.source, skeleton.dof_count()));
+  Motion m;
+  m.skeleton = skeleton;
+  m.columns = make_columns(skeleton, levels);
+  m.fps = info.fps;
+  m.source = file;
+  m.X.resize(info.frames, info.dofs);
+  codec->decode(bytes, m.X, file);
+  return m;
+}
+
+}  // namespace bap

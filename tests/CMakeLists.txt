@@ -1,0 +1,25 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_library(bap_catch_main OBJECT catch_main.cpp)
+target_link_libraries(bap_catch_main PUBLIC Catch2::Catch2)
+
+# One test binary per folder (tests/motion -> test_motion); adding a .cpp needs no CMake edit.
+file(GLOB _areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(_dir ${_areas})
+  get_filename_component(_area ${_dir} NAME)
+  if(NOT IS_DIRECTORY ${_dir} OR _area STREQUAL "fixtures" OR _area STREQUAL "fuzz")
+    continue()
+  endif()
+  file(GLOB _src CONFIGURE_DEPENDS ${_dir}/*.cpp)
+  if(NOT _src)
+    continue()
+  endif()
+  add_executable(test_${_area} ${_src} $<TARGET_OBJECTS:bap_catch_main>)
+  target_include_directories(test_${_area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(test_${_area} PRIVATE bap_runner Catch2::Catch2 OpenMP::OpenMP_CXX)
+  target_compile_definitions(test_${_area} PRIVATE
+    BAPBENCH_SOURCE_DIR="${BAPBENCH_ROOT}"
+    BAPBENCH_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  catch_discover_tests(test_${_area} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} TEST_PREFIX "${_area}: ")
+endforeach()
