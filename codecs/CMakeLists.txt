@@ -1,6 +1,9 @@
 # One library per concern; each folder globs its own sources so adding a file needs no CMake edit.
 function(bap_library name dir)
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/impl/*.cpp)
+  if(NOT _src)  # a folder still being written: keep the target so dependants configure
+    set(_src ${CMAKE_CURRENT_SOURCE_DIR}/common/empty.cpp)
+  endif()
   add_library(${name} STATIC ${_src})
   target_include_directories(${name} PUBLIC ${BAPBENCH_ROOT})
 endfunction()

@@ -19,6 +19,7 @@ class ForwardKinematics {
   const Skeleton& skeleton() const { return *skeleton_; }
   int joints() const { return static_cast<int>(skeleton_->bones.size()); }
 
+  // Not thread-safe (it keeps scratch rotations): use one instance per thread.
   // One frame: `row` holds the m values in Motion column order (m = skeleton.dof_count()).
   void pose(const float* row, double* out_xyz) const;
   // Every frame of X (n × m) into out (resized to n × 3J).
@@ -30,6 +31,8 @@ class ForwardKinematics {
   std::vector<Eigen::Matrix3d> C_, Cinv_;
   std::vector<Eigen::Vector3d> offset_;
   std::vector<int> first_col_;  // first column of each bone
+  std::vector<int> order_;      // bones with parents first
+  mutable std::vector<Eigen::Matrix3d> R_;  // world rotations of the current frame (scratch)
 };
 
 // Rotation for Euler angles in degrees applied in `order` ("XYZ": R = Rz·Ry·Rx, x applied first).

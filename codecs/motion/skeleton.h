@@ -2,6 +2,8 @@
 // The skeleton: ASF units, the root, the bones and the hierarchy (BVH skeletons map onto the same type).
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
+#include <string_view>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,6 +66,10 @@ struct Skeleton {
   int find_bone(std::string_view name) const;  // -1 when absent
   int max_depth() const;
   std::size_t dof_count() const;  // sum of dofs over all bones, root included (CMU: 62)
+  // How bones compose (kinematics.h): ASF bones rotate their own segment, R = R_parent·C·M·C⁻¹;
+  // BVH joints offset from their parent, p = p_parent + R_parent·offset, R = R_parent·M.
+  enum class Convention { asf, bvh };
+  Convention convention = Convention::asf;
   // metres per length unit: CMU ASF 0.0254/0.45 (inches scaled by `length 0.45`); BVH: as given
   double metres_per_unit = 0.0254 / 0.45;
   // A hash of the bone names, parents and dof layout (not the lengths): a decoded file can be

@@ -1,0 +1,43 @@
+// bapbench info: what a motion file holds.
+#include <fmt/format.h>
+
+#include "bench/cli/command.h"
+#include "bench/cli/motion_args.h"
+
+namespace bap::cli {
+namespace {
+
+void run_info(const MotionArgs& args) {
+  Motion m = args.load();
+  const Skeleton& s = m.skeleton;
+  fmt::print("file      {}\n", m.source);
+  fmt::print("skeleton  {} ({} convention)\n", s.source, s.convention == Skeleton::Convention::asf ? "ASF" : "BVH");
+  fmt::print("frames    {}\n", m.frames());
+  fmt::print("fps       {}{}\n", m.fps,
+             s.convention == Skeleton::Convention::asf && args.fps == 0 ? " (AMC stores none: --source-fps)" : "");
+  fmt::print("duration  {:.3f} s\n", m.duration_s());
+  fmt::print("m         {} dof\n", m.dofs());
+  fmt::print("joints    {}\n", s.bones.size());
+  fmt::print("depth     {} (hierarchy, root = 1)\n", s.max_depth());
+  fmt::print("levels    {}\n", LevelMap::parse(args.levels).describe());
+  fmt::print("units     length {} ({:.6f} m per unit), angle {}\n", s.length_unit, s.metres_per_unit,
+             s.angle_in_degrees ? "deg" : "rad");
+  fmt::print("raw size  {} bytes (4·m·n)\n", 4 * m.dofs() * m.frames());
+  fmt::print("\n{:>4}  {:<14} {:<12} {:>4} {:>5} {:>5}\n", "col", "column", "bone", "dof", "depth", "level");
+  for (std::size_t c = 0; c < m.columns.size(); ++c) {
+    const Column& col = m.columns[c];
+    const Bone& b = s.bones[static_cast<std::size_t>(col.bone)];
+    fmt::print("{:>4}  {:<14} {:<12} {:>4} {:>5} {:>5}\n", c, col.name, b.name, dof_name(col.dof, col.bone == 0),
+               b.depth, col.level);
+  }
+}
+
+const Registration reg("info", "print frames, fps, duration, m, joints and the columns with bone, dof and level",
+                       [](CLI::App& sub) {
+                         auto args = std::make_shared<MotionArgs>();
+                         args->add(sub);
+                         sub.callback([args] { run_info(*args); });
+                       }, 10);
+
+}  // namespace
+}  // namespace bap::cli
