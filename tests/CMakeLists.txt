@@ -4,6 +4,14 @@ include(Catch)
 add_library(bap_catch_main OBJECT catch_main.cpp)
 target_link_libraries(bap_catch_main PUBLIC Catch2::Catch2)
 
+# What each folder's tests link (default: everything, through the runner).
+set(BAP_TEST_LIBS_common bap_common)
+set(BAP_TEST_LIBS_motion bap_motion)
+set(BAP_TEST_LIBS_entropy bap_entropy)
+set(BAP_TEST_LIBS_energy bap_energy)
+set(BAP_TEST_LIBS_bapindex bap_bapindex)
+set(BAP_TEST_LIBS_mpeg4 bap_mpeg4)
+
 # One test binary per folder (tests/motion -> test_motion); adding a .cpp needs no CMake edit.
 file(GLOB _areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(_dir ${_areas})
@@ -17,7 +25,12 @@ foreach(_dir ${_areas})
   endif()
   add_executable(test_${_area} ${_src} $<TARGET_OBJECTS:bap_catch_main>)
   target_include_directories(test_${_area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(test_${_area} PRIVATE bap_runner Catch2::Catch2 OpenMP::OpenMP_CXX)
+  if(DEFINED BAP_TEST_LIBS_${_area})
+    set(_libs ${BAP_TEST_LIBS_${_area}})
+  else()
+    set(_libs bap_runner)
+  endif()
+  target_link_libraries(test_${_area} PRIVATE ${_libs} Catch2::Catch2 OpenMP::OpenMP_CXX)
   target_compile_definitions(test_${_area} PRIVATE
     BAPBENCH_SOURCE_DIR="${BAPBENCH_ROOT}"
     BAPBENCH_BINARY_DIR="${CMAKE_BINARY_DIR}")
