@@ -1,9 +1,38 @@
-// PLACEHOLDER until the BAP-Indexing codec lands (issue 3); replaced by the real registration.
+// Registration of BAP-Indexing in the codec registry (codecs/registry.cpp).
+#include "codecs/bapindex/bapindex.h"
 #include "codecs/codec.h"
-#include "codecs/common/error.h"
+
 namespace bap {
+
+namespace {
+
+class BapIndexCodec final : public Codec {
+ public:
+  explicit BapIndexCodec(bapindex::Params p) : p_(p) {}
+  std::string name() const override { return "bapindex"; }
+  std::string describe() const override { return p_.describe(); }
+  Encoded encode(const Motion& m) const override { return bapindex::encode(m, p_); }
+  StreamInfo probe(std::span<const std::byte> bytes, const std::string& file) const override {
+    return bapindex::probe(bytes, file);
+  }
+  void decode(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file) const override {
+    bapindex::decode(bytes, out, file);
+  }
+  std::size_t decode_working_bytes(std::span<const std::byte> bytes) const override {
+    return bapindex::decode_working_bytes(bytes);
+  }
+
+ private:
+  bapindex::Params p_;
+};
+
+}  // namespace
+
 CodecEntry bapindex_codec_entry() {
-  return {"bapindex", "BAP-Indexing (not built yet)", ".bai", 0x31494142u,
-          [](const CodecOptions&) -> std::unique_ptr<Codec> { throw UsageError("bapindex is not built yet"); }};
+  return {"bapindex", "BAP-Indexing: equal-frequency buckets, level-weighted tables (FDF, b, nd)", ".bai",
+          bapindex::kMagic, [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
+            return std::make_unique<BapIndexCodec>(bapindex::parse_options(opt));
+          }};
 }
+
 }  // namespace bap

@@ -1,0 +1,246 @@
+// The decoder: header checks before anything is read, then per segment one table lookup and one
+// add per value (the loop the harness measures: branch-free, no allocation).
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "codecs/bapindex/bapindex.h"
+#include "codecs/bapindex/impl/format.h"
+#include "codecs/common/bytes.h"
+#include "codecs/common/checksum.h"
+#include "codecs/common/error.h"
+
+namespace bap::bapindex {
+
+namespace {
+
+inline float load_f32(const std::byte* p) {
+  float v;
+  std::memcpy(&v, p, 4);
+  return v;
+}
+inline std::uint32_t load_u32(const std::byte* p) {
+  std::uint32_t v;
+  std::memcpy(&v, p, 4);
+  return v;
+}
+inline std::uint16_t load_u16(const std::byte* p) {
+  std::uint16_t v;
+  std::memcpy(&v, p, 2);
+  return v;
+}
+
+enum class Layout { u8, u16, packed };
+
+// The index of value j (0-based within the segment) for each layout.
+template <Layout L>
+inline std::uint32_t index_at(const std::byte* base, std::size_t j, int bits, std::uint32_t mask) {
+  if constexpr (L == Layout::u8) {
+    (void)bits, (void)mask;
+    return static_cast<std::uint32_t>(base[j]);
+  } else if constexpr (L == Layout::u16) {
+    (void)bits, (void)mask;
+    return load_u16(base + 2 * j);
+  } else {
+    // LSB-first bit stream: shift and mask. At least 3 bytes (the trailer) follow any index byte,
+    // so the 4-byte load stays inside the file.
+    const std::size_t bit = j * static_cast<std::size_t>(bits);
+    return (load_u32(base + (bit >> 3)) >> (bit & 7)) & mask;
+  }
+}
+
+struct SegmentView {
+  const std::byte* table;
+  const std::byte* floats;
+  const std::byte* indices;
+  std::size_t rows;
+  std::size_t index_offset;  // file offset of `indices`, for errors
+};
+
+// X̂ rows of one segment. `acc` collects every index so one check after the loop finds any
+// index ≥ 2^b; the lookup itself masks, so a bad index never reads outside the table.
+template <Layout L, bool DOnly>
+std::uint32_t decode_segment(const SegmentView& v, std::size_t m, std::size_t fdf, int bits, float* out,
+                             const float* prev, const std::byte* prev_floats_row) {
+  const std::uint32_t mask = (1u << bits) - 1;
+  const std::size_t w = m - fdf;
+  std::uint32_t acc = 0;
+  for (std::size_t r = 0; r < v.rows; ++r) {
+    float* x = out + r * m;
+    const std::byte* f = v.floats + r * fdf * 4;
+    if constexpr (DOnly) {
+      // d̂ = X̂[i] − X̂[i−1] for the float columns, the table entry for the others.
+      const std::byte* pf = r == 0 ? prev_floats_row : f - fdf * 4;
+      for (std::size_t c = 0; c < fdf; ++c) x[c] = load_f32(f + 4 * c) - load_f32(pf + 4 * c);
+    } else {
+      std::memcpy(x, f, fdf * 4);
+    }
+    const float* p = r == 0 ? prev : x - m;
+    for (std::size_t c = 0; c < w; ++c) {
+      const std::uint32_t k = index_at<L>(v.indices, r * w + c, bits, mask);
+      acc |= k;
+      const float t = load_f32(v.table + 4 * (k & mask));
+      if constexpr (DOnly) {
+        x[fdf + c] = t;
+        (void)p;
+      } else {
+        x[fdf + c] = p[fdf + c] + t;
+      }
+    }
+  }
+  return acc;
+}
+
+[[noreturn]] void bad_index(const SegmentView& v, std::size_t w, int bits, bool two_bytes, const std::string& file) {
+  const std::uint32_t limit = 1u << bits;
+  for (std::size_t j = 0; j < v.rows * w; ++j) {
+    const std::uint32_t k = two_bytes ? load_u16(v.indices + 2 * j) : static_cast<std::uint32_t>(v.indices[j]);
+    if (k >= limit)
+      throw InputError::at_byte(file, v.index_offset + (two_bytes ? 2 : 1) * j,
+                                fmt::format("index {} is outside the table's range 0..{} (b = {})", k, limit - 1, bits));
+  }
+  throw InputError::at_byte(file, v.index_offset, "index outside the table's range");
+}
+
+// A NaN or infinite table entry (possible only in a crafted file: the checksum catches corruption).
+void check_table(const std::byte* table, int bits, std::size_t offset, const std::string& file) {
+  const std::size_t K = std::size_t{1} << bits;
+  std::uint32_t non_finite = 0;
+  for (std::size_t t = 0; t < K; ++t) non_finite |= (load_u32(table + 4 * t) & 0x7f800000u) == 0x7f800000u;
+  if (!non_finite) return;
+  for (std::size_t t = 0; t < K; ++t)
+    if (!std::isfinite(load_f32(table + 4 * t)))
+      throw InputError::at_byte(file, offset + 4 * t, fmt::format("table entry {} is not a finite number", t));
+}
+
+template <bool DOnly>
+void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file) {
+  const Header h = read_header(bytes, file);
+  const Shape s = h.shape();
+  const std::size_t n = h.n, m = h.m, fdf = h.fdf;
+  const std::size_t want_rows = DOnly ? n - 1 : n;
+  if (static_cast<std::size_t>(out.rows()) != want_rows || static_cast<std::size_t>(out.cols()) != m)
+    throw UsageError(fmt::format("bapindex: {}: output is {}×{}, stream needs {}×{}", file, out.rows(), out.cols(),
+                                 want_rows, m));
+  const std::byte* base = bytes.data();
+  const std::byte* I = base + kHeaderFixedBytes;
+  float* X = out.data();
+  if constexpr (!DOnly) std::memcpy(X, I, m * 4);
+  const std::size_t rows_total = n - 1, nd = effective_nd(s), segs = segment_count(s);
+  const std::size_t table_bytes = std::size_t{4} << h.bits;
+  const Layout layout = h.pack ? Layout::packed : (h.bits <= 8 ? Layout::u8 : Layout::u16);
+  const bool may_overflow = !h.pack && h.bits % 8 != 0;
+  std::size_t off = kHeaderFixedBytes + 4 * m;
+  const std::byte* prev_floats = I;
+  for (std::size_t k = 0; k < segs; ++k) {
+    const std::size_t row0 = k * nd, rows = k + 1 < segs ? nd : rows_total - row0;
+    const std::uint32_t word = load_u32(base + off);
+    if (word != impl::segment_word(static_cast<std::uint32_t>(rows), h.bits))
+      throw InputError::at_byte(file, off,
+                                fmt::format("segment {} word 0x{:08x}: expected {} rows and b = {}", k, word, rows, h.bits));
+    SegmentView v;
+    v.table = base + off + kSegmentOverheadBytes;
+    v.floats = v.table + table_bytes;
+    v.indices = v.floats + rows * fdf * 4;
+    v.rows = rows;
+    v.index_offset = static_cast<std::size_t>(v.indices - base);
+    check_table(v.table, h.bits, off + kSegmentOverheadBytes, file);
+    float* seg_out = DOnly ? X + row0 * m : X + (row0 + 1) * m;
+    const float* prev = DOnly ? nullptr : X + row0 * m;
+    std::uint32_t acc = 0;
+    switch (layout) {
+      case Layout::u8: acc = decode_segment<Layout::u8, DOnly>(v, m, fdf, h.bits, seg_out, prev, prev_floats); break;
+      case Layout::u16: acc = decode_segment<Layout::u16, DOnly>(v, m, fdf, h.bits, seg_out, prev, prev_floats); break;
+      case Layout::packed:
+        acc = decode_segment<Layout::packed, DOnly>(v, m, fdf, h.bits, seg_out, prev, prev_floats);
+        break;
+    }
+    if (may_overflow && (acc >> h.bits) != 0) bad_index(v, m - fdf, h.bits, h.bits > 8, file);
+    if (rows > 0) prev_floats = v.floats + (rows - 1) * fdf * 4;
+    off += kSegmentOverheadBytes + table_bytes + rows * fdf * 4 + segment_index_bytes(s, rows);
+  }
+}
+
+}  // namespace
+
+Header read_header(std::span<const std::byte> bytes, const std::string& file) {
+  ByteReader r(bytes, file);
+  const std::uint32_t magic = r.get<std::uint32_t>("magic");
+  if (magic != kMagic)
+    r.fail_at(0, fmt::format("magic 0x{:08x} is not a BAP-Indexing stream (expected 0x{:08x}, \"BAI1\")", magic, kMagic));
+  Header h;
+  h.version = r.get<std::uint16_t>("version");
+  if (h.version != kVersion)
+    r.fail_at(4, fmt::format("unsupported BAP-Indexing format version {} (this build reads version {})", h.version,
+                             kVersion));
+  const std::uint16_t flags = r.get<std::uint16_t>("flags");
+  if (flags & ~impl::kKnownFlags) r.fail_at(6, fmt::format("unknown flags 0x{:04x}", flags));
+  h.pack = flags & impl::kFlagPack;
+  h.closed_loop = flags & impl::kFlagClosedLoop;
+  h.unwrap = flags & impl::kFlagUnwrap;
+  h.n = r.get<std::uint32_t>("frame count n");
+  h.m = r.get<std::uint32_t>("dof count m");
+  h.fdf = r.get<std::uint32_t>("FDF");
+  h.nd = r.get<std::uint32_t>("nd");
+  h.bits = r.get<std::uint8_t>("b");
+  const std::uint8_t lut = r.get<std::uint8_t>("table mode");
+  const std::uint16_t reserved = r.get<std::uint16_t>("reserved");
+  h.skeleton_hash = r.get<std::uint64_t>("skeleton hash");
+  h.fps = r.get<double>("fps");
+  h.rqt = r.get<double>("rqt");
+  h.alpha = r.get<double>("alpha");
+  // Absurd values are refused before anything is sized from them.
+  if (h.n < 1 || h.n > kMaxFrames) r.fail_at(8, fmt::format("absurd frame count n = {} (1..{})", h.n, kMaxFrames));
+  if (h.m < 1 || h.m > kMaxDofs) r.fail_at(12, fmt::format("absurd dof count m = {} (1..{})", h.m, kMaxDofs));
+  if (h.fdf > h.m) r.fail_at(16, fmt::format("FDF = {} exceeds m = {}", h.fdf, h.m));
+  if (h.nd < 1 || h.nd > impl::kMaxSegmentRows) r.fail_at(20, fmt::format("absurd segment length nd = {}", h.nd));
+  if (h.bits < kMinBits || h.bits > kMaxBits) r.fail_at(24, fmt::format("absurd b = {} (1..16)", h.bits));
+  if (lut > 2) r.fail_at(25, fmt::format("unknown table mode {}", lut));
+  h.lut = static_cast<TableMode>(lut);
+  if (reserved != 0) r.fail_at(26, "reserved field is not zero");
+  if (!(std::isfinite(h.fps) && h.fps > 0)) r.fail_at(36, fmt::format("bad fps {}", h.fps));
+  if (!(std::isfinite(h.rqt) && h.rqt > 0)) r.fail_at(44, fmt::format("bad rqt {}", h.rqt));
+  if (!(std::isfinite(h.alpha) && h.alpha >= 0)) r.fail_at(52, fmt::format("bad alpha {}", h.alpha));
+  const std::size_t expected = file_bytes(h.shape());
+  if (bytes.size() < expected)
+    r.fail_at(bytes.size(), fmt::format("truncated: the header describes {} bytes, the file has {}", expected,
+                                        bytes.size()));
+  if (bytes.size() > expected)
+    r.fail_at(expected, fmt::format("{} unexpected bytes after the end of the stream", bytes.size() - expected));
+  const std::size_t body = expected - kTrailerBytes;
+  std::uint32_t stored;
+  std::memcpy(&stored, bytes.data() + body, 4);
+  const std::uint32_t computed = checksum32(bytes.first(body));
+  if (stored != computed)
+    r.fail_at(body, fmt::format("checksum mismatch (stored 0x{:08x}, computed 0x{:08x}): the file is corrupt", stored,
+                                computed));
+  return h;
+}
+
+StreamInfo probe(std::span<const std::byte> bytes, const std::string& file) {
+  const Header h = read_header(bytes, file);
+  StreamInfo info;
+  info.codec = "bapindex";
+  info.frames = h.n;
+  info.dofs = h.m;
+  info.fps = h.fps;
+  info.skeleton_hash = h.skeleton_hash;
+  return info;
+}
+
+void decode(std::span<const std::byte> bytes, MotionMatrix& X, const std::string& file) {
+  decode_impl<false>(bytes, X, file);
+}
+
+void decode_d(std::span<const std::byte> bytes, MotionMatrix& d, const std::string& file) {
+  decode_impl<true>(bytes, d, file);
+}
+
+std::size_t decode_working_bytes(std::span<const std::byte> bytes) {
+  if (bytes.size() < kHeaderFixedBytes) return 0;
+  const int bits = static_cast<int>(bytes[24]);
+  return bits >= kMinBits && bits <= kMaxBits ? std::size_t{4} << bits : 0;
+}
+
+}  // namespace bap::bapindex

@@ -1,0 +1,19 @@
+#pragma once
+// Byte layout of the .bai header and segment word (FORMAT.md).
+#include <cstdint>
+
+namespace bap::bapindex::impl {
+
+// Header flags (u16 at offset 6); any other bit set is rejected.
+inline constexpr std::uint16_t kFlagPack = 1u << 0;
+inline constexpr std::uint16_t kFlagClosedLoop = 1u << 1;
+inline constexpr std::uint16_t kFlagUnwrap = 1u << 2;
+inline constexpr std::uint16_t kKnownFlags = kFlagPack | kFlagClosedLoop | kFlagUnwrap;
+
+// The c1 word of a segment: rows in bits 0..23, b in bits 24..31.
+inline constexpr std::uint32_t segment_word(std::uint32_t rows, int bits) {
+  return rows | (static_cast<std::uint32_t>(bits) << 24);
+}
+inline constexpr std::uint32_t kMaxSegmentRows = (1u << 24) - 1;
+
+}  // namespace bap::bapindex::impl

@@ -1,0 +1,37 @@
+#include "codecs/bapindex/impl/reconstruct.h"
+
+#include <cstring>
+
+#include "codecs/bapindex/impl/bucketing.h"
+
+namespace bap::bapindex::impl {
+
+void reconstruct_open(const SegmentRows& s, const std::uint16_t* idx, float* xhat) {
+  const std::size_t m = s.m;
+  for (std::size_t r = 0; r < s.rows; ++r) {
+    const std::size_t i = s.x_row0 + r;
+    float* out = xhat + i * m;
+    const float* prev = out - m;
+    std::memcpy(out, s.x + i * m, s.fdf * sizeof(float));
+    const std::uint16_t* k = idx + r * m;
+    for (std::size_t c = s.fdf; c < m; ++c) out[c] = prev[c] + s.table[k[c]];
+  }
+}
+
+void reconstruct_closed(const SegmentRows& s, std::uint16_t* idx, float* xhat) {
+  const std::size_t m = s.m;
+  for (std::size_t r = 0; r < s.rows; ++r) {
+    const std::size_t i = s.x_row0 + r;
+    float* out = xhat + i * m;
+    const float* prev = out - m;
+    std::memcpy(out, s.x + i * m, s.fdf * sizeof(float));
+    std::uint16_t* k = idx + r * m;
+    const double* t = s.target + i * m;
+    for (std::size_t c = s.fdf; c < m; ++c) {
+      k[c] = nearest_index(s.table, s.bits, t[c] - static_cast<double>(prev[c]));
+      out[c] = prev[c] + s.table[k[c]];
+    }
+  }
+}
+
+}  // namespace bap::bapindex::impl
