@@ -1,0 +1,115 @@
+// bapbench encode / decode: any registered codec, chosen by --codec (encode) or by the stream's magic (decode).
+#include <fmt/format.h>
+
+#include <chrono>
+
+#include "bench/cli/command.h"
+#include "bench/cli/motion_args.h"
+#include "codecs/codec.h"
+#include "codecs/common/atomic_file.h"
+#include "codecs/common/error.h"
+#include "codecs/motion/metrics.h"
+
+namespace bap::cli {
+namespace {
+
+struct EncodeArgs {
+  MotionArgs motion;
+  std::string codec = "bapindex";
+  std::string out;
+  // Codec options: each is passed on only when given, so codecs keep their own defaults.
+  std::map<std::string, std::string> values;
+  std::map<std::string, bool> flags;
+};
+
+void run_encode(const EncodeArgs& a) {
+  const CodecEntry& entry = find_codec(a.codec);
+  CodecOptions opts;
+  for (const auto& [k, v] : a.values)
+    if (!v.empty()) opts[k] = v;
+  for (const auto& [k, on] : a.flags)
+    if (on) opts[k] = "1";
+  auto codec = entry.create(opts);
+  Motion m = a.motion.load();
+  auto t0 = std::chrono::steady_clock::now();
+  Encoded enc = codec->encode(m);
+  auto t1 = std::chrono::steady_clock::now();
+  write_file_atomic(a.out, enc.bytes);
+  MotionMatrix back(m.frames(), m.dofs());
+  codec->decode(enc.bytes, back, a.out);
+  Distortion d = distortion(m, back);
+  const double raw = 4.0 * static_cast<double>(m.frames() * m.dofs());
+  fmt::print("{} → {} ({} {})\n", m.source, a.out, entry.name, codec->describe());
+  fmt::print("frames {} at {} fps, m = {}\n", m.frames(), m.fps, m.dofs());
+  fmt::print("size   {} bytes (header {}, tables {}, float columns {}, payload {}, trailer {})\n", enc.bytes.size(),
+             enc.size.header, enc.size.tables, enc.size.float_columns, enc.size.payload, enc.size.trailer);
+  fmt::print("ratio  {:.4f} of raw {} bytes ({:.2f}:1)\n", static_cast<double>(enc.bytes.size()) / raw,
+             static_cast<std::size_t>(raw), raw / static_cast<double>(enc.bytes.size()));
+  fmt::print("DEF    {:.6f} units ({:.4f} cm), eq. 8\n", d.def, d.def_cm());
+  fmt::print("max    {:.6f} units ({:.4f} cm) per joint; p99 {:.4f} cm; RMS {:.4f} cm\n", d.max_error, d.max_cm(),
+             d.p99_cm(), d.rms_cm());
+  fmt::print("time   {:.3f} ms to encode (steady_clock, one run)\n",
+             std::chrono::duration<double, std::milli>(t1 - t0).count());
+}
+
+struct DecodeArgs {
+  std::string in, out, asf, levels = "clamp:6";
+};
+
+void run_decode(const DecodeArgs& a) {
+  auto bytes = read_binary_file(a.in, kDefaultMaxFileBytes);
+  if (a.asf.empty())
+    throw UsageError("decode needs the skeleton the stream was encoded for: pass --asf SKELETON.asf");
+  Skeleton s = read_asf(a.asf);
+  Motion m = decode_motion(bytes, a.in, s, LevelMap::parse(a.levels));
+  write_amc(a.out, m);
+  fmt::print("{} → {}: {} frames × {} dof at {} fps ({})\n", a.in, a.out, m.frames(), m.dofs(), m.fps,
+             codec_for_stream(bytes, a.in).name);
+}
+
+const Registration encode_reg(
+    "encode", "encode a motion with a codec; prints the size, ratio, DEF and max error",
+    [](CLI::App& sub) {
+      auto a = std::make_shared<EncodeArgs>();
+      a->motion.add(sub);
+      std::string names;
+      for (const auto& e : codec_registry()) names += (names.empty() ? "" : ", ") + e.name;
+      sub.add_option("--codec", a->codec, "codec: " + names)->capture_default_str();
+      sub.add_option("-o,--output", a->out, "encoded file to write")->required();
+      auto value = [&](const std::string& key, const std::string& help) {
+        sub.add_option("--" + key, a->values[key], help);
+      };
+      auto flag = [&](const std::string& key, const std::string& help) { sub.add_flag("--" + key, a->flags[key], help); };
+      // bapindex
+      value("fdf", "bapindex: leading columns kept as float32 (FDF)");
+      value("bits", "bapindex: index bits b, 1..16");
+      value("nd", "bapindex: rows of d per segment (default: all)");
+      value("lut", "bapindex: table mode selective | mean | weighted");
+      value("alpha", "bapindex: eq. 1 weight exponent for --lut weighted");
+      value("rqt", "bapindex: resolution term M (default 10000)");
+      flag("closed-loop", "bapindex: index against the reconstructed previous row");
+      flag("unwrap", "bapindex: unwrap Euler angles across ±180° before differencing");
+      flag("pack", "bapindex: bit-pack the indices (b bits each)");
+      // mpeg4
+      value("step", "mpeg4: quantizer step q (default 16)");
+      value("iframe", "mpeg4: an I-frame every K frames (default: only the first)");
+      value("bqp", "mpeg4: per-column step as BQP × bap_pred_scale (index 0..31)");
+      value("translation-unit", "mpeg4: integer unit of root translations (default 1e-5)");
+      sub.callback([a] { run_encode(*a); });
+    },
+    30);
+
+const Registration decode_reg("decode", "decode a .bai / .m4b stream back to AMC",
+                              [](CLI::App& sub) {
+                                auto a = std::make_shared<DecodeArgs>();
+                                sub.add_option("file", a->in, "encoded stream")->required()->check(CLI::ExistingFile);
+                                sub.add_option("-o,--output", a->out, "AMC to write")->required();
+                                sub.add_option("--asf", a->asf, "the skeleton it was encoded for")
+                                    ->check(CLI::ExistingFile);
+                                sub.add_option("--levels", a->levels, "depth → level map (as for encode)");
+                                sub.callback([a] { run_decode(*a); });
+                              },
+                              31);
+
+}  // namespace
+}  // namespace bap::cli
