@@ -46,6 +46,10 @@ add_subdirectory(energy)
 add_subdirectory(reports)
 add_subdirectory(bench)
 
+if(BAPBENCH_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+
 if(BAPBENCH_TESTS)
   enable_testing()
   add_subdirectory(tests)
