@@ -1,0 +1,99 @@
+#include "energy/clock.h"
+
+#include <fmt/format.h>
+
+#include <thread>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <x86intrin.h>
+#define BAP_HAVE_TSC 1
+#else
+#define BAP_HAVE_TSC 0
+#endif
+
+namespace bap {
+
+bool tsc_supported() { return BAP_HAVE_TSC != 0; }
+
+std::uint64_t read_tsc_start() {
+#if BAP_HAVE_TSC
+  _mm_lfence();
+  return __rdtsc();
+#else
+  return 0;
+#endif
+}
+
+std::uint64_t read_tsc_end() {
+#if BAP_HAVE_TSC
+  unsigned aux = 0;
+  std::uint64_t t = __rdtscp(&aux);
+  _mm_lfence();
+  return t;
+#else
+  return 0;
+#endif
+}
+
+std::string TscCalibration::label() const {
+  if (!available) return "tsc unavailable: " + why_unavailable;
+  return fmt::format("tsc reference cycles @ {:.4f} GHz (calibrated vs steady_clock over {:.0f} ms; not core cycles)",
+                     hz / 1e9, calibration_ms);
+}
+
+TscCalibration calibrate_tsc(std::chrono::milliseconds span) {
+  TscCalibration c;
+  if (!tsc_supported()) {
+    c.why_unavailable = "not an x86 build (no rdtsc)";
+    return c;
+  }
+  // Bracket each clock read with TSC reads and keep the tighter pair, so a preemption between the two
+  // reads does not skew the rate.
+  auto pair = [] {
+    std::uint64_t best_gap = ~0ull, tsc = 0, ns = 0;
+    for (int i = 0; i < 5; ++i) {
+      std::uint64_t a = read_tsc_start();
+      std::uint64_t t = steady_now_ns();
+      std::uint64_t b = read_tsc_end();
+      if (b - a < best_gap) {
+        best_gap = b - a;
+        tsc = a + (b - a) / 2;
+        ns = t;
+      }
+    }
+    return std::pair{tsc, ns};
+  };
+  auto [tsc0, ns0] = pair();
+  std::this_thread::sleep_for(span);
+  auto [tsc1, ns1] = pair();
+  if (ns1 <= ns0 || tsc1 <= tsc0) {
+    c.why_unavailable = "TSC did not advance during calibration";
+    return c;
+  }
+  c.available = true;
+  c.hz = static_cast<double>(tsc1 - tsc0) * 1e9 / static_cast<double>(ns1 - ns0);
+  c.calibration_ms = static_cast<double>(ns1 - ns0) / 1e6;
+  return c;
+}
+
+const TscCalibration& tsc_calibration() {
+  static const TscCalibration c = calibrate_tsc();
+  return c;
+}
+
+std::vector<Measurement> ClockMeter::read() const {
+  std::vector<Measurement> out;
+  out.push_back({"wall_time", static_cast<double>(elapsed_ns()), "ns", Provenance::measured("clock:steady_clock")});
+  if (tsc_supported()) {
+    const auto& cal = tsc_calibration();
+    std::string detail = cal.available ? fmt::format("tsc (reference cycles @ {:.4f} GHz, not core cycles)", cal.hz / 1e9)
+                                       : std::string("tsc (reference cycles, frequency uncalibrated, not core cycles)");
+    out.push_back({"tsc_reference_cycles", static_cast<double>(elapsed_tsc()), "reference cycles",
+                   Provenance::measured(detail)});
+  } else {
+    out.push_back(Measurement::unavailable("tsc_reference_cycles", "reference cycles", "tsc: not an x86 build"));
+  }
+  return out;
+}
+
+}  // namespace bap
