@@ -1,13 +1,118 @@
-// PLACEHOLDER until the MPEG-4-style codec lands (issue 4); replaced by the real registration.
+// Registers "mpeg4" (FBA arithmetic coder, the paper's baseline) and "mpeg4-fast" (range coder).
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+
 #include "codecs/codec.h"
 #include "codecs/common/error.h"
+#include "codecs/mpeg4/mpeg4.h"
+
 namespace bap {
+namespace {
+
+int parse_int(const std::string& key, const std::string& text) {
+  int v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc{} || end != text.data() + text.size() || text.empty())
+    throw UsageError(fmt::format("mpeg4: option {}: '{}' is not an integer", key, text));
+  return v;
+}
+
+double parse_double(const std::string& key, const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !std::isfinite(v))
+    throw UsageError(fmt::format("mpeg4: option {}: '{}' is not a number", key, text));
+  return v;
+}
+
+// "B", "B:I" (one bap_pred_scale index for every column) or "B:I0,I1,…" (one per column).
+void parse_bqp(const std::string& text, mpeg4::Params& p) {
+  const auto colon = text.find(':');
+  p.bqp = parse_int("bqp", text.substr(0, colon));
+  p.scale_index.clear();
+  if (colon == std::string::npos) return;
+  const std::string rest = text.substr(colon + 1);
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = rest.find(',', start);
+    p.scale_index.push_back(parse_int("bqp", rest.substr(start, comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+}
+
+mpeg4::Params parse_options(const CodecOptions& opt, mpeg4::Backend backend) {
+  mpeg4::Params p;
+  p.backend = backend;
+  for (const auto& [key, value] : opt) {
+    if (key == "step")
+      p.step = parse_int(key, value);
+    else if (key == "iframe")
+      p.iframe_interval = parse_int(key, value);
+    else if (key == "bqp")
+      parse_bqp(value, p);
+    else if (key == "translation-unit")
+      p.translation_unit = parse_double(key, value);
+    else
+      throw UsageError(fmt::format("mpeg4: unknown option '{}' (known: step, iframe, bqp, translation-unit)", key));
+  }
+  mpeg4::column_steps(p, p.scale_index.size() > 1 ? p.scale_index.size() : 1);  // validates early
+  return p;
+}
+
+class Mpeg4Codec final : public Codec {
+ public:
+  explicit Mpeg4Codec(mpeg4::Params p) : p_(std::move(p)) {}
+  std::string name() const override { return p_.backend == mpeg4::Backend::fba ? "mpeg4" : "mpeg4-fast"; }
+  std::string describe() const override {
+    std::string q;
+    if (p_.bqp == 0) {
+      q = fmt::format("step={}", p_.step);
+    } else {
+      q = fmt::format("bqp={} scale_index=", p_.bqp);
+      if (p_.scale_index.empty()) q += "1";
+      for (std::size_t i = 0; i < p_.scale_index.size(); ++i) q += fmt::format("{}{}", i ? "," : "", p_.scale_index[i]);
+    }
+    return fmt::format("{} iframe={} unit=1e-5rad translation-unit={:g} coder={}", q,
+                       p_.iframe_interval ? std::to_string(p_.iframe_interval) : std::string("first-only"),
+                       p_.translation_unit, p_.backend == mpeg4::Backend::fba ? "fba-arith16" : "range32-fenwick");
+  }
+  Encoded encode(const Motion& m) const override { return mpeg4::encode(m, p_); }
+  StreamInfo probe(std::span<const std::byte> bytes, const std::string& file) const override {
+    return mpeg4::probe(bytes, file);
+  }
+  void decode(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file) const override {
+    mpeg4::decode(bytes, out, file);
+  }
+  std::size_t decode_working_bytes(std::span<const std::byte> bytes) const override {
+    return mpeg4::decode_working_bytes(bytes, "<stream>");
+  }
+
+ private:
+  mpeg4::Params p_;
+};
+
+}  // namespace
+
 CodecEntry mpeg4_codec_entry() {
-  return {"mpeg4", "MPEG-4-style (not built yet)", ".m4b", 0x3134504du,
-          [](const CodecOptions&) -> std::unique_ptr<Codec> { throw UsageError("mpeg4 is not built yet"); }};
+  return {"mpeg4", "MPEG-4-style baseline: 1e-5 rad units, closed-loop prediction, step 16, FBA arithmetic coder",
+          ".m4b", mpeg4::kMagicFba, [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
+            return std::make_unique<Mpeg4Codec>(parse_options(opt, mpeg4::Backend::fba));
+          }};
 }
+
 CodecEntry mpeg4_fast_codec_entry() {
-  return {"mpeg4-fast", "MPEG-4-style, modern coder (not built yet)", ".m4f", 0x3134464du,
-          [](const CodecOptions&) -> std::unique_ptr<Codec> { throw UsageError("mpeg4-fast is not built yet"); }};
+  return {"mpeg4-fast", "the mpeg4 pipeline with a 32-bit range coder and Fenwick-tree models", ".m4f",
+          mpeg4::kMagicRange, [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
+            return std::make_unique<Mpeg4Codec>(parse_options(opt, mpeg4::Backend::range));
+          }};
 }
+
 }  // namespace bap
