@@ -1,0 +1,241 @@
+// bapbench tables: Tables 1–3 and the Fig. 4–6 data, at the paper's 33 fps and the native rate.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+
+#include "bench/cli/command.h"
+#include "bench/runner/study.h"
+#include "codecs/common/atomic_file.h"
+#include "codecs/common/checksum.h"
+#include "codecs/common/error.h"
+#include "energy/clock.h"
+#include "energy/profiles.h"
+#include "reports/machine_report.h"
+#include "reports/summary.h"
+#include "reports/tables.h"
+
+namespace bap::cli {
+namespace {
+namespace fs = std::filesystem;
+
+struct TablesArgs {
+  std::string data, out = "out/tables";
+  double fps = 33;
+  bool native = true;
+  std::string meters = "perf,rapl";
+  std::string events;
+  int nd_step = 0, max_nd_values = 24, nd_min = 30, search_reps = 1;
+  double min_time = 0.05;
+  int min_reps = 5;
+  bool closed_loop = true, plots = false, force = false;
+  std::string clips;
+  std::string wnic = "paper-eq10", cpu = "amd-epyc-9654-tdp", bus = "horowitz-2014-dram";
+};
+
+fs::path default_data_dir() {
+  if (fs::exists("data/clips.csv")) return "data";
+  return fs::path(BAPBENCH_SOURCE_DIR) / "data";
+}
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t i = 0;
+  while (i <= s.size()) {
+    auto j = s.find(',', i);
+    if (j == std::string::npos) j = s.size();
+    if (j > i) out.push_back(s.substr(i, j - i));
+    i = j + 1;
+  }
+  return out;
+}
+
+// Progress on stderr, only when it is a terminal.
+class Progress {
+ public:
+  Progress(std::size_t total) : total_(total), tty_(::isatty(2)), t0_(std::chrono::steady_clock::now()) {}
+  void clip_done() { ++done_; }
+  void stage(const std::string& run, const std::string& clip, const std::string& stage) const {
+    if (!tty_) return;
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    std::string eta = done_ ? fmt::format("ETA {:.0f} s", el / static_cast<double>(done_) * static_cast<double>(total_ - done_))
+                            : "ETA ?";
+    fmt::print(stderr, "\r\033[K[{}/{}] {} {}: {} ({:.0f} s, {})", done_ + 1, total_, run, clip, stage, el, eta);
+  }
+  void finish() const {
+    if (tty_) fmt::print(stderr, "\r\033[K");
+  }
+
+ private:
+  std::size_t total_, done_ = 0;
+  bool tty_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+std::string hash_file(const fs::path& p) {
+  auto bytes = read_binary_file(p, kDefaultMaxFileBytes);
+  return fmt::format("{:016x}", hash64(bytes));
+}
+
+void run_tables(const TablesArgs& a, const std::string& command_line) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const fs::path data = a.data.empty() ? default_data_dir() : fs::path(a.data);
+  const fs::path out = a.out;
+  std::vector<bench::ClipSpec> specs = bench::read_clip_manifest(data);
+  if (!a.clips.empty()) {
+    auto wanted = split_list(a.clips);
+    std::set<std::string> w(wanted.begin(), wanted.end());
+    std::erase_if(specs, [&](const auto& s) { return !w.count(s.clip) && !w.count(s.motion); });
+    if (specs.empty()) throw UsageError("--clips " + a.clips + " matches no clip in " + data.string());
+  }
+  const std::string commit = report::git_commit(BAPBENCH_SOURCE_DIR);
+  const std::string previous = report::results_commit(out);
+  if (!previous.empty() && previous != commit && !a.force)
+    throw UsageError(fmt::format("{} holds results of commit {}, this is {}; use another --out or pass --force",
+                                 out.string(), previous, commit));
+  fs::create_directories(out);
+
+  // Meters
+  std::set<std::string> meters;
+  for (auto& m : split_list(a.meters)) meters.insert(m);
+  for (const auto& m : meters)
+    if (m != "perf" && m != "rapl" && m != "none") throw UsageError("--meters takes perf, rapl or none, not '" + m + "'");
+  bench::RunnerOptions ro;
+  ro.counters = meters.count("perf") > 0;
+  if (!a.events.empty()) ro.events = split_list(a.events);
+  ro.rapl = meters.count("rapl") > 0;
+  ro.min_seconds = a.min_time;
+  ro.min_reps = a.min_reps;
+  bench::Runner runner(ro);
+
+  bench::StudyOptions so;
+  so.nd_min = a.nd_min;
+  so.nd_step = a.nd_step;
+  so.max_nd_values = a.max_nd_values;
+  so.search_reps = a.search_reps;
+  so.closed_loop = a.closed_loop;
+  so.wnic = a.wnic == "paper-eq10" ? paper_wnic_profile() : load_wnic_profile(find_energy_profile("wnic", a.wnic));
+  so.cpu = load_cpu_profile(find_energy_profile("cpu", a.cpu));
+  so.bus = load_bus_profile(find_energy_profile("bus", a.bus));
+
+  struct RunSpec { std::string folder, title; double fps; };
+  std::vector<RunSpec> runs;
+  if (a.fps > 0) runs.push_back({fmt::format("fps{}", report::format_number(a.fps, 3)),
+                                 fmt::format("{} fps (the paper's setting)", report::format_number(a.fps, 3)), a.fps});
+  if (a.native) runs.push_back({"native", "native rate (120 fps CMU capture)", 0});
+  if (runs.empty()) throw UsageError("nothing to run: --fps 0 with --no-native");
+
+  Progress progress(runs.size() * specs.size());
+  std::vector<report::SummaryRun> summary;
+  for (const auto& r : runs) {
+    report::SummaryRun sr;
+    sr.folder = r.folder;
+    sr.title = r.title;
+    so.fps = r.fps;
+    for (const auto& spec : specs) {
+      sr.clips.push_back(bench::study_clip(spec, so, runner, [&](const std::string& clip, const std::string& st) {
+        progress.stage(r.folder, clip, st);
+      }));
+      progress.clip_done();
+    }
+    fs::create_directories(out / r.folder);
+    report::write_tables(out / r.folder, sr.clips);
+    summary.push_back(std::move(sr));
+  }
+  progress.finish();
+
+  // machine.json
+  report::BuildInfo build{BAPBENCH_VERSION, BAPBENCH_COMPILER, BAPBENCH_CXX_FLAGS, BAPBENCH_SOURCE_DIR};
+  nlohmann::json mj = report::machine_json(build);
+  std::vector<std::string> meter_lines;
+  nlohmann::json counters = nlohmann::json::array();
+  for (const auto& e : runner.counter_events()) {
+    counters.push_back({{"event", e.name}, {"available", e.opened}, {"unit", e.unit}, {"why", e.reason}});
+    meter_lines.push_back(e.opened ? fmt::format("perf:{}: available ({})", e.name, e.unit)
+                                   : fmt::format("perf:{}: unavailable: {}", e.name, e.reason));
+  }
+  if (!ro.counters) meter_lines.push_back("perf counters: not requested (--meters)");
+  meter_lines.push_back("RAPL energy: " + runner.rapl_status());
+  meter_lines.push_back(tsc_supported() ? tsc_calibration().label() : "TSC: unavailable");
+  meter_lines.push_back("steady_clock: available (wall time)");
+  mj["meters"] = {{"counters", counters},
+                  {"rapl", runner.rapl_status()},
+                  {"rapl_available", runner.rapl_available()},
+                  {"tsc", tsc_supported() ? tsc_calibration().label() : "unavailable"},
+                  {"clock", "steady_clock"}};
+  mj["models"] = {{"wnic", a.wnic}, {"cpu", so.cpu.name + ": " + std::to_string(so.cpu.nJ_per_cycle) + " nJ/cycle (" + so.cpu.derivation + ")"},
+                  {"bus", so.bus.name}};
+  nlohmann::json dj = nlohmann::json::array();
+  for (const auto& s : specs)
+    dj.push_back({{"clip", s.clip}, {"motion", s.motion}, {"file", s.file.filename().string()},
+                  {"xxh64", hash_file(s.file)}, {"asf", s.asf.filename().string()}, {"asf_xxh64", hash_file(s.asf)},
+                  {"source_fps", s.source_fps}});
+  mj["data"] = dj;
+  mj["options"] = {{"fps", a.fps}, {"native", a.native}, {"nd_min", a.nd_min}, {"nd_step", a.nd_step},
+                   {"max_nd_values", a.max_nd_values}, {"closed_loop", a.closed_loop}, {"meters", a.meters}};
+  mj["folders"] = nlohmann::json::array();
+  for (const auto& r : runs) mj["folders"].push_back(r.folder);
+  mj["command"] = command_line;
+
+  // Pictures
+  if (a.plots) {
+    const std::string plot = (fs::path(BAPBENCH_SOURCE_DIR) / "scripts" / "plot").string();
+    for (auto& sr : summary) {
+      const std::string cmd = fmt::format("'{}' '{}' >&2", plot, (out / sr.folder).string());
+      if (std::system(cmd.c_str()) != 0) throw IoError((out / sr.folder).string(), "scripts/plot failed");
+      for (const auto& c : sr.clips)
+        for (const char* fig : {"fig4", "fig6", "fig5"}) {
+          std::string rel = sr.folder + "/" + fig + "_" + c.motion + ".png";
+          if (fs::exists(out / rel)) sr.pictures.push_back(rel);
+        }
+    }
+  }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  mj["elapsed_s"] = elapsed;
+  const auto& machine = mj["machine"];
+  std::string machine_line = fmt::format("{} ({} logical CPUs), commit {}", machine.value("model_name", std::string("?")),
+                                         machine.value("logical_cpus", 0), commit.substr(0, 12));
+  write_file_atomic(out / "summary.md", report::summary_markdown(summary, meter_lines, command_line, machine_line, elapsed));
+  write_file_atomic(out / "machine.json", mj.dump(2) + "\n");  // last: marks the folder complete
+  fmt::print("wrote {} (", out.string());
+  for (std::size_t i = 0; i < runs.size(); ++i) fmt::print("{}{}/", i ? ", " : "", runs[i].folder);
+  fmt::print(", summary.md, machine.json) for {} clips in {:.1f} s\n", specs.size(), elapsed);
+  for (const auto& l : meter_lines) fmt::print("  {}\n", l);
+}
+
+const Registration reg(
+    "tables", "reproduce Tables 1–3 and the Fig. 4–6 data on the default clips (33 fps and native)",
+    [](CLI::App& sub) {
+      auto a = std::make_shared<TablesArgs>();
+      sub.add_option("--data", a->data, "folder with clips.csv (default: data/)");
+      sub.add_option("--out", a->out, "results folder")->capture_default_str();
+      sub.add_option("--fps", a->fps, "the paper's reduced rate; 0 skips it")->capture_default_str();
+      sub.add_flag("!--no-native", a->native, "skip the native-rate run");
+      sub.add_option("--meters", a->meters, "perf,rapl | perf | rapl | none")->capture_default_str();
+      sub.add_option("--events", a->events, "perf events (default: cycles,instructions,cache-misses,branch-misses,...)");
+      sub.add_option("--nd-min", a->nd_min, "smallest nd searched")->capture_default_str();
+      sub.add_option("--nd-step", a->nd_step, "nd step of the grid; 0 = auto (≤ --max-nd-values values)")->capture_default_str();
+      sub.add_option("--max-nd-values", a->max_nd_values, "auto nd step: at most this many nd values")->capture_default_str();
+      sub.add_option("--search-reps", a->search_reps, "repetitions of the timed QCP search")->capture_default_str();
+      sub.add_option("--min-time", a->min_time, "seconds of timed decode repetitions per measurement")->capture_default_str();
+      sub.add_option("--min-reps", a->min_reps, "minimum timed repetitions")->capture_default_str();
+      sub.add_flag("!--no-closed-loop", a->closed_loop, "skip the closed-loop columns of Table 2");
+      sub.add_flag("--plots", a->plots, "render PNG/SVG with scripts/plot (gnuplot)");
+      sub.add_flag("--force", a->force, "write into a folder that holds another commit's results");
+      sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)");
+      sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->capture_default_str();
+      sub.add_option("--cpu-profile", a->cpu, "CPU energy profile used when RAPL is missing")->capture_default_str();
+      sub.add_option("--bus-profile", a->bus, "bus energy profile")->capture_default_str();
+      sub.callback([a, &sub] {
+        std::string cmd = "bapbench tables";
+        for (const auto& r : sub.remaining()) cmd += " " + r;
+        run_tables(*a, cmd);
+      });
+    },
+    50);
+
+}  // namespace
+}  // namespace bap::cli

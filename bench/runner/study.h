@@ -1,0 +1,50 @@
+#pragma once
+// One clip at one frame rate, end to end: both codecs, the QCP searches, decode costs under the
+// runner's meters, and the modeled energies. Fills a report::ClipStudy.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bench/runner/runner.h"
+#include "energy/bus_model.h"
+#include "energy/cpu_model.h"
+#include "energy/wnic_model.h"
+#include "reports/study.h"
+
+namespace bap::bench {
+
+// One line of data/clips.csv: clip,motion,file,asf,source_fps
+struct ClipSpec {
+  std::string clip, motion;
+  std::filesystem::path file, asf;
+  double source_fps = 120;
+};
+
+// Reads DIR/clips.csv; without one, every .amc in DIR (motion = clip id).
+std::vector<ClipSpec> read_clip_manifest(const std::filesystem::path& dir);
+
+struct StudyOptions {
+  double fps = 33;        // 0: the clip's own rate
+  int nd_min = 30;
+  int nd_step = 0;        // 0: auto, so that at most max_nd_values values of nd are searched
+  int max_nd_values = 24;
+  std::vector<int> packed_bits{4, 5, 6, 7, 8};
+  bool closed_loop = true;
+  std::vector<double> curve_f;  // Fig. 5 budgets; default 0.02..0.60
+  int search_reps = 1;
+  WnicProfile wnic;
+  CpuProfile cpu;
+  BusProfile bus;
+};
+
+// Called at each stage (clip, stage) for progress reporting.
+using ProgressFn = std::function<void(const std::string& clip, const std::string& stage)>;
+
+// The nd step the search uses for n frames (documented in the README).
+int auto_nd_step(std::size_t n, int nd_min, int max_nd_values);
+
+report::ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runner,
+                             const ProgressFn& progress = {});
+
+}  // namespace bap::bench

@@ -1,0 +1,44 @@
+#pragma once
+// RFC 4180 CSV tables: a header row, then rows of cells; written atomically.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace bap::report {
+
+class CsvTable {
+ public:
+  explicit CsvTable(std::vector<std::string> header) : header_(std::move(header)) {}
+
+  // A row is built cell by cell in header order; end_row() checks the count.
+  CsvTable& cell(std::string v);
+  CsvTable& cell(double v, int precision = 6);            // fixed, trailing zeros trimmed
+  CsvTable& cell(std::optional<double> v, int precision = 6);  // empty when absent (never a made-up 0)
+  CsvTable& cell_int(long long v);
+  CsvTable& cell_bool(bool v) { return cell(std::string(v ? "true" : "false")); }
+  void end_row();
+
+  const std::vector<std::string>& header() const { return header_; }
+  const std::vector<std::vector<std::string>>& rows() const { return rows_; }
+  std::string to_string() const;
+  void write(const std::filesystem::path& path) const;  // atomic
+
+  // Column index by name; throws std::out_of_range.
+  std::size_t column(const std::string& name) const;
+  const std::string& at(std::size_t row, const std::string& col) const { return rows_.at(row).at(column(col)); }
+
+ private:
+  std::vector<std::string> header_;
+  std::vector<std::vector<std::string>> rows_;
+  std::vector<std::string> pending_;
+};
+
+std::string format_number(double v, int precision = 6);
+std::string csv_escape(const std::string& s);
+
+// Parses RFC 4180 text (quoted fields, doubled quotes, CRLF or LF). Throws InputError naming `file`.
+CsvTable parse_csv(const std::string& text, const std::string& file);
+CsvTable read_csv(const std::filesystem::path& path);
+
+}  // namespace bap::report

@@ -1,0 +1,21 @@
+#pragma once
+// summary.md: the three tables in Markdown, the pictures, and what changed between frame rates.
+#include <string>
+#include <vector>
+
+#include "reports/study.h"
+
+namespace bap::report {
+
+struct SummaryRun {
+  std::string folder;  // "fps33", "native"
+  std::string title;   // "33 fps (the paper's setting)"
+  std::vector<ClipStudy> clips;
+  std::vector<std::string> pictures;  // relative paths of the PNGs written
+};
+
+// `meters` is one line per meter: available or not, and why.
+std::string summary_markdown(const std::vector<SummaryRun>& runs, const std::vector<std::string>& meters,
+                             const std::string& command, const std::string& machine_line, double elapsed_s);
+
+}  // namespace bap::report
