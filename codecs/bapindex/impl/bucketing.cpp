@@ -16,6 +16,24 @@ void sorted_entries(const std::int64_t* key, std::size_t row0, std::size_t rows,
   });
 }
 
+void distinct_keys_by_fdf(std::span<const Entry> sorted, std::size_t m, std::vector<std::uint32_t>& out) {
+  // A key is present for FDF = f when its largest column is ≥ f.
+  out.assign(m + 1, 0);
+  for (std::size_t i = 0; i < sorted.size();) {
+    std::size_t end = i;
+    std::uint32_t max_col = 0;
+    for (; end < sorted.size() && sorted[end].key == sorted[i].key; ++end) max_col = std::max(max_col, sorted[end].col);
+    ++out[max_col];
+    i = end;
+  }
+  std::uint32_t acc = 0;
+  for (std::size_t f = m + 1; f-- > 0;) {
+    const std::uint32_t here = f < m ? out[f] : 0;
+    acc += here;
+    out[f] = acc;
+  }
+}
+
 namespace {
 
 // Accumulates one bucket's table entry for each mode (sec. 3.2).
@@ -51,8 +69,10 @@ int build(const SegmentInput& in, float* table, std::uint16_t* idx, std::uint32_
   const std::uint32_t fdf = static_cast<std::uint32_t>(in.fdf);
   const int K = 1 << in.bits;
   // Pass 1: values and distinct keys that take part.
-  std::size_t total = 0, groups = 0;
-  {
+  std::size_t total = in.values, groups = in.groups;
+  if (!in.counts_known) {
+    total = 0;
+    groups = 0;
     bool first = true;
     std::int64_t prev = 0;
     for (const Entry& x : e) {

@@ -27,7 +27,14 @@ struct SegmentInput {
   const double* d = nullptr;       // the segment's d, row-major with stride m (pos indexes it)
   const int* level = nullptr;      // per column
   const double* weight = nullptr;  // per column, eq. 1
+  // Optional: the number of indexed values and of distinct keys among them (see distinct_keys_by_fdf);
+  // when absent build_table counts them.
+  bool counts_known = false;
+  std::size_t values = 0, groups = 0;
 };
+
+// out[f] = number of distinct keys among the values of columns ≥ f, for f = 0..m.
+void distinct_keys_by_fdf(std::span<const Entry> sorted, std::size_t m, std::vector<std::uint32_t>& out);
 
 // Buckets the segment's indexed values into 2^b equal-frequency buckets and builds the 2^b table.
 // Writes idx[pos] for every indexed value; bucket_count (if given, 2^b entries) gets each bucket's size.

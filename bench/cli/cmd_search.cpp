@@ -1,0 +1,119 @@
+// bapbench search: the QCP search of sec. 4.3 (eq. 6 and 9) over FDF × nd × b, with the grid as CSV.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <sstream>
+
+#include "bench/cli/command.h"
+#include "bench/cli/motion_args.h"
+#include "codecs/bapindex/qcp_search.h"
+#include "codecs/common/atomic_file.h"
+#include "codecs/common/error.h"
+
+namespace bap::cli {
+namespace {
+
+struct SearchArgs {
+  MotionArgs motion;
+  double f = 0.35, gamma = 1, delta = 1;
+  std::string bits = "8";
+  int nd_min = 30, nd_max = -1, nd_step = 1, fdf_min = 0, fdf_max = -1;
+  bool pack = false, both_layouts = false, closed_loop = false, unwrap = false;
+  std::string lut = "selective";
+  double alpha = 1.0, rqt = 10000.0;
+  std::string grid;
+};
+
+std::vector<int> parse_bits(const std::string& spec) {
+  std::vector<int> out;
+  std::stringstream ss(spec);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      const int b = std::stoi(item, &used);
+      if (used != item.size()) throw std::invalid_argument(item);
+      out.push_back(b);
+    } catch (const std::exception&) {
+      throw UsageError(fmt::format("--bits expects a comma-separated list of integers, got '{}'", spec));
+    }
+  }
+  if (out.empty()) throw UsageError("--bits is empty");
+  return out;
+}
+
+void print_point(const char* label, const bapindex::GridPoint& p, const bapindex::SearchResult& r) {
+  const double raw = static_cast<double>(bapindex::raw_bytes(r.n, r.m));
+  const double cm = r.metres_per_unit * 100;
+  fmt::print("{} FDF={} nd={} b={}{}: T = {} bytes ({:.4f} of raw {}; file {} bytes), DEF = {:.6f} units ({:.4f} cm), "
+             "max error {:.6f} units ({:.4f} cm), M = {:.6g}\n",
+             label, p.fdf, p.nd, p.bits, p.packed ? " packed" : "", p.size_bytes,
+             static_cast<double>(p.size_bytes) / raw, static_cast<std::size_t>(raw),
+             p.size_bytes + bapindex::kFileOverheadBytes, p.def, p.def * cm, p.max_error, p.max_error * cm, p.merit);
+}
+
+void run_search(const SearchArgs& a) {
+  bapindex::SearchOptions o;
+  o.f = a.f;
+  o.gamma = a.gamma;
+  o.delta = a.delta;
+  o.bits = parse_bits(a.bits);
+  o.packs = a.both_layouts ? std::vector<bool>{false, true} : std::vector<bool>{a.pack};
+  o.nd_min = a.nd_min;
+  o.nd_max = a.nd_max;
+  o.nd_step = a.nd_step;
+  o.fdf_min = a.fdf_min;
+  o.fdf_max = a.fdf_max;
+  o.base.lut = bapindex::parse_table_mode(a.lut);
+  o.base.alpha = a.alpha;
+  o.base.rqt = a.rqt;
+  o.base.closed_loop = a.closed_loop;
+  o.base.unwrap = a.unwrap;
+  Motion m = a.motion.load();
+  const auto t0 = std::chrono::steady_clock::now();
+  const bapindex::SearchResult r = bapindex::qcp_search(m, o);
+  const auto t1 = std::chrono::steady_clock::now();
+  if (!a.grid.empty()) write_file_atomic(a.grid, bapindex::grid_csv(r));
+  fmt::print("{}: n = {}, m = {}; {} grid points in {:.3f} s (steady_clock, one run)\n", m.source, r.n, r.m,
+             r.grid.size(), std::chrono::duration<double>(t1 - t0).count());
+  fmt::print("budget T ≤ f·4mn = {}·{} = {} bytes (eq. 6); minimising M = T^{}·DEF^{} (eq. 9)\n", r.f,
+             bapindex::raw_bytes(r.n, r.m), r.budget_bytes, r.gamma, r.delta);
+  if (r.feasible) {
+    print_point("best", r.best, r);
+  } else {
+    fmt::print("no feasible point: every T exceeds {} bytes\n", r.budget_bytes);
+    print_point("nearest", r.best, r);
+    set_exit_code(kExitFailure);
+  }
+  if (!a.grid.empty()) fmt::print("grid → {}\n", a.grid);
+}
+
+const Registration reg(
+    "search",
+    "QCP search (sec. 4.3): minimise T^γ·DEF^δ over FDF × nd × b subject to T ≤ f·4mn; exit 1 when nothing is feasible",
+    [](CLI::App& sub) {
+      auto a = std::make_shared<SearchArgs>();
+      a->motion.add(sub);
+      sub.add_option("--f", a->f, "size budget as a fraction of the raw 4mn bytes (eq. 6)")->capture_default_str();
+      sub.add_option("--gamma", a->gamma, "exponent of T in M (eq. 9)")->capture_default_str();
+      sub.add_option("--delta", a->delta, "exponent of DEF in M (eq. 9)")->capture_default_str();
+      sub.add_option("--bits", a->bits, "index bits to try, e.g. 8 or 4,6,8")->capture_default_str();
+      sub.add_option("--nd-min", a->nd_min, "smallest segment length")->capture_default_str();
+      sub.add_option("--nd-max", a->nd_max, "largest segment length (default n)");
+      sub.add_option("--nd-step", a->nd_step, "segment length step")->capture_default_str();
+      sub.add_option("--fdf-min", a->fdf_min, "smallest FDF")->capture_default_str();
+      sub.add_option("--fdf-max", a->fdf_max, "largest FDF (default m)");
+      sub.add_flag("--pack", a->pack, "bit-packed indices (b bits each) instead of ⌈b/8⌉ bytes");
+      sub.add_flag("--both-layouts", a->both_layouts, "enumerate byte and bit-packed indices");
+      sub.add_flag("--closed-loop", a->closed_loop, "index against the reconstructed previous row");
+      sub.add_flag("--unwrap", a->unwrap, "unwrap Euler angles across ±180° before differencing");
+      sub.add_option("--lut", a->lut, "table mode selective | mean | weighted")->capture_default_str();
+      sub.add_option("--alpha", a->alpha, "eq. 1 exponent for --lut weighted")->capture_default_str();
+      sub.add_option("--rqt", a->rqt, "resolution term M")->capture_default_str();
+      sub.add_option("--grid", a->grid, "write every grid point as CSV (fdf,nd,bits,packed,size_bytes,...)");
+      sub.callback([a] { run_search(*a); });
+    },
+    40);
+
+}  // namespace
+}  // namespace bap::cli

@@ -1,0 +1,222 @@
+// QCP search (sec. 4.3). One task per (b, nd): the segments are sorted once, then every FDF is
+// bucketed by a linear pass over the sorted values, reconstructed exactly as the decoder would,
+// and compared by FK against the original positions, which are computed once per clip.
+#include "codecs/bapindex/qcp_search.h"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "codecs/bapindex/impl/bucketing.h"
+#include "codecs/bapindex/impl/cached_fk.h"
+#include "codecs/bapindex/impl/prepare.h"
+#include "codecs/bapindex/impl/reconstruct.h"
+#include "codecs/common/error.h"
+#include "codecs/motion/kinematics.h"
+
+namespace bap::bapindex {
+
+namespace {
+
+struct Ranges {
+  std::vector<int> fdf, nd, bits;
+  std::vector<bool> packs;
+};
+
+Ranges ranges_of(const SearchOptions& o, std::size_t n, std::size_t m) {
+  Ranges r;
+  const int fdf_max = o.fdf_max < 0 ? static_cast<int>(m) : o.fdf_max;
+  const int nd_max = o.nd_max < 0 ? static_cast<int>(n) : o.nd_max;
+  if (o.fdf_min < 0 || fdf_max > static_cast<int>(m) || o.fdf_min > fdf_max)
+    throw UsageError(fmt::format("search: FDF range {}..{} is not inside 0..m={}", o.fdf_min, fdf_max, m));
+  if (o.nd_step < 1) throw UsageError(fmt::format("search: nd step {} must be ≥ 1", o.nd_step));
+  if (o.nd_min < 1 || o.nd_min > nd_max)
+    throw UsageError(fmt::format("search: nd range {}..{} is empty or below 1", o.nd_min, nd_max));
+  if (!(std::isfinite(o.f) && o.f > 0)) throw UsageError(fmt::format("search: f = {} must be positive", o.f));
+  if (o.bits.empty() || o.packs.empty()) throw UsageError("search: no b or layout to enumerate");
+  for (int b : o.bits)
+    if (b < kMinBits || b > kMaxBits) throw UsageError(fmt::format("search: impossible QCP: b = {} outside 1..16", b));
+  for (int f = o.fdf_min; f <= fdf_max; ++f) r.fdf.push_back(f);
+  for (int d = o.nd_min; d <= nd_max; d += o.nd_step) r.nd.push_back(d);
+  r.bits = o.bits;
+  r.packs = o.packs;
+  return r;
+}
+
+// eq. 8 (Σ ‖p − p̂‖ / n) and the largest single distance, in one pass over the joints listed.
+void compare(const JointPositions& a, const JointPositions& b, const std::vector<int>& joints, double& def,
+             double& max_error) {
+  const Eigen::Index n = a.rows();
+  double sum = 0, mx = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double* p = a.row(i).data();
+    const double* q = b.row(i).data();
+    for (int j : joints) {
+      const double dx = p[3 * j] - q[3 * j], dy = p[3 * j + 1] - q[3 * j + 1], dz = p[3 * j + 2] - q[3 * j + 2];
+      const double e = std::sqrt(dx * dx + dy * dy + dz * dz);
+      sum += e;
+      mx = std::max(mx, e);
+    }
+  }
+  def = n > 0 ? sum / static_cast<double>(n) : 0.0;
+  max_error = mx;
+}
+
+}  // namespace
+
+SearchResult select_best(SearchResult r, double f) {
+  if (!(std::isfinite(f) && f > 0)) throw UsageError(fmt::format("search: f = {} must be positive", f));
+  r.f = f;
+  r.budget_bytes = static_cast<std::size_t>(std::floor(f * static_cast<double>(raw_bytes(r.n, r.m))));  // eq. 6
+  r.feasible = false;
+  const GridPoint* best = nullptr;
+  const GridPoint* nearest = nullptr;
+  for (GridPoint& p : r.grid) {
+    p.feasible = p.size_bytes <= r.budget_bytes;
+    p.merit = std::pow(static_cast<double>(p.size_bytes), r.gamma) * std::pow(p.def, r.delta);  // eq. 9
+    if (p.feasible && (!best || p.merit < best->merit || (p.merit == best->merit && p.size_bytes < best->size_bytes)))
+      best = &p;
+    if (!nearest || p.size_bytes < nearest->size_bytes ||
+        (p.size_bytes == nearest->size_bytes && p.merit < nearest->merit))
+      nearest = &p;
+  }
+  r.feasible = best != nullptr;
+  if (best) r.best = *best;
+  else if (nearest) r.best = *nearest;
+  return r;
+}
+
+SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
+  const std::size_t n = static_cast<std::size_t>(motion.frames()), m = static_cast<std::size_t>(motion.dofs());
+  const Ranges R = ranges_of(o, n, m);
+  Params base = o.base;
+  base.fdf = 0;
+  base.nd = 0;
+  base.bits = R.bits.front();
+  const impl::Prepared pr = impl::prepare(motion, base);
+  if (n < 2) throw UsageError(fmt::format("search: {} has {} frame(s); nothing to index", motion.source, n));
+
+  // Original joint positions, once per clip. ASF skeletons take the cached FK (exact columns and
+  // bones reused across grid points); others the general one.
+  const bool cached = impl::CachedFk::supports(motion.skeleton);
+  std::optional<impl::CachedFk> cfk;
+  if (cached) cfk.emplace(motion.skeleton, motion.X);
+  const JointPositions original = cached ? cfk->original() : ForwardKinematics(motion.skeleton).positions(motion.X);
+  const int J = static_cast<int>(original.cols() / 3);
+
+  const std::size_t F = R.fdf.size(), P = R.packs.size(), ND = R.nd.size();
+  SearchResult res;
+  res.n = n;
+  res.m = m;
+  res.metres_per_unit = motion.skeleton.metres_per_unit;
+  res.gamma = o.gamma;
+  res.delta = o.delta;
+  res.grid.resize(R.bits.size() * ND * F * P);
+  const std::vector<float> x(motion.X.data(), motion.X.data() + n * m);
+  const std::size_t rows_total = n - 1;
+  const long tasks = static_cast<long>(R.bits.size() * ND);
+
+#pragma omp parallel
+  {
+    ForwardKinematics fk(motion.skeleton);  // not thread-safe: one per thread
+    JointPositions pos(static_cast<Eigen::Index>(n), original.cols());
+    MotionMatrix xhat(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(m));
+    std::copy(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(m), xhat.data());
+    std::vector<impl::Entry> sorted;
+    std::vector<impl::Entry> seg_entries;
+    std::vector<std::size_t> seg_begin;
+    std::vector<std::uint32_t> seg_groups, groups_tmp;
+    std::vector<std::uint16_t> idx(rows_total * m);
+    std::vector<float> table;
+    std::vector<double> fk_scratch;
+    std::vector<int> joints;
+
+#pragma omp for schedule(dynamic, 1)
+    for (long t = 0; t < tasks; ++t) {
+      const std::size_t bi = static_cast<std::size_t>(t) / ND, ni = static_cast<std::size_t>(t) % ND;
+      const int bits = R.bits[bi];
+      const std::size_t nd = std::min<std::size_t>(static_cast<std::size_t>(R.nd[ni]), rows_total);
+      const std::size_t segs = (rows_total + nd - 1) / nd;
+      table.resize(std::size_t{1} << bits);
+      // Sorted values of every segment, once per (b, nd): each FDF filters them in a linear pass.
+      sorted.resize(rows_total * m);
+      seg_begin.assign(segs + 1, 0);
+      seg_groups.resize(segs * (m + 1));
+      for (std::size_t k = 0; k < segs; ++k) {
+        const std::size_t row0 = k * nd, rows = std::min(nd, rows_total - row0);
+        impl::sorted_entries(pr.key.data(), row0, rows, m, seg_entries);
+        std::copy(seg_entries.begin(), seg_entries.end(), sorted.begin() + static_cast<std::ptrdiff_t>(row0 * m));
+        seg_begin[k + 1] = (row0 + rows) * m;
+        impl::distinct_keys_by_fdf(seg_entries, m, groups_tmp);
+        std::copy(groups_tmp.begin(), groups_tmp.end(), seg_groups.begin() + static_cast<std::ptrdiff_t>(k * (m + 1)));
+      }
+      for (std::size_t fi = 0; fi < F; ++fi) {
+        const std::size_t fdf = static_cast<std::size_t>(R.fdf[fi]);
+        for (std::size_t k = 0; k < segs; ++k) {
+          const std::size_t row0 = k * nd, rows = std::min(nd, rows_total - row0);
+          impl::SegmentInput in{std::span<const impl::Entry>(sorted.data() + seg_begin[k], seg_begin[k + 1] - seg_begin[k]),
+                                fdf, bits, base.lut, pr.d.data() + row0 * m, pr.level.data(), pr.weight.data(),
+                                true, rows * (m - fdf), seg_groups[k * (m + 1) + fdf]};
+          std::uint16_t* seg_idx = idx.data() + row0 * m;
+          impl::build_table(in, table.data(), seg_idx);
+          impl::SegmentRows sr{table.data(), bits, m, fdf, rows, row0 + 1, x.data(), pr.xu.data()};
+          if (base.closed_loop) impl::reconstruct_closed(sr, seg_idx, xhat.data());
+          else impl::reconstruct_open(sr, seg_idx, xhat.data());
+        }
+        joints.clear();
+        for (int j = 0; j < J; ++j)
+          if (!cached || !cfk->joint_exact(j, fdf)) joints.push_back(j);
+        if (cached) cfk->positions(xhat.data(), fdf, pos, fk_scratch);
+        else fk.positions(xhat, pos);
+        double def = 0, max_error = 0;
+        compare(original, pos, joints, def, max_error);
+        for (std::size_t pi = 0; pi < P; ++pi) {
+          Shape s;
+          s.n = n;
+          s.m = m;
+          s.fdf = fdf;
+          s.bits = bits;
+          s.nd = static_cast<std::size_t>(R.nd[ni]);
+          s.packed = R.packs[pi];
+          GridPoint& g = res.grid[((bi * ND + ni) * F + fi) * P + pi];
+          g.fdf = static_cast<int>(fdf);
+          g.nd = R.nd[ni];
+          g.bits = bits;
+          g.packed = s.packed;
+          g.size_bytes = size_model(s, kSegmentOverheadBytes);
+          g.def = def;
+          g.max_error = max_error;
+        }
+      }
+    }
+  }
+  return select_best(std::move(res), o.f);
+}
+
+std::vector<CurvePoint> def_t_curve(const SearchResult& grid, const std::vector<double>& fs) {
+  std::vector<CurvePoint> out;
+  out.reserve(fs.size());
+  for (double f : fs) {
+    SearchResult r = select_best(grid, f);
+    out.push_back({f, r.feasible, r.best});
+  }
+  return out;
+}
+
+std::string grid_csv(const SearchResult& r) {
+  std::string s = "fdf,nd,bits,packed,size_bytes,file_bytes,ratio,def,max_error,def_cm,max_error_cm,merit,feasible\n";
+  const double raw = static_cast<double>(raw_bytes(r.n, r.m));
+  const double cm = r.metres_per_unit * 100;
+  for (const GridPoint& p : r.grid)
+    s += fmt::format("{},{},{},{},{},{},{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", p.fdf, p.nd, p.bits,
+                     p.packed ? 1 : 0, p.size_bytes, p.size_bytes + kFileOverheadBytes,
+                     static_cast<double>(p.size_bytes) / raw, p.def, p.max_error, p.def * cm, p.max_error * cm,
+                     p.merit, p.feasible ? 1 : 0);
+  return s;
+}
+
+}  // namespace bap::bapindex

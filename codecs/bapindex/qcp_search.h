@@ -1,0 +1,61 @@
+#pragma once
+// QCP search (sec. 4.3): every (FDF, nd, b) on a grid, its size T (eq. 2–4) and distortion DEF
+// (eq. 7–8); the best point minimises M = T^γ · DEF^δ (eq. 9) subject to T ≤ f · 4mn (eq. 6).
+#include <string>
+#include <vector>
+
+#include "codecs/bapindex/bapindex.h"
+
+namespace bap::bapindex {
+
+struct SearchOptions {
+  double f = 0.35;      // eq. 6 budget fraction of the raw 4mn bytes
+  double gamma = 1.0;   // eq. 9
+  double delta = 1.0;   // eq. 9
+  std::vector<int> bits{8};
+  std::vector<bool> packs{false};  // index layouts to enumerate (DEF is the same for both)
+  int fdf_min = 0, fdf_max = -1;   // -1: m
+  int nd_min = 30, nd_max = -1;    // -1: n
+  int nd_step = 1;
+  // The codec settings shared by every point (fdf, bits, nd and pack of `base` are ignored).
+  Params base{};
+};
+
+struct GridPoint {
+  int fdf = 0, nd = 0, bits = 8;
+  bool packed = false;
+  std::size_t size_bytes = 0;  // T: size_model(..., kSegmentOverheadBytes); the file adds kFileOverheadBytes
+  double def = 0;              // eq. 8, skeleton length units
+  double max_error = 0;        // largest joint distance, length units
+  double merit = 0;            // M = T^γ · DEF^δ (eq. 9)
+  bool feasible = false;       // T ≤ f · 4mn (eq. 6)
+};
+
+struct SearchResult {
+  std::size_t n = 0, m = 0;
+  double metres_per_unit = 0;
+  double f = 0, gamma = 1, delta = 1;
+  std::size_t budget_bytes = 0;  // ⌊f · 4mn⌋
+  std::vector<GridPoint> grid;   // ordered by bits, nd, fdf, packed
+  bool feasible = false;         // some point meets eq. 6
+  GridPoint best;                // the minimum of M when feasible; else the nearest point (smallest T)
+};
+
+// Throws UsageError on bad ranges (empty grid, f ≤ 0, nd_step < 1) or an impossible QCP.
+SearchResult qcp_search(const Motion& motion, const SearchOptions& opt);
+
+// Re-selects the best point of an existing grid for another budget (DEF does not depend on f).
+SearchResult select_best(SearchResult r, double f);
+
+// The DEF–T curve of Fig. 5: the best point for each f, from one grid.
+struct CurvePoint {
+  double f = 0;
+  bool feasible = false;
+  GridPoint point;
+};
+std::vector<CurvePoint> def_t_curve(const SearchResult& grid, const std::vector<double>& fs);
+
+// CSV of the grid: fdf,nd,bits,packed,size_bytes,file_bytes,ratio,def,max_error,def_cm,max_error_cm,merit,feasible
+std::string grid_csv(const SearchResult& r);
+
+}  // namespace bap::bapindex
