@@ -144,10 +144,6 @@ void decode(std::span<const std::byte> bytes, MotionMatrix& out, const std::stri
       continue;
     }
     if (h.backend == Backend::fba) {
-      // Every frame ends with a flush of at least 2 bits.
-      if (std::uint64_t{p_frames} * 2 > segment.size() * 8)
-        throw InputError::at_byte(file, at, fmt::format("segment {}: {} frames cannot fit in {} bytes", s, p_frames,
-                                                        segment.size()));
       fba_models.reset_all();
       FbaDecoder d{fba_models, fba::Decoder(segment, file, at)};
       decode_segment(d, h, col, first, end, out, file, at);

@@ -105,6 +105,24 @@ TEST_CASE("mpeg4 rejects absurd headers before allocating", "[mpeg4][bad-input]"
   }
 }
 
+TEST_CASE("mpeg4 rejects frame counts the payload cannot hold, for either coder", "[mpeg4][bad-input]") {
+  const Motion m = synthetic_like(clip("05_02"), 3);
+  for (const auto backend : {mpeg4::Backend::fba, mpeg4::Backend::range}) {
+    mpeg4::Params p;
+    p.backend = backend;
+    auto b = mpeg4::encode(m, p).bytes;
+    REQUIRE(peek<std::uint32_t>(b, 56) < 1000);
+    poke(b, 8, std::uint32_t{2000000});  // 2M × 62 values: within the absolute limits
+    reseal(b);
+    try {
+      mpeg4::probe(b, kFile);
+      FAIL("probe accepted the forged frame count");
+    } catch (const InputError& e) {
+      REQUIRE_THAT(e.reason(), Catch::Contains("cannot fit"));
+    }
+  }
+}
+
 TEST_CASE("mpeg4 rejects a symbol stream that runs past its end", "[mpeg4][bad-input]") {
   for (const auto backend : {mpeg4::Backend::fba, mpeg4::Backend::range}) {
     const auto good = encoded(backend);

@@ -135,6 +135,19 @@ Header parse_header(std::span<const std::byte> bytes, const std::string& file) {
       r.fail_at(at, fmt::format("segment {}: offset {} out of order or past the payload ({} bytes)", s,
                                 h.segment_offset[s], h.payload_bytes));
   }
+  // What the payload can physically hold, so a header cannot make callers allocate for frames that
+  // are not there: every FBA frame ends with a flush of at least 2 bits, and the range coder narrows
+  // by at least 16382/16383 per symbol.
+  for (std::uint32_t s = 0; s < h.segments; ++s) {
+    const std::uint64_t p_frames = h.segment_end_frame(s) - h.segment_first_frame(s) - 1;
+    const std::uint64_t bits = std::uint64_t{h.segment_bytes(s)} * 8;
+    const bool fits = h.backend == Backend::fba
+                          ? p_frames * 2 <= bits
+                          : static_cast<double>(p_frames * h.dofs) * kMinRangeBitsPerSymbol <= static_cast<double>(bits + 40);
+    if (!fits)
+      r.fail_at(kFixedHeaderBytes + h.dofs * (kLayoutBytesPerColumn + kRangeBytesPerColumn) + 4 * s,
+                fmt::format("segment {}: {} frames cannot fit in {} payload bytes", s, p_frames, h.segment_bytes(s)));
+  }
   h.intra_offset = r.pos();
   h.payload_offset = h.intra_offset + std::size_t{h.segments} * h.dofs * 4;
   return h;

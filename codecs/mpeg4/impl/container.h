@@ -19,6 +19,7 @@ inline constexpr std::size_t kRangeBytesPerColumn = 6;   // i32 min, u16 size
 inline constexpr std::uint32_t kMaxFrames = 1u << 26;
 inline constexpr std::uint32_t kMaxDofs = 1024;
 inline constexpr std::uint64_t kMaxValues = std::uint64_t{1} << 27;
+inline constexpr double kMinRangeBitsPerSymbol = 8.8e-5;  // just under log2(16383/16382)
 
 struct Header {
   Backend backend = Backend::fba;
