@@ -195,7 +195,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   }
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   mj["elapsed_s"] = elapsed;
-  const auto& machine = mj["machine"];
+  const auto& machine = mj["machine"]["cpu"];
   std::string machine_line = fmt::format("{} ({} logical CPUs), commit {}", machine.value("model_name", std::string("?")),
                                          machine.value("logical_cpus", 0), commit.substr(0, 12));
   write_file_atomic(out / "summary.md", report::summary_markdown(summary, meter_lines, command_line, machine_line, elapsed));
