@@ -54,6 +54,8 @@ class RecordedMsr final : public MsrAccess {
   static std::shared_ptr<RecordedMsr> load(const std::filesystem::path& file);
   std::optional<std::uint64_t> read(std::uint32_t address, int& err) const override;
   std::string describe() const override { return "recorded:" + source_; }
+  // Starts every register's sequence again (opening a reader probes each register once).
+  void rewind() const { next_.clear(); }
 
  private:
   std::string source_;

@@ -114,15 +114,15 @@ std::optional<PerfPowerPmu> parse_perf_power_pmu(const std::filesystem::path& ro
     if (scale.ok())
       if (auto v = energy_impl::parse_double(scale.text)) scale_v = *v;
     if (!config) {
-      pmu.skipped.push_back(fmt::format("{}: cannot parse '{}'", n, spec.text));
+      pmu.skipped.push_back({n, fmt::format("{}: cannot parse '{}'", n, spec.text)});
       continue;
     }
     if (scale_v <= 0) {
-      pmu.skipped.push_back(fmt::format("{}: {}.scale missing or not positive", n, n));
+      pmu.skipped.push_back({n, fmt::format("{}: {}.scale missing or not positive", n, n)});
       continue;
     }
     if (!unit.ok() || unit.text != "Joules") {
-      pmu.skipped.push_back(fmt::format("{}: unit '{}' is not Joules", n, unit.text));
+      pmu.skipped.push_back({n, fmt::format("{}: unit '{}' is not Joules", n, unit.text)});
       continue;
     }
     pmu.events.push_back({n, *config, scale_v, unit.text});
@@ -193,7 +193,7 @@ RaplOpen open_perf_power_reader(const std::filesystem::path& root, PerfPowerOpen
       counters.push_back(std::move(c));
     }
   }
-  for (const auto& s : pmu->skipped) skipped.push_back({"power PMU", s});
+  for (const auto& [event, why] : pmu->skipped) skipped.push_back({domain_for(event, 0), why});
   if (domains.empty()) {
     out.why_not = first_error.empty() ? "no power PMU event could be opened" : first_error;
     return out;

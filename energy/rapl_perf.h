@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace bap {
@@ -22,7 +23,7 @@ struct PerfPowerPmu {
   std::uint32_t type = 0;       // perf_event_attr.type (power/type)
   std::vector<int> cpus;        // power/cpumask: one CPU per package
   std::vector<PerfPowerEvent> events;
-  std::vector<std::string> skipped;  // events that could not be parsed, with the reason
+  std::vector<std::pair<std::string, std::string>> skipped;  // events that could not be parsed: {event, reason}
 };
 
 // Parses the PMU under <root>/sys/bus/event_source/devices/power; empty with `why_not` set when absent or malformed.

@@ -1,0 +1,99 @@
+// Machine facts and the `meters` probe.
+#include <catch2/catch.hpp>
+
+#include "energy/machine.h"
+#include "energy/probe.h"
+#include "energy/run_counted.h"
+#include "codecs/common/error.h"
+#include "tests/energy/energy_test_util.h"
+
+using namespace bap;
+
+TEST_CASE("Machine facts from a fixture tree", "[machine]") {
+  MachineInfo m = probe_machine(test::energy_fixture("machine"));
+  CHECK(m.vendor == "GenuineIntel");
+  CHECK(m.is_intel());
+  CHECK(m.model_name == "Intel(R) Core(TM) i5-6500 CPU @ 3.20GHz");
+  CHECK(m.family == 6);
+  CHECK(m.model == 94);
+  CHECK(m.stepping == 3);
+  CHECK(m.logical_cpus == 4);
+  CHECK(m.physical_cores == 2);
+  CHECK(m.cpuinfo_cache_bytes == 6144u * 1024);
+  REQUIRE(m.caches.size() == 4);
+  CHECK(m.caches[0].level == 1);
+  CHECK(m.caches[0].type == "Data");
+  CHECK(m.caches[0].size_bytes == 32u * 1024);
+  CHECK(m.caches[3].level == 3);
+  CHECK(m.caches[3].size_bytes == 8192u * 1024);
+  CHECK(m.caches[3].shared_cpus == "0-3");
+  CHECK(m.kernel == "Linux 5.15.0-91-generic #101-Ubuntu SMP Tue Nov 14 13:30:08 UTC 2023");
+  CHECK(m.perf_event_paranoid == 1);
+  CHECK_FALSE(m.hypervisor);
+  CHECK(std::find(m.tsc_flags.begin(), m.tsc_flags.end(), "constant_tsc") != m.tsc_flags.end());
+
+  auto j = m.to_json();
+  CHECK(j["cpu"]["family"] == 6);
+  CHECK(j["cpu"]["vendor"] == "GenuineIntel");
+  CHECK(j["caches"].size() == 4);
+  CHECK(j["perf_event_paranoid"] == 1);
+}
+
+TEST_CASE("Machine facts of this machine", "[machine]") {
+  MachineInfo m = probe_machine();
+  CHECK(m.logical_cpus >= 1);
+  CHECK_FALSE(m.vendor.empty());
+  CHECK_THAT(m.kernel, Catch::StartsWith("Linux"));
+  REQUIRE(m.perf_event_paranoid);
+  CHECK(m.perf_event_paranoid == read_perf_event_paranoid());
+  CHECK_THAT(describe_perf_event_paranoid(2), Catch::Contains("user-space"));
+}
+
+TEST_CASE("Missing machine files are noted, not invented", "[machine]") {
+  MachineInfo m = probe_machine(test::energy_fixture("powercap-empty"));
+  CHECK(m.vendor.empty());
+  CHECK_FALSE(m.family);
+  CHECK_FALSE(m.perf_event_paranoid);
+  CHECK(m.to_json()["cpu"]["family"].is_null());
+  CHECK(m.notes.size() >= 3);
+}
+
+TEST_CASE("meters probe: every meter listed, RAPL from the fixture root", "[probe]") {
+  MeterProbeOptions o;
+  o.root = test::energy_fixture("powercap-intel");
+  MeterProbe p = probe_meters(o);
+  CHECK(p.rapl_selected == "powercap");
+  std::map<std::string, MeterStatus> by;
+  for (const auto& m : p.meters) by[m.meter] = m;
+  for (const char* name : {"clock:steady_clock", "tsc", "perf:cycles", "perf:instructions", "perf:ref-cycles",
+                           "perf:cache-misses", "perf:branch-misses", "perf:perf::TASK-CLOCK", "rapl:powercap",
+                           "rapl:perf", "rapl:msr"})
+    CHECK(by.count(name) == 1);
+  CHECK(by["rapl:powercap"].available);
+  CHECK_THAT(by["rapl:powercap"].detail, Catch::StartsWith("selected") && Catch::Contains("package-0"));
+  CHECK_FALSE(by["rapl:perf"].available);
+  CHECK(by["perf:perf::TASK-CLOCK"].available);
+  for (const auto& m : p.meters)
+    if (!m.available) CHECK_FALSE(m.detail.empty());
+  auto j = p.to_json();
+  CHECK(j["rapl_selected"] == "powercap");
+  CHECK(j["meters"].size() == p.meters.size());
+  CHECK(j["machine"]["perf_event_paranoid"] == 2);
+  CHECK_THAT(p.to_text(), Catch::Contains("perf_event_paranoid = 2") && Catch::Contains("rapl:msr"));
+}
+
+TEST_CASE("measure: runs a command under counters", "[probe][measure]") {
+  CountedRun ok = run_counted({"sh", "-c", "i=0; while [ $i -lt 3000 ]; do i=$((i+1)); done"},
+                              {"perf::TASK-CLOCK", "cycles"});
+  CHECK(ok.exit_code == 0);
+  REQUIRE(ok.counts.size() == 2);
+  REQUIRE(ok.counts[0].value);
+  CHECK(*ok.counts[0].value > 0);
+  CHECK(*ok.counts[0].value <= ok.wall_s * 1e9 * 1.05 + 1e6);
+  if (!ok.events[1].opened) CHECK_FALSE(ok.counts[1].value);
+
+  CountedRun fail = run_counted({"sh", "-c", "exit 3"}, {"perf::TASK-CLOCK"});
+  CHECK(fail.exit_code == 3);
+  CHECK_THROWS_AS(run_counted({"/no/such/program"}, {"perf::TASK-CLOCK"}), UsageError);
+  CHECK_THROWS_AS(run_counted({}, {"perf::TASK-CLOCK"}), UsageError);
+}
