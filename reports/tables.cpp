@@ -97,7 +97,7 @@ CsvTable build_table1(const std::vector<ClipStudy>& clips) {
         t.cell(e[k], 3);
         ++k;
       }
-      t.cell(quotient(e[1], e[0]), 4).cell(quotient(e[2], e[0]), 4).cell_bool(realtime);
+      t.cell(quotient(e[1], e[0]), 6).cell(quotient(e[2], e[0]), 6).cell_bool(realtime);
     }
     t.cell(source).cell(c.bai_fdf0.params).cell(c.mpeg4.params);
     t.end_row();
@@ -138,10 +138,10 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
         return std::optional<double>();
       return quotient(d.cycles_per_frame.value, c.mpeg4_decode.cycles_per_frame.value);
     };
-    t.cell(ratio(c.bai8_decode), 4).cell(ratio(c.bai_packed_decode), 4);
+    t.cell(ratio(c.bai8_decode), 6).cell(ratio(c.bai_packed_decode), 6);
     choice_cells(t, c.bai_closed);
     decode_cells(t, c.bai_closed_decode);
-    t.cell(ratio(c.bai_closed_decode), 4);
+    t.cell(ratio(c.bai_closed_decode), 6);
     t.cell_int(static_cast<long long>(c.bai8.grid_points)).cell_int(c.nd_step);
     t.end_row();
   }

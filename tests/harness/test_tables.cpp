@@ -1,0 +1,194 @@
+// The tables' internal consistency on a small real run (jog, 33 fps), and compare on two runs.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+#include "bench/runner/study.h"
+#include "codecs/bapindex/bapindex.h"
+#include "codecs/codec.h"
+#include "codecs/common/atomic_file.h"
+#include "codecs/common/error.h"
+#include "codecs/motion/io.h"
+#include "codecs/motion/resample.h"
+#include "energy/profiles.h"
+#include "reports/compare.h"
+#include "reports/tables.h"
+#include "test_data.h"
+
+using namespace bap;
+using report::CsvTable;
+
+namespace {
+
+bench::ClipSpec jog_spec() {
+  bench::ClipSpec s;
+  s.clip = "02_03";
+  s.motion = "jog";
+  s.file = bap::test::data_file("02_03.amc");
+  s.asf = bap::test::data_file("02.asf");
+  return s;
+}
+
+const report::ClipStudy& jog_study() {
+  static const report::ClipStudy study = [] {
+    bench::RunnerOptions ro;
+    ro.min_reps = 3;
+    ro.min_seconds = 0.01;
+    bench::Runner runner(ro);
+    bench::StudyOptions so;
+    so.fps = 33;
+    so.max_nd_values = 4;
+    so.packed_bits = {6, 8};
+    so.wnic = paper_wnic_profile();
+    so.cpu = load_cpu_profile(find_energy_profile("cpu", "amd-epyc-9654-tdp"));
+    so.bus = load_bus_profile(find_energy_profile("bus", "horowitz-2014-dram"));
+    return bench::study_clip(jog_spec(), so, runner);
+  }();
+  return study;
+}
+
+Motion jog33() {
+  return resample(read_motion(bap::test::data_file("02_03.amc")), 33);
+}
+
+double num(const CsvTable& t, const std::string& col, std::size_t row = 0) { return std::stod(t.at(row, col)); }
+
+std::string bapbench() { return std::string(BAPBENCH_BINARY_DIR) + "/bench/bapbench"; }
+
+int run(const std::string& cmd) {
+  int rc = std::system((cmd + " >/dev/null 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+}  // namespace
+
+TEST_CASE("table sizes equal the real files", "[tables]") {
+  const auto& c = jog_study();
+  CsvTable t1 = report::build_table1({c});
+  CsvTable t2 = report::build_table2({c});
+  Motion m = jog33();
+  CHECK(num(t1, "frames") == m.frames());
+  CHECK(num(t1, "raw_bytes") == 4.0 * m.frames() * m.dofs());
+  CHECK(num(t1, "mpeg4_bytes") == find_codec("mpeg4").create({})->encode(m).bytes.size());
+  bapindex::Params p;
+  p.fdf = 0;
+  p.nd = static_cast<int>(m.frames()) - 1;
+  CHECK(num(t1, "bai_fdf0_bytes") == bapindex::encode(m, p).bytes.size());
+  p.fdf = 6;
+  CHECK(num(t1, "bai_fdf6_bytes") == bapindex::encode(m, p).bytes.size());
+  bapindex::Params q;
+  q.fdf = static_cast<int>(num(t2, "bai8_fdf"));
+  q.nd = static_cast<int>(num(t2, "bai8_nd"));
+  CHECK(num(t2, "bai8_bytes") == bapindex::encode(m, q).bytes.size());
+  bapindex::Params k;
+  k.fdf = static_cast<int>(num(t2, "bai_packed_fdf"));
+  k.nd = static_cast<int>(num(t2, "bai_packed_nd"));
+  k.bits = static_cast<int>(num(t2, "bai_packed_bits"));
+  k.pack = true;
+  CHECK(num(t2, "bai_packed_bytes") == bapindex::encode(m, k).bytes.size());
+  if (t2.at(0, "bai8_feasible") == "true") CHECK(num(t2, "bai8_bytes") <= num(t2, "budget_bytes") + bapindex::kFileOverheadBytes);
+}
+
+TEST_CASE("ratio columns equal their quotients", "[tables]") {
+  const auto& c = jog_study();
+  CsvTable t1 = report::build_table1({c});
+  CsvTable t2 = report::build_table2({c});
+  for (const char* s : {"mpeg4", "bai_fdf0", "bai_fdf6"})
+    CHECK(num(t1, std::string(s) + "_compression_ratio") ==
+          Approx(num(t1, "raw_bytes") / num(t1, std::string(s) + "_bytes")).epsilon(1e-3));
+  for (const char* bw : {"128kbps", "1Mbps", "4Mbps"})
+    CHECK(num(t1, std::string("bai_fdf0_over_mpeg4_energy_") + bw) ==
+          Approx(num(t1, std::string("bai_fdf0_energy_mJ_") + bw) / num(t1, std::string("mpeg4_energy_mJ_") + bw))
+              .epsilon(1e-3));
+  CHECK(num(t2, "f") == Approx(num(t2, "mpeg4_bytes") / num(t2, "raw_bytes")).epsilon(1e-5));
+  if (!t2.at(0, "bai8_over_mpeg4_decode_cycles").empty())
+    CHECK(num(t2, "bai8_over_mpeg4_decode_cycles") ==
+          Approx(num(t2, "bai8_decode_cycles_per_frame") / num(t2, "mpeg4_decode_cycles_per_frame")).epsilon(2e-3));
+}
+
+TEST_CASE("WNIC energies equal eq. 10 recomputed", "[tables]") {
+  CsvTable t1 = report::build_table1({jog_study()});
+  const double duration = num(t1, "duration_s");
+  const std::pair<const char*, double> links[] = {{"128kbps", 128e3}, {"1Mbps", 1e6}, {"4Mbps", 4e6}};
+  for (const char* s : {"mpeg4", "bai_fdf0", "bai_fdf6"})
+    for (const auto& [label, B] : links) {
+      const double bits = 8 * num(t1, std::string(s) + "_bytes");
+      const double rx = bits / B;  // S/B
+      // eq. 10: E = E_R·S/B + E_S·(T − S/B), E_R = 1425 mJ/s, E_S = 177 mJ/s
+      const double expected = 1425 * rx + 177 * std::max(0.0, duration - rx);
+      INFO(s << " " << label);
+      CHECK(num(t1, std::string(s) + "_energy_mJ_" + label) == Approx(expected).epsilon(2e-3));
+    }
+  CHECK(t1.at(0, "energy_source").find("modeled:") == 0);
+}
+
+TEST_CASE("every cost column has a source, and no figure stands where its meter is unavailable", "[tables]") {
+  const auto& c = jog_study();
+  for (const CsvTable& t : {report::build_table2({c}), report::build_table1({c})}) {
+    for (std::size_t i = 0; i < t.header().size(); ++i) {
+      const std::string& h = t.header()[i];
+      const auto pos = h.rfind("_source");
+      if (pos == std::string::npos || pos + 7 != h.size()) continue;
+      const std::string source = t.rows()[0][i];
+      INFO(h << " = " << source);
+      CHECK(!source.empty());
+      const bool unavailable = source.rfind("unavailable:", 0) == 0;
+      CHECK((unavailable || source.rfind("measured:", 0) == 0 || source.rfind("modeled:", 0) == 0));
+      if (h == "energy_source") continue;
+      // the value column is the one just before its source
+      const std::string value = t.rows()[0][i - 1];
+      CHECK(unavailable == value.empty());
+    }
+  }
+  // On a machine without hardware counters the cycles come from the TSC and say so.
+  const auto& cyc = c.mpeg4_decode.cycles_per_frame;
+  if (cyc.provenance.detail.rfind("perf:", 0) != 0) CHECK(cyc.provenance.detail.find("tsc reference cycles") == 0);
+  const auto& ins = c.mpeg4_decode.instructions_per_frame;
+  if (!ins.value) CHECK(!ins.provenance.detail.empty());
+}
+
+TEST_CASE("tables CLI writes every file, refuses another commit's folder, and compare matches two runs", "[tables][cli]") {
+  auto dir = bap::test::scratch_dir("tables-cli");
+  const std::string base = bapbench() + " tables --clips jog --no-native --max-nd-values 3 --min-time 0.01 --min-reps 2";
+  REQUIRE(run(base + " --out " + (dir / "a").string()) == 0);
+  for (const char* f : {"machine.json", "summary.md", "fps33/table1.csv", "fps33/table2.csv", "fps33/table3.csv",
+                        "fps33/fig4_jog.csv", "fps33/fig5_jog.csv", "fps33/fig6_jog.csv"})
+    CHECK(std::filesystem::exists(dir / "a" / f));
+  REQUIRE(run(base + " --out " + (dir / "b").string()) == 0);
+  CsvTable cmp = report::compare_runs({dir / "a", dir / "b"});
+  CHECK(cmp.rows().size() == 8);  // 4 codecs × 2 runs
+  CHECK(cmp.at(0, "decode_cycles_ratio_to_first") == "1");
+  REQUIRE(run(bapbench() + " compare " + (dir / "a").string() + " " + (dir / "b").string() + " -o " +
+              (dir / "cmp.csv").string()) == 0);
+  CHECK(std::filesystem::exists(dir / "cmp.csv"));
+
+  // Different QCPs are refused.
+  std::filesystem::copy(dir / "b", dir / "c", std::filesystem::copy_options::recursive);
+  CsvTable t2 = report::read_csv(dir / "c" / "fps33" / "table2.csv");
+  std::string text = read_text_file(dir / "c" / "fps33" / "table2.csv", 1 << 20);
+  const std::size_t col = t2.column("bai8_nd");
+  // rewrite the data row with another nd
+  auto rows = t2.rows();
+  rows[0][col] = std::to_string(std::stoi(rows[0][col]) + 1);
+  CsvTable edited(t2.header());
+  for (auto& r : rows) {
+    for (auto& cell : r) edited.cell(cell);
+    edited.end_row();
+  }
+  edited.write(dir / "c" / "fps33" / "table2.csv");
+  CHECK_THROWS_AS(report::compare_runs({dir / "a", dir / "c"}), UsageError);
+  CHECK(run(bapbench() + " compare " + (dir / "a").string() + " " + (dir / "c").string() + " -o " +
+            (dir / "cmp2.csv").string()) == 2);
+
+  // Another commit's results are not overwritten without --force.
+  std::string mj = read_text_file(dir / "a" / "machine.json", 1 << 20);
+  const auto at = mj.find("\"git_commit\": \"");
+  REQUIRE(at != std::string::npos);
+  mj.insert(at + 15, "0000000-other-");
+  write_file_atomic(dir / "a" / "machine.json", mj);
+  const std::string before = read_text_file(dir / "a" / "fps33" / "table1.csv", 1 << 20);
+  CHECK(run(base + " --out " + (dir / "a").string()) == 2);
+  CHECK(read_text_file(dir / "a" / "fps33" / "table1.csv", 1 << 20) == before);
+  CHECK(run(base + " --force --out " + (dir / "a").string()) == 0);
+}
