@@ -87,15 +87,21 @@ RaplUnits decode_rapl_units(std::uint64_t reg) {
   return u;
 }
 
-std::optional<MsrLayout> rapl_msr_layout(const std::string& vendor, int family, int cpu, std::string& why_not) {
+std::optional<MsrLayout> rapl_msr_layout(const std::string& vendor, int family, int model, int cpu,
+                                         std::string& why_not) {
   MsrLayout l;
   if (vendor == "GenuineIntel") {
+    // Server parts (Haswell-EP onwards, Xeon Phi) count DRAM energy in 2^-16 J regardless of 0x606 (Intel SDM;
+    // the kernel's intel_rapl driver does the same).
+    const bool server_dram = family == 6 && (model == 0x3F || model == 0x4F || model == 0x56 || model == 0x55 ||
+                                             model == 0x6A || model == 0x6C || model == 0x8F || model == 0xCF ||
+                                             model == 0x57 || model == 0x85);
     l.vendor = "intel";
     l.unit_register = 0x606;  // MSR_RAPL_POWER_UNIT
     l.domains = {{"package-0", 0x611},          // MSR_PKG_ENERGY_STATUS
                  {"package-0:core", 0x639},     // MSR_PP0_ENERGY_STATUS
                  {"package-0:uncore", 0x641},   // MSR_PP1_ENERGY_STATUS (client parts)
-                 {"package-0:dram", 0x619}};    // MSR_DRAM_ENERGY_STATUS (server parts)
+                 {"package-0:dram", 0x619, server_dram ? 1.0 / 65536 : 0.0}};  // MSR_DRAM_ENERGY_STATUS
     return l;
   }
   if (vendor == "AuthenticAMD" || vendor == "HygonGenuine") {
@@ -174,7 +180,7 @@ RaplOpen open_msr_reader(const std::filesystem::path& root, int cpu, std::shared
     out.why_not = "CPU vendor/family unknown (" + energy_impl::under_root(root, "/proc/cpuinfo").string() + " unreadable)";
     return out;
   }
-  auto layout = rapl_msr_layout(m.vendor, *m.family, cpu, out.why_not);
+  auto layout = rapl_msr_layout(m.vendor, *m.family, m.model.value_or(-1), cpu, out.why_not);
   if (!layout) return out;
   if (!msr) {
     std::unique_ptr<MsrAccess> dev = open_msr_device(root, cpu, out.why_not);
@@ -202,7 +208,7 @@ RaplOpen open_msr_reader(const std::filesystem::path& root, int cpu, std::shared
     RaplDomain rd;
     rd.name = d.name;
     rd.id = fmt::format("msr{:#x}@cpu{}", d.address, cpu);
-    rd.joules_per_unit = units.joules_per_unit;
+    rd.joules_per_unit = d.fixed_joules_per_unit > 0 ? d.fixed_joules_per_unit : units.joules_per_unit;
     rd.wrap_modulus = kMsrEnergyModulus;
     domains.push_back(std::move(rd));
     addresses.push_back(d.address);

@@ -22,6 +22,7 @@ RaplUnits decode_rapl_units(std::uint64_t unit_register);
 struct MsrDomain {
   std::string name;        // "package-0", "package-0:core", "package-0:uncore", "package-0:dram", "cpu0:core"
   std::uint32_t address = 0;
+  double fixed_joules_per_unit = 0;  // non-zero where the part ignores the unit register (Intel server DRAM: 2^-16 J)
 };
 struct MsrLayout {
   std::string vendor;      // "intel" / "amd"
@@ -29,7 +30,9 @@ struct MsrLayout {
   std::vector<MsrDomain> domains;
 };
 // Empty (with why_not) for vendors or families without RAPL MSRs (AMD before family 17h).
-std::optional<MsrLayout> rapl_msr_layout(const std::string& vendor_id, int family, int cpu, std::string& why_not);
+// `model` picks the Intel server parts whose DRAM domain counts in fixed 15.3 µJ units.
+std::optional<MsrLayout> rapl_msr_layout(const std::string& vendor_id, int family, int model, int cpu,
+                                         std::string& why_not);
 
 // Energy status registers count in bits 31:0 and wrap at 2^32.
 inline constexpr std::uint64_t kMsrEnergyModulus = std::uint64_t{1} << 32;

@@ -116,7 +116,7 @@ TEST_CASE("MSR unit register decoding, Intel and AMD", "[rapl][msr]") {
 
 TEST_CASE("MSR layouts per vendor and family", "[rapl][msr]") {
   std::string why;
-  auto intel = rapl_msr_layout("GenuineIntel", 6, 0, why);
+  auto intel = rapl_msr_layout("GenuineIntel", 6, 94, 0, why);
   REQUIRE(intel);
   CHECK(intel->unit_register == 0x606);
   REQUIRE(intel->domains.size() == 4);
@@ -124,16 +124,20 @@ TEST_CASE("MSR layouts per vendor and family", "[rapl][msr]") {
   CHECK(intel->domains[1].address == 0x639);
   CHECK(intel->domains[2].address == 0x641);
   CHECK(intel->domains[3].address == 0x619);
-  auto amd = rapl_msr_layout("AuthenticAMD", 0x17, 3, why);
+  CHECK(intel->domains[3].fixed_joules_per_unit == 0);  // client part: DRAM uses the unit register
+  auto skx = rapl_msr_layout("GenuineIntel", 6, 0x55, 0, why);  // Skylake-SP
+  REQUIRE(skx);
+  CHECK(skx->domains[3].fixed_joules_per_unit == Approx(15.2587890625e-6));
+  auto amd = rapl_msr_layout("AuthenticAMD", 0x17, 49, 3, why);
   REQUIRE(amd);
   CHECK(amd->unit_register == 0xC0010299u);
   CHECK(amd->domains[0].address == 0xC001029Bu);
   CHECK(amd->domains[1].address == 0xC001029Au);
   CHECK(amd->domains[1].name == "cpu3:core");
-  CHECK(rapl_msr_layout("AuthenticAMD", 0x1A, 0, why));  // Zen 5 (family 1Ah), as on our VMs
-  CHECK_FALSE(rapl_msr_layout("AuthenticAMD", 0x15, 0, why));
+  CHECK(rapl_msr_layout("AuthenticAMD", 0x1A, 2, 0, why));  // Zen 5 (family 1Ah), as on our VMs
+  CHECK_FALSE(rapl_msr_layout("AuthenticAMD", 0x15, 2, 0, why));
   CHECK_THAT(why, Catch::Contains("family 0x15"));
-  CHECK_FALSE(rapl_msr_layout("CentaurHauls", 6, 0, why));
+  CHECK_FALSE(rapl_msr_layout("CentaurHauls", 6, 15, 0, why));
 }
 
 TEST_CASE("MSR reader on recorded Intel registers: 32-bit wrap, absent domains", "[rapl][msr]") {
