@@ -1,0 +1,205 @@
+#pragma once
+// The fuzz entry points, one per reader or decoder, shared by the libFuzzer binaries (fuzz_main.cpp)
+// and the Catch2 replay of every regression input (tests/robustness). An entry point either returns
+// (the input was accepted and every invariant held), throws InputError/UsageError (a clean rejection),
+// or throws HarnessFailure (a bug: an invariant broke or a decoder believed an absurd header).
+// Anything else escaping, a crash or a sanitizer report, is a bug as well.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "codecs/codec.h"
+#include "codecs/common/checksum.h"
+#include "codecs/common/error.h"
+#include "codecs/motion/io.h"
+#include "codecs/motion/kinematics.h"
+#include "codecs/motion/motion.h"
+
+namespace bap::fuzz {
+
+class HarnessFailure : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
+inline void require(bool ok, const std::string& what) {
+  if (!ok) throw HarnessFailure(what);
+}
+
+using Bytes = std::span<const std::uint8_t>;
+
+inline std::string_view as_text(Bytes in) { return {reinterpret_cast<const char*>(in.data()), in.size()}; }
+inline std::span<const std::byte> as_bytes(Bytes in) { return std::as_bytes(in); }
+
+// A parser gets the default limits except a smaller file ceiling, so a fuzzer can reach it.
+inline ReadOptions fuzz_read_options() {
+  ReadOptions o;
+  o.max_file_bytes = 1 << 20;
+  return o;
+}
+
+// Frames whose FK is computed after a successful parse (the `positions` command's path).
+inline constexpr Eigen::Index kFkFrames = 4;
+
+inline void check_skeleton(const Skeleton& s) {
+  require(!s.bones.empty(), "skeleton without a root");
+  require(s.bones[0].parent < 0, "bone 0 is not the root");
+  std::size_t dofs = 0;
+  for (std::size_t b = 0; b < s.bones.size(); ++b) {
+    const Bone& bone = s.bones[b];
+    dofs += bone.dofs.size();
+    require(bone.limits.size() == bone.dofs.size(), "bone '" + bone.name + "': limits and dofs differ in number");
+    if (b == 0) continue;
+    require(bone.parent >= 0 && static_cast<std::size_t>(bone.parent) < s.bones.size(),
+            "bone '" + bone.name + "' has no parent in range");
+    require(bone.depth == s.bones[static_cast<std::size_t>(bone.parent)].depth + 1,
+            "bone '" + bone.name + "' depth is not its parent's + 1");
+    for (int c : bone.children)
+      require(c > 0 && static_cast<std::size_t>(c) < s.bones.size() &&
+                  s.bones[static_cast<std::size_t>(c)].parent == static_cast<int>(b),
+              "bone '" + bone.name + "' lists a child that is not its own");
+  }
+  require(dofs == s.dof_count(), "dof_count() disagrees with the bones");
+  (void)s.layout_hash();
+  LevelMap lm;
+  const int md = s.max_depth();
+  for (const auto& bone : s.bones) {
+    const int l = lm.level_of(bone.depth, md);
+    require(l >= 1 && l <= lm.max_level, "level out of 1..max_level");
+  }
+}
+
+inline void check_motion(const Motion& m) {
+  check_skeleton(m.skeleton);
+  require(m.X.rows() >= 1, "an accepted motion has no frames");
+  require(static_cast<std::size_t>(m.X.cols()) == m.skeleton.dof_count(), "columns differ from the skeleton's dofs");
+  require(m.columns.size() == static_cast<std::size_t>(m.X.cols()), "column list differs from X");
+  require(m.X.allFinite(), "an accepted motion holds a non-finite value");
+  require(std::isfinite(m.fps) && m.fps > 0, "an accepted motion has a bad fps");
+  ForwardKinematics fk(m.skeleton);
+  const Eigen::Index k = std::min(m.X.rows(), kFkFrames);
+  JointPositions p = fk.positions(m.X.topRows(k));
+  require(p.rows() == k && p.cols() == 3 * fk.joints(), "FK output has the wrong shape");
+}
+
+// ASF: parse, check the tree, build columns, pose the rest frame.
+inline void fuzz_asf(Bytes in) {
+  Skeleton s = parse_asf(as_text(in), "fuzz.asf", fuzz_read_options());
+  check_skeleton(s);
+  require(make_columns(s).size() == s.dof_count(), "make_columns disagrees with dof_count");
+  std::vector<float> zero(s.dof_count(), 0.0f);
+  std::vector<double> xyz(3 * s.bones.size());
+  ForwardKinematics(s).pose(zero.data(), xyz.data());
+}
+
+// The fixed skeleton of the AMC target: data/02.asf, read once.
+inline const Skeleton& amc_target_skeleton() {
+  static const Skeleton s = read_asf(std::string(BAPBENCH_SOURCE_DIR) + "/data/02.asf");
+  return s;
+}
+
+// AMC against data/02.asf: parse, check, FK, and write-then-read must give the same floats.
+inline void fuzz_amc(Bytes in) {
+  const Skeleton& skel = amc_target_skeleton();
+  Motion m = parse_amc(as_text(in), "fuzz.amc", skel, fuzz_read_options());
+  check_motion(m);
+  const std::string text = format_amc(m);
+  Motion back = parse_amc(text, "fuzz-roundtrip.amc", skel, fuzz_read_options());
+  require(back.X.rows() == m.X.rows() && back.X.cols() == m.X.cols(), "AMC round trip changed the shape");
+  require(std::memcmp(back.X.data(), m.X.data(), sizeof(float) * static_cast<std::size_t>(m.X.size())) == 0,
+          "AMC round trip changed a value");
+  require(back.first_frame == m.first_frame, "AMC round trip changed the first frame number");
+}
+
+inline void fuzz_bvh(Bytes in) {
+  Motion m = parse_bvh(as_text(in), "fuzz.bvh", fuzz_read_options());
+  check_motion(m);
+}
+
+// Output cells a decoder may accept per input byte. No registered format stores a value in fewer
+// than 1/8 byte on average (packed b = 1 bits, or the arithmetic coders' per-frame flush and
+// stuffing), plus a fixed allowance for tiny streams. A probe that accepts more trusted a header.
+inline constexpr std::uint64_t kMaxCellsPerInputByte = 64;
+inline constexpr std::uint64_t kCellAllowance = 1 << 16;
+
+inline std::uint64_t max_cells_for(std::size_t input_bytes) {
+  return kMaxCellsPerInputByte * static_cast<std::uint64_t>(input_bytes) + kCellAllowance;
+}
+
+// probe → allocate what it says (bounded) → decode, as decode_motion does, without the skeleton.
+// A usage error here would mean the decoder blames its caller for what is in the stream.
+inline void decode_once(const Codec& codec, std::span<const std::byte> bytes) try {
+  const StreamInfo info = codec.probe(bytes, "fuzz.bin");
+  require(info.frames >= 1 && info.dofs >= 1, "probe accepted a stream with no frames or no dofs");
+  require(std::isfinite(info.fps) && info.fps > 0, "probe accepted a bad fps");
+  const auto frames = static_cast<std::uint64_t>(info.frames), dofs = static_cast<std::uint64_t>(info.dofs);
+  const std::uint64_t limit = max_cells_for(bytes.size());
+  require(frames <= limit && dofs <= limit && frames * dofs <= limit,
+          "probe accepted " + std::to_string(frames) + "×" + std::to_string(dofs) + " from " +
+              std::to_string(bytes.size()) + " bytes: it trusts the header");
+  MotionMatrix X(info.frames, info.dofs);
+  codec.decode(bytes, X, "fuzz.bin");
+  (void)codec.decode_working_bytes(bytes);
+} catch (const UsageError& e) {
+  throw HarnessFailure(std::string("decoder raised a usage error on stream input: ") + e.what());
+}
+
+// The containers end in a 4-byte XXH32 of everything before it. A mutated input would almost never
+// pass it, so each input is decoded twice: as given, and with the trailer recomputed, which lets
+// the fuzzer reach the body. The first attempt's rejection is expected and ignored.
+inline void fuzz_decoder(const std::string& codec_name, Bytes in) {
+  const auto codec = find_codec(codec_name).create({});
+  const auto bytes = as_bytes(in);
+  try {
+    decode_once(*codec, bytes);
+  } catch (const InputError&) {
+  }
+  if (bytes.size() <= 4) return;
+  std::vector<std::byte> fixed(bytes.begin(), bytes.end());
+  const std::uint32_t sum = checksum32(std::span(fixed).first(fixed.size() - 4));
+  std::memcpy(fixed.data() + fixed.size() - 4, &sum, 4);
+  decode_once(*codec, fixed);
+}
+
+// Empty when the target can run; otherwise why not (a codec still registered as a placeholder).
+inline std::string codec_unavailable(const std::string& codec_name) {
+  try {
+    (void)find_codec(codec_name).create({});
+    return {};
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+}
+
+struct Target {
+  const char* name;  // also the folder under corpus/ and regressions/
+  void (*run)(Bytes);
+  std::string (*unavailable)() = [] { return std::string(); };
+};
+
+inline const std::vector<Target>& targets() {
+  static const std::vector<Target> t = {
+      {"asf", fuzz_asf},
+      {"amc", fuzz_amc},
+      {"bvh", fuzz_bvh},
+      {"bapindex", [](Bytes in) { fuzz_decoder("bapindex", in); }, [] { return codec_unavailable("bapindex"); }},
+      {"mpeg4", [](Bytes in) { fuzz_decoder("mpeg4", in); }, [] { return codec_unavailable("mpeg4"); }},
+      {"mpeg4-fast", [](Bytes in) { fuzz_decoder("mpeg4-fast", in); }, [] { return codec_unavailable("mpeg4-fast"); }},
+  };
+  return t;
+}
+
+inline const Target* find_target(std::string_view name) {
+  for (const auto& t : targets())
+    if (name == t.name) return &t;
+  return nullptr;
+}
+
+}  // namespace bap::fuzz
