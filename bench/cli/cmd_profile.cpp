@@ -1,0 +1,243 @@
+// bapbench profile: deterministic decode cost (callgrind instruction counts) against a committed
+// baseline, with a regression gate. Real perf counters are reported where they work, never gated on.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "bench/cli/command.h"
+#include "codecs/common/atomic_file.h"
+#include "codecs/common/error.h"
+#include "reports/csv.h"
+
+namespace bap::cli {
+namespace {
+namespace fs = std::filesystem;
+using report::CsvTable;
+
+struct ProfileArgs {
+  std::string driver, valgrind = "valgrind", baseline, out = "profile.csv", clips, codecs, work;
+  int reps = 3, runs = 1;
+  double tolerance_pct = 2.0;
+  bool cache_sim = false, update_baseline = false, perf = true;
+};
+
+struct Dump {
+  std::vector<std::string> events;
+  std::vector<double> values;
+  double get(const std::string& e) const {
+    for (std::size_t i = 0; i < events.size() && i < values.size(); ++i)
+      if (events[i] == e) return values[i];
+    return std::nan("");
+  }
+};
+
+std::string quote(const std::string& s) {
+  std::string o = "'";
+  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return o + "'";
+}
+
+std::string capture(const std::string& cmd) {
+  std::string out;
+  if (FILE* p = ::popen(cmd.c_str(), "r")) {
+    char buf[256];
+    while (std::fgets(buf, sizeof buf, p)) out += buf;
+    ::pclose(p);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+// Parses every callgrind dump in `dir`: "desc: Trigger: Client Request: NAME", "events:", "summary:".
+std::map<std::string, Dump> read_dumps(const fs::path& dir) {
+  std::map<std::string, Dump> dumps;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename().string().rfind("cg.out.", 0) != 0) continue;
+    std::ifstream in(e.path());
+    std::string line, name;
+    Dump d;
+    while (std::getline(in, line)) {
+      if (line.rfind("desc: Trigger: Client Request: ", 0) == 0) name = line.substr(31);
+      else if (line.rfind("events: ", 0) == 0) {
+        std::istringstream s(line.substr(8));
+        for (std::string t; s >> t;) d.events.push_back(t);
+      } else if (line.rfind("summary: ", 0) == 0) {
+        std::istringstream s(line.substr(9));
+        for (double v; s >> v;) d.values.push_back(v);
+      }
+    }
+    if (!name.empty()) dumps[name] = d;
+  }
+  return dumps;
+}
+
+fs::path driver_path(const ProfileArgs& a) {
+  if (!a.driver.empty()) return a.driver;
+  char self[4096];
+  ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n > 0) {
+    self[n] = 0;
+    fs::path p = fs::path(self).parent_path() / "bapbench_profile";
+    if (fs::exists(p)) return p;
+  }
+  throw UsageError("cannot find bapbench_profile beside bapbench; pass --driver");
+}
+
+std::string driver_args(const ProfileArgs& a, const fs::path& manifest) {
+  std::string s = fmt::format(" --reps {} --manifest {}", a.reps, quote(manifest.string()));
+  if (!a.clips.empty()) s += " --clips " + quote(a.clips);
+  if (!a.codecs.empty()) s += " --codecs " + quote(a.codecs);
+  return s;
+}
+
+std::map<std::string, Dump> callgrind_run(const ProfileArgs& a, const fs::path& driver, const fs::path& dir) {
+  fs::create_directories(dir);
+  const std::string cmd =
+      fmt::format("{} --tool=callgrind --collect-atstart=no --dump-instr=no {} --callgrind-out-file={} {}{} 2>{}",
+                  quote(a.valgrind), a.cache_sim ? "--cache-sim=yes" : "--cache-sim=no",
+                  quote((dir / "cg.out").string()), quote(driver.string()), driver_args(a, dir / "manifest.csv"),
+                  quote((dir / "valgrind.log").string()));
+  if (std::system(cmd.c_str()) != 0)
+    throw IoError(dir.string(), "valgrind run failed; see " + (dir / "valgrind.log").string() + " (command: " + cmd + ")");
+  return read_dumps(dir);
+}
+
+void run_profile(const ProfileArgs& a) {
+  const fs::path driver = driver_path(a);
+  const std::string vg_version = capture(quote(a.valgrind) + " --version 2>/dev/null");
+  if (vg_version.empty()) throw UsageError("valgrind not found (scripts/setup installs it); --valgrind PATH");
+  const fs::path work = a.work.empty() ? fs::temp_directory_path() / fmt::format("bapbench-profile.{}", ::getpid())
+                                       : fs::path(a.work);
+  fs::remove_all(work);
+  std::vector<std::map<std::string, Dump>> runs;
+  for (int r = 0; r < std::max(1, a.runs); ++r) runs.push_back(callgrind_run(a, driver, work / fmt::format("run{}", r)));
+  // Determinism: every run must give identical counts.
+  for (std::size_t r = 1; r < runs.size(); ++r)
+    for (const auto& [name, d] : runs[0]) {
+      auto it = runs[r].find(name);
+      if (it == runs[r].end() || it->second.values != d.values)
+        throw std::runtime_error(fmt::format("callgrind counts of {} differ between run 1 and run {}: not deterministic",
+                                             name, r + 1));
+    }
+  CsvTable manifest = report::read_csv(work / "run0" / "manifest.csv");
+  // A native run for the real counters, where the machine has them.
+  std::optional<CsvTable> native;
+  if (a.perf) {
+    const fs::path nm = work / "native-manifest.csv";
+    if (std::system((quote(driver.string()) + driver_args(a, nm) + " >/dev/null").c_str()) == 0) native = report::read_csv(nm);
+  }
+  std::map<std::string, double> base;
+  const fs::path baseline = a.baseline.empty() ? fs::path(BAPBENCH_SOURCE_DIR) / "bench/baseline/decode-profile.csv"
+                                               : fs::path(a.baseline);
+  if (!a.update_baseline && fs::exists(baseline)) {
+    CsvTable b = report::read_csv(baseline);
+    for (std::size_t r = 0; r < b.rows().size(); ++r)
+      base[b.at(r, "codec") + "/" + b.at(r, "clip")] = std::stod(b.at(r, "instructions_per_frame"));
+  }
+
+  std::vector<std::string> h = {"codec", "clip", "frames", "values", "compressed_bytes", "reps", "instructions",
+                                "instructions_per_frame", "instructions_per_value", "instructions_per_compressed_byte"};
+  if (a.cache_sim)
+    for (const char* c : {"l1d_misses_per_frame", "ll_misses_per_frame", "l1i_misses_per_frame"}) h.push_back(c);
+  for (const char* c : {"baseline_instructions_per_frame", "change_pct", "status", "instructions_source",
+                        "perf_cycles_per_frame", "perf_cycles_source", "perf_instructions_per_frame",
+                        "perf_instructions_source"})
+    h.push_back(c);
+  CsvTable out(h);
+  CsvTable new_base({"codec", "clip", "frames", "reps", "instructions_per_frame", "valgrind", "compiler", "cxx_flags"});
+  bool regression = false;
+  std::map<std::string, std::map<std::string, double>> per_clip;  // clip → codec → instr/frame
+  std::string text = fmt::format("{:<11} {:<6} {:>16} {:>16} {:>9}  {}\n", "codec", "clip", "instr/frame", "baseline",
+                                 "change", "status");
+  for (std::size_t r = 0; r < manifest.rows().size(); ++r) {
+    const std::string codec = manifest.at(r, "codec"), clip = manifest.at(r, "clip"), key = manifest.at(r, "dump");
+    auto it = runs[0].find(key);
+    if (it == runs[0].end()) throw std::runtime_error("no callgrind dump for " + key);
+    const double frames = std::stod(manifest.at(r, "frames")), values = std::stod(manifest.at(r, "values"));
+    const double bytes = std::stod(manifest.at(r, "compressed_bytes")), reps = std::stod(manifest.at(r, "reps"));
+    const double ir = it->second.get("Ir");
+    const double ipf = ir / (reps * frames);
+    per_clip[clip][codec] = ipf;
+    out.cell(codec).cell(clip).cell(manifest.at(r, "frames")).cell(manifest.at(r, "values")).cell(manifest.at(r, "compressed_bytes"));
+    out.cell(manifest.at(r, "reps")).cell(ir, 0).cell(ipf, 2).cell(ir / (reps * values), 4).cell(ir / (reps * bytes), 4);
+    if (a.cache_sim) {
+      const Dump& d = it->second;
+      out.cell((d.get("D1mr") + d.get("D1mw")) / (reps * frames), 3).cell((d.get("DLmr") + d.get("DLmw")) / (reps * frames), 3);
+      out.cell(d.get("I1mr") / (reps * frames), 3);
+    }
+    std::string status = "new";
+    std::optional<double> b, change;
+    if (auto bi = base.find(key); bi != base.end()) {
+      b = bi->second;
+      change = (ipf - *b) / *b * 100.0;
+      status = *change > a.tolerance_pct ? "REGRESSION" : (*change < -a.tolerance_pct ? "improved" : "ok");
+      if (*change > a.tolerance_pct) regression = true;
+    } else if (a.update_baseline) {
+      status = "baseline";
+    }
+    out.cell(b, 2).cell(change, 3).cell(status).cell("measured:valgrind callgrind Ir (" + vg_version + ")");
+    bool have_native = false;
+    if (native)
+      for (std::size_t k = 0; k < native->rows().size(); ++k)
+        if (native->at(k, "dump") == key) {
+          out.cell(native->at(k, "perf_cycles_per_frame")).cell(native->at(k, "perf_cycles_source"));
+          out.cell(native->at(k, "perf_instructions_per_frame")).cell(native->at(k, "perf_instructions_source"));
+          have_native = true;
+        }
+    if (!have_native) out.cell("").cell("unavailable:native run skipped").cell("").cell("unavailable:native run skipped");
+    out.end_row();
+    new_base.cell(codec).cell(clip).cell(manifest.at(r, "frames")).cell(manifest.at(r, "reps")).cell(ipf, 2);
+    new_base.cell(vg_version).cell(BAPBENCH_COMPILER).cell(BAPBENCH_CXX_FLAGS);
+    new_base.end_row();
+    text += fmt::format("{:<11} {:<6} {:>16.1f} {:>16} {:>9}  {}\n", codec, clip, ipf, b ? fmt::format("{:.1f}", *b) : "-",
+                        change ? fmt::format("{:+.2f}%", *change) : "-", status);
+  }
+  out.write(a.out);
+  text += "\nBAP-Indexing / MPEG-4 decode instructions per frame:\n";
+  for (const auto& [clip, m] : per_clip)
+    if (m.count("bapindex") && m.count("mpeg4"))
+      text += fmt::format("  {}: {:.5f} (MPEG-4 costs {:.0f}x)\n", clip, m.at("bapindex") / m.at("mpeg4"),
+                          m.at("mpeg4") / m.at("bapindex"));
+  fmt::print("{}", text);
+  fmt::print("deterministic over {} callgrind run(s); {}; wrote {}\n", runs.size(), vg_version, a.out);
+  if (a.update_baseline) {
+    new_base.write(baseline);
+    fmt::print("baseline rewritten: {} (commit it, and say why in the message)\n", baseline.string());
+  } else if (base.empty()) {
+    fmt::print("no baseline at {}: nothing gated (create one with --update-baseline)\n", baseline.string());
+  } else if (regression) {
+    fmt::print(stderr, "bapbench: decode cost regression above {}% (see {})\n", a.tolerance_pct, a.out);
+    set_exit_code(kExitFailure);
+  }
+  fs::remove_all(work);
+}
+
+const Registration reg(
+    "profile", "deterministic decode instruction counts under callgrind, gated against a committed baseline",
+    [](CLI::App& sub) {
+      auto a = std::make_shared<ProfileArgs>();
+      sub.add_option("--driver", a->driver, "bapbench_profile to run (default: beside bapbench)");
+      sub.add_option("--valgrind", a->valgrind, "valgrind executable")->capture_default_str();
+      sub.add_option("--reps", a->reps, "decodes per codec × clip")->capture_default_str();
+      sub.add_option("--runs", a->runs, "callgrind runs; counts must be identical across them")->capture_default_str();
+      sub.add_option("--clips", a->clips, "clips (default: 02_03,02_01,16_01,16_05,05_02)");
+      sub.add_option("--codecs", a->codecs, "codecs (default: all registered)");
+      sub.add_flag("--cache-sim", a->cache_sim, "also estimate L1/LL misses (--cache-sim=yes)");
+      sub.add_option("--baseline", a->baseline, "baseline CSV (default: bench/baseline/decode-profile.csv)");
+      sub.add_option("--tolerance", a->tolerance_pct, "allowed increase in instructions/frame, %")->capture_default_str();
+      sub.add_flag("--update-baseline", a->update_baseline, "rewrite the baseline from this run");
+      sub.add_flag("!--no-perf", a->perf, "skip the native run that reads real perf counters");
+      sub.add_option("-o,--output", a->out, "profile CSV")->capture_default_str();
+      sub.add_option("--work", a->work, "folder for the callgrind dumps (default: a temp folder, removed)");
+      sub.callback([a] { run_profile(*a); });
+    },
+    70);
+
+}  // namespace
+}  // namespace bap::cli
