@@ -66,6 +66,56 @@ void compare(const JointPositions& a, const JointPositions& b, const std::vector
   max_error = mx;
 }
 
+constexpr double kDeg = M_PI / 180.0;
+
+// sin, cos (radians) of X̂'s rotation columns ≥ fdf over one segment, by angle addition instead of
+// one sincos per value: X̂[i] = fl(X̂[i−1] + t) = X̂[i−1] + t + ε with ε the float rounding (exact in
+// double), and sin/cos(t + ε) = (sin t, cos t)·(1 − ε²/2) ± (cos t, sin t)·ε (ε < 1e-6 rad). The row
+// before the segment is computed exactly, so drift stays within one segment (≈ 1e-14).
+struct AngleTracker {
+  std::vector<double> table_sc;  // 2^b × 2
+  void segment(const float* xhat, const std::uint16_t* idx, const float* table, int bits, std::size_t x_row0,
+               std::size_t rows, std::size_t m, std::size_t fdf, const std::vector<int>& rot_cols, double* sc) {
+    const std::size_t K = std::size_t{1} << bits;
+    table_sc.resize(2 * K);
+    for (std::size_t k = 0; k < K; ++k) {
+      const double a = static_cast<double>(table[k]) * kDeg;
+      table_sc[2 * k] = std::sin(a);
+      table_sc[2 * k + 1] = std::cos(a);
+    }
+    const std::size_t first = static_cast<std::size_t>(
+        std::lower_bound(rot_cols.begin(), rot_cols.end(), static_cast<int>(fdf)) - rot_cols.begin());
+    {
+      const float* x = xhat + x_row0 * m;
+      double* o = sc + x_row0 * m * 2;
+      for (std::size_t q = first; q < rot_cols.size(); ++q) {
+        const std::size_t c = static_cast<std::size_t>(rot_cols[q]);
+        const double a = static_cast<double>(x[c]) * kDeg;
+        o[2 * c] = std::sin(a);
+        o[2 * c + 1] = std::cos(a);
+      }
+    }
+    for (std::size_t r = 0; r < rows; ++r) {
+      const std::size_t i = x_row0 + 1 + r;
+      const float* x = xhat + i * m;
+      const float* xp = x - m;
+      const double* p = sc + (i - 1) * m * 2;
+      double* o = sc + i * m * 2;
+      const std::uint16_t* k = idx + r * m;
+      for (std::size_t q = first; q < rot_cols.size(); ++q) {
+        const std::size_t c = static_cast<std::size_t>(rot_cols[q]);
+        const double t = static_cast<double>(table[k[c]]);
+        const double eps = ((static_cast<double>(x[c]) - static_cast<double>(xp[c])) - t) * kDeg;
+        const double st = table_sc[2 * k[c]], ct = table_sc[2 * k[c] + 1];
+        const double h = 1.0 - 0.5 * eps * eps;
+        const double sd = st * h + ct * eps, cd = ct * h - st * eps;
+        o[2 * c] = p[2 * c] * cd + p[2 * c + 1] * sd;
+        o[2 * c + 1] = p[2 * c + 1] * cd - p[2 * c] * sd;
+      }
+    }
+  }
+};
+
 }  // namespace
 
 SearchResult select_best(SearchResult r, double f) {
@@ -107,6 +157,9 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
   if (cached) cfk.emplace(motion.skeleton, motion.X);
   const JointPositions original = cached ? cfk->original() : ForwardKinematics(motion.skeleton).positions(motion.X);
   const int J = static_cast<int>(original.cols() / 3);
+  std::vector<int> rot_cols;
+  for (std::size_t c = 0; c < m; ++c)
+    if (is_rotation(motion.columns[c].dof)) rot_cols.push_back(static_cast<int>(c));
 
   const std::size_t F = R.fdf.size(), P = R.packs.size(), ND = R.nd.size();
   SearchResult res;
@@ -133,6 +186,8 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
     std::vector<std::uint16_t> idx(rows_total * m);
     std::vector<float> table;
     std::vector<double> fk_scratch;
+    std::vector<double> sc_hat(cached ? n * m * 2 : 0);
+    AngleTracker tracker;
     std::vector<int> joints;
 
 #pragma omp for schedule(dynamic, 1)
@@ -142,6 +197,8 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
       const std::size_t nd = std::min<std::size_t>(static_cast<std::size_t>(R.nd[ni]), rows_total);
       const std::size_t segs = (rows_total + nd - 1) / nd;
       table.resize(std::size_t{1} << bits);
+      // Angle addition pays when the tables' sincos are fewer than the values': 2^b per segment.
+      const bool track = cached && (segs << bits) * 4 <= rows_total * rot_cols.size();
       // Sorted values of every segment, once per (b, nd): each FDF filters them in a linear pass.
       sorted.resize(rows_total * m);
       seg_begin.assign(segs + 1, 0);
@@ -166,11 +223,12 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
           impl::SegmentRows sr{table.data(), bits, m, fdf, rows, row0 + 1, x.data(), pr.xu.data()};
           if (base.closed_loop) impl::reconstruct_closed(sr, seg_idx, xhat.data());
           else impl::reconstruct_open(sr, seg_idx, xhat.data());
+          if (track) tracker.segment(xhat.data(), seg_idx, table.data(), bits, row0, rows, m, fdf, rot_cols, sc_hat.data());
         }
         joints.clear();
         for (int j = 0; j < J; ++j)
           if (!cached || !cfk->joint_exact(j, fdf)) joints.push_back(j);
-        if (cached) cfk->positions(xhat.data(), fdf, pos, fk_scratch);
+        if (cached) cfk->positions(xhat.data(), fdf, pos, fk_scratch, track ? sc_hat.data() : nullptr);
         else fk.positions(xhat, pos);
         double def = 0, max_error = 0;
         compare(original, pos, joints, def, max_error);

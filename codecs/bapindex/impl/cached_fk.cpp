@@ -102,11 +102,12 @@ CachedFk::CachedFk(const Skeleton& s, const MotionMatrix& X) {
   Q_.resize(n_ * J * 9);
   pos_.resize(static_cast<Eigen::Index>(n_), static_cast<Eigen::Index>(3 * J));
   for (std::size_t i = 0; i < n_; ++i)
-    pose(X.data() + i * m_, sc_.data() + i * m_ * 2, 0, i, Q_.data() + i * J * 9, pos_.row(static_cast<Eigen::Index>(i)).data());
+    pose(X.data() + i * m_, sc_.data() + i * m_ * 2, nullptr, 0, i, Q_.data() + i * J * 9,
+         pos_.row(static_cast<Eigen::Index>(i)).data());
 }
 
-void CachedFk::pose(const float* row, const double* sc_row, std::size_t fdf, std::size_t frame, double* Q,
-                    double* p) const {
+void CachedFk::pose(const float* row, const double* sc_row, const double* sc_hat_row, std::size_t fdf,
+                    std::size_t frame, double* Q, double* p) const {
   const std::size_t J = bones_.size();
   const bool cached = Q != Q_.data() + frame * J * 9;  // false while the cache itself is being built
   const double* Qo = Q_.data() + frame * J * 9;
@@ -130,6 +131,9 @@ void CachedFk::pose(const float* row, const double* sc_row, std::size_t fdf, std
       if (c < fdf) {
         s = sc_row[2 * c];
         co = sc_row[2 * c + 1];
+      } else if (sc_hat_row) {
+        s = sc_hat_row[2 * c];
+        co = sc_hat_row[2 * c + 1];
       } else {
         const double a = static_cast<double>(row[c]) * kDeg;
         s = std::sin(a);
@@ -146,11 +150,13 @@ void CachedFk::pose(const float* row, const double* sc_row, std::size_t fdf, std
   }
 }
 
-void CachedFk::positions(const float* xhat, std::size_t fdf, JointPositions& out, std::vector<double>& scratch) const {
+void CachedFk::positions(const float* xhat, std::size_t fdf, JointPositions& out, std::vector<double>& scratch,
+                         const double* sc_hat) const {
   const std::size_t J = bones_.size();
   scratch.resize(9 * J);
   for (std::size_t i = 0; i < n_; ++i)
-    pose(xhat + i * m_, sc_.data() + i * m_ * 2, fdf, i, scratch.data(), out.row(static_cast<Eigen::Index>(i)).data());
+    pose(xhat + i * m_, sc_.data() + i * m_ * 2, sc_hat ? sc_hat + i * m_ * 2 : nullptr, fdf, i, scratch.data(),
+         out.row(static_cast<Eigen::Index>(i)).data());
 }
 
 }  // namespace bap::bapindex::impl

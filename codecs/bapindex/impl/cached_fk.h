@@ -20,7 +20,12 @@ class CachedFk {
 
   // Joint positions of xhat (n × m, row-major) whose columns [0, fdf) equal the original's.
   // `scratch` is per thread; out must be n × 3J.
-  void positions(const float* xhat, std::size_t fdf, JointPositions& out, std::vector<double>& scratch) const;
+  // `sc_hat` (n × m × 2, optional): sin, cos of xhat's angles in radians for columns ≥ fdf, when the
+  // caller has them (the search tracks them by angle addition); otherwise they are computed.
+  void positions(const float* xhat, std::size_t fdf, JointPositions& out, std::vector<double>& scratch,
+                 const double* sc_hat = nullptr) const;
+  // sin, cos of the original's angles (n × m × 2).
+  const double* original_sincos() const { return sc_.data(); }
   // Joints whose position is exactly the original's for this FDF (they contribute 0 to DEF).
   bool joint_exact(int j, std::size_t fdf) const { return bones_[static_cast<std::size_t>(j)].needs_cols <= fdf; }
 
@@ -36,7 +41,8 @@ class CachedFk {
     double o[3];   // C⁻¹ · length · direction
     std::size_t needs_cols = 0;  // 1 + the last column of the bone and its ancestors
   };
-  void pose(const float* row, const double* sc_row, std::size_t fdf, std::size_t frame, double* Q, double* p) const;
+  void pose(const float* row, const double* sc_row, const double* sc_hat_row, std::size_t fdf, std::size_t frame,
+            double* Q, double* p) const;
 
   std::size_t n_ = 0, m_ = 0;
   Eigen::Vector3d root_position_;
