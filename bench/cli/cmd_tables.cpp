@@ -97,6 +97,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
     throw UsageError(fmt::format("{} holds results of commit {}, this is {}; use another --out or pass --force",
                                  out.string(), previous, commit));
   fs::create_directories(out);
+  remove_stale_temporaries(out);
 
   // Meters
   std::set<std::string> meters;
@@ -142,6 +143,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
       progress.clip_done();
     }
     fs::create_directories(out / r.folder);
+    remove_stale_temporaries(out / r.folder);
     report::write_tables(out / r.folder, sr.clips);
     summary.push_back(std::move(sr));
   }

@@ -90,6 +90,25 @@ void write_file_atomic(const fs::path& target, std::string_view text) {
   f.commit();
 }
 
+std::size_t remove_stale_temporaries(const fs::path& dir) {
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const auto at = name.rfind(".tmp.");
+    if (at == std::string::npos) continue;
+    const std::string rest = name.substr(at + 5);
+    const auto dot = rest.find('.');
+    if (dot == std::string::npos) continue;
+    const std::string pid_text = rest.substr(0, dot);
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    const auto pid = static_cast<pid_t>(std::stol(pid_text));
+    if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;  // its writer may still be at work
+    if (fs::remove(e.path(), ec)) ++removed;
+  }
+  return removed;
+}
+
 namespace {
 template <class Out>
 Out read_file(const fs::path& path, std::size_t max_bytes) {

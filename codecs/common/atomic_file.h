@@ -36,6 +36,10 @@ class AtomicFile {
 void write_file_atomic(const std::filesystem::path& target, std::span<const std::byte> bytes);
 void write_file_atomic(const std::filesystem::path& target, std::string_view text);
 
+// Removes `*.tmp.<pid>.<n>` files left in `dir` by processes that no longer run (a killed run).
+// Returns how many were removed.
+std::size_t remove_stale_temporaries(const std::filesystem::path& dir);
+
 // Reads a whole file, refusing files above `max_bytes` before reading them. Throws IoError / InputError.
 std::string read_text_file(const std::filesystem::path& path, std::size_t max_bytes);
 std::vector<std::byte> read_binary_file(const std::filesystem::path& path, std::size_t max_bytes);

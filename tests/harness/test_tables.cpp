@@ -1,6 +1,7 @@
 // The tables' internal consistency on a small real run (jog, 33 fps), and compare on two runs.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 
@@ -191,4 +192,32 @@ TEST_CASE("tables CLI writes every file, refuses another commit's folder, and co
   CHECK(run(base + " --out " + (dir / "a").string()) == 2);
   CHECK(read_text_file(dir / "a" / "fps33" / "table1.csv", 1 << 20) == before);
   CHECK(run(base + " --force --out " + (dir / "a").string()) == 0);
+}
+
+TEST_CASE("a tables run killed mid-way leaves the previous results intact", "[tables][kill]") {
+  auto dir = bap::test::scratch_dir("tables-kill");
+  const std::string base = bapbench() + " tables --clips jog --no-native --max-nd-values 3 --min-time 0.01 --min-reps 2 --out " +
+                           (dir / "r").string();
+  REQUIRE(run(base) == 0);
+  const auto t1 = dir / "r" / "fps33" / "table1.csv";
+  const auto t2 = dir / "r" / "fps33" / "table2.csv";
+  const std::string old2 = read_text_file(t2, 1 << 20);
+  const std::string old_machine = read_text_file(dir / "r" / "machine.json", 1 << 20);
+  // The hook SIGKILLs the process after writing table2.csv's temporary file, before its rename.
+  const int rc = std::system(("BAPBENCH_TEST_FAIL_BEFORE_RENAME=table2.csv " + base + " >/dev/null 2>&1").c_str());
+  const bool killed = WIFSIGNALED(rc) || (WIFEXITED(rc) && WEXITSTATUS(rc) == 128 + SIGKILL);
+  CHECK(killed);
+  CHECK(read_text_file(t2, 1 << 20) == old2);                                    // not clobbered
+  CHECK(read_text_file(dir / "r" / "machine.json", 1 << 20) == old_machine);     // still the old, complete run
+  CHECK(report::read_csv(t1).rows().size() == 1);                                // table1 complete (old or new)
+}
+
+TEST_CASE("the next run removes the temporaries a killed run left", "[tables][kill]") {
+  auto dir = bap::test::scratch_dir("tables-stale");
+  write_file_atomic(dir / "keep.csv", std::string_view("x\n"));
+  // pid 2^22 + 7 is above the default pid_max, so no process has it
+  write_file_atomic(dir / "table2.csv.tmp.4194311.0", std::string_view("half"));
+  CHECK(remove_stale_temporaries(dir) == 1);
+  CHECK(std::filesystem::exists(dir / "keep.csv"));
+  CHECK(!std::filesystem::exists(dir / "table2.csv.tmp.4194311.0"));
 }
