@@ -54,6 +54,9 @@ class Codec {
   virtual void decode(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file) const = 0;
   // Bytes the decoder reads and writes besides its input and output (tables, models), for the bus model.
   virtual std::size_t decode_working_bytes(std::span<const std::byte> bytes) const { (void)bytes; return 0; }
+  // Codec-specific lines `bapbench encode` prints after the size (e.g. the entropy of the residuals).
+  // Kept out of encode() so that timed encodes do not pay for the statistics.
+  virtual std::vector<std::string> encode_report(const Motion& m) const { (void)m; return {}; }
 };
 
 struct CodecEntry {

@@ -45,6 +45,7 @@ void run_encode(const EncodeArgs& a) {
              enc.size.header, enc.size.tables, enc.size.float_columns, enc.size.payload, enc.size.trailer);
   fmt::print("ratio  {:.4f} of raw {} bytes ({:.2f}:1)\n", static_cast<double>(enc.bytes.size()) / raw,
              static_cast<std::size_t>(raw), raw / static_cast<double>(enc.bytes.size()));
+  for (const auto& line : codec->encode_report(m)) fmt::print("{}\n", line);
   fmt::print("DEF    {:.6f} units ({:.4f} cm), eq. 8\n", d.def, d.def_cm());
   fmt::print("max    {:.6f} units ({:.4f} cm) per joint; p99 {:.4f} cm; RMS {:.4f} cm\n", d.max_error, d.max_cm(),
              d.p99_cm(), d.rms_cm());
@@ -93,7 +94,7 @@ const Registration encode_reg(
       // mpeg4
       value("step", "mpeg4: quantizer step q (default 16)");
       value("iframe", "mpeg4: an I-frame every K frames (default: only the first)");
-      value("bqp", "mpeg4: per-column step as BQP × bap_pred_scale (index 0..31)");
+      value("bqp", "mpeg4: step = BQP × bap_pred_scale[I]: B, B:I or B:I0,I1,... (one index per column)");
       value("translation-unit", "mpeg4: integer unit of root translations (default 1e-5)");
       sub.callback([a] { run_encode(*a); });
     },

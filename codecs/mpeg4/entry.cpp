@@ -85,6 +85,20 @@ class Mpeg4Codec final : public Codec {
                        p_.translation_unit, p_.backend == mpeg4::Backend::fba ? "fba-arith16" : "range32-fenwick");
   }
   Encoded encode(const Motion& m) const override { return mpeg4::encode(m, p_); }
+  std::vector<std::string> encode_report(const Motion& m) const override {
+    mpeg4::CodingStats st;
+    const Encoded e = mpeg4::encode(m, p_, &st);
+    const double bytes = static_cast<double>(e.size.payload);
+    return {fmt::format("coder  payload {} bytes; ideal adaptive code length {:.0f} bytes (payload / ideal = {:.4f})",
+                        e.size.payload, st.ideal_adaptive_bits / 8, bytes / (st.ideal_adaptive_bits / 8)),
+            fmt::format("order0 {:.0f} bytes per-column order-0 entropy of the quantized residuals ({:.0f} bytes pooled, "
+                        "{:.3f} bit/symbol); adaptation costs {:+.1f}%",
+                        st.order0_bits / 8, st.order0_bits_pooled / 8,
+                        st.symbols ? st.order0_bits_pooled / static_cast<double>(st.symbols) : 0.0,
+                        (st.ideal_adaptive_bits / st.order0_bits - 1) * 100),
+            fmt::format("alphab {} symbols coded, {} escapes, largest column alphabet {}", st.symbols, st.escapes,
+                        st.max_alphabet)};
+  }
   StreamInfo probe(std::span<const std::byte> bytes, const std::string& file) const override {
     return mpeg4::probe(bytes, file);
   }
