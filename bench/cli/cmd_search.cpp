@@ -99,7 +99,7 @@ const Registration reg(
       sub.add_option("--delta", a->delta, "exponent of DEF in M (eq. 9)")->capture_default_str();
       sub.add_option("--bits", a->bits, "index bits to try, e.g. 8 or 4,6,8")->capture_default_str();
       sub.add_option("--nd-min", a->nd_min, "smallest segment length")->capture_default_str();
-      sub.add_option("--nd-max", a->nd_max, "largest segment length (default n)");
+      sub.add_option("--nd-max", a->nd_max, "largest segment length (default n − 1: one segment)");
       sub.add_option("--nd-step", a->nd_step, "segment length step")->capture_default_str();
       sub.add_option("--fdf-min", a->fdf_min, "smallest FDF")->capture_default_str();
       sub.add_option("--fdf-max", a->fdf_max, "largest FDF (default m)");

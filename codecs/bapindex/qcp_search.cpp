@@ -30,7 +30,9 @@ struct Ranges {
 Ranges ranges_of(const SearchOptions& o, std::size_t n, std::size_t m) {
   Ranges r;
   const int fdf_max = o.fdf_max < 0 ? static_cast<int>(m) : o.fdf_max;
-  const int nd_max = o.nd_max < 0 ? static_cast<int>(n) : o.nd_max;
+  // d has n − 1 rows, so every nd ≥ n − 1 is the same single segment: search up to n − 1 only.
+  const int rows = std::max(1, static_cast<int>(n) - 1);
+  const int nd_max = o.nd_max < 0 ? rows : std::min(o.nd_max, rows);
   if (o.fdf_min < 0 || fdf_max > static_cast<int>(m) || o.fdf_min > fdf_max)
     throw UsageError(fmt::format("search: FDF range {}..{} is not inside 0..m={}", o.fdf_min, fdf_max, m));
   if (o.nd_step < 1) throw UsageError(fmt::format("search: nd step {} must be ≥ 1", o.nd_step));
@@ -42,6 +44,7 @@ Ranges ranges_of(const SearchOptions& o, std::size_t n, std::size_t m) {
     if (b < kMinBits || b > kMaxBits) throw UsageError(fmt::format("search: impossible QCP: b = {} outside 1..16", b));
   for (int f = o.fdf_min; f <= fdf_max; ++f) r.fdf.push_back(f);
   for (int d = o.nd_min; d <= nd_max; d += o.nd_step) r.nd.push_back(d);
+  if (r.nd.back() != nd_max) r.nd.push_back(nd_max);  // the one-segment (smallest-T) end is always searched
   r.bits = o.bits;
   r.packs = o.packs;
   return r;

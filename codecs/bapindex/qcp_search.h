@@ -15,7 +15,7 @@ struct SearchOptions {
   std::vector<int> bits{8};
   std::vector<bool> packs{false};  // index layouts to enumerate (DEF is the same for both)
   int fdf_min = 0, fdf_max = -1;   // -1: m
-  int nd_min = 30, nd_max = -1;    // -1: n
+  int nd_min = 30, nd_max = -1;    // -1: n − 1 (larger nd is the same single segment); always searched
   int nd_step = 1;
   // The codec settings shared by every point (fdf, bits, nd and pack of `base` are ignored).
   Params base{};

@@ -259,7 +259,7 @@ TEST_CASE("a one-frame motion is I alone", "[bapindex][codec]") {
   CHECK((X.array() == one.X.array()).all());
 }
 
-TEST_CASE("--unwrap turns a ±180° jump into a small step", "[bapindex][unwrap]") {
+TEST_CASE("unwrap option: --unwrap turns a ±180° jump into a small step", "[bapindex][unwrap]") {
   // A rotation turning steadily by 3° a frame through 180°: the raw difference jumps by −357°.
   std::vector<std::vector<float>> rows;
   for (int i = 0; i < 60; ++i) {

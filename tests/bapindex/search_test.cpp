@@ -84,7 +84,7 @@ TEST_CASE("DEF falls on average over the grid as FDF grows", "[bapindex][search]
   }
 }
 
-TEST_CASE("--closed-loop gives DEF ≤ open loop at the same size on the jog and walk clips", "[bapindex][search]") {
+TEST_CASE("closed-loop option: --closed-loop gives DEF ≤ open loop at the same size on the jog and walk clips", "[bapindex][search]") {
   for (const char* name : {"02_03", "02_01"}) {
     const Motion& mo = test::clip(name);
     SearchOptions o;
