@@ -231,11 +231,7 @@ const Registration reg(
       sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->capture_default_str();
       sub.add_option("--cpu-profile", a->cpu, "CPU energy profile used when RAPL is missing")->capture_default_str();
       sub.add_option("--bus-profile", a->bus, "bus energy profile")->capture_default_str();
-      sub.callback([a, &sub] {
-        std::string cmd = "bapbench tables";
-        for (const auto& r : sub.remaining()) cmd += " " + r;
-        run_tables(*a, cmd);
-      });
+      sub.callback([a] { run_tables(*a, command_line()); });
     },
     50);
 

@@ -14,6 +14,9 @@ struct Registration {
   Registration(std::string name, std::string help, CommandSetup setup, int order = 100);
 };
 
+// The command line as typed ("bapbench tables --out x"), for reports.
+const std::string& command_line();
+
 // Set by the callback for commands whose result is a pass/fail check (exit code 1 on fail).
 void set_exit_code(int code);
 

@@ -20,7 +20,10 @@ std::vector<Entry>& entries() {
   return e;
 }
 int g_exit_code = kExitOk;
+std::string g_command_line;
 }  // namespace
+
+const std::string& command_line() { return g_command_line; }
 
 Registration::Registration(std::string name, std::string help, CommandSetup setup, int order) {
   entries().push_back({std::move(name), std::move(help), std::move(setup), order});
@@ -31,6 +34,8 @@ void set_exit_code(int code) { g_exit_code = code; }
 
 int main(int argc, char** argv) {
   using namespace bap;
+  cli::g_command_line = "bapbench";
+  for (int i = 1; i < argc; ++i) cli::g_command_line += std::string(" ") + argv[i];
   CLI::App app{"bapbench " BAPBENCH_VERSION
                ": power-measurement benchmark harness for motion-capture codecs (BAP-Indexing vs MPEG-4-style)"};
   app.require_subcommand(1);
