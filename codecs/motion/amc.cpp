@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 
 #include "codecs/common/error.h"
 #include "codecs/motion/impl/text.h"
@@ -69,6 +70,9 @@ Motion parse_amc(std::string_view text, const std::string& name, const Skeleton&
     impl::split(l, t);
     long long fno;
     if (t.size() == 1 && impl::parse_int(t[0], fno)) {
+      // Motion::first_frame is an int; the range check also keeps `frame + 1` below from overflowing.
+      if (fno < std::numeric_limits<int>::min() || fno > std::numeric_limits<int>::max())
+        sc.fail(fmt::format("frame number {} is out of range", fno));
       if (in_frame) close_frame();
       else first = fno;
       if (in_frame && fno != frame + 1)

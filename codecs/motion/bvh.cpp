@@ -134,6 +134,7 @@ Motion parse_bvh(std::string_view text, const std::string& name, const ReadOptio
     } else if (t[0] == "Frame" && t.size() == 3 && t[1] == "Time:") {
       frame_time = impl::number_or_fail(sc, t[2], "Frame Time");
       if (!(frame_time > 0)) sc.fail("Frame Time must be positive");
+      if (!std::isfinite(1.0 / frame_time)) sc.fail(fmt::format("Frame Time {} is too small to give a frame rate", frame_time));
     } else {
       sc.fail("expected 'Frames: N' and 'Frame Time: T' after MOTION");
     }

@@ -123,27 +123,35 @@ inline void fuzz_bvh(Bytes in) {
   check_motion(m);
 }
 
-// Output cells a decoder may accept per input byte. No registered format stores a value in fewer
-// than 1/8 byte on average (packed b = 1 bits, or the arithmetic coders' per-frame flush and
-// stuffing), plus a fixed allowance for tiny streams. A probe that accepts more trusted a header.
-inline constexpr std::uint64_t kMaxCellsPerInputByte = 64;
+// Output cells (frames × dofs) a stream of each format can physically carry per input byte; a probe
+// that accepts more trusted its header. bapindex stores every value in at least one bit (packed b = 1);
+// mpeg4's FBA coder ends every frame with a 2-bit flush and a frame holds at most 1024 dofs; the range
+// coder narrows by at least 16382/16383 per symbol (about 11,000 symbols a bit, 40 bits of slack per
+// segment). A fixed allowance covers tiny streams.
+inline std::uint64_t max_cells_per_byte(const std::string& codec) {
+  if (codec == "bapindex") return 16;
+  if (codec == "mpeg4") return 4 * 1024;
+  if (codec == "mpeg4-fast") return std::uint64_t{1} << 17;
+  return 64;
+}
 inline constexpr std::uint64_t kCellAllowance = 1 << 16;
 
-inline std::uint64_t max_cells_for(std::size_t input_bytes) {
-  return kMaxCellsPerInputByte * static_cast<std::uint64_t>(input_bytes) + kCellAllowance;
-}
+// Streams that may legitimately declare more cells than this are probed but not decoded by the
+// fuzzer: decoding them is linear in the output and would only make the run slow.
+inline constexpr std::uint64_t kMaxFuzzDecodeCells = std::uint64_t{1} << 22;
 
-// probe → allocate what it says (bounded) → decode, as decode_motion does, without the skeleton.
 // A usage error here would mean the decoder blames its caller for what is in the stream.
 inline void decode_once(const Codec& codec, std::span<const std::byte> bytes) try {
+  const std::string name = codec.name();
   const StreamInfo info = codec.probe(bytes, "fuzz.bin");
   require(info.frames >= 1 && info.dofs >= 1, "probe accepted a stream with no frames or no dofs");
   require(std::isfinite(info.fps) && info.fps > 0, "probe accepted a bad fps");
   const auto frames = static_cast<std::uint64_t>(info.frames), dofs = static_cast<std::uint64_t>(info.dofs);
-  const std::uint64_t limit = max_cells_for(bytes.size());
-  require(frames <= limit && dofs <= limit && frames * dofs <= limit,
-          "probe accepted " + std::to_string(frames) + "×" + std::to_string(dofs) + " from " +
+  const std::uint64_t limit = max_cells_per_byte(name) * bytes.size() + kCellAllowance;
+  require(dofs <= limit && frames <= limit / dofs,  // no overflow: frames × dofs ≤ limit
+          name + " probe accepted " + std::to_string(frames) + "×" + std::to_string(dofs) + " from " +
               std::to_string(bytes.size()) + " bytes: it trusts the header");
+  if (frames * dofs > kMaxFuzzDecodeCells) return;
   MotionMatrix X(info.frames, info.dofs);
   codec.decode(bytes, X, "fuzz.bin");
   (void)codec.decode_working_bytes(bytes);

@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "codecs/codec.h"
 #include "codecs/common/atomic_file.h"
+#include "codecs/common/checksum.h"
 #include "codecs/common/error.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/resample.h"
@@ -47,6 +49,13 @@ std::vector<CodecOptions> option_sets(const std::string& codec) {
             {{"bits", "9"}, {"pack", "1"}, {"lut", "weighted"}, {"alpha", "2"}},
             {{"bits", "5"}, {"lut", "mean"}, {"closed-loop", "1"}, {"unwrap", "1"}},
             {{"bits", "12"}, {"nd", "4"}}};
+  if (codec == "mpeg4" || codec == "mpeg4-fast")
+    return {{},
+            {{"iframe", "3"}},
+            {{"step", "1"}},
+            {{"step", "2000"}, {"iframe", "2"}},
+            {{"bqp", "4:2"}},
+            {{"translation-unit", "0.01"}}};
   return {{}};
 }
 
@@ -54,6 +63,8 @@ std::string label(const CodecOptions& o) {
   if (o.empty()) return "default";
   std::string s;
   for (const auto& [k, v] : o) s += (s.empty() ? "" : "_") + k + v;
+  for (auto& c : s)
+    if (c == ':' || c == ',') c = '-';
   return s;
 }
 
@@ -66,6 +77,7 @@ int main(int argc, char** argv) try {
   }
   const fs::path root = argv[1];
   const auto cs = clips();
+  std::set<std::uint64_t> seen;
   for (const auto& entry : codec_registry()) {
     for (const auto& opts : option_sets(entry.name)) {
       std::unique_ptr<Codec> codec;
@@ -77,6 +89,8 @@ int main(int argc, char** argv) try {
       }
       fs::create_directories(root / entry.name);
       for (const auto& c : cs) {
+        // A large table makes a large seed, and libFuzzer's length limit follows the largest: one is enough.
+        if (opts.count("bits") && std::stoi(opts.at("bits")) > 10 && c.name != "16_05-f4") continue;
         Encoded enc;
         try {
           enc = codec->encode(c.motion);
@@ -84,6 +98,8 @@ int main(int argc, char** argv) try {
           std::fprintf(stderr, "skip %s %s (%s): %s\n", entry.name.c_str(), c.name.c_str(), label(opts).c_str(), e.what());
           continue;
         }
+        const std::uint64_t h = hash64(std::span<const std::byte>(enc.bytes));
+        if (!seen.insert(h).second) continue;  // the same stream under another option set
         const fs::path f = root / entry.name / fmt::format("{}-{}{}", c.name, label(opts), entry.extension);
         write_file_atomic(f, enc.bytes);
         std::printf("%s %zu bytes\n", f.c_str(), enc.bytes.size());

@@ -203,3 +203,20 @@ TEST_CASE("parsers and file readers stop at the file-size limit", "[robustness][
   INFO(bmsg);
   CHECK(bmsg.find("1000") != std::string::npos);
 }
+
+TEST_CASE("the memory cap itself: it stops an allocation above it and lets one below through",
+          "[robustness][bounds]") {
+  // 64 MiB of floats against a 1 MiB cap, the way a decoder trusting a header would size its output.
+  const Ended big = run_with_memory_cap(kMiB, [] {
+    MotionMatrix X(1 << 18, 64);
+    X.setZero();
+  });
+  INFO(ended_name(big));
+  CHECK((big == Ended::bad_alloc || big == Ended::over_limit));
+  const Ended small = run_with_memory_cap(kMiB, [] {
+    MotionMatrix X(100, 62);
+    X.setZero();
+  });
+  INFO(ended_name(small));
+  CHECK(small == Ended::returned);
+}
