@@ -146,7 +146,8 @@ Motion parse_bvh(std::string_view text, const std::string& name, const ReadOptio
   m.columns = make_columns(s, opt.levels);
   m.source = name;
   double fps = 1.0 / frame_time;
-  if (std::fabs(fps - std::round(fps)) < 0.01) fps = std::round(fps);  // ".0083333" is 120 fps
+  // ".0083333" is 120 fps; a rate below 0.5 fps is kept as it is rather than rounded to 0.
+  if (std::round(fps) >= 1 && std::fabs(fps - std::round(fps)) < 0.01) fps = std::round(fps);
   m.fps = fps;
   const std::size_t cols = m.columns.size();
   std::vector<float> values;

@@ -18,8 +18,8 @@ const bap::fuzz::Target& target() {
 }
 }  // namespace
 
-// Exit status scripts/fuzz reads as "skipped": the code under test is not built yet.
-constexpr int kExitUnavailable = 77;
+// Exit status scripts/fuzz reads as "skipped" (with the message below): the code under test is not built yet.
+constexpr int kExitUnavailable = 78;  // libFuzzer itself uses 77 (crash), 70 (timeout), 1
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   const std::string why = target().unavailable();

@@ -21,6 +21,7 @@
 #include "codecs/motion/io.h"
 #include "codecs/motion/kinematics.h"
 #include "codecs/motion/motion.h"
+#include "reports/csv.h"
 
 namespace bap::fuzz {
 
@@ -123,6 +124,16 @@ inline void fuzz_bvh(Bytes in) {
   check_motion(m);
 }
 
+// The result tables `compare` reads back (another commit's table2.csv): parse, and writing the
+// table again must parse to the same cells.
+inline void fuzz_csv(Bytes in) {
+  const report::CsvTable t = report::parse_csv(std::string(as_text(in)), "fuzz.csv");
+  require(!t.header().empty(), "an accepted CSV has no header cells");
+  for (const auto& row : t.rows()) require(row.size() == t.header().size(), "a row's width differs from the header's");
+  const report::CsvTable back = report::parse_csv(t.to_string(), "fuzz-roundtrip.csv");
+  require(back.header() == t.header() && back.rows() == t.rows(), "CSV write-then-read changed a cell");
+}
+
 // Output cells (frames × dofs) a stream of each format can physically carry per input byte; a probe
 // that accepts more trusted its header. bapindex stores every value in at least one bit (packed b = 1);
 // mpeg4's FBA coder ends every frame with a 2-bit flush and a frame holds at most 1024 dofs; the range
@@ -197,6 +208,7 @@ inline const std::vector<Target>& targets() {
       {"asf", fuzz_asf},
       {"amc", fuzz_amc},
       {"bvh", fuzz_bvh},
+      {"csv", fuzz_csv},
       {"bapindex", [](Bytes in) { fuzz_decoder("bapindex", in); }, [] { return codec_unavailable("bapindex"); }},
       {"mpeg4", [](Bytes in) { fuzz_decoder("mpeg4", in); }, [] { return codec_unavailable("mpeg4"); }},
       {"mpeg4-fast", [](Bytes in) { fuzz_decoder("mpeg4-fast", in); }, [] { return codec_unavailable("mpeg4-fast"); }},

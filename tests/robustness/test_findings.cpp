@@ -62,3 +62,17 @@ TEST_CASE("BVH: a Frame Time too small for a finite frame rate is refused", "[ro
   CHECK(msg.rfind("tiny.bvh:", 0) == 0);
   CHECK(msg.find("Frame Time 1e-320 is too small to give a frame rate") != std::string::npos);
 }
+
+// Finding (fuzz_bvh, 6.5M executions in): "Frame Time: 3308.033" gave fps = 1/3308, which the
+// snap-to-integer rounding (meant for ".0083333" → 120) turned into 0. The file is valid and is
+// now read with its true rate.
+TEST_CASE("BVH: a frame rate below 0.5 fps is kept, not rounded to zero", "[robustness][finding]") {
+  const std::string text = regression("bvh", "ok-frame-time-3308s-fps-rounded-to-zero.bvh");
+  const Motion m = parse_bvh(text, "slow.bvh");
+  CHECK(m.fps == Approx(1.0 / 3308.033).epsilon(1e-12));
+  CHECK(m.frames() == 3);
+  // The rounding still gives CMU's 120 fps for ".0083333".
+  std::string cmu = text;
+  cmu.replace(cmu.find("3308.033"), 8, ".0083333");
+  CHECK(parse_bvh(cmu, "cmu.bvh").fps == 120.0);
+}
