@@ -13,6 +13,9 @@ endif()
 file(GLOB _cli CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(bapbench ${_cli})
 target_link_libraries(bapbench PRIVATE bap_runner CLI11::CLI11 OpenMP::OpenMP_CXX)
+# The CLI is glue (the measured code lives in the libraries): -O1 halves the time spent compiling
+# header-only CLI11 in every subcommand.
+target_compile_options(bapbench PRIVATE -O1)
 target_compile_definitions(bapbench PRIVATE
   BAPBENCH_VERSION="${PROJECT_VERSION}"
   BAPBENCH_CXX_FLAGS="${BAPBENCH_CXX_FLAGS}"

@@ -3,6 +3,8 @@ include(Catch)
 
 add_library(bap_catch_main OBJECT catch_main.cpp)
 target_link_libraries(bap_catch_main PUBLIC Catch2::Catch2)
+# Test code is glue around the Release libraries it tests: -O1 compiles it much faster.
+target_compile_options(bap_catch_main PRIVATE -O1)
 
 # What each folder's tests link (default: everything, through the runner).
 set(BAP_TEST_LIBS_common bap_common)
@@ -31,6 +33,11 @@ foreach(_dir ${_areas})
     set(_libs bap_runner)
   endif()
   target_link_libraries(test_${_area} PRIVATE ${_libs} Catch2::Catch2 OpenMP::OpenMP_CXX)
+  target_compile_options(test_${_area} PRIVATE -O1)
+  list(LENGTH _src _count)
+  if(_count GREATER 1)  # catch.hpp once per test binary, not once per file
+    target_precompile_headers(test_${_area} PRIVATE <catch2/catch.hpp>)
+  endif()
   target_compile_definitions(test_${_area} PRIVATE
     BAPBENCH_SOURCE_DIR="${BAPBENCH_ROOT}"
     BAPBENCH_BINARY_DIR="${CMAKE_BINARY_DIR}")
