@@ -28,8 +28,10 @@ struct StreamFigures {
 
 struct DecodeCost {
   Measurement cycles_per_frame, instructions_per_frame, energy_per_frame_J, ns_per_frame;
-  std::vector<Measurement> bus;  // modeled bus energies (mJ per decode of the clip)
+  std::vector<Measurement> bus;  // modeled bus energies (mJ per decode of the clip): mw, cm, mg, total
   std::size_t reps = 0;
+  double ns_per_call_median = 0, ns_per_call_min = 0, ns_per_call_max = 0;  // steady_clock, per decode
+  std::size_t values_per_call = 0;
 };
 
 struct Timing {

@@ -31,7 +31,9 @@ void measurement_cells(CsvTable& t, const Measurement& m, double scale, int prec
 void decode_header(std::vector<std::string>& h, const std::string& p) {
   for (const char* c : {"decode_cycles_per_frame", "decode_cycles_source", "decode_instructions_per_frame",
                         "decode_instructions_source", "decode_energy_uJ_per_frame", "decode_energy_source",
-                        "decode_ns_per_frame", "decode_ns_source"})
+                        "decode_ns_per_frame", "decode_ns_source", "decode_ns_per_value", "decode_us_per_call_median",
+                        "decode_us_per_call_min", "decode_us_per_call_max", "decode_reps", "bus_mw_energy_mJ",
+                        "bus_cm_energy_mJ", "bus_mg_energy_mJ", "bus_energy_mJ", "bus_energy_source"})
     h.push_back(p + "_" + c);
 }
 
@@ -40,6 +42,19 @@ void decode_cells(CsvTable& t, const DecodeCost& d) {
   measurement_cells(t, d.instructions_per_frame, 1.0, 1);
   measurement_cells(t, d.energy_per_frame_J, 1e6, 4);
   measurement_cells(t, d.ns_per_frame, 1.0, 1);
+  const bool timed = d.reps > 0;
+  auto timed_cell = [&](double v, int precision) {
+    t.cell(timed ? std::optional<double>(v) : std::nullopt, precision);
+  };
+  timed_cell(d.values_per_call ? d.ns_per_call_median / static_cast<double>(d.values_per_call) : 0.0, 3);
+  timed_cell(d.ns_per_call_median / 1e3, 3);
+  timed_cell(d.ns_per_call_min / 1e3, 3);
+  timed_cell(d.ns_per_call_max / 1e3, 3);
+  t.cell_int(static_cast<long long>(d.reps));
+  // bus energies: mw, cm, mg, total (modeled), one source
+  for (std::size_t k = 0; k < 4; ++k)
+    t.cell(k < d.bus.size() ? d.bus[k].value : std::nullopt, 6);
+  t.cell(d.bus.empty() ? std::string("unavailable:not decoded in this run") : d.bus.back().provenance.label());
 }
 
 void choice_header(std::vector<std::string>& h, const std::string& p) {

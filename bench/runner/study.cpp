@@ -169,6 +169,10 @@ report::DecodeCost decode_cost(Runner& runner, const std::string& label, const S
   OpMeasurement op = measure_decode(runner, label, *s.codec, s.enc.bytes, s.decoded, out);
   report::DecodeCost c;
   c.reps = op.reps;
+  c.ns_per_call_median = op.wall_ns.median;
+  c.ns_per_call_min = op.wall_ns.min;
+  c.ns_per_call_max = op.wall_ns.max;
+  c.values_per_call = op.values_per_call;
   c.cycles_per_frame = op.cycles_per_frame();
   c.instructions_per_frame = op.instructions_per_frame();
   c.ns_per_frame = op.wall_ns_per_frame();
