@@ -13,6 +13,7 @@ option(BAPBENCH_WERROR "Treat warnings as errors" ON)
 option(BAPBENCH_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(BAPBENCH_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(BAPBENCH_TESTS "Build the Catch2 tests" ON)
+option(BAPBENCH_MICRO "Build the Google Benchmark micro-benchmarks (bapbench_micro)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(BAPBENCH_WERROR)

@@ -23,7 +23,7 @@ target_compile_definitions(bapbench PRIVATE
   BAPBENCH_SOURCE_DIR="${BAPBENCH_ROOT}")
 
 file(GLOB _micro CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/micro/*.cpp)
-if(_micro)
+if(_micro AND BAPBENCH_MICRO)
   add_executable(bapbench_micro ${_micro})
   target_link_libraries(bapbench_micro PRIVATE bap_runner benchmark::benchmark OpenMP::OpenMP_CXX)
   target_compile_definitions(bapbench_micro PRIVATE BAPBENCH_SOURCE_DIR="${BAPBENCH_ROOT}")
