@@ -67,18 +67,29 @@ std::string input_error_text(const std::function<void()>& f) {
 
 }  // namespace
 
-TEST_CASE("bapindex: a header claiming n = 2^31 frames is rejected before any allocation", "[robustness][bounds]") {
-  auto bytes = encode_with("bapindex", trim(clip02_03(), 0, 20));
-  put_u32(bytes, 8, 1u << 31);  // n (FORMAT.md: u32 at byte 8)
-  reseal(bytes);
-  const std::string msg = input_error_text([&] { (void)find_codec("bapindex").create({})->probe(bytes, "claim.bai"); });
-  INFO(msg);
-  CHECK(msg.rfind("claim.bai:byte 8: ", 0) == 0);
-  CHECK(msg.find("2147483648") != std::string::npos);
-  // 2^31 × 62 floats would be 532 GB; the cap allows 1 MiB.
-  const Ended e = probe_and_decode(bytes, kMiB);
-  INFO(ended_name(e));
-  CHECK(e == Ended::input_error);
+TEST_CASE("every decoder rejects a header claiming n = 2^31 frames before any allocation", "[robustness][bounds]") {
+  // Both containers keep n as a u32 at byte 8 (codecs/bapindex/FORMAT.md, codecs/mpeg4/FORMAT.md).
+  for (const auto& entry : codec_registry()) {
+    std::vector<std::byte> bytes;
+    try {
+      bytes = encode_with(entry.name, trim(clip02_03(), 0, 20));
+    } catch (const UsageError& e) {
+      WARN(entry.name << " not available: " << e.what());
+      continue;
+    }
+    INFO(entry.name);
+    put_u32(bytes, 8, 1u << 31);
+    reseal(bytes);
+    const std::string file = "claim" + entry.extension;
+    const std::string msg = input_error_text([&] { (void)entry.create({})->probe(bytes, file); });
+    INFO(msg);
+    CHECK(msg.rfind(file + ":byte 8: ", 0) == 0);
+    CHECK(msg.find("2147483648") != std::string::npos);
+    // 2^31 × 62 floats would be 532 GB; the cap allows 1 MiB.
+    const Ended e = probe_and_decode(bytes, kMiB);
+    INFO(ended_name(e));
+    CHECK(e == Ended::input_error);
+  }
 }
 
 TEST_CASE("bapindex: every header claim within the sanity limits is checked against the file length",
