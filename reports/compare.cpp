@@ -30,6 +30,20 @@ Run load_run(const fs::path& dir) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError::whole_file(mj.string(), std::string("not valid JSON: ") + e.what());
   }
+  // A file of the right syntax but the wrong shape is bad input too, not an internal error.
+  const auto& j = r.machine;
+  auto bad_shape = [&](const std::string& what) { throw InputError::whole_file(mj.string(), what); };
+  if (!j.is_object()) bad_shape("is not a JSON object");
+  if (!j.contains("machine") || !j["machine"].is_object() || !j["machine"].contains("cpu") ||
+      !j["machine"]["cpu"].is_object())
+    bad_shape("has no machine.cpu object");
+  if (!j.contains("folders") || !j["folders"].is_array()) bad_shape("has no folders array");
+  for (const auto& f : j["folders"])
+    if (!f.is_string()) bad_shape("folders holds a non-string entry");
+  if (!j.contains("data") || !j["data"].is_array()) bad_shape("has no data array");
+  if (!j.contains("git_commit") || !j["git_commit"].is_string()) bad_shape("has no git_commit string");
+  if (j["machine"]["cpu"].contains("model_name") && !j["machine"]["cpu"]["model_name"].is_string())
+    bad_shape("machine.cpu.model_name is not a string");
   const auto& cpu = r.machine["machine"]["cpu"];
   r.cpu = cpu.value("model_name", std::string("unknown CPU"));
   for (const auto& f : r.machine.value("folders", nlohmann::json::array())) {

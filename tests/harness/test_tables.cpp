@@ -221,3 +221,14 @@ TEST_CASE("the next run removes the temporaries a killed run left", "[tables][ki
   CHECK(std::filesystem::exists(dir / "keep.csv"));
   CHECK(!std::filesystem::exists(dir / "table2.csv.tmp.4194311.0"));
 }
+
+TEST_CASE("compare refuses a machine.json of the wrong shape as bad input", "[tables][compare]") {
+  auto dir = bap::test::scratch_dir("compare-shape");
+  std::filesystem::create_directories(dir / "a");
+  std::filesystem::create_directories(dir / "b");
+  write_file_atomic(dir / "a" / "machine.json", std::string_view("{\"machine\": 3}"));
+  write_file_atomic(dir / "b" / "machine.json", std::string_view("[1, 2]"));
+  CHECK_THROWS_AS(report::compare_runs({dir / "a", dir / "b"}), InputError);
+  CHECK(run(bapbench() + " compare " + (dir / "a").string() + " " + (dir / "b").string() + " -o " +
+            (dir / "c.csv").string()) == 3);
+}
