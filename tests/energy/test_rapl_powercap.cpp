@@ -122,7 +122,15 @@ TEST_CASE("powercap: absent or empty trees say why", "[rapl][powercap]") {
 }
 
 TEST_CASE("powercap: an unreadable energy_uj explains the PLATYPUS change", "[rapl][powercap]") {
-  auto root = test::energy_fixture_copy("powercap-intel", "energy-powercap-denied");
+  auto copy = test::energy_fixture_copy("powercap-intel", "energy-powercap-denied");
+  // The unprivileged child must be able to walk to the fixture even when the checkout sits under a
+  // private folder (e.g. mktemp -d), so the tree is moved to a world-traversable folder in /tmp.
+  char tmpl[] = "/tmp/bapbench-rapl-XXXXXX";
+  REQUIRE(::mkdtemp(tmpl) != nullptr);
+  std::filesystem::path root = std::filesystem::path(tmpl) / "root";
+  std::filesystem::permissions(tmpl, std::filesystem::perms::owner_all | std::filesystem::perms::group_exec |
+                                         std::filesystem::perms::others_exec);
+  std::filesystem::copy(copy, root, std::filesystem::copy_options::recursive);
   for (const char* z : {"intel-rapl:0", "intel-rapl:0:0", "intel-rapl:0:1", "intel-rapl:1"})
     std::filesystem::permissions(powercap_zone(root, z) / "energy_uj", std::filesystem::perms::owner_read);
   // Root reads anything, so the check runs as an unprivileged user in a child when we are root.
@@ -152,6 +160,7 @@ TEST_CASE("powercap: an unreadable energy_uj explains the PLATYPUS change", "[ra
   ::waitpid(child, &status, 0);
   REQUIRE(WIFEXITED(status));
   REQUIRE(WEXITSTATUS(status) == 0);
+  std::filesystem::remove_all(tmpl);
   CHECK_THAT(msg, Catch::Contains("EACCES") && Catch::Contains("PLATYPUS") && Catch::Contains("CVE-2020-8694") &&
                       Catch::Contains("chmod a+r") && Catch::Contains("energy_uj"));
 }
