@@ -59,12 +59,21 @@ class Codec {
   virtual std::vector<std::string> encode_report(const Motion& m) const { (void)m; return {}; }
 };
 
+// One option a codec takes, for `bapbench codecs` and --help ("step", "INT", "16", "quantiser step in units").
+struct OptionDoc {
+  std::string name, type, default_value, help;
+};
+
 struct CodecEntry {
   std::string name;
   std::string summary;
   std::string extension;  // ".bai", ".m4b"
   std::uint32_t magic;    // the first four bytes of its streams, for `decode` to pick the codec
   std::function<std::unique_ptr<Codec>(const CodecOptions&)> create;  // throws UsageError
+  std::vector<OptionDoc> options = {};  // every option `create` accepts
+  // The knob settings `bapbench frontier` sweeps; `reduced` is the coarser grid the main job runs.
+  // Empty: the codec is not swept.
+  std::function<std::vector<CodecOptions>(bool reduced)> frontier_grid = {};
 };
 
 const std::vector<CodecEntry>& codec_registry();
