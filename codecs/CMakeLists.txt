@@ -23,7 +23,10 @@ target_link_libraries(bap_bapindex PUBLIC bap_motion PRIVATE OpenMP::OpenMP_CXX 
 bap_library(bap_mpeg4 mpeg4)
 target_link_libraries(bap_mpeg4 PUBLIC bap_motion bap_entropy PRIVATE PkgConfig::XXHASH)
 
+bap_library(bap_bounded bounded)
+target_link_libraries(bap_bounded PUBLIC bap_motion PRIVATE PkgConfig::XXHASH)
+
 # The registry ties the codecs together by name.
 add_library(bap_codecs STATIC ${CMAKE_CURRENT_SOURCE_DIR}/registry.cpp)
 target_include_directories(bap_codecs PUBLIC ${BAPBENCH_ROOT})
-target_link_libraries(bap_codecs PUBLIC bap_bapindex bap_mpeg4)
+target_link_libraries(bap_codecs PUBLIC bap_bapindex bap_mpeg4 bap_bounded)

@@ -11,10 +11,11 @@ namespace bap {
 CodecEntry bapindex_codec_entry();
 CodecEntry mpeg4_codec_entry();
 CodecEntry mpeg4_fast_codec_entry();
+CodecEntry bounded_rans_codec_entry();
 
 const std::vector<CodecEntry>& codec_registry() {
   static const std::vector<CodecEntry> entries = {bapindex_codec_entry(), mpeg4_codec_entry(),
-                                                  mpeg4_fast_codec_entry()};
+                                                  mpeg4_fast_codec_entry(), bounded_rans_codec_entry()};
   return entries;
 }
 

@@ -96,6 +96,10 @@ const Registration encode_reg(
       value("iframe", "mpeg4: an I-frame every K frames (default: only the first)");
       value("bqp", "mpeg4: step = BQP × bap_pred_scale[I]: B, B:I or B:I0,I1,... (one index per column)");
       value("translation-unit", "mpeg4: integer unit of root translations (default 1e-5)");
+      // bounded-rans (--nd is shared with bapindex)
+      value("max-error", "bounded-rans: guaranteed max joint error in cm (default 0.5)");
+      value("predictor", "bounded-rans: auto | 1 | 2 (default auto)");
+      value("verify", "bounded-rans: 1 = FK-verified step scale (default), 0 = analytic bound only");
       sub.callback([a] { run_encode(*a); });
     },
     30);

@@ -1,0 +1,254 @@
+// The encoder: lever-arm steps, the verified global scale, per-column models, the rANS streams.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "codecs/bounded/bounded.h"
+#include "codecs/bounded/impl/allocation.h"
+#include "codecs/bounded/impl/container.h"
+#include "codecs/bounded/impl/models.h"
+#include "codecs/bounded/impl/rans.h"
+#include "codecs/bounded/impl/steps.h"
+#include "codecs/common/error.h"
+#include "codecs/motion/metrics.h"
+
+namespace bap::bounded {
+namespace {
+
+using impl::ColumnModel;
+
+void check_motion(const Motion& m) {
+  if (static_cast<std::size_t>(m.dofs()) != m.columns.size() || static_cast<std::size_t>(m.dofs()) != m.skeleton.dof_count())
+    throw UsageError(fmt::format("bounded-rans: motion {} has {} columns, {} described, skeleton {} dofs", m.source,
+                                 m.dofs(), m.columns.size(), m.skeleton.dof_count()));
+  if (m.frames() == 0 || m.dofs() == 0) throw InputError::whole_file(m.source, "motion is empty: nothing to encode");
+  if (static_cast<std::uint64_t>(m.frames()) > impl::kMaxFrames || static_cast<std::uint64_t>(m.dofs()) > impl::kMaxDofs ||
+      static_cast<std::uint64_t>(m.frames()) * static_cast<std::uint64_t>(m.dofs()) > impl::kMaxValues)
+    throw UsageError(fmt::format("bounded-rans: {} frames × {} dofs is more than the container holds", m.frames(), m.dofs()));
+  for (Eigen::Index t = 0; t < m.frames(); ++t)
+    for (Eigen::Index c = 0; c < m.dofs(); ++c)
+      if (!std::isfinite(m.X(t, c)))
+        throw InputError::whole_file(m.source, fmt::format("frame {} column {}: value is not a finite number",
+                                                           t + m.first_frame, c));
+}
+
+void check_params(const Params& p) {
+  if (!std::isfinite(p.max_error_cm) || p.max_error_cm < 1e-4 || p.max_error_cm > 1000)
+    throw UsageError(fmt::format("bounded-rans: max-error {} cm must be in [0.0001, 1000]", p.max_error_cm));
+  if (p.nd < 2 || p.nd > static_cast<int>(impl::kMaxFrames))
+    throw UsageError(fmt::format("bounded-rans: nd {} must be ≥ 2", p.nd));
+}
+
+struct Search {
+  impl::Steps steps;
+  MotionMatrix recon;
+  double max_units = 0;
+};
+
+// The allocation, scaled until the measured max error just meets the target.
+Search choose_steps(const Motion& m, const Params& p, EncodeReport& rep) {
+  ForwardKinematics fk(m.skeleton);
+  const JointPositions P = fk.positions(m.X);
+  const impl::Allocation a = impl::lever_arm_allocation(m, P);
+  const double mpu = m.skeleton.metres_per_unit;
+  const double target = p.max_error_cm / 100 / mpu * (1 - 1e-9);  // length units
+  // g0: the analytic bound alone meets the target (steps_for only rounds steps down).
+  std::vector<double> unit(a.shape);
+  const double g0 = target / impl::bound_of(a, unit);
+  rep.bound_scale = g0;
+  JointPositions Q;
+  auto evaluate = [&](double g) {
+    Search s;
+    s.steps = impl::steps_for(a, g, m.X);
+    impl::quantize(m.X, s.steps.step, s.recon);
+    fk.positions(s.recon, Q);
+    s.max_units = distortion(P, Q, mpu).max_error;
+    ++rep.search_steps;
+    return s;
+  };
+  Search best = evaluate(g0);
+  double lo = g0;
+  for (int i = 0; i < 40 && best.max_units > target; ++i) best = evaluate(lo /= 2);  // float rounding only
+  if (best.max_units > target)
+    throw UsageError(fmt::format("bounded-rans: max-error {} cm cannot be met on {}", p.max_error_cm, m.source));
+  if (p.verify) {
+    double hi = lo * 2;
+    for (int i = 0; i < 12; ++i) {
+      Search s = evaluate(hi);
+      if (s.max_units > target) break;
+      best = std::move(s);
+      lo = hi;
+      hi *= 2;
+    }
+    for (int i = 0; i < 10; ++i) {
+      const double mid = std::sqrt(lo * hi);
+      Search s = evaluate(mid);
+      if (s.max_units <= target) {
+        best = std::move(s);
+        lo = mid;
+      } else {
+        hi = mid;
+      }
+    }
+  }
+  rep.final_scale = lo;
+  rep.bound_cm = impl::bound_of(a, best.steps.step) * mpu * 100;
+  rep.measured_max_cm = best.max_units * mpu * 100;
+  return best;
+}
+
+// Cost in bits of coding these zigzagged residuals with model `mi` and b low bits.
+struct Choice {
+  double bits = std::numeric_limits<double>::infinity();
+  int model = 0, low_bits = 0;
+};
+
+Choice best_model(const std::vector<std::uint32_t>& z) {
+  const auto& models = impl::models();
+  Choice best;
+  std::vector<std::uint32_t> hist;
+  for (int b = 0; b <= impl::kMaxLowBits; ++b) {
+    hist.assign(impl::kMaxAlphabet + 1, 0);
+    double escape_bits = 0;  // varint bits of values beyond every alphabet
+    std::uint32_t top = 0;
+    for (std::uint32_t v : z) {
+      const std::uint32_t h = v >> b;
+      if (h < static_cast<std::uint32_t>(impl::kMaxAlphabet)) {
+        ++hist[h];
+        top = std::max(top, h);
+      } else {
+        ++hist[impl::kMaxAlphabet];
+        escape_bits += 8.0 * impl::varint_bytes(h);
+      }
+    }
+    for (int mi = 0; mi < impl::kModels; ++mi) {
+      const impl::Model& md = models[static_cast<std::size_t>(mi)];
+      const auto A = static_cast<std::uint32_t>(md.alphabet);
+      double bits = static_cast<double>(z.size()) * b;
+      const double esc = md.cost[A];
+      for (std::uint32_t h = 0; h <= top; ++h) {
+        if (!hist[h]) continue;
+        bits += hist[h] * (h < A ? md.cost[h] : esc + 8.0 * impl::varint_bytes(h));
+      }
+      bits += hist[impl::kMaxAlphabet] * esc + escape_bits;
+      if (bits < best.bits) best = {bits, mi, b};
+    }
+  }
+  return best;
+}
+
+void put_varint(std::vector<std::byte>& out, std::uint32_t v) {
+  while (v >= 0x80) {
+    out.push_back(static_cast<std::byte>((v & 0x7f) | 0x80));
+    v >>= 7;
+  }
+  out.push_back(static_cast<std::byte>(v));
+}
+
+}  // namespace
+
+MotionMatrix reconstruct(const Motion& m, const Params& p) {
+  check_params(p);
+  check_motion(m);
+  EncodeReport rep;
+  return choose_steps(m, p, rep).recon;
+}
+
+Encoded encode(const Motion& m, const Params& p, EncodeReport* report) {
+  check_params(p);
+  check_motion(m);
+  EncodeReport rep;
+  const Search s = choose_steps(m, p, rep);
+  const auto n = static_cast<std::uint32_t>(m.frames()), cols = static_cast<std::uint32_t>(m.dofs());
+  std::vector<std::int32_t> k;
+  MotionMatrix recon;
+  impl::quantize(m.X, s.steps.step, recon, &k);
+
+  impl::Header h;
+  h.frames = n;
+  h.dofs = cols;
+  h.fps = m.fps;
+  h.skeleton_hash = m.skeleton.layout_hash();
+  h.max_error_cm = static_cast<float>(p.max_error_cm);
+  h.step_base = s.steps.base;
+  h.nd = static_cast<std::uint32_t>(std::min<std::int64_t>(p.nd, n));
+  h.segments = impl::segment_count(n, h.nd);
+  h.step_code = s.steps.code;
+
+  const auto& models = impl::models();
+  std::vector<std::byte> payload;
+  std::size_t model_bytes = 0;
+  std::vector<std::uint32_t> z1, z2;
+  std::vector<ColumnModel> cm(cols);
+  std::vector<std::uint32_t> z_all;  // residuals of the segment, decode order
+  for (std::uint32_t sg = 0; sg < h.segments; ++sg) {
+    const std::uint32_t f = h.first_frame(sg), e = h.end_frame(sg);
+    const std::uint32_t rows = e - f;
+    auto K = [&](std::uint32_t t, std::uint32_t c) { return std::int64_t{k[std::size_t{t} * cols + c]}; };
+    // Each column's predictor and model for this segment. Row f+1 predicts from row f in both.
+    for (std::uint32_t c = 0; c < cols; ++c) {
+      z1.clear();
+      z2.clear();
+      for (std::uint32_t t = f + 1; t < e; ++t) {
+        const std::int64_t k1 = K(t - 1, c), k2 = t >= f + 2 ? K(t - 2, c) : k1;
+        z1.push_back(impl::zigzag(K(t, c) - k1));
+        z2.push_back(impl::zigzag(K(t, c) - (2 * k1 - k2)));
+      }
+      const Choice c1 = best_model(z1), c2 = best_model(z2);
+      const bool use2 = p.predictor == Predictor::order2 || (p.predictor == Predictor::automatic && c2.bits < c1.bits);
+      const Choice& ch = use2 ? c2 : c1;
+      cm[c] = {static_cast<std::uint8_t>(ch.model), static_cast<std::uint8_t>(ch.low_bits), use2};
+      rep.order2_columns += use2;
+      ++rep.columns;
+    }
+    const std::size_t seg_start = payload.size();
+    for (std::uint32_t c = 0; c < cols; ++c) {
+      const std::uint16_t v = cm[c].pack();
+      payload.push_back(static_cast<std::byte>(v & 0xff));
+      payload.push_back(static_cast<std::byte>(v >> 8));
+    }
+    model_bytes += 2 * cols;
+    // Raw stream: the first row, then every escaped high part in decode order.
+    const std::size_t raw_start = payload.size();
+    for (std::uint32_t c = 0; c < cols; ++c) put_varint(payload, impl::zigzag(K(f, c)));
+    z_all.clear();
+    for (std::uint32_t t = f + 1; t < e; ++t)
+      for (std::uint32_t c = 0; c < cols; ++c) {
+        const std::int64_t k1 = K(t - 1, c), k2 = t >= f + 2 ? K(t - 2, c) : k1;
+        const std::int64_t pred = cm[c].order2 ? 2 * k1 - k2 : k1;
+        const std::uint32_t z = impl::zigzag(K(t, c) - pred);
+        z_all.push_back(z);
+        const std::uint32_t hi = z >> cm[c].low_bits;
+        if (hi >= static_cast<std::uint32_t>(models[cm[c].model].alphabet)) {
+          put_varint(payload, hi);
+          ++rep.escapes;
+        }
+      }
+    h.raw_bytes.push_back(static_cast<std::uint32_t>(payload.size() - raw_start));
+    const std::size_t rans_start = payload.size();
+    if (rows > 1) {
+      impl::RansEncoder enc;
+      for (std::size_t i = z_all.size(); i-- > 0;) {
+        const std::uint32_t c = static_cast<std::uint32_t>(i % cols);
+        const int lane = static_cast<int>(i % impl::kLanes);
+        const impl::Model& md = models[cm[c].model];
+        const int b = cm[c].low_bits, shift = impl::kProbBits - b;
+        const std::uint32_t z = z_all[i];
+        if (b > 0) enc.put(lane, (z & ((1u << b) - 1)) << shift, 1u << shift, impl::kProbBits);  // b = 0: identity
+        const std::uint32_t hi = std::min<std::uint32_t>(z >> b, static_cast<std::uint32_t>(md.alphabet));
+        enc.put(lane, md.start[hi], md.freq[hi], impl::kProbBits);
+      }
+      enc.finish(payload);
+    }
+    h.rans_bytes.push_back(static_cast<std::uint32_t>(payload.size() - rans_start));
+    (void)seg_start;
+  }
+  if (payload.size() > 0xFFFFFFF0u) throw UsageError("bounded-rans: payload above 4 GiB");
+  h.payload_bytes = static_cast<std::uint32_t>(payload.size());
+  if (report) *report = rep;
+  return impl::write_container(h, payload, model_bytes);
+}
+
+}  // namespace bap::bounded

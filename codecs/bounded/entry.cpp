@@ -1,0 +1,120 @@
+// Registers "bounded-rans": a guaranteed max joint error, decoded by a table walk.
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+
+#include "codecs/bounded/bounded.h"
+#include "codecs/codec.h"
+#include "codecs/common/error.h"
+
+namespace bap {
+namespace {
+
+double parse_double(const std::string& key, const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !std::isfinite(v))
+    throw UsageError(fmt::format("bounded-rans: option {}: '{}' is not a number", key, text));
+  return v;
+}
+
+int parse_int(const std::string& key, const std::string& text) {
+  int v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc{} || end != text.data() + text.size() || text.empty())
+    throw UsageError(fmt::format("bounded-rans: option {}: '{}' is not an integer", key, text));
+  return v;
+}
+
+bounded::Params parse_options(const CodecOptions& opt) {
+  bounded::Params p;
+  for (const auto& [key, value] : opt) {
+    if (key == "max-error") {
+      p.max_error_cm = parse_double(key, value);
+    } else if (key == "nd") {
+      p.nd = parse_int(key, value);
+    } else if (key == "predictor") {
+      if (value == "auto") p.predictor = bounded::Predictor::automatic;
+      else if (value == "1") p.predictor = bounded::Predictor::order1;
+      else if (value == "2") p.predictor = bounded::Predictor::order2;
+      else throw UsageError(fmt::format("bounded-rans: predictor '{}' is not auto, 1 or 2", value));
+    } else if (key == "verify") {
+      const int v = parse_int(key, value);
+      if (v != 0 && v != 1) throw UsageError("bounded-rans: verify is 0 or 1");
+      p.verify = v == 1;
+    } else {
+      throw UsageError(fmt::format("bounded-rans: unknown option '{}' (known: max-error, nd, predictor, verify)", key));
+    }
+  }
+  if (!(p.max_error_cm >= 1e-4 && p.max_error_cm <= 1000))
+    throw UsageError(fmt::format("bounded-rans: max-error {} cm must be in [0.0001, 1000]", p.max_error_cm));
+  if (p.nd < 2) throw UsageError(fmt::format("bounded-rans: nd {} must be ≥ 2", p.nd));
+  return p;
+}
+
+class BoundedCodec final : public Codec {
+ public:
+  explicit BoundedCodec(bounded::Params p) : p_(p) {}
+  std::string name() const override { return "bounded-rans"; }
+  std::string describe() const override {
+    const char* pred = p_.predictor == bounded::Predictor::automatic ? "auto"
+                       : p_.predictor == bounded::Predictor::order1  ? "1"
+                                                                     : "2";
+    return fmt::format("max-error={:g}cm nd={} predictor={} verify={} coder=rans11x8", p_.max_error_cm, p_.nd, pred,
+                       p_.verify ? 1 : 0);
+  }
+  Encoded encode(const Motion& m) const override { return bounded::encode(m, p_); }
+  std::vector<std::string> encode_report(const Motion& m) const override {
+    bounded::EncodeReport r;
+    const Encoded e = bounded::encode(m, p_, &r);
+    return {fmt::format("bound  target {:g} cm; measured max {:.4f} cm; analytic bound at the written steps {:.4f} cm",
+                        p_.max_error_cm, r.measured_max_cm, r.bound_cm),
+            fmt::format("scale  verified step scale {:.4g} = {:.2f}× the bound-only scale ({} FK evaluations)",
+                        r.final_scale, r.final_scale / r.bound_scale, r.search_steps),
+            fmt::format("model  {} of {} column-segments predict at order 2; {} escapes; {} bytes of models",
+                        r.order2_columns, r.columns, r.escapes, e.size.tables)};
+  }
+  StreamInfo probe(std::span<const std::byte> bytes, const std::string& file) const override {
+    return bounded::probe(bytes, file);
+  }
+  void decode(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file) const override {
+    bounded::decode(bytes, out, file);
+  }
+  std::size_t decode_working_bytes(std::span<const std::byte> bytes) const override {
+    return bounded::decode_working_bytes(bytes, "<stream>");
+  }
+
+ private:
+  bounded::Params p_;
+};
+
+}  // namespace
+
+CodecEntry bounded_rans_codec_entry() {
+  CodecEntry e{"bounded-rans",
+               "guaranteed max joint error (lever-arm steps, FK-verified), order-1/2 prediction, 8-way static rANS",
+               ".bra", bounded::kMagic, [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
+                 return std::make_unique<BoundedCodec>(parse_options(opt));
+               }};
+  e.options = {{"max-error", "CM", "0.5", "guaranteed bound on every joint's distance to the original, in cm"},
+               {"nd", "INT", "512", "frames per segment (each has its own models: random access unit)"},
+               {"predictor", "auto|1|2", "auto", "per column and segment: previous value (1) or linear extrapolation (2)"},
+               {"verify", "0|1", "1", "1: scale steps until the measured FK error meets the bound; 0: analytic bound only"}};
+  e.frontier_grid = [](bool reduced) {
+    // 0.01..5 cm on a log grid (three points a decade; the reduced grid one).
+    const std::vector<const char*> full = {"0.01", "0.02", "0.05", "0.1", "0.2", "0.5", "1", "2", "5"};
+    const std::vector<const char*> few = {"0.01", "0.1", "1", "5"};
+    std::vector<CodecOptions> g;
+    for (const char* v : reduced ? few : full) g.push_back({{"max-error", v}});
+    return g;
+  };
+  return e;
+}
+
+}  // namespace bap
