@@ -32,6 +32,8 @@ struct EncodeReport {
   int search_steps = 0;         // FK evaluations
   std::size_t order2_columns = 0, columns = 0;  // per segment × column predictor choices
   std::size_t escapes = 0;
+  double coded_bits = 0;   // the model choices' cost of the residuals (rANS, low bits, escapes)
+  double order0_bits = 0;  // Σ over column-segments of the empirical order-0 entropy (free tables)
 };
 
 Encoded encode(const Motion& m, const Params& p, EncodeReport* report = nullptr);

@@ -56,7 +56,7 @@ void decode_segment(const Header& h, std::span<const std::byte> bytes, std::uint
     std::uint16_t v;
     std::memcpy(&v, at + 2 * c, 2);
     const std::uint32_t mi = v & 0xff, b = (v >> 8) & 0x7f;
-    if ((v & 0x70e0) != 0 || mi >= static_cast<std::uint32_t>(kModels) || b > static_cast<std::uint32_t>(kMaxLowBits))
+    if ((v & 0x7080) != 0 || mi >= static_cast<std::uint32_t>(kModels) || b > static_cast<std::uint32_t>(kMaxLowBits))
       throw InputError::at_byte(file, h.segment_at[s] + 2 * c, fmt::format("segment {} column {}: bad model 0x{:04x}", s, c, v));
     col[c].table = all[mi].table.data();
     col[c].escape = static_cast<std::uint32_t>(all[mi].alphabet);

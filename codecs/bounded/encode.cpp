@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "codecs/bounded/bounded.h"
 #include "codecs/bounded/impl/allocation.h"
@@ -139,6 +140,14 @@ Choice best_model(const std::vector<std::uint32_t>& z) {
   return best;
 }
 
+double order0(const std::vector<std::uint32_t>& z) {
+  std::map<std::uint32_t, std::size_t> h;
+  for (std::uint32_t v : z) ++h[v];
+  double bits = 0;
+  for (const auto& [v, c] : h) bits -= static_cast<double>(c) * std::log2(static_cast<double>(c) / static_cast<double>(z.size()));
+  return bits;
+}
+
 void put_varint(std::vector<std::byte>& out, std::uint32_t v) {
   while (v >= 0x80) {
     out.push_back(static_cast<std::byte>((v & 0x7f) | 0x80));
@@ -199,6 +208,8 @@ Encoded encode(const Motion& m, const Params& p, EncodeReport* report) {
       const Choice c1 = best_model(z1), c2 = best_model(z2);
       const bool use2 = p.predictor == Predictor::order2 || (p.predictor == Predictor::automatic && c2.bits < c1.bits);
       const Choice& ch = use2 ? c2 : c1;
+      rep.coded_bits += ch.bits;
+      rep.order0_bits += order0(use2 ? z2 : z1);
       cm[c] = {static_cast<std::uint8_t>(ch.model), static_cast<std::uint8_t>(ch.low_bits), use2};
       rep.order2_columns += use2;
       ++rep.columns;

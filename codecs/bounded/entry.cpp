@@ -78,7 +78,9 @@ class BoundedCodec final : public Codec {
             fmt::format("scale  verified step scale {:.4g} = {:.2f}× the bound-only scale ({} FK evaluations)",
                         r.final_scale, r.final_scale / r.bound_scale, r.search_steps),
             fmt::format("model  {} of {} column-segments predict at order 2; {} escapes; {} bytes of models",
-                        r.order2_columns, r.columns, r.escapes, e.size.tables)};
+                        r.order2_columns, r.columns, r.escapes, e.size.tables),
+            fmt::format("coder  {:.0f} bytes of residual code; their order-0 entropy with free tables {:.0f} bytes",
+                        r.coded_bits / 8, r.order0_bits / 8)};
   }
   StreamInfo probe(std::span<const std::byte> bytes, const std::string& file) const override {
     return bounded::probe(bytes, file);

@@ -143,6 +143,8 @@ inline std::uint64_t max_cells_per_byte(const std::string& codec) {
   if (codec == "bapindex") return 16;
   if (codec == "mpeg4") return 4 * 1024;
   if (codec == "mpeg4-fast") return std::uint64_t{1} << 17;
+  // bounded-rans: its likeliest symbol has p ≤ 2046/2048 (FORMAT.md: ≤ 6000 values a byte, 2^17 a segment).
+  if (codec == "bounded-rans") return 8192;
   return 64;
 }
 inline constexpr std::uint64_t kCellAllowance = 1 << 16;
@@ -212,6 +214,7 @@ inline const std::vector<Target>& targets() {
       {"bapindex", [](Bytes in) { fuzz_decoder("bapindex", in); }, [] { return codec_unavailable("bapindex"); }},
       {"mpeg4", [](Bytes in) { fuzz_decoder("mpeg4", in); }, [] { return codec_unavailable("mpeg4"); }},
       {"mpeg4-fast", [](Bytes in) { fuzz_decoder("mpeg4-fast", in); }, [] { return codec_unavailable("mpeg4-fast"); }},
+      {"bounded-rans", [](Bytes in) { fuzz_decoder("bounded-rans", in); }, [] { return codec_unavailable("bounded-rans"); }},
   };
   return t;
 }

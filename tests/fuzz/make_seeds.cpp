@@ -56,6 +56,12 @@ std::vector<CodecOptions> option_sets(const std::string& codec) {
             {{"step", "2000"}, {"iframe", "2"}},
             {{"bqp", "4:2"}},
             {{"translation-unit", "0.01"}}};
+  if (codec == "bounded-rans")
+    return {{},
+            {{"max-error", "0.01"}},
+            {{"max-error", "5"}, {"nd", "2"}},
+            {{"predictor", "1"}, {"nd", "3"}},
+            {{"verify", "0"}}};
   return {{}};
 }
 

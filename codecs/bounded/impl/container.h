@@ -23,7 +23,7 @@ inline constexpr std::size_t kStateBytes = kLanes * 4;
 // (0.0014 bit), so a byte codes ≤ 5,700 of them, plus what the initial states hold.
 inline constexpr std::uint64_t kMaxSymbolsPerRansByte = 6000;
 
-// A column's model in one segment (u16): bits 0..4 model index, 8..11 low bits, 15 order-2 prediction.
+// A column's model in one segment (u16): bits 0..6 model index, 8..11 low bits, 15 order-2 prediction.
 struct ColumnModel {
   std::uint8_t model = 0, low_bits = 0;
   bool order2 = false;

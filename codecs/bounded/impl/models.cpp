@@ -7,15 +7,26 @@ namespace bap::bounded::impl {
 namespace {
 
 Model build(int index) {
-  // Means of z from 0.002 to 20 on a log grid: ρ = mean / (1 + mean) for a geometric law.
-  const double mean = 0.002 * std::pow(1e4, index / double(kModels - 1));
-  const double rho = mean / (1 + mean);
+  // r1 = P(1)/P(0) from 0.002 to 0.95 (geometric means 0.002..20); s from r1 and the shape.
+  constexpr double kAlpha[] = {1.0, 0.5, 0.7, 1.4};
+  const int scale = index % kScales;
+  const double alpha = kAlpha[index / kScales];
+  const double mean = 0.002 * std::pow(1e4, scale / double(kScales - 1));
+  const double r1 = mean / (1 + mean);
+  const double s = std::pow(-std::log(r1), -1 / alpha);
+  auto weight = [&](int z) { return std::exp(-std::pow(z / s, alpha)); };
+  double total = 0;
+  for (int z = 0; z < 1 << 16; ++z) {
+    const double w = weight(z);
+    total += w;
+    if (w < 1e-18 * total) break;
+  }
   Model m;
   // Symbols while their probability is worth a slot; the rest is the escape's mass.
   std::vector<double> p;
   double mass = 1;
   for (int z = 0; z < kMaxAlphabet; ++z) {
-    const double pz = (1 - rho) * std::pow(rho, z);
+    const double pz = weight(z) / total;
     if (z >= 2 && pz * kProbScale < 0.5) break;
     p.push_back(pz);
     mass -= pz;

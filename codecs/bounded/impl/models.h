@@ -1,7 +1,7 @@
 #pragma once
-// The parametric model family the rANS coder uses: P(z) ∝ ρ^z over zigzagged residuals, one ρ per
-// index on a log grid of means, quantised to kProbBits. Built once per process, shared by every stream,
-// so a stream names a model with 5 bits instead of carrying a frequency table.
+// The parametric model family the rANS coder uses: P(z) ∝ exp(−(z/s)^α) over zigzagged residuals
+// (α = 1: geometric; kShapes of them), s on a log grid, quantised to kProbBits. Built once per process, shared by every stream,
+// so a stream names a model with 7 bits instead of carrying a frequency table.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -10,7 +10,9 @@ namespace bap::bounded::impl {
 
 inline constexpr int kProbBits = 11;
 inline constexpr std::uint32_t kProbScale = 1u << kProbBits;
-inline constexpr int kModels = 32;
+inline constexpr int kScales = 32;                // P(1)/P(0) on a log grid
+inline constexpr int kShapes = 1;                 // tail exponents α (more shapes gained ~1%)
+inline constexpr int kModels = kScales * kShapes;
 inline constexpr int kMaxLowBits = 11;  // low bits sent uniformly through the same rANS state
 inline constexpr int kMaxAlphabet = 254;  // symbols before the escape
 
