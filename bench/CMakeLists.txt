@@ -25,7 +25,7 @@ target_compile_definitions(bapbench PRIVATE
 file(GLOB _micro CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/micro/*.cpp)
 if(_micro AND BAPBENCH_MICRO)
   add_executable(bapbench_micro ${_micro})
-  target_link_libraries(bapbench_micro PRIVATE bap_runner benchmark::benchmark OpenMP::OpenMP_CXX)
+  target_link_libraries(bapbench_micro PRIVATE bap_runner benchmark::benchmark OpenMP::OpenMP_CXX htscodecs)
   target_compile_definitions(bapbench_micro PRIVATE BAPBENCH_SOURCE_DIR="${BAPBENCH_ROOT}")
 endif()
 

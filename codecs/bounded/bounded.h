@@ -34,6 +34,8 @@ struct EncodeReport {
   std::size_t escapes = 0;
   double coded_bits = 0;   // the model choices' cost of the residuals (rANS, low bits, escapes)
   double order0_bits = 0;  // Σ over column-segments of the empirical order-0 entropy (free tables)
+  bool keep_residuals = false;           // set before encode: fill `residuals`
+  std::vector<std::uint32_t> residuals;  // every coded zigzag residual, in decode order (benchmarks)
 };
 
 Encoded encode(const Motion& m, const Params& p, EncodeReport* report = nullptr);

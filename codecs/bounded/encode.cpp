@@ -169,6 +169,7 @@ Encoded encode(const Motion& m, const Params& p, EncodeReport* report) {
   check_params(p);
   check_motion(m);
   EncodeReport rep;
+  if (report) rep.keep_residuals = report->keep_residuals;
   const Search s = choose_steps(m, p, rep);
   const auto n = static_cast<std::uint32_t>(m.frames()), cols = static_cast<std::uint32_t>(m.dofs());
   std::vector<std::int32_t> k;
@@ -237,6 +238,7 @@ Encoded encode(const Motion& m, const Params& p, EncodeReport* report) {
           ++rep.escapes;
         }
       }
+    if (rep.keep_residuals) rep.residuals.insert(rep.residuals.end(), z_all.begin(), z_all.end());
     h.raw_bytes.push_back(static_cast<std::uint32_t>(payload.size() - raw_start));
     const std::size_t rans_start = payload.size();
     if (rows > 1) {
