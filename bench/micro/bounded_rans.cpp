@@ -50,10 +50,13 @@ void per_symbol(benchmark::State& state, std::size_t symbols, std::size_t bytes)
   state.counters["symbols"] = static_cast<double>(symbols);
 }
 
-void BM_BoundedRans_Decode(benchmark::State& state, const Case* k) {
+void BM_BoundedRans_Decode(benchmark::State& state, const Case* k, bool scalar) {
   bap::MotionMatrix out(k->motion.frames(), k->motion.dofs());
   for (auto _ : state) {
-    bap::bounded::decode(k->stream, out, k->name);
+    if (scalar)
+      bap::bounded::decode_scalar(k->stream, out, k->name);
+    else
+      bap::bounded::decode(k->stream, out, k->name);
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
@@ -82,7 +85,8 @@ void BM_HtsRans4x16_Decode(benchmark::State& state, const Case* k, int order, in
 
 const bool registered = [] {
   for (const auto& k : cases()) {
-    benchmark::RegisterBenchmark(("BM_BoundedRans_Decode/" + k.name).c_str(), BM_BoundedRans_Decode, &k);
+    benchmark::RegisterBenchmark(("BM_BoundedRans_Decode/dispatch/" + k.name).c_str(), BM_BoundedRans_Decode, &k, false);
+    benchmark::RegisterBenchmark(("BM_BoundedRans_Decode/scalar/" + k.name).c_str(), BM_BoundedRans_Decode, &k, true);
     for (int order : {0, 1}) {
       benchmark::RegisterBenchmark(("BM_HtsRans4x16_Decode/o" + std::to_string(order) + "/scalar/" + k.name).c_str(),
                                    BM_HtsRans4x16_Decode, &k, order, 0);

@@ -243,15 +243,23 @@ Encoded encode(const Motion& m, const Params& p, EncodeReport* report) {
     const std::size_t rans_start = payload.size();
     if (rows > 1) {
       impl::RansEncoder enc;
-      for (std::size_t i = z_all.size(); i-- > 0;) {
-        const std::uint32_t c = static_cast<std::uint32_t>(i % cols);
-        const int lane = static_cast<int>(i % impl::kLanes);
-        const impl::Model& md = models[cm[c].model];
-        const int b = cm[c].low_bits, shift = impl::kProbBits - b;
-        const std::uint32_t z = z_all[i];
-        if (b > 0) enc.put(lane, (z & ((1u << b) - 1)) << shift, 1u << shift, impl::kProbBits);  // b = 0: identity
-        const std::uint32_t hi = std::min<std::uint32_t>(z >> b, static_cast<std::uint32_t>(md.alphabet));
-        enc.put(lane, md.start[hi], md.freq[hi], impl::kProbBits);
+      // Decode order within a group of kLanes values (one a lane): every high part, then every low part.
+      // The encoder walks it backwards.
+      const std::size_t count = z_all.size();
+      for (std::size_t g = (count - 1) / impl::kLanes * impl::kLanes;; g -= impl::kLanes) {
+        const std::size_t n_g = std::min<std::size_t>(impl::kLanes, count - g);
+        for (std::size_t l = n_g; l-- > 0;) {
+          const std::size_t i = g + l;
+          const int b = cm[i % cols].low_bits, shift = impl::kProbBits - b;
+          if (b > 0) enc.put(static_cast<int>(l), (z_all[i] & ((1u << b) - 1)) << shift, 1u << shift, impl::kProbBits);
+        }
+        for (std::size_t l = n_g; l-- > 0;) {
+          const std::size_t i = g + l;
+          const impl::Model& md = models[cm[i % cols].model];
+          const std::uint32_t hi = std::min<std::uint32_t>(z_all[i] >> cm[i % cols].low_bits, static_cast<std::uint32_t>(md.alphabet));
+          enc.put(static_cast<int>(l), md.start[hi], md.freq[hi], impl::kProbBits);
+        }
+        if (g == 0) break;
       }
       enc.finish(payload);
     }

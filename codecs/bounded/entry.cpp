@@ -66,7 +66,7 @@ class BoundedCodec final : public Codec {
     const char* pred = p_.predictor == bounded::Predictor::automatic ? "auto"
                        : p_.predictor == bounded::Predictor::order1  ? "1"
                                                                      : "2";
-    return fmt::format("max-error={:g}cm nd={} predictor={} verify={} coder=rans11x8", p_.max_error_cm, p_.nd, pred,
+    return fmt::format("max-error={:g}cm nd={} predictor={} verify={} coder=rans11x16", p_.max_error_cm, p_.nd, pred,
                        p_.verify ? 1 : 0);
   }
   Encoded encode(const Motion& m) const override { return bounded::encode(m, p_); }
@@ -100,7 +100,7 @@ class BoundedCodec final : public Codec {
 
 CodecEntry bounded_rans_codec_entry() {
   CodecEntry e{"bounded-rans",
-               "guaranteed max joint error (lever-arm steps, FK-verified), order-1/2 prediction, 8-way static rANS",
+               "guaranteed max joint error (lever-arm steps, FK-verified), order-1/2 prediction, 16-way static rANS",
                ".bra", bounded::kMagic, [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
                  return std::make_unique<BoundedCodec>(parse_options(opt));
                }};

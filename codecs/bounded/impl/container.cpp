@@ -107,7 +107,7 @@ Header parse_header(std::span<const std::byte> bytes, const std::string& file) {
     if (sum > h.payload_bytes) r.fail_at(where, fmt::format("segment {} runs past the payload", s));
   }
   if (sum != h.payload_bytes) r.fail_at(r.pos(), "segment sizes do not add up to the payload");
-  if (std::uint64_t{h.frames - h.segments} * h.dofs > kMaxSymbolsPerRansByte * rans_sum + (std::uint64_t{h.segments} << 17))
+  if (std::uint64_t{h.frames - h.segments} * h.dofs > kMaxSymbolsPerRansByte * rans_sum + (std::uint64_t{h.segments} << 18))
     r.fail_at(8, fmt::format("{} frames × {} dofs cannot be coded in {} bytes of rANS stream", h.frames, h.dofs, rans_sum));
   return h;
 }

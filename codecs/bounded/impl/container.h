@@ -16,7 +16,7 @@ inline constexpr std::size_t kFixedHeaderBytes = 48;
 inline constexpr std::uint32_t kMaxFrames = 1u << 26;
 inline constexpr std::uint32_t kMaxDofs = 1024;
 inline constexpr std::uint64_t kMaxValues = std::uint64_t{1} << 27;
-inline constexpr int kLanes = 8;                     // interleaved rANS states
+inline constexpr int kLanes = 16;                    // interleaved rANS states (two AVX2 registers)
 inline constexpr std::uint32_t kRansLow = 1u << 16;  // state interval [2^16, 2^32)
 inline constexpr std::size_t kStateBytes = kLanes * 4;
 // rANS symbols one byte of stream can carry at most: the likeliest symbol has p ≤ 2046/2048

@@ -1,6 +1,6 @@
 #pragma once
-// 8-way interleaved rANS (32-bit states, 16-bit renormalisation, kProbBits-bit probabilities):
-// symbol i of a segment belongs to state i mod 8, all states share one word stream. A coded value
+// 16-way interleaved rANS (32-bit states, 16-bit renormalisation, kProbBits-bit probabilities):
+// symbol i of a segment belongs to state i mod 16, all states share one word stream. A coded value
 // is two steps of its state: the high part z >> b through a model table, then b low bits uniformly.
 #include <cstdint>
 #include <vector>
@@ -23,7 +23,7 @@ class RansEncoder {
     }
     x = ((x / freq) << prob_bits) + (x % freq) + start;
   }
-  // The segment's rANS bytes: 8 final states, then the words in decode order.
+  // The segment's rANS bytes: kLanes final states, then the words in decode order.
   void finish(std::vector<std::byte>& out) const;
 
  private:
