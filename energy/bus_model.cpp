@@ -30,7 +30,12 @@ BusBytes bus_bytes(std::uint64_t compressed_bytes, const DecoderTraffic& t, std:
                    std::uint64_t bytes_per_value) {
   BusBytes b;
   b.mw = compressed_bytes;
-  b.cm = add(add(add(t.stream_bytes_read, t.table_bytes_read), t.other_bytes_read), t.bytes_written);
+  std::uint64_t cm = 0;
+  for (std::uint64_t v : {t.stream_bytes_read, t.index_bytes_read, t.table_bytes_read, t.table_bytes_written,
+                          t.other_bytes_read, t.other_bytes_written, t.bytes_written})
+    cm = add(cm, v);
+  b.cm = cm;
+  b.counted_by = t.counted_by;
   if (bytes_per_value != 0 && decoded_values > ~std::uint64_t{0} / bytes_per_value)
     throw UsageError("bus model: decoded byte count overflows 64 bits");
   b.mg = decoded_values * bytes_per_value;
@@ -45,8 +50,9 @@ BusEnergy bus_energy(const BusBytes& bytes, const BusProfile& p) {
   e.mg_mJ = static_cast<double>(bytes.mg) * p.mg_pJ_per_byte * 1e-9;
   e.total_mJ = e.mw_mJ + e.cm_mJ + e.mg_mJ;
   e.provenance = Provenance::modeled(fmt::format(
-      "bus:sec5.3 profile={} BUS_mw={}B×{}pJ/B BUS_cm={}B×{}pJ/B BUS_mg={}B×{}pJ/B", p.name, bytes.mw,
-      p.mw_pJ_per_byte, bytes.cm, p.cm_pJ_per_byte, bytes.mg, p.mg_pJ_per_byte));
+      "bus:sec5.3 profile={} BUS_mw={}B×{}pJ/B BUS_cm={}B×{}pJ/B BUS_mg={}B×{}pJ/B (BUS_cm bytes {})", p.name,
+      bytes.mw, p.mw_pJ_per_byte, bytes.cm, p.cm_pJ_per_byte, bytes.mg, p.mg_pJ_per_byte,
+      bytes.counted_by.empty() ? std::string("as given by the caller") : "counted by " + bytes.counted_by));
   return e;
 }
 

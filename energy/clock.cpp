@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <time.h>
+
 #include <thread>
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -12,6 +14,12 @@
 #endif
 
 namespace bap {
+
+std::uint64_t thread_cpu_now_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000u + static_cast<std::uint64_t>(ts.tv_nsec);
+}
 
 bool tsc_supported() { return BAP_HAVE_TSC != 0; }
 

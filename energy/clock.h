@@ -16,6 +16,10 @@ inline std::uint64_t steady_now_ns() {
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count());
 }
 
+// CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID), ns: the fallback CPU-time meter where
+// perf's task-clock cannot be opened. Time the thread spends descheduled does not count.
+std::uint64_t thread_cpu_now_ns();
+
 // True on x86-64 builds, where rdtsc/rdtscp exist.
 bool tsc_supported();
 // rdtsc, preceded by lfence so earlier instructions retire first (start of an interval).

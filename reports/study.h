@@ -26,18 +26,53 @@ struct StreamFigures {
   std::vector<WnicFigure> wnic;
 };
 
+// Per-repetition samples of one meter, normalised per frame (decode) or per call (encode, search).
+// `measure`, `unit` and `meter` are samples.csv's columns of the same names.
+struct SampleSeries {
+  std::string measure, unit, meter;
+  std::vector<double> values;
+};
+
+// What the counting decoder says one decode reads and writes (the bus model's input).
+struct DecodeTrafficFigures {
+  bool counted = false;
+  std::string source;  // Provenance label of the count
+  double read_bytes_per_frame = 0, written_bytes_per_frame = 0;
+  double table_bytes_read_per_frame = 0, index_bytes_read_per_frame = 0;
+  std::optional<double> search_steps_per_value;  // entropy-coded symbols: model entries compared per value
+  double symbols_per_value = 0;
+  std::optional<double> mean_alphabet;  // mean alphabet size (escape included) of the models those symbols used
+};
+
 struct DecodeCost {
-  Measurement cycles_per_frame, instructions_per_frame, energy_per_frame_J, ns_per_frame;
+  std::string codec;  // the stream label of table2.csv and samples.csv: mpeg4, mpeg4-fast, bai8, ...
+  // The headline: the best meter present (perf cycles, else CPU time in ns), named by cost_meter.
+  Measurement cost_per_frame;
+  std::string cost_unit, cost_meter, cost_measure;  // cost_measure: its samples' measure name
+  Measurement cycles_per_frame, instructions_per_frame;  // perf only; unavailable otherwise
+  double cycles_running_min = 0;                          // min running fraction over the repetitions
+  Measurement cpu_ns_per_frame, ns_per_frame, tsc_per_frame;  // CPU time, wall time, TSC ticks (an extra)
+  Measurement energy_per_frame_J;
+  std::vector<std::string> warnings;  // RAPL interval warnings, also in energy_per_frame_J's provenance
+  std::vector<SampleSeries> samples;  // every meter's per-repetition samples
   std::vector<Measurement> bus;  // modeled bus energies (mJ per decode of the clip): mw, cm, mg, total
-  std::size_t reps = 0;
-  double ns_per_call_median = 0, ns_per_call_min = 0, ns_per_call_max = 0;  // steady_clock, per decode
-  std::size_t values_per_call = 0;
+  DecodeTrafficFigures traffic;
+  std::size_t reps = 0, calls_per_rep = 1, warmup_reps = 0;
+  bool warmed = false;
+  std::string stop;  // "ci", "time cap", "rep cap"
+  std::size_t values_per_call = 0, frames_per_call = 0;
+  const SampleSeries* series(const std::string& measure) const {
+    for (const auto& s : samples)
+      if (s.measure == measure) return &s;
+    return nullptr;
+  }
 };
 
 struct Timing {
   double median_ms = 0, min_ms = 0;
   std::size_t reps = 0;
   std::string meter = "steady_clock";
+  std::vector<double> wall_ms, cpu_ms;  // per call; cpu_ms empty where the work is multi-threaded
 };
 
 struct QcpChoice {
@@ -80,7 +115,14 @@ struct ClipStudy {
   std::size_t budget_bytes = 0;   // ⌊f·4mn⌋
   QcpChoice bai8, bai_packed, bai_closed;  // Table 2: b = 8; packed b ∈ {4..8}; b = 8 closed-loop
   StreamFigures bai8_stream, bai_packed_stream, bai_closed_stream;
-  DecodeCost mpeg4_decode, bai8_decode, bai_packed_decode, bai_closed_decode;
+  StreamFigures mpeg4_fast;  // the same residuals, range-coded (Table 2's modern decoder column)
+  DecodeCost mpeg4_decode, mpeg4_fast_decode, bai8_decode, bai_packed_decode, bai_closed_decode;
+  // The interleaved decode measurement of this clip.
+  int decode_cpu = -1;           // the CPU the timed thread was pinned to; -1 when not
+  std::string decode_pinning;    // "pinned to CPU 1" or why not
+  double load_before = -1, load_after = -1;  // 1-minute load average around it; -1 unreadable
+  int online_cpus = 0;
+  double decode_seconds = 0;
 
   Timing bai_encode, qcp_search, mpeg4_encode;  // Table 3
 

@@ -3,25 +3,12 @@
 #include <fmt/format.h>
 
 #include "reports/csv.h"
+#include "reports/stats.h"
 
 namespace bap::report {
 namespace {
 
 std::string num(double v, int p = 3) { return format_number(v, p); }
-
-std::string value_or_why(const Measurement& m, double scale, int p) {
-  if (!m.value) return "n/a";
-  return num(*m.value * scale, p);
-}
-
-std::string source_short(const Measurement& m) {
-  switch (m.provenance.kind) {
-    case Provenance::Kind::measured: return "measured: " + m.provenance.detail.substr(0, m.provenance.detail.find(" ("));
-    case Provenance::Kind::modeled: return "modeled: " + m.provenance.detail.substr(0, m.provenance.detail.find(' '));
-    case Provenance::Kind::unavailable: break;
-  }
-  return "unavailable";
-}
 
 void table1(std::string& o, const std::vector<ClipStudy>& clips) {
   o += "| motion | frames | raw B | MPEG-4 B | BAI FDF=0 B | BAI FDF=6 B | MPEG-4 DEF cm | BAI0 DEF cm | BAI6 DEF cm |"
@@ -38,24 +25,84 @@ void table1(std::string& o, const std::vector<ClipStudy>& clips) {
   }
 }
 
-void table2(std::string& o, const std::vector<ClipStudy>& clips) {
-  o += "| motion | f | b=8 feasible | b=8 FDF/nd | b=8 B | b=8 DEF cm | packed b/FDF/nd | packed B | packed DEF cm |"
-       " MPEG-4 DEF cm | decode cycles/frame M4 | BAI b=8 | BAI packed | source |\n";
-  o += "|---|---:|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---|\n";
-  for (const auto& c : clips) {
-    o += fmt::format("| {} | {} | {} | {}/{} | {} | {} | {}{}/{}/{} | {} | {} | {} | {} | {} | {} | {} |\n", c.motion,
-                     num(c.f, 4), c.bai8.feasible ? "yes" : "no (nearest shown)", c.bai8.fdf, c.bai8.nd, c.bai8.bytes,
-                     num(c.bai8.def_cm), c.bai_packed.feasible ? "" : "nearest ", c.bai_packed.bits, c.bai_packed.fdf,
-                     c.bai_packed.nd, c.bai_packed.bytes, num(c.bai_packed.def_cm), num(c.mpeg4.def_cm),
-                     value_or_why(c.mpeg4_decode.cycles_per_frame, 1, 0), value_or_why(c.bai8_decode.cycles_per_frame, 1, 0),
-                     value_or_why(c.bai_packed_decode.cycles_per_frame, 1, 0),
-                     source_short(c.mpeg4_decode.cycles_per_frame));
+// "12345 ±0.4%": the median and its 95 % half-width relative to it.
+std::string cost_cell(const DecodeCost& d) {
+  if (!d.cost_per_frame.value) return "n/a";
+  std::string out = num(*d.cost_per_frame.value, 0);
+  if (const SampleSeries* s = d.series(d.cost_measure)) {
+    const auto rel = stats::summarize(s->values).median_ci95_relative();
+    out += rel ? fmt::format(" ±{}%", num(*rel * 100, 1)) : " (n<6)";
   }
-  o += "\nClosed-loop BAP-Indexing (b = 8, same budget):\n\n| motion | feasible | FDF/nd | bytes | DEF cm | open-loop DEF cm | decode cycles/frame |\n|---|---|---|---:|---:|---:|---:|\n";
+  return out;
+}
+
+std::string cost_meter_of(const std::vector<ClipStudy>& clips) {
+  for (const auto& c : clips)
+    if (c.mpeg4_decode.cost_per_frame.value) return c.mpeg4_decode.cost_meter + ", " + c.mpeg4_decode.cost_unit;
+  return "unavailable";
+}
+
+void table2(std::string& o, const std::vector<ClipStudy>& clips) {
+  const std::string meter = cost_meter_of(clips);
+  o += fmt::format("Decode cost per frame: median of interleaved repetitions ± the 95 % half-width of the median, "
+                   "by {} (the best meter present; perf cycles where the machine has them).\n\n",
+                   meter);
+  o += "| motion | f | b=8 feasible | b=8 FDF/nd | b=8 B | b=8 DEF cm | packed b/FDF/nd | packed B | packed DEF cm |"
+       " MPEG-4 DEF cm | decode M4 (FBA) | M4-fast (range) | BAI b=8 | BAI packed | M4 ÷ BAI | M4-fast ÷ BAI |\n";
+  o += "|---|---:|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  // How many times BAP-Indexing's cost the MPEG-4 decoder costs (same meter only).
+  auto ratio = [](const DecodeCost& bai, const DecodeCost& m4) {
+    if (!bai.cost_per_frame.value || !m4.cost_per_frame.value || bai.cost_meter != m4.cost_meter ||
+        *bai.cost_per_frame.value == 0)
+      return std::string("n/a");
+    return num(*m4.cost_per_frame.value / *bai.cost_per_frame.value, 1) + "×";
+  };
+  for (const auto& c : clips) {
+    o += fmt::format("| {} | {} | {} | {}/{} | {} | {} | {}{}/{}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                     c.motion, num(c.f, 4), c.bai8.feasible ? "yes" : "no (nearest shown)", c.bai8.fdf, c.bai8.nd,
+                     c.bai8.bytes, num(c.bai8.def_cm), c.bai_packed.feasible ? "" : "nearest ", c.bai_packed.bits,
+                     c.bai_packed.fdf, c.bai_packed.nd, c.bai_packed.bytes, num(c.bai_packed.def_cm), num(c.mpeg4.def_cm),
+                     cost_cell(c.mpeg4_decode), cost_cell(c.mpeg4_fast_decode), cost_cell(c.bai8_decode),
+                     cost_cell(c.bai_packed_decode), ratio(c.bai8_decode, c.mpeg4_decode),
+                     ratio(c.bai8_decode, c.mpeg4_fast_decode));
+  }
+  o += "\nClosed-loop BAP-Indexing (b = 8, same budget):\n\n| motion | feasible | FDF/nd | bytes | DEF cm | open-loop DEF cm | decode cost/frame |\n|---|---|---|---:|---:|---:|---:|\n";
   for (const auto& c : clips)
     o += fmt::format("| {} | {} | {}/{} | {} | {} | {} | {} |\n", c.motion, c.bai_closed.feasible ? "yes" : "no",
                      c.bai_closed.fdf, c.bai_closed.nd, c.bai_closed.bytes, num(c.bai_closed.def_cm), num(c.bai8.def_cm),
-                     value_or_why(c.bai_closed_decode.cycles_per_frame, 1, 0));
+                     cost_cell(c.bai_closed_decode));
+
+  // Where MPEG-4's decode cost comes from: the linear search over each column's alphabet.
+  o += "\nWhere MPEG-4's decode cost comes from. The FBA decoder finds each symbol by a linear search down its "
+       "column's cumulative-frequency table, and updates every entry above it, so its work per value grows with the "
+       "alphabet width the symbols reach; `mpeg4-fast` codes the same residuals with a range coder and an O(log K) "
+       "Fenwick-tree search. A column's symbol is its residual minus the column's smallest residual, so a residual "
+       "near 0 sits about |min| entries down a table of K entries: the steps per value follow the alphabet width, not "
+       "the entropy. Counts from the counting decoders (per value: model entries compared by the search; per frame: "
+       "bytes read and written):\n\n";
+  o += "| motion | M4 mean alphabet K | M4 steps/value | M4-fast steps/value | M4 B read+written/frame | M4-fast B/frame | "
+       "BAI b=8 B/frame | M4 cost | M4-fast cost |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  auto steps = [](const DecodeCost& d) {
+    return d.traffic.search_steps_per_value ? num(*d.traffic.search_steps_per_value, 2) : std::string("n/a");
+  };
+  auto bytes = [](const DecodeCost& d) {
+    return d.traffic.counted ? num(d.traffic.read_bytes_per_frame + d.traffic.written_bytes_per_frame, 0)
+                             : std::string("n/a");
+  };
+  for (const auto& c : clips)
+    o += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", c.motion,
+                     c.mpeg4_decode.traffic.mean_alphabet ? num(*c.mpeg4_decode.traffic.mean_alphabet, 0) : "n/a",
+                     steps(c.mpeg4_decode),
+                     steps(c.mpeg4_fast_decode), bytes(c.mpeg4_decode), bytes(c.mpeg4_fast_decode), bytes(c.bai8_decode),
+                     cost_cell(c.mpeg4_decode), cost_cell(c.mpeg4_fast_decode));
+
+  // Every RAPL interval warning, with the cells it affects.
+  std::string warned;
+  for (const auto& c : clips)
+    for (const DecodeCost* d : {&c.mpeg4_decode, &c.mpeg4_fast_decode, &c.bai8_decode, &c.bai_packed_decode,
+                                &c.bai_closed_decode})
+      for (const auto& w : d->warnings) warned += fmt::format("- {} {} decode energy: {}\n", c.motion, d->codec, w);
+  if (!warned.empty()) o += "\n**RAPL warnings** (the energy cells named are affected; their `*_energy_source` says so too):\n\n" + warned;
 }
 
 void table3(std::string& o, const std::vector<ClipStudy>& clips) {
@@ -67,6 +114,23 @@ void table3(std::string& o, const std::vector<ClipStudy>& clips) {
                      c.grid8.size(), num(c.mpeg4_encode.median_ms), num(c.mpeg4_encode.min_ms));
 }
 
+// A warning when the machine was busy while decodes were timed: the 1-minute load average, less the
+// benchmark's own thread, above 0.5 per online CPU.
+std::string busy_warning(const std::vector<SummaryRun>& runs) {
+  std::string lines;
+  for (const auto& r : runs)
+    for (const auto& c : r.clips) {
+      const double load = std::max(c.load_before, c.load_after);
+      if (load < 0 || c.online_cpus <= 0 || (load - 1.0) / c.online_cpus <= 0.5) continue;
+      lines += fmt::format("{} {} (load {} before, {} after)", lines.empty() ? "" : ",", r.folder + "/" + c.motion,
+                           num(c.load_before, 2), num(c.load_after, 2));
+    }
+  if (lines.empty()) return "";
+  return "**Warning: the machine was busy** while decodes were timed (1-minute load average, less this benchmark's own "
+         "thread, above 0.5 per CPU):" + lines + ". CPU-time meters exclude time spent descheduled, but caches and "
+         "frequency are shared: treat small differences with care, or rerun on an idle machine.\n\n";
+}
+
 }  // namespace
 
 std::string summary_markdown(const std::vector<SummaryRun>& runs, const std::vector<std::string>& meters,
@@ -75,10 +139,16 @@ std::string summary_markdown(const std::vector<SummaryRun>& runs, const std::vec
   o += fmt::format("Produced by `{}` on {} in {:.1f} s. The CSV files beside this page hold every column with its "
                    "source; this page shows a selection.\n\n",
                    command, machine_line, elapsed_s);
+  o += busy_warning(runs);
   o += "## Meters\n\n";
   for (const auto& m : meters) o += "- " + m + "\n";
+  o += "\nDecode cost method: per clip all decoders are measured together, their repetitions interleaved "
+       "(A B C A B C ...) on one pinned CPU, each after a warm-up that runs until the median of its last 3 samples "
+       "moves by less than 2 %; repetitions continue until the median's 95 % confidence half-width (order-statistic "
+       "interval) is within the target of the median, or the per-measurement time cap. Every repetition's sample is "
+       "in `samples.csv`.\n";
   o += "\nDEF is eq. 8 (sum over joints of the mean joint distance), shown in cm (CMU: 1 unit = 0.0254/0.45 m). "
-       "WNIC energies are modeled by eq. 10; decode cycles say which meter gave them.\n";
+       "WNIC energies are modeled by eq. 10; each decode cost names the meter that gave it.\n";
   for (const auto& r : runs) {
     o += fmt::format("\n## {} (`{}/`)\n\n### Table 1: sizes and WNIC energy\n\n", r.title, r.folder);
     table1(o, r.clips);

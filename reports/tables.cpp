@@ -2,6 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <iterator>
+
+#include "reports/stats.h"
+
 namespace bap::report {
 namespace {
 
@@ -28,32 +32,83 @@ void measurement_cells(CsvTable& t, const Measurement& m, double scale, int prec
   t.cell(m.provenance.label());
 }
 
+// The statistics of one measure's samples: <measure>_n, _min, _median, _mean, _mad, _cv (and _ci95,
+// the median's 95 % half-width, where asked).
+const char* const kStatSuffixes[] = {"_n", "_min", "_median", "_mean", "_mad", "_cv"};
+
+void stat_header(std::vector<std::string>& h, const std::string& measure, bool ci) {
+  for (const char* s : kStatSuffixes) h.push_back(measure + s);
+  if (ci) h.push_back(measure + "_ci95");
+}
+
+void stat_cells(CsvTable& t, const std::vector<double>* v, bool ci, int precision) {
+  if (!v || v->empty()) {
+    for (std::size_t k = 0; k < std::size(kStatSuffixes) + (ci ? 1 : 0); ++k) t.cell(std::string());
+    return;
+  }
+  const stats::Summary s = stats::summarize(*v);
+  t.cell_int(static_cast<long long>(s.n)).cell(s.min, precision).cell(s.median, precision).cell(s.mean, precision);
+  t.cell(s.mad, precision).cell(s.cv, 4);
+  if (ci) t.cell(s.median_ci95_half, precision);
+}
+
+const std::vector<double>* samples_of(const DecodeCost& d, const std::string& measure) {
+  const SampleSeries* s = d.series(measure);
+  return s ? &s->values : nullptr;
+}
+
 void decode_header(std::vector<std::string>& h, const std::string& p) {
-  for (const char* c : {"decode_cycles_per_frame", "decode_cycles_source", "decode_instructions_per_frame",
-                        "decode_instructions_source", "decode_energy_uJ_per_frame", "decode_energy_source",
-                        "decode_ns_per_frame", "decode_ns_source", "decode_ns_per_value", "decode_us_per_call_median",
-                        "decode_us_per_call_min", "decode_us_per_call_max", "decode_reps", "bus_mw_energy_mJ",
-                        "bus_cm_energy_mJ", "bus_mg_energy_mJ", "bus_energy_mJ", "bus_energy_source"})
+  const std::string d = p + "_decode_";
+  for (const char* c : {"cost_per_frame", "cost_source", "cost_unit", "cost_meter"}) h.push_back(d + c);
+  stat_header(h, d + "cost_per_frame", true);
+  for (const char* c : {"cost_stop", "cycles_per_frame", "cycles_source", "cycles_running_min", "instructions_per_frame",
+                        "instructions_source", "cpu_ns_per_frame", "cpu_ns_source"})
+    h.push_back(d + c);
+  stat_header(h, d + "cpu_ns_per_frame", false);
+  h.push_back(d + "ns_per_frame");  // wall time (steady_clock)
+  h.push_back(d + "ns_source");
+  stat_header(h, d + "ns_per_frame", false);
+  for (const char* c : {"tsc_ticks_per_frame", "tsc_source", "energy_uJ_per_frame", "energy_source", "energy_warnings",
+                        "ns_per_value", "reps", "calls_per_rep", "warmup_reps", "warmed", "search_steps_per_value",
+                        "read_bytes_per_frame", "written_bytes_per_frame", "table_bytes_read_per_frame",
+                        "bytes_per_frame", "traffic_source"})
+    h.push_back(d + c);
+  for (const char* c : {"bus_mw_energy_mJ", "bus_cm_energy_mJ", "bus_mg_energy_mJ", "bus_energy_mJ", "bus_energy_source"})
     h.push_back(p + "_" + c);
 }
 
 void decode_cells(CsvTable& t, const DecodeCost& d) {
+  measurement_cells(t, d.cost_per_frame, 1.0, 1);
+  t.cell(d.cost_per_frame.value ? d.cost_unit : std::string()).cell(d.cost_per_frame.value ? d.cost_meter : std::string());
+  stat_cells(t, samples_of(d, d.cost_measure), true, 2);
+  t.cell(d.stop);
   measurement_cells(t, d.cycles_per_frame, 1.0, 1);
+  t.cell(d.cycles_per_frame.value ? std::optional<double>(d.cycles_running_min) : std::nullopt, 4);
   measurement_cells(t, d.instructions_per_frame, 1.0, 1);
-  measurement_cells(t, d.energy_per_frame_J, 1e6, 4);
+  measurement_cells(t, d.cpu_ns_per_frame, 1.0, 1);
+  stat_cells(t, samples_of(d, "decode_cpu_ns_per_frame"), false, 2);
   measurement_cells(t, d.ns_per_frame, 1.0, 1);
-  const bool timed = d.reps > 0;
-  auto timed_cell = [&](double v, int precision) {
-    t.cell(timed ? std::optional<double>(v) : std::nullopt, precision);
-  };
-  timed_cell(d.values_per_call ? d.ns_per_call_median / static_cast<double>(d.values_per_call) : 0.0, 3);
-  timed_cell(d.ns_per_call_median / 1e3, 3);
-  timed_cell(d.ns_per_call_min / 1e3, 3);
-  timed_cell(d.ns_per_call_max / 1e3, 3);
-  t.cell_int(static_cast<long long>(d.reps));
+  stat_cells(t, samples_of(d, "decode_wall_ns_per_frame"), false, 2);
+  measurement_cells(t, d.tsc_per_frame, 1.0, 1);
+  measurement_cells(t, d.energy_per_frame_J, 1e6, 4);
+  std::string warnings;
+  for (const auto& w : d.warnings) warnings += (warnings.empty() ? "" : "; ") + w;
+  t.cell(warnings);
+  const bool timed = d.reps > 0 && d.ns_per_frame.value && d.values_per_call && d.frames_per_call;
+  t.cell(timed ? std::optional<double>(*d.ns_per_frame.value * static_cast<double>(d.frames_per_call) /
+                                       static_cast<double>(d.values_per_call))
+               : std::nullopt,
+         3);
+  t.cell_int(static_cast<long long>(d.reps)).cell_int(static_cast<long long>(d.calls_per_rep));
+  t.cell_int(static_cast<long long>(d.warmup_reps)).cell_bool(d.warmed);
+  const auto& tr = d.traffic;
+  t.cell(tr.search_steps_per_value, 3);
+  auto counted = [&](double v) { return tr.counted ? std::optional<double>(v) : std::nullopt; };
+  t.cell(counted(tr.read_bytes_per_frame), 1).cell(counted(tr.written_bytes_per_frame), 1);
+  t.cell(counted(tr.table_bytes_read_per_frame), 1);
+  t.cell(counted(tr.read_bytes_per_frame + tr.written_bytes_per_frame), 1).cell(tr.source);
   // bus energies: mw, cm, mg, total (modeled), one source
-  for (std::size_t k = 0; k < 4; ++k)
-    t.cell(k < d.bus.size() ? d.bus[k].value : std::nullopt, 6);
+  for (std::size_t k = 0; k < 4; ++k) t.cell(k < d.bus.size() ? d.bus[k].value : std::nullopt, 6);
   t.cell(d.bus.empty() ? std::string("unavailable:not decoded in this run") : d.bus.back().provenance.label());
 }
 
@@ -126,16 +181,22 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
   choice_header(h, "bai_packed");
   h.push_back("mpeg4_def");
   h.push_back("mpeg4_def_cm");
+  h.push_back("mpeg4_fast_bytes");
   decode_header(h, "mpeg4");
+  decode_header(h, "mpeg4_fast");
   decode_header(h, "bai8");
   decode_header(h, "bai_packed");
-  h.push_back("bai8_over_mpeg4_decode_cycles");
-  h.push_back("bai_packed_over_mpeg4_decode_cycles");
+  h.push_back("mpeg4_fast_over_mpeg4_decode_cost");
+  h.push_back("bai8_over_mpeg4_decode_cost");
+  h.push_back("bai_packed_over_mpeg4_decode_cost");
+  h.push_back("bai8_over_mpeg4_fast_decode_cost");
   choice_header(h, "bai_closed");
   decode_header(h, "bai_closed");
-  h.push_back("bai_closed_over_mpeg4_decode_cycles");
+  h.push_back("bai_closed_over_mpeg4_decode_cost");
   h.push_back("grid_points");
   h.push_back("nd_step");
+  for (const char* c : {"decode_cpu", "decode_pinning", "load_before", "load_after", "online_cpus", "decode_seconds"})
+    h.push_back(c);
   CsvTable t(h);
   for (const auto& c : clips) {
     id_cells(t, c);
@@ -144,29 +205,40 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
     choice_cells(t, c.bai8);
     choice_cells(t, c.bai_packed);
     t.cell(c.mpeg4.def).cell(c.mpeg4.def_cm, 4);
+    t.cell_int(static_cast<long long>(c.mpeg4_fast.bytes));
     decode_cells(t, c.mpeg4_decode);
+    decode_cells(t, c.mpeg4_fast_decode);
     decode_cells(t, c.bai8_decode);
     decode_cells(t, c.bai_packed_decode);
-    auto ratio = [&](const DecodeCost& d) {
-      // only between figures of the same kind from the same meter
-      if (d.cycles_per_frame.provenance.detail != c.mpeg4_decode.cycles_per_frame.provenance.detail)
-        return std::optional<double>();
-      return quotient(d.cycles_per_frame.value, c.mpeg4_decode.cycles_per_frame.value);
+    auto ratio = [](const DecodeCost& a, const DecodeCost& b) {
+      // only between figures of one meter and unit
+      if (a.cost_meter != b.cost_meter || a.cost_unit != b.cost_unit) return std::optional<double>();
+      return quotient(a.cost_per_frame.value, b.cost_per_frame.value);
     };
-    t.cell(ratio(c.bai8_decode), 6).cell(ratio(c.bai_packed_decode), 6);
+    t.cell(ratio(c.mpeg4_fast_decode, c.mpeg4_decode), 6).cell(ratio(c.bai8_decode, c.mpeg4_decode), 6);
+    t.cell(ratio(c.bai_packed_decode, c.mpeg4_decode), 6).cell(ratio(c.bai8_decode, c.mpeg4_fast_decode), 6);
     choice_cells(t, c.bai_closed);
     decode_cells(t, c.bai_closed_decode);
-    t.cell(ratio(c.bai_closed_decode), 6);
+    t.cell(ratio(c.bai_closed_decode, c.mpeg4_decode), 6);
     t.cell_int(static_cast<long long>(c.bai8.grid_points)).cell_int(c.nd_step);
+    t.cell_int(c.decode_cpu).cell(c.decode_pinning);
+    t.cell(c.load_before >= 0 ? std::optional<double>(c.load_before) : std::nullopt, 2);
+    t.cell(c.load_after >= 0 ? std::optional<double>(c.load_after) : std::nullopt, 2);
+    t.cell_int(c.online_cpus).cell(c.decode_seconds, 3);
     t.end_row();
   }
   return t;
 }
 
 CsvTable build_table3(const std::vector<ClipStudy>& clips) {
-  CsvTable t({"motion", "clip", "frames", "fps", "bai_encode_ms_median", "bai_encode_ms_min", "bai_encode_reps",
-              "qcp_search_ms_median", "qcp_search_ms_min", "qcp_search_reps", "qcp_search_grid_points",
-              "mpeg4_encode_ms_median", "mpeg4_encode_ms_min", "mpeg4_encode_reps", "time_source"});
+  std::vector<std::string> h = {"motion", "clip", "frames", "fps", "bai_encode_ms_median", "bai_encode_ms_min",
+                                "bai_encode_reps", "qcp_search_ms_median", "qcp_search_ms_min", "qcp_search_reps",
+                                "qcp_search_grid_points", "mpeg4_encode_ms_median", "mpeg4_encode_ms_min",
+                                "mpeg4_encode_reps", "time_source"};
+  // The spread of every timing: wall (steady_clock) and, for the single-threaded encodes, thread CPU time.
+  for (const char* m : {"bai_encode_ms", "bai_encode_cpu_ms", "qcp_search_ms", "mpeg4_encode_ms", "mpeg4_encode_cpu_ms"})
+    stat_header(h, m, false);
+  CsvTable t(h);
   for (const auto& c : clips) {
     id_cells(t, c);
     for (const Timing* tm : {&c.bai_encode, &c.qcp_search}) {
@@ -175,7 +247,35 @@ CsvTable build_table3(const std::vector<ClipStudy>& clips) {
     }
     t.cell(c.mpeg4_encode.median_ms, 4).cell(c.mpeg4_encode.min_ms, 4).cell_int(static_cast<long long>(c.mpeg4_encode.reps));
     t.cell("measured:" + c.mpeg4_encode.meter);
+    stat_cells(t, &c.bai_encode.wall_ms, false, 4);
+    stat_cells(t, &c.bai_encode.cpu_ms, false, 4);
+    stat_cells(t, &c.qcp_search.wall_ms, false, 4);
+    stat_cells(t, &c.mpeg4_encode.wall_ms, false, 4);
+    stat_cells(t, &c.mpeg4_encode.cpu_ms, false, 4);
     t.end_row();
+  }
+  return t;
+}
+
+CsvTable build_samples(const std::vector<ClipStudy>& clips) {
+  CsvTable t({"clip", "codec", "measure", "unit", "meter", "rep", "value"});
+  auto rows = [&](const std::string& clip, const std::string& codec, const std::string& measure, const std::string& unit,
+                  const std::string& meter, const std::vector<double>& v) {
+    for (std::size_t r = 0; r < v.size(); ++r) {
+      t.cell(clip).cell(codec).cell(measure).cell(unit).cell(meter).cell_int(static_cast<long long>(r + 1));
+      t.cell(v[r], 4);
+      t.end_row();
+    }
+  };
+  for (const auto& c : clips) {
+    for (const DecodeCost* d : {&c.mpeg4_decode, &c.mpeg4_fast_decode, &c.bai8_decode, &c.bai_packed_decode,
+                                &c.bai_closed_decode})
+      for (const auto& s : d->samples) rows(c.clip, d->codec, s.measure, s.unit, s.meter, s.values);
+    rows(c.clip, "mpeg4", "encode_wall_ms", "ms", c.mpeg4_encode.meter, c.mpeg4_encode.wall_ms);
+    rows(c.clip, "mpeg4", "encode_cpu_ms", "ms", "thread-cputime", c.mpeg4_encode.cpu_ms);
+    rows(c.clip, "bai8", "encode_wall_ms", "ms", c.bai_encode.meter, c.bai_encode.wall_ms);
+    rows(c.clip, "bai8", "encode_cpu_ms", "ms", "thread-cputime", c.bai_encode.cpu_ms);
+    rows(c.clip, "bai8", "qcp_search_ms", "ms", c.qcp_search.meter, c.qcp_search.wall_ms);
   }
   return t;
 }
@@ -219,6 +319,7 @@ void write_tables(const std::filesystem::path& dir, const std::vector<ClipStudy>
   build_table1(clips).write(dir / "table1.csv");
   build_table2(clips).write(dir / "table2.csv");
   build_table3(clips).write(dir / "table3.csv");
+  build_samples(clips).write(dir / "samples.csv");
   for (const auto& c : clips) {
     build_fig4(c).write(dir / ("fig4_" + c.motion + ".csv"));
     build_fig5(c).write(dir / ("fig5_" + c.motion + ".csv"));

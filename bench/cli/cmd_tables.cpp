@@ -29,8 +29,8 @@ struct TablesArgs {
   std::string meters = "perf,rapl";
   std::string events;
   int nd_step = 0, max_nd_values = 24, nd_min = 30, search_reps = 1;
-  double min_time = 0.05;
-  int min_reps = 5;
+  double min_time = 0.05, max_time = 0.5, target_ci = 1.0;
+  int min_reps = 6, pin_cpu = -1;
   bool closed_loop = true, plots = false, force = false;
   std::string clips;
   std::string wnic = "paper-eq10", cpu = "amd-epyc-9654-tdp", bus = "horowitz-2014-dram";
@@ -110,6 +110,9 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   ro.rapl = meters.count("rapl") > 0;
   ro.min_seconds = a.min_time;
   ro.min_reps = a.min_reps;
+  ro.max_seconds = std::max(a.max_time, a.min_time);
+  ro.target_ci = a.target_ci / 100.0;
+  ro.pin_cpu = a.pin_cpu;
   bench::Runner runner(ro);
 
   bench::StudyOptions so;
@@ -163,6 +166,9 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   meter_lines.push_back("RAPL energy: " + runner.rapl_status());
   meter_lines.push_back(tsc_supported() ? tsc_calibration().label() : "TSC: unavailable");
   meter_lines.push_back("steady_clock: available (wall time)");
+  meter_lines.push_back(fmt::format("decode CPU time: {} (decode cost in ns where perf cycles are unavailable)",
+                                    runner.cpu_time_meter() == "task-clock" ? "perf task-clock"
+                                                                            : "CLOCK_THREAD_CPUTIME_ID"));
   mj["meters"] = {{"counters", counters},
                   {"rapl", runner.rapl_status()},
                   {"rapl_available", runner.rapl_available()},
@@ -177,7 +183,9 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
                   {"source_fps", s.source_fps}});
   mj["data"] = dj;
   mj["options"] = {{"fps", a.fps}, {"native", a.native}, {"nd_min", a.nd_min}, {"nd_step", a.nd_step},
-                   {"max_nd_values", a.max_nd_values}, {"closed_loop", a.closed_loop}, {"meters", a.meters}};
+                   {"max_nd_values", a.max_nd_values}, {"closed_loop", a.closed_loop}, {"meters", a.meters},
+                   {"min_time_s", a.min_time}, {"min_reps", a.min_reps}, {"max_time_s", ro.max_seconds},
+                   {"target_ci_pct", a.target_ci}, {"pin_cpu", a.pin_cpu}, {"decode_cpu_time_meter", runner.cpu_time_meter()}};
   mj["folders"] = nlohmann::json::array();
   for (const auto& r : runs) mj["folders"].push_back(r.folder);
   mj["command"] = command_line;
@@ -222,8 +230,16 @@ const Registration reg(
       sub.add_option("--nd-step", a->nd_step, "nd step of the grid; 0 = auto (≤ --max-nd-values values)")->capture_default_str();
       sub.add_option("--max-nd-values", a->max_nd_values, "auto nd step: at most this many nd values")->capture_default_str();
       sub.add_option("--search-reps", a->search_reps, "repetitions of the timed QCP search")->capture_default_str();
-      sub.add_option("--min-time", a->min_time, "seconds of timed decode repetitions per measurement")->capture_default_str();
+      sub.add_option("--min-time", a->min_time, "seconds of timed decode repetitions per measurement, at least")->capture_default_str();
       sub.add_option("--min-reps", a->min_reps, "minimum timed repetitions")->capture_default_str();
+      sub.add_option("--max-time", a->max_time,
+                     "per-measurement cap (seconds of timed repetitions) when the median's CI stays wider than --target-ci")
+          ->capture_default_str();
+      sub.add_option("--target-ci", a->target_ci,
+                     "stop repeating once the median's 95 % confidence half-width is within this % of the median")
+          ->capture_default_str();
+      sub.add_option("--pin-cpu", a->pin_cpu, "CPU the timed thread runs on (-1: the one it is on, -2: do not pin)")
+          ->capture_default_str();
       sub.add_flag("!--no-closed-loop", a->closed_loop, "skip the closed-loop columns of Table 2");
       sub.add_flag("--plots", a->plots, "render PNG/SVG with scripts/plot (gnuplot)");
       sub.add_flag("--force", a->force, "write into a folder that holds another commit's results");

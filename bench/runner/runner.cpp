@@ -1,34 +1,120 @@
 #include "bench/runner/runner.h"
 
 #include <fmt/format.h>
+#include <sched.h>
 
 #include <algorithm>
-#include <chrono>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
 
 #include "energy/clock.h"
+#include "reports/stats.h"
 
 namespace bap::bench {
+namespace {
 
-Stat Stat::of(std::vector<double> v) {
-  Stat s;
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  s.min = v.front();
-  s.max = v.back();
-  const std::size_t k = v.size() / 2;
-  s.median = v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
-  return s;
+bool is_task_clock(const std::string& name) {
+  std::string u = name;
+  for (char& ch : u) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  return u.find("TASK-CLOCK") != std::string::npos || u.find("TASK_CLOCK") != std::string::npos;
+}
+
+// Pins the calling thread to one CPU for the life of the object, then restores its mask.
+class Pin {
+ public:
+  explicit Pin(int want) {
+    if (want == -2) {
+      note_ = "not pinned (pinning disabled)";
+      return;
+    }
+    if (::sched_getaffinity(0, sizeof(saved_), &saved_) != 0) {
+      note_ = fmt::format("not pinned: sched_getaffinity: {}", std::strerror(errno));
+      return;
+    }
+    int target = want >= 0 ? want : ::sched_getcpu();
+    if (target < 0 || !CPU_ISSET(target, &saved_)) {
+      note_ = fmt::format("not pinned: CPU {} is not in this thread's affinity mask", target);
+      return;
+    }
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(target, &one);
+    if (::sched_setaffinity(0, sizeof(one), &one) != 0) {
+      note_ = fmt::format("not pinned: sched_setaffinity: {}", std::strerror(errno));
+      return;
+    }
+    cpu_ = target;
+    note_ = fmt::format("pinned to CPU {}", target);
+  }
+  ~Pin() {
+    if (cpu_ >= 0) ::sched_setaffinity(0, sizeof(saved_), &saved_);
+  }
+  Pin(const Pin&) = delete;
+  Pin& operator=(const Pin&) = delete;
+  int cpu() const { return cpu_; }
+  const std::string& note() const { return note_; }
+
+ private:
+  cpu_set_t saved_{};
+  int cpu_ = -1;
+  std::string note_;
+};
+
+struct OpState {
+  const Candidate* c = nullptr;
+  std::size_t calls = 1;
+  std::vector<double> warm;  // CPU ns per call
+  double warm_s = 0;
+  bool warm_done = false, warmed = false;
+  std::vector<double> wall, cpu_thread, cpu_task, tsc;  // per frame
+  std::vector<std::vector<double>> ev;                   // per event, per frame
+  std::vector<double> running_min;
+  std::vector<bool> ev_complete;                         // a value in every repetition
+  bool task_complete = true;
+  double timed_s = 0;
+  bool done = false;
+  std::string stop;
+  double per_frame(double v) const {
+    const double d = static_cast<double>(calls) * static_cast<double>(std::max<std::size_t>(1, c->frames));
+    return v / d;
+  }
+};
+
+}  // namespace
+
+std::string stop_rule(std::span<const double> headline, double timed_seconds, const RunnerOptions& o) {
+  const auto n = static_cast<long long>(headline.size());
+  const bool enough = n >= o.min_reps && timed_seconds >= o.min_seconds;
+  if (enough && stats::median_converged(headline, o.target_ci)) return "ci";
+  if (timed_seconds >= o.max_seconds && n >= o.min_reps) return "time cap";
+  if (n >= o.max_reps) return "rep cap";
+  return "";
+}
+
+double load_average_1min() {
+  double l[1];
+  return ::getloadavg(l, 1) == 1 ? l[0] : -1;
+}
+
+bool machine_busy(double load, int cpus) {
+  if (load < 0 || cpus <= 0) return false;
+  return (load - 1.0) / static_cast<double>(cpus) > 0.5;
 }
 
 Runner::Runner(RunnerOptions options) : options_(std::move(options)) {
-  if (options_.counters && !options_.events.empty())
+  if (options_.counters && !options_.events.empty()) {
     counters_ = std::make_unique<CounterGroup>(options_.events);
+    for (std::size_t e = 0; e < counters_->events().size(); ++e)
+      if (counters_->events()[e].opened && is_task_clock(counters_->events()[e].name)) task_clock_ = static_cast<int>(e);
+  }
   if (options_.rapl) {
     RaplOptions ro;
     ro.force = options_.rapl_force;
+    ro.root = options_.rapl_root;
     RaplSelection sel = select_rapl(ro);
     rapl_reader_ = std::move(sel.reader);
     if (!rapl_reader_) rapl_why_ = "no RAPL reader: " + sel.why_none();
@@ -44,74 +130,162 @@ const std::vector<CounterEvent>& Runner::counter_events() const {
   return counters_ ? counters_->events() : none;
 }
 
+std::string Runner::cpu_time_meter() const { return task_clock_ >= 0 ? "task-clock" : "thread-cputime"; }
+
 std::string Runner::rapl_status() const {
   return rapl_reader_ ? "available: " + rapl_reader_->name() : rapl_why_;
 }
 
 OpMeasurement Runner::run(const std::string& label, const std::function<void()>& op, std::size_t frames,
                           std::size_t values) {
-  OpMeasurement r;
-  r.label = label;
-  r.frames_per_call = frames;
-  r.values_per_call = values;
-  r.tsc_hz = tsc_supported() ? tsc_calibration().hz : 0;
-  for (int i = 0; i < options_.warmup; ++i) op();
+  return run_interleaved({Candidate{label, op, frames, values}}).ops.front();
+}
+
+GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops) {
+  GroupMeasurement g;
+  const std::uint64_t g0 = steady_now_ns();
+  g.load_before = load_average_1min();
+  Pin pin(options_.pin_cpu);
+  g.cpu = pin.cpu();
+  g.pinning = pin.note();
 
   const bool have_counters = counters_ && counters_->opened_count() > 0;
   const std::size_t nev = counters_ ? counters_->events().size() : 0;
-  std::vector<double> wall, tsc;
-  std::vector<std::vector<double>> ev(nev);
-  std::vector<double> running(nev, 0.0);
-  ClockMeter clock;
-  double total_s = 0;
-  while ((static_cast<int>(wall.size()) < options_.min_reps || total_s < options_.min_seconds) &&
-         static_cast<int>(wall.size()) < options_.max_reps) {
-    if (have_counters) counters_->start();
-    clock.start();
-    op();
-    clock.stop();
-    if (have_counters) counters_->stop();
-    wall.push_back(static_cast<double>(clock.elapsed_ns()));
-    if (tsc_supported()) tsc.push_back(static_cast<double>(clock.elapsed_tsc()));
-    total_s += static_cast<double>(clock.elapsed_ns()) * 1e-9;
-    for (std::size_t e = 0; have_counters && e < nev; ++e)
-      if (auto v = counters_->value(e)) {
-        ev[e].push_back(v->value);
-        running[e] = v->running_fraction;
-      }
-  }
-  r.reps = wall.size();
-  r.wall_ns = Stat::of(wall);
-  if (!tsc.empty()) r.tsc = Stat::of(tsc);
+  // The headline meter the stopping rule watches: perf cycles where opened, else CPU time.
+  int cycles_event = -1;
+  for (std::size_t e = 0; have_counters && e < nev; ++e)
+    if (counters_->events()[e].opened && counters_->events()[e].name == "cycles") cycles_event = static_cast<int>(e);
 
-  if (counters_) {
-    const auto& events = counters_->events();
-    for (std::size_t e = 0; e < nev; ++e) {
-      CounterFigure f;
-      f.event = events[e].name;
-      f.unit = events[e].unit;
-      if (events[e].opened && !ev[e].empty()) {
-        f.per_call = Stat::of(ev[e]);
-        f.provenance = Provenance::measured("perf:" + events[e].name);
-        f.running_fraction = running[e];
-      } else {
-        f.provenance = Provenance::unavailable(
-            events[e].opened ? "perf:" + events[e].name + " opened but never scheduled (running time 0)"
-                             : "perf:" + events[e].name + ": " + events[e].reason);
+  std::vector<OpState> st(ops.size());
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    OpState& s = st[i];
+    s.c = &ops[i];
+    s.ev.resize(nev);
+    s.running_min.assign(nev, 1.0);
+    s.ev_complete.assign(nev, true);
+    // Calibration: one call, timed, sets the calls per repetition.
+    const std::uint64_t t0 = steady_now_ns();
+    ops[i].op();
+    const double call_s = std::max(1e-9, static_cast<double>(steady_now_ns() - t0) * 1e-9);
+    s.calls = static_cast<std::size_t>(std::clamp(std::ceil(options_.rep_seconds / call_s), 1.0, 65536.0));
+  }
+
+  // Warm-up, interleaved: until each operation's CPU time per call settles.
+  for (bool any = true; any;) {
+    any = false;
+    for (OpState& s : st) {
+      if (s.warm_done) continue;
+      any = true;
+      const std::uint64_t w0 = steady_now_ns(), c0 = thread_cpu_now_ns();
+      for (std::size_t k = 0; k < s.calls; ++k) s.c->op();
+      const std::uint64_t c1 = thread_cpu_now_ns(), w1 = steady_now_ns();
+      s.warm.push_back(static_cast<double>(c1 - c0) / static_cast<double>(s.calls));
+      s.warm_s += static_cast<double>(w1 - w0) * 1e-9;
+      const auto k = static_cast<std::size_t>(std::max(1, options_.warmup_k));
+      if (static_cast<int>(s.warm.size()) >= options_.warmup_min && stats::warm(s.warm, k, options_.warmup_tolerance)) {
+        s.warm_done = s.warmed = true;
+      } else if (static_cast<int>(s.warm.size()) >= options_.warmup_max_reps || s.warm_s >= options_.warmup_max_seconds) {
+        s.warm_done = true;
       }
-      r.counters.push_back(std::move(f));
     }
+  }
+
+  // Timed repetitions, interleaved, until each operation's median is tight enough or capped.
+  ClockMeter clock;
+  for (bool any = true; any;) {
+    any = false;
+    for (OpState& s : st) {
+      if (s.done) continue;
+      any = true;
+      if (have_counters) counters_->start();
+      const std::uint64_t c0 = thread_cpu_now_ns();
+      clock.start();
+      for (std::size_t k = 0; k < s.calls; ++k) s.c->op();
+      clock.stop();
+      const std::uint64_t c1 = thread_cpu_now_ns();
+      if (have_counters) counters_->stop();
+      s.wall.push_back(s.per_frame(static_cast<double>(clock.elapsed_ns())));
+      s.cpu_thread.push_back(s.per_frame(static_cast<double>(c1 - c0)));
+      if (tsc_supported()) s.tsc.push_back(s.per_frame(static_cast<double>(clock.elapsed_tsc())));
+      s.timed_s += static_cast<double>(clock.elapsed_ns()) * 1e-9;
+      for (std::size_t e = 0; have_counters && e < nev; ++e) {
+        if (auto v = counters_->value(e)) {
+          s.ev[e].push_back(s.per_frame(v->value));
+          s.running_min[e] = std::min(s.running_min[e], v->running_fraction);
+        } else {
+          s.ev_complete[e] = false;
+        }
+      }
+      if (task_clock_ >= 0) {
+        const auto& tc = s.ev[static_cast<std::size_t>(task_clock_)];
+        if (s.ev_complete[static_cast<std::size_t>(task_clock_)]) s.cpu_task.push_back(tc.back());
+        else s.task_complete = false;
+      }
+      const std::vector<double>& headline =
+          cycles_event >= 0 && s.ev_complete[static_cast<std::size_t>(cycles_event)]
+              ? s.ev[static_cast<std::size_t>(cycles_event)]
+              : (task_clock_ >= 0 && s.task_complete ? s.cpu_task : s.cpu_thread);
+      s.stop = stop_rule(headline, s.timed_s, options_);
+      s.done = !s.stop.empty();
+    }
+  }
+
+  const double tsc_hz = tsc_supported() ? tsc_calibration().hz : 0;
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    OpState& s = st[i];
+    OpMeasurement r;
+    r.label = ops[i].label;
+    r.frames_per_call = ops[i].frames;
+    r.values_per_call = ops[i].values;
+    r.reps = s.wall.size();
+    r.calls_per_rep = s.calls;
+    r.warmup_reps = s.warm.size();
+    r.warmed = s.warmed;
+    r.stop = s.stop;
+    r.timed_seconds = s.timed_s;
+    r.cpu_pinned = g.cpu;
+    r.tsc_hz = tsc_hz;
+    r.wall = {"decode_wall_ns_per_frame", "ns", "steady_clock", std::move(s.wall)};
+    if (task_clock_ >= 0 && s.task_complete)
+      r.cpu = {"decode_cpu_ns_per_frame", "ns", "task-clock", std::move(s.cpu_task)};
+    else
+      r.cpu = {"decode_cpu_ns_per_frame", "ns", "thread-cputime", std::move(s.cpu_thread)};
+    if (!s.tsc.empty()) r.tsc = Samples{"decode_tsc_ticks_per_frame", "ticks", "tsc", std::move(s.tsc)};
+    if (counters_) {
+      const auto& events = counters_->events();
+      for (std::size_t e = 0; e < nev; ++e) {
+        CounterFigure f;
+        f.event = events[e].name;
+        f.unit = events[e].unit;
+        if (events[e].opened && s.ev_complete[e] && !s.ev[e].empty()) {
+          f.per_frame = std::move(s.ev[e]);
+          f.provenance = Provenance::measured("perf:" + events[e].name);
+          f.running_fraction_min = s.running_min[e];
+        } else {
+          f.provenance = Provenance::unavailable(
+              events[e].opened ? "perf:" + events[e].name + " opened but not scheduled in every repetition"
+                               : "perf:" + events[e].name + ": " + events[e].reason);
+        }
+        r.counters.push_back(std::move(f));
+      }
+    }
+    g.ops.push_back(std::move(r));
   }
 
   if (rapl_reader_) {
     EnergyIntervalOptions eo;
     eo.min_interval = std::chrono::nanoseconds(static_cast<long long>(options_.rapl_min_seconds * 1e9));
     eo.measure_idle = options_.rapl_idle;
-    r.energy = measure_energy_interval(*rapl_reader_, op, frames, eo);
+    eo.max_repetitions = options_.rapl_max_repetitions;
+    eo.idle_wait = options_.rapl_idle_wait;
+    for (std::size_t i = 0; i < ops.size(); ++i)
+      g.ops[i].energy = measure_energy_interval(*rapl_reader_, ops[i].op, ops[i].frames, eo);
   } else {
-    r.energy_unavailable = rapl_why_;
+    for (auto& r : g.ops) r.energy_unavailable = rapl_why_;
   }
-  return r;
+  g.load_after = load_average_1min();
+  g.seconds = static_cast<double>(steady_now_ns() - g0) * 1e-9;
+  return g;
 }
 
 const CounterFigure* OpMeasurement::counter(const std::string& event) const {
@@ -121,63 +295,111 @@ const CounterFigure* OpMeasurement::counter(const std::string& event) const {
 }
 
 namespace {
-double per_frame(double per_call, std::size_t frames) { return frames ? per_call / static_cast<double>(frames) : 0; }
+std::optional<Samples> counter_samples(const OpMeasurement& m, const std::string& event, const std::string& measure) {
+  const CounterFigure* c = m.counter(event);
+  if (!c || c->per_frame.empty()) return std::nullopt;
+  return Samples{measure, c->unit.empty() ? event : c->unit, "perf:" + event, c->per_frame};
+}
 }  // namespace
 
+std::optional<Samples> OpMeasurement::cycles() const { return counter_samples(*this, "cycles", "decode_cycles_per_frame"); }
+
+std::optional<Samples> OpMeasurement::instructions() const {
+  return counter_samples(*this, "instructions", "decode_instructions_per_frame");
+}
+
+Samples OpMeasurement::cost() const {
+  if (auto c = cycles()) return std::move(*c);
+  return cpu;
+}
+
 Measurement OpMeasurement::cycles_per_frame() const {
-  if (const CounterFigure* c = counter("cycles"); c && c->per_call)
-    return {"cycles_per_frame", per_frame(c->per_call->median, frames_per_call), "cycles", c->provenance,
-            c->running_fraction};
-  std::string why_no_perf = "perf:cycles not requested";
-  if (const CounterFigure* c = counter("cycles")) why_no_perf = c->provenance.detail;
-  if (tsc)
-    return {"cycles_per_frame", per_frame(tsc->median, frames_per_call), "reference cycles",
-            Provenance::measured(fmt::format("tsc reference cycles at {:.0f} Hz, not core cycles ({})", tsc_hz,
-                                             why_no_perf)),
-            1.0};
-  return Measurement::unavailable("cycles_per_frame", "cycles", why_no_perf + "; no TSC on this CPU");
+  if (const CounterFigure* c = counter("cycles"); c && !c->per_frame.empty())
+    return {"decode_cycles_per_frame", stats::median(c->per_frame), "cycles", c->provenance, c->running_fraction_min};
+  const CounterFigure* c = counter("cycles");
+  return Measurement::unavailable("decode_cycles_per_frame", "cycles",
+                                  c ? c->provenance.detail : "perf:cycles not requested (--meters)");
 }
 
 Measurement OpMeasurement::instructions_per_frame() const {
-  if (const CounterFigure* c = counter("instructions"); c && c->per_call)
-    return {"instructions_per_frame", per_frame(c->per_call->median, frames_per_call), "instructions", c->provenance,
-            c->running_fraction};
+  if (const CounterFigure* c = counter("instructions"); c && !c->per_frame.empty())
+    return {"decode_instructions_per_frame", stats::median(c->per_frame), "instructions", c->provenance,
+            c->running_fraction_min};
   const CounterFigure* c = counter("instructions");
-  return Measurement::unavailable("instructions_per_frame", "instructions",
-                                  c ? c->provenance.detail : "perf:instructions not requested");
+  return Measurement::unavailable("decode_instructions_per_frame", "instructions",
+                                  c ? c->provenance.detail : "perf:instructions not requested (--meters)");
+}
+
+Measurement OpMeasurement::cpu_ns_per_frame() const {
+  if (cpu.per_frame.empty()) return Measurement::unavailable("decode_cpu_ns_per_frame", "ns", "not timed");
+  return {"decode_cpu_ns_per_frame", stats::median(cpu.per_frame), "ns",
+          Provenance::measured(cpu.meter == "task-clock" ? "perf:task-clock (thread CPU time)"
+                                                         : "thread-cputime (CLOCK_THREAD_CPUTIME_ID)"),
+          1.0};
+}
+
+Measurement OpMeasurement::cost_per_frame() const {
+  if (auto c = cycles_per_frame(); c.value) return {"decode_cost_per_frame", c.value, c.unit, c.provenance, c.running_fraction};
+  Measurement m = cpu_ns_per_frame();
+  m.name = "decode_cost_per_frame";
+  return m;
 }
 
 Measurement OpMeasurement::wall_ns_per_frame() const {
-  return {"wall_ns_per_frame", per_frame(wall_ns.median, frames_per_call), "ns",
-          Provenance::measured("steady_clock"), 1.0};
+  if (wall.per_frame.empty()) return Measurement::unavailable("decode_wall_ns_per_frame", "ns", "not timed");
+  return {"decode_wall_ns_per_frame", stats::median(wall.per_frame), "ns", Provenance::measured("steady_clock"), 1.0};
+}
+
+Measurement OpMeasurement::tsc_ticks_per_frame() const {
+  if (!tsc) return Measurement::unavailable("decode_tsc_ticks_per_frame", "ticks", "no TSC on this CPU");
+  return {"decode_tsc_ticks_per_frame", stats::median(tsc->per_frame), "ticks",
+          Provenance::measured(fmt::format("tsc reference ticks at {:.0f} Hz, wall time, not core cycles", tsc_hz)), 1.0};
 }
 
 Measurement OpMeasurement::rapl_energy_per_frame_J() const {
   if (!energy) return Measurement::unavailable("energy_per_frame", "J", energy_unavailable);
+  std::string warned;
+  for (const auto& w : energy->warnings) warned += "; warning: " + w;
   for (const auto& d : energy->domains) {
     if (d.domain.rfind("package", 0) != 0) continue;
     if (d.net_per_frame_J)
-      return {"energy_per_frame", *d.net_per_frame_J, "J", Provenance::measured(d.source + " net of idle"), 1.0};
+      return {"energy_per_frame", *d.net_per_frame_J, "J", Provenance::measured(d.source + " net of idle" + warned), 1.0};
     if (d.gross_per_frame_J)
-      return {"energy_per_frame", *d.gross_per_frame_J, "J", Provenance::measured(d.source + " gross"), 1.0};
-    return Measurement::unavailable("energy_per_frame", "J", d.why_unavailable);
+      return {"energy_per_frame", *d.gross_per_frame_J, "J", Provenance::measured(d.source + " gross" + warned), 1.0};
+    return Measurement::unavailable("energy_per_frame", "J", d.why_unavailable + warned);
   }
-  return Measurement::unavailable("energy_per_frame", "J", "RAPL reader has no package domain");
+  return Measurement::unavailable("energy_per_frame", "J", "RAPL reader has no package domain" + warned);
+}
+
+std::vector<Samples> OpMeasurement::all_samples() const {
+  std::vector<Samples> out{cpu, wall};
+  if (auto c = cycles()) out.push_back(std::move(*c));
+  if (auto i = instructions()) out.push_back(std::move(*i));
+  if (tsc) out.push_back(*tsc);
+  return out;
+}
+
+GroupMeasurement measure_decodes(Runner& runner, const std::vector<DecodeJob>& jobs) {
+  std::vector<Candidate> ops;
+  for (const DecodeJob& j : jobs) {
+    if (!j.codec || !j.reference || !j.out) throw std::logic_error("measure_decodes: incomplete job " + j.label);
+    if (j.out->rows() != j.reference->rows() || j.out->cols() != j.reference->cols())
+      throw std::logic_error("measure_decodes: output not preallocated to the reference's shape");
+    j.out->setConstant(std::numeric_limits<float>::quiet_NaN());
+    ops.push_back({j.label, [&j] { j.codec->decode(j.bytes, *j.out, j.label); },
+                   static_cast<std::size_t>(j.reference->rows()), static_cast<std::size_t>(j.reference->size())});
+  }
+  GroupMeasurement g = runner.run_interleaved(ops);
+  // bit-for-bit: a NaN left anywhere, or any differing value, fails
+  for (const DecodeJob& j : jobs)
+    if (std::memcmp(j.out->data(), j.reference->data(), sizeof(float) * static_cast<std::size_t>(j.reference->size())) != 0)
+      throw std::runtime_error("decode of " + j.label + " under the runner differs from its reference output");
+  return g;
 }
 
 OpMeasurement measure_decode(Runner& runner, const std::string& label, const Codec& codec,
                              std::span<const std::byte> bytes, const MotionMatrix& reference, MotionMatrix& out) {
-  if (out.rows() != reference.rows() || out.cols() != reference.cols())
-    throw std::logic_error("measure_decode: output not preallocated to the reference's shape");
-  const std::string file = label;
-  out.setConstant(std::numeric_limits<float>::quiet_NaN());
-  OpMeasurement m = runner.run(label, [&] { codec.decode(bytes, out, file); },
-                               static_cast<std::size_t>(reference.rows()),
-                               static_cast<std::size_t>(reference.size()));
-  // bit-for-bit: a NaN left anywhere, or any differing value, fails
-  if (std::memcmp(out.data(), reference.data(), sizeof(float) * static_cast<std::size_t>(reference.size())) != 0)
-    throw std::runtime_error("decode of " + label + " under the runner differs from its reference output");
-  return m;
+  return measure_decodes(runner, {DecodeJob{label, &codec, bytes, &reference, &out}}).ops.front();
 }
 
 }  // namespace bap::bench

@@ -1,8 +1,13 @@
 #pragma once
-// The runner: one operation (encode, or decode to X) repeated under the chosen meters.
-// Warm-up first, then repetitions until both a minimum time and a minimum count are reached.
-// Every figure it returns carries its provenance.
+// The runner: operations measured together, their repetitions interleaved (A B C A B C …) so that
+// drift hits all of them alike. Per operation: calibration (enough calls per repetition to outlast
+// the meters' resolution), warm-up until stable, then timed repetitions until the median's 95 %
+// confidence half-width is within `target_ci` of the median, or a per-operation time cap. The timed
+// thread is pinned to one CPU. Every repetition's sample is kept, per frame, for every meter.
+#include <chrono>
 #include <cstddef>
+#include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -19,49 +24,94 @@
 namespace bap::bench {
 
 struct RunnerOptions {
-  int warmup = 2;
-  int min_reps = 5;
-  double min_seconds = 0.05;  // per operation, summed over the timed repetitions
-  int max_reps = 1'000'000;
+  int min_reps = 6;           // timed repetitions, at least (6: the fewest with a 95 % interval for the median)
+  double min_seconds = 0.05;  // per operation, summed over the timed repetitions, at least
+  double max_seconds = 0.5;   // per operation: the cap when the CI rule is not met (timed repetitions only)
+  int max_reps = 100000;
+  double target_ci = 0.01;    // stop once the median's 95 % half-width ≤ this × the median
+  double rep_seconds = 0.0005;  // a repetition runs the operation enough times to last about this long
+  // Warm-up: until the median of the last warmup_k samples moves by < warmup_tolerance, at least
+  // warmup_min and at most warmup_max_reps samples or warmup_max_seconds.
+  int warmup_k = 3;
+  double warmup_tolerance = 0.02;
+  int warmup_min = 2;
+  int warmup_max_reps = 30;
+  double warmup_max_seconds = 0.1;
+  int pin_cpu = -1;           // the CPU the timed thread runs on: -1 the one it is on, -2 none
   bool counters = true;
   std::vector<std::string> events = default_counter_events();
   bool rapl = true;
   std::optional<RaplSource> rapl_force;
   double rapl_min_seconds = 0.2;  // RAPL updates every ~1 ms: repeat the work for at least this long
   bool rapl_idle = true;          // and idle as long, to subtract idle power
+  std::uint64_t rapl_max_repetitions = 1'000'000'000;  // cap on the RAPL interval's repetitions (warns when hit)
+  std::filesystem::path rapl_root = "/";               // where /sys and /dev are (tests: fixture trees)
+  std::function<void(std::chrono::nanoseconds)> rapl_idle_wait;  // tests: drive a fixture while "idle"
 };
 
-struct Stat {
-  double median = 0, min = 0, max = 0;
-  static Stat of(std::vector<double> v);
+// Per-repetition samples of one meter, each normalised per frame.
+struct Samples {
+  std::string measure;  // samples.csv names: decode_cpu_ns_per_frame, decode_wall_ns_per_frame, ...
+  std::string unit;     // "ns", "cycles", "instructions", "ticks"
+  std::string meter;    // "task-clock", "thread-cputime", "steady_clock", "tsc", "perf:cycles"
+  std::vector<double> per_frame;
 };
 
 struct CounterFigure {
   std::string event;  // as asked: "cycles"
   std::string unit;
-  std::optional<Stat> per_call;  // empty when unavailable
+  std::vector<double> per_frame;  // per repetition; empty when unavailable
   Provenance provenance;
-  double running_fraction = 0;
+  double running_fraction_min = 0;  // over the repetitions (multiplexing)
 };
 
 struct OpMeasurement {
   std::string label;
-  std::size_t reps = 0;
+  std::size_t reps = 0, calls_per_rep = 1, warmup_reps = 0;
+  bool warmed = false;       // the warm-up rule was met (else it stopped at its cap)
+  std::string stop;          // "ci" (target met), "time cap", "rep cap"
   std::size_t frames_per_call = 0, values_per_call = 0;
-  Stat wall_ns;              // per call, steady_clock
-  std::optional<Stat> tsc;   // per call, reference cycles
+  double timed_seconds = 0;  // wall time of the timed repetitions
+  Samples wall, cpu;         // always
+  std::optional<Samples> tsc;
   double tsc_hz = 0;
   std::vector<CounterFigure> counters;
   std::optional<EnergyInterval> energy;  // RAPL, when a reader is present
   std::string energy_unavailable;        // why not, otherwise
+  int cpu_pinned = -1;
 
   const CounterFigure* counter(const std::string& event) const;
-  // Cycles per frame: perf `cycles` where measured, else TSC reference cycles, labelled as such.
-  Measurement cycles_per_frame() const;
+  // The headline: perf `cycles` where measured in every repetition, else CPU time in ns.
+  Samples cost() const;
+  std::optional<Samples> cycles() const;        // perf cycles, when measured
+  std::optional<Samples> instructions() const;  // perf instructions, when measured
+  // Medians per frame, with provenance.
+  Measurement cost_per_frame() const;
+  Measurement cycles_per_frame() const;        // perf cycles only; unavailable otherwise, with why
   Measurement instructions_per_frame() const;
+  Measurement cpu_ns_per_frame() const;
   Measurement wall_ns_per_frame() const;
-  // Net package energy per frame from RAPL, or unavailable with the reason.
+  Measurement tsc_ticks_per_frame() const;     // the TSC, a labelled extra
+  // Net package energy per frame from RAPL, or unavailable with the reason; every interval warning
+  // is part of its provenance.
   Measurement rapl_energy_per_frame_J() const;
+  // Every sample series, for samples.csv (prefix "decode_" already in the names).
+  std::vector<Samples> all_samples() const;
+};
+
+// One operation of an interleaved group: `op` handles `frames` frames of `values` values.
+struct Candidate {
+  std::string label;
+  std::function<void()> op;
+  std::size_t frames = 0, values = 0;
+};
+
+struct GroupMeasurement {
+  std::vector<OpMeasurement> ops;
+  int cpu = -1;                     // where the timed thread was pinned; -1 when not
+  std::string pinning;              // "pinned to CPU 1" or why not
+  double load_before = -1, load_after = -1;  // 1-minute load average; -1 when unreadable
+  double seconds = 0;               // wall time of the whole group, warm-up and calibration included
 };
 
 class Runner {
@@ -70,12 +120,15 @@ class Runner {
   ~Runner();
   const RunnerOptions& options() const { return options_; }
 
-  // Runs `op` (which handles `frames` frames of `values` values) and measures it.
+  // Measures the operations together, repetitions interleaved.
+  GroupMeasurement run_interleaved(const std::vector<Candidate>& ops);
+  // One operation alone.
   OpMeasurement run(const std::string& label, const std::function<void()>& op, std::size_t frames,
                     std::size_t values);
 
   // What the meters are: available or not, and why (for machine.json).
   const std::vector<CounterEvent>& counter_events() const;
+  std::string cpu_time_meter() const;  // "task-clock" or "thread-cputime"
   std::string rapl_status() const;
   bool rapl_available() const { return rapl_reader_ != nullptr; }
 
@@ -84,11 +137,34 @@ class Runner {
   std::unique_ptr<CounterGroup> counters_;
   std::unique_ptr<RaplReader> rapl_reader_;
   std::string rapl_why_;
+  int task_clock_ = -1;  // index of perf::TASK-CLOCK among the events, when opened
 };
 
-// Decodes `bytes` into `out` (preallocated n × m) under the runner, and checks the output of the
-// measured calls equals `reference` bit for bit, so the work can be neither skipped nor wrong.
-// Throws std::runtime_error when it differs.
+// The stopping rule after each timed repetition of one operation: "ci" once it has min_reps,
+// min_seconds and a median 95 % half-width ≤ target_ci of the median; "time cap" once its timed
+// seconds reach max_seconds (with min_reps); "rep cap" at max_reps; "" to go on.
+std::string stop_rule(std::span<const double> headline, double timed_seconds, const RunnerOptions& o);
+
+// The 1-minute load average, or -1.
+double load_average_1min();
+// The machine counts as busy when the 1-minute load average, less the one thread the benchmark
+// itself keeps runnable, exceeds 0.5 per online CPU.
+bool machine_busy(double load, int cpus);
+
+// One decode of an interleaved group: `bytes` decoded into `out` (preallocated like `reference`).
+struct DecodeJob {
+  std::string label;
+  const Codec* codec = nullptr;
+  std::span<const std::byte> bytes;
+  const MotionMatrix* reference = nullptr;
+  MotionMatrix* out = nullptr;
+};
+
+// Decodes every job under the runner, interleaved, and checks each output equals its reference bit
+// for bit afterwards, so the work can be neither skipped nor wrong. Throws std::runtime_error when it differs.
+GroupMeasurement measure_decodes(Runner& runner, const std::vector<DecodeJob>& jobs);
+
+// One decode alone (same checks).
 OpMeasurement measure_decode(Runner& runner, const std::string& label, const Codec& codec,
                              std::span<const std::byte> bytes, const MotionMatrix& reference, MotionMatrix& out);
 

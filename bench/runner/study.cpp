@@ -6,6 +6,8 @@
 #include <cmath>
 #include <set>
 
+#include <unistd.h>
+
 #include "codecs/bapindex/bapindex.h"
 #include "codecs/bapindex/qcp_search.h"
 #include "codecs/codec.h"
@@ -13,7 +15,10 @@
 #include "codecs/motion/io.h"
 #include "codecs/motion/metrics.h"
 #include "codecs/motion/resample.h"
+#include "bench/runner/traffic.h"
+#include "energy/clock.h"
 #include "reports/csv.h"
+#include "reports/stats.h"
 
 namespace bap::bench {
 namespace fs = std::filesystem;
@@ -72,29 +77,34 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-report::Timing timing_of(std::vector<double> ms) {
-  Stat s = Stat::of(ms);
+report::Timing timing_of(std::vector<double> ms, std::vector<double> cpu_ms = {}) {
+  stats::Summary s = stats::summarize(ms);
   report::Timing t;
   t.median_ms = s.median;
   t.min_ms = s.min;
   t.reps = ms.size();
+  t.wall_ms = std::move(ms);
+  t.cpu_ms = std::move(cpu_ms);
   return t;
 }
 
-// Times `op` with warm-up and at least min_reps / min_seconds (compression times, Table 3).
+// Times `op` with warm-up and at least min_reps / min_seconds (compression times, Table 3), wall and
+// thread CPU time per call.
 template <class F>
 report::Timing time_op(F&& op, int min_reps, double min_seconds) {
   op();  // warm-up
-  std::vector<double> ms;
+  std::vector<double> ms, cpu;
   double total = 0;
   while (static_cast<int>(ms.size()) < min_reps || total < min_seconds * 1e3) {
+    const std::uint64_t c0 = thread_cpu_now_ns();
     auto t0 = std::chrono::steady_clock::now();
     op();
     ms.push_back(ms_since(t0));
+    cpu.push_back(static_cast<double>(thread_cpu_now_ns() - c0) * 1e-6);
     total += ms.back();
     if (ms.size() >= 10000) break;
   }
-  return timing_of(ms);
+  return timing_of(std::move(ms), std::move(cpu));
 }
 
 std::vector<report::WnicFigure> wnic_figures(const WnicProfile& p, std::size_t bytes, double duration_s) {
@@ -163,36 +173,95 @@ report::QcpChoice choice_of(const bapindex::SearchResult& r, const report::Strea
   return q;
 }
 
-report::DecodeCost decode_cost(Runner& runner, const std::string& label, const Stream& s, const Motion& m,
-                               const StudyOptions& opt) {
-  MotionMatrix out(m.frames(), m.dofs());
-  OpMeasurement op = measure_decode(runner, label, *s.codec, s.enc.bytes, s.decoded, out);
+report::SampleSeries series_of(const Samples& s) { return {s.measure, s.unit, s.meter, s.per_frame}; }
+
+report::DecodeCost decode_cost(const OpMeasurement& op, const std::string& codec_label, const Stream& s,
+                               const Motion& m, const StudyOptions& opt) {
   report::DecodeCost c;
+  c.codec = codec_label;
   c.reps = op.reps;
-  c.ns_per_call_median = op.wall_ns.median;
-  c.ns_per_call_min = op.wall_ns.min;
-  c.ns_per_call_max = op.wall_ns.max;
+  c.calls_per_rep = op.calls_per_rep;
+  c.warmup_reps = op.warmup_reps;
+  c.warmed = op.warmed;
+  c.stop = op.stop;
   c.values_per_call = op.values_per_call;
+  c.frames_per_call = op.frames_per_call;
+  c.cost_per_frame = op.cost_per_frame();
+  const Samples cost = op.cost();
+  c.cost_unit = cost.unit;
+  c.cost_meter = cost.meter;
+  c.cost_measure = cost.measure;
   c.cycles_per_frame = op.cycles_per_frame();
+  c.cycles_running_min = c.cycles_per_frame.value ? c.cycles_per_frame.running_fraction : 0;
   c.instructions_per_frame = op.instructions_per_frame();
+  c.cpu_ns_per_frame = op.cpu_ns_per_frame();
   c.ns_per_frame = op.wall_ns_per_frame();
+  c.tsc_per_frame = op.tsc_ticks_per_frame();
+  for (const Samples& x : op.all_samples()) c.samples.push_back(series_of(x));
+  if (op.energy) c.warnings = op.energy->warnings;
   Measurement rapl = op.rapl_energy_per_frame_J();
   if (rapl.value) {
     c.energy_per_frame_J = rapl;
   } else {
-    // No RAPL: model it from the cycles, and say so.
-    const bool core = c.cycles_per_frame.provenance.detail.rfind("perf:", 0) == 0;
-    c.energy_per_frame_J = cpu_energy(opt.cpu, c.cycles_per_frame.value, core ? CycleKind::core : CycleKind::tsc_reference,
-                                      c.cycles_per_frame.provenance.label() + "; RAPL " + rapl.provenance.detail,
-                                      "energy_per_frame");
+    // No RAPL: model it from cycles (perf core cycles, else TSC reference ticks), and say so.
+    const bool core = c.cycles_per_frame.value.has_value();
+    const Measurement& cyc = core ? c.cycles_per_frame : c.tsc_per_frame;
+    if (cyc.value)
+      c.energy_per_frame_J = cpu_energy(opt.cpu, cyc.value, core ? CycleKind::core : CycleKind::tsc_reference,
+                                        cyc.provenance.label() + "; RAPL " + rapl.provenance.detail, "energy_per_frame");
+    else
+      c.energy_per_frame_J = Measurement::unavailable("energy_per_frame", "J",
+                                                      "no cycle count to model from; RAPL " + rapl.provenance.detail);
   }
-  DecoderTraffic traffic;
-  traffic.stream_bytes_read = s.enc.bytes.size();
-  traffic.table_bytes_read = s.codec->decode_working_bytes(s.enc.bytes);
-  traffic.other_bytes_read = static_cast<std::uint64_t>(m.dofs()) * 4;  // the previous row, kept in cache
-  traffic.bytes_written = static_cast<std::uint64_t>(m.frames() * m.dofs()) * 4;
-  BusEnergy bus = bus_energy(bus_bytes(s.enc.bytes.size(), traffic, static_cast<std::uint64_t>(m.frames() * m.dofs())), opt.bus);
-  c.bus = bus.measurements();
+  // The bus model counts what the counting decoder says this decode reads and writes.
+  MotionMatrix scratch(s.decoded.rows(), s.decoded.cols());
+  std::optional<DecodeTraffic> t = count_decode_traffic(s.codec->name(), s.enc.bytes, scratch, codec_label);
+  const auto frames = static_cast<double>(std::max<Eigen::Index>(1, m.frames()));
+  if (t) {
+    DecoderTraffic traffic;
+    traffic.stream_bytes_read = t->stream_bytes_read;
+    traffic.index_bytes_read = t->index_bytes_read;
+    traffic.table_bytes_read = t->table_bytes_read;
+    traffic.table_bytes_written = t->table_bytes_written;
+    traffic.other_bytes_read = t->state_bytes_read;
+    traffic.other_bytes_written = t->state_bytes_written;
+    traffic.bytes_written = t->output_bytes_written;
+    traffic.counted_by = t->method;
+    BusEnergy bus = bus_energy(bus_bytes(s.enc.bytes.size(), traffic, static_cast<std::uint64_t>(m.frames() * m.dofs())),
+                               opt.bus);
+    c.bus = bus.measurements();
+    c.traffic.counted = true;
+    c.traffic.source = Provenance::measured(t->method).label();
+    c.traffic.read_bytes_per_frame = static_cast<double>(t->bytes_read()) / frames;
+    c.traffic.written_bytes_per_frame = static_cast<double>(t->bytes_written()) / frames;
+    c.traffic.table_bytes_read_per_frame = static_cast<double>(t->table_bytes_read) / frames;
+    c.traffic.index_bytes_read_per_frame = static_cast<double>(t->index_bytes_read) / frames;
+    const double values = static_cast<double>(std::max<std::uint64_t>(1, t->values));
+    c.traffic.symbols_per_value = static_cast<double>(t->symbols) / values;
+    if (t->symbols > 0) {
+      c.traffic.search_steps_per_value = static_cast<double>(t->search_steps) / static_cast<double>(t->symbols);
+      c.traffic.mean_alphabet = static_cast<double>(t->alphabet_sum) / static_cast<double>(t->symbols);
+    }
+  } else {
+    c.traffic.source = Provenance::unavailable("no counting decoder for codec " + s.codec->name()).label();
+    const std::string why = "bus model: no counting decoder for codec " + s.codec->name();
+    for (const char* n : {"bus_mw_energy", "bus_cm_energy", "bus_mg_energy", "bus_energy"})
+      c.bus.push_back(Measurement::unavailable(n, "mJ", why));
+  }
+  return c;
+}
+
+report::DecodeCost not_decoded(const std::string& codec, const std::string& why) {
+  report::DecodeCost c;
+  c.codec = codec;
+  c.cost_per_frame = Measurement::unavailable("decode_cost_per_frame", "ns", why);
+  c.cycles_per_frame = Measurement::unavailable("decode_cycles_per_frame", "cycles", why);
+  c.instructions_per_frame = Measurement::unavailable("decode_instructions_per_frame", "instructions", why);
+  c.cpu_ns_per_frame = Measurement::unavailable("decode_cpu_ns_per_frame", "ns", why);
+  c.ns_per_frame = Measurement::unavailable("decode_wall_ns_per_frame", "ns", why);
+  c.tsc_per_frame = Measurement::unavailable("decode_tsc_ticks_per_frame", "ticks", why);
+  c.energy_per_frame_J = Measurement::unavailable("energy_per_frame", "J", why);
+  c.traffic.source = Provenance::unavailable(why).label();
   return c;
 }
 
@@ -228,6 +297,8 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
   Stream mp = encode_with("mpeg4", {}, m);
   c.mpeg4 = figures_of(mp, m, fk, original, opt);
   c.mpeg4_encode = time_op([&] { (void)mp.codec->encode(m); }, 3, 0.02);
+  Stream mf = encode_with("mpeg4-fast", {}, m);
+  c.mpeg4_fast = figures_of(mf, m, fk, original, opt);
 
   stage("bapindex minimum size");
   const int whole = static_cast<int>(c.frames) - 1;  // nd = n − 1: all of d in one segment
@@ -310,18 +381,34 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
   }
 
   stage("decode cost");
-  c.mpeg4_decode = decode_cost(runner, spec.clip + " mpeg4", mp, m, opt);
-  c.bai8_decode = decode_cost(runner, spec.clip + " bapindex b=8", s8, m, opt);
-  c.bai_packed_decode = decode_cost(runner, spec.clip + " bapindex packed", spk, m, opt);
-  if (scl) {
-    c.bai_closed_decode = decode_cost(runner, spec.clip + " bapindex closed-loop", *scl, m, opt);
-  } else {
-    const std::string why = "closed-loop search not run (--no-closed-loop)";
-    c.bai_closed_decode.cycles_per_frame = Measurement::unavailable("cycles_per_frame", "cycles", why);
-    c.bai_closed_decode.instructions_per_frame = Measurement::unavailable("instructions_per_frame", "instructions", why);
-    c.bai_closed_decode.energy_per_frame_J = Measurement::unavailable("energy_per_frame", "J", why);
-    c.bai_closed_decode.ns_per_frame = Measurement::unavailable("wall_ns_per_frame", "ns", why);
+  // All decodes of the clip measured together, repetitions interleaved.
+  struct Entry {
+    const char* label;
+    const Stream* stream;
+    report::DecodeCost* cost;
+  };
+  std::vector<Entry> entries = {{"mpeg4", &mp, &c.mpeg4_decode},
+                                {"mpeg4-fast", &mf, &c.mpeg4_fast_decode},
+                                {"bai8", &s8, &c.bai8_decode},
+                                {"bai_packed", &spk, &c.bai_packed_decode}};
+  if (scl) entries.push_back({"bai_closed", &*scl, &c.bai_closed_decode});
+  else c.bai_closed_decode = not_decoded("bai_closed", "closed-loop search not run (--no-closed-loop)");
+  std::vector<MotionMatrix> outs;
+  outs.reserve(entries.size());
+  std::vector<DecodeJob> jobs;
+  for (const Entry& e : entries) {
+    outs.emplace_back(m.frames(), m.dofs());
+    jobs.push_back({spec.clip + " " + e.label, e.stream->codec.get(), e.stream->enc.bytes, &e.stream->decoded, &outs.back()});
   }
+  GroupMeasurement g = measure_decodes(runner, jobs);
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    *entries[i].cost = decode_cost(g.ops[i], entries[i].label, *entries[i].stream, m, opt);
+  c.decode_cpu = g.cpu;
+  c.decode_pinning = g.pinning;
+  c.load_before = g.load_before;
+  c.load_after = g.load_after;
+  c.decode_seconds = g.seconds;
+  c.online_cpus = static_cast<int>(std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN)));
   return c;
 }
 

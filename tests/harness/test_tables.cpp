@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <algorithm>
 
 #include "bench/runner/study.h"
 #include "codecs/bapindex/bapindex.h"
@@ -36,6 +37,7 @@ const report::ClipStudy& jog_study() {
     bench::RunnerOptions ro;
     ro.min_reps = 3;
     ro.min_seconds = 0.01;
+    ro.max_seconds = 0.05;
     bench::Runner runner(ro);
     bench::StudyOptions so;
     so.fps = 33;
@@ -103,9 +105,11 @@ TEST_CASE("ratio columns equal their quotients", "[tables]") {
           Approx(num(t1, std::string("bai_fdf0_energy_mJ_") + bw) / num(t1, std::string("mpeg4_energy_mJ_") + bw))
               .epsilon(1e-3));
   CHECK(num(t2, "f") == Approx(num(t2, "mpeg4_bytes") / num(t2, "raw_bytes")).epsilon(1e-5));
-  if (!t2.at(0, "bai8_over_mpeg4_decode_cycles").empty())
-    CHECK(num(t2, "bai8_over_mpeg4_decode_cycles") ==
-          Approx(num(t2, "bai8_decode_cycles_per_frame") / num(t2, "mpeg4_decode_cycles_per_frame")).epsilon(2e-3));
+  REQUIRE(!t2.at(0, "bai8_over_mpeg4_decode_cost").empty());  // one meter for both
+  CHECK(num(t2, "bai8_over_mpeg4_decode_cost") ==
+        Approx(num(t2, "bai8_decode_cost_per_frame") / num(t2, "mpeg4_decode_cost_per_frame")).epsilon(2e-3));
+  CHECK(num(t2, "bai8_over_mpeg4_fast_decode_cost") ==
+        Approx(num(t2, "bai8_decode_cost_per_frame") / num(t2, "mpeg4_fast_decode_cost_per_frame")).epsilon(2e-3));
 }
 
 TEST_CASE("WNIC energies equal eq. 10 recomputed", "[tables]") {
@@ -142,9 +146,16 @@ TEST_CASE("every cost column has a source, and no figure stands where its meter 
       CHECK(unavailable == value.empty());
     }
   }
-  // On a machine without hardware counters the cycles come from the TSC and say so.
+  // Cycles are perf cycles or nothing; without them the headline cost is CPU time in ns, named so.
   const auto& cyc = c.mpeg4_decode.cycles_per_frame;
-  if (cyc.provenance.detail.rfind("perf:", 0) != 0) CHECK(cyc.provenance.detail.find("tsc reference cycles") == 0);
+  if (cyc.value) {
+    CHECK(cyc.provenance.detail == "perf:cycles");
+    CHECK(c.mpeg4_decode.cost_meter == "perf:cycles");
+  } else {
+    CHECK((c.mpeg4_decode.cost_meter == "task-clock" || c.mpeg4_decode.cost_meter == "thread-cputime"));
+    CHECK(c.mpeg4_decode.cost_unit == "ns");
+  }
+  CHECK(c.mpeg4_decode.tsc_per_frame.provenance.detail.find("not core cycles") != std::string::npos);
   const auto& ins = c.mpeg4_decode.instructions_per_frame;
   if (!ins.value) CHECK(!ins.provenance.detail.empty());
 }
@@ -156,10 +167,29 @@ TEST_CASE("tables CLI writes every file, refuses another commit's folder, and co
   for (const char* f : {"machine.json", "summary.md", "fps33/table1.csv", "fps33/table2.csv", "fps33/table3.csv",
                         "fps33/fig4_jog.csv", "fps33/fig5_jog.csv", "fps33/fig6_jog.csv"})
     CHECK(std::filesystem::exists(dir / "a" / f));
+  {
+    // samples.csv: one row per timed repetition; table2's counts and medians agree with it.
+    CsvTable smp = report::read_csv(dir / "a" / "fps33" / "samples.csv");
+    CHECK(smp.header() == std::vector<std::string>{"clip", "codec", "measure", "unit", "meter", "rep", "value"});
+    CsvTable t2a = report::read_csv(dir / "a" / "fps33" / "table2.csv");
+    for (const auto& [codec, prefix] : std::vector<std::pair<std::string, std::string>>{
+             {"mpeg4", "mpeg4"}, {"mpeg4-fast", "mpeg4_fast"}, {"bai8", "bai8"}, {"bai_packed", "bai_packed"}}) {
+      std::vector<double> v;
+      for (std::size_t r = 0; r < smp.rows().size(); ++r)
+        if (smp.at(r, "codec") == codec && smp.at(r, "measure") == "decode_cpu_ns_per_frame") v.push_back(std::stod(smp.at(r, "value")));
+      INFO(codec);
+      REQUIRE(!v.empty());
+      CHECK(static_cast<double>(v.size()) == num(t2a, prefix + "_decode_cpu_ns_per_frame_n"));
+      std::sort(v.begin(), v.end());
+      const double med = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+      CHECK(num(t2a, prefix + "_decode_cpu_ns_per_frame_median") == Approx(med).epsilon(1e-3));
+      CHECK(num(t2a, prefix + "_decode_cpu_ns_per_frame_min") == Approx(v.front()).epsilon(1e-3));
+    }
+  }
   REQUIRE(run(base + " --out " + (dir / "b").string()) == 0);
   CsvTable cmp = report::compare_runs({dir / "a", dir / "b"});
   CHECK(cmp.rows().size() == 8);  // 4 codecs × 2 runs
-  CHECK(cmp.at(0, "decode_cycles_ratio_to_first") == "1");
+  CHECK(cmp.at(0, "decode_ns_ratio_to_first") == "1");
   REQUIRE(run(bapbench() + " compare " + (dir / "a").string() + " " + (dir / "b").string() + " -o " +
               (dir / "cmp.csv").string()) == 0);
   CHECK(std::filesystem::exists(dir / "cmp.csv"));

@@ -1,0 +1,16 @@
+#pragma once
+// The MPEG-4 decoders' counting variant: decodes like mpeg4::decode (bit-exact output) and counts,
+// per symbol, the adaptive-model entries the search compares and the update touches. A separate
+// copy of the decode loop, so the timed decoder carries no counters.
+#include <span>
+#include <string>
+
+#include "codecs/common/decode_traffic.h"
+#include "codecs/motion/motion.h"
+
+namespace bap::mpeg4 {
+
+// out must be frames × dofs (see probe). Throws like decode().
+DecodeTraffic count_decode_traffic(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file);
+
+}  // namespace bap::mpeg4
