@@ -74,14 +74,14 @@ void Encoder::code(std::uint32_t upper, std::uint32_t lower, std::uint32_t total
 
 void Encoder::encode(ModelRef model, int symbol) {
   const std::uint16_t* cum = model.cumulative();
-  ideal_bits_ += std::log2(static_cast<double>(cum[0]) / (cum[symbol] - cum[symbol + 1]));
+  if (track_ideal_) ideal_bits_ += std::log2(static_cast<double>(cum[0]) / (cum[symbol] - cum[symbol + 1]));
   code(cum[symbol], cum[symbol + 1], cum[0]);
   model.update(symbol);
 }
 
 void Encoder::encode_uniform_byte(std::uint8_t v) {
   // Descending table of the uniform model: cum[i] = 256 − i.
-  ideal_bits_ += 8;
+  if (track_ideal_) ideal_bits_ += 8;
   code(256u - v, 255u - v, 256u);
 }
 

@@ -54,6 +54,8 @@ class ModelSet {
 
 class Encoder {
  public:
+  // track_ideal_bits: also sum −log2 p per symbol (a log2 each), for reports; off in timed encodes.
+  explicit Encoder(bool track_ideal_bits = false) : track_ideal_(track_ideal_bits) {}
   void encode(ModelRef model, int symbol);   // codes s under the model, then updates it
   void encode_uniform_byte(std::uint8_t v);  // a static 256-symbol model, for escaped raw values
   void end_frame();                          // encoder_flush, then fresh registers for the next frame
@@ -63,7 +65,8 @@ class Encoder {
   std::size_t bits() const { return bits_.bits(); }
   std::size_t stuffed_bits() const { return bits_.stuffed(); }
   std::size_t frames() const { return frames_; }
-  // Σ −log2 p of every coded symbol under the model it was coded with (8 per uniform byte).
+  // Σ −log2 p of every coded symbol under the model it was coded with (8 per uniform byte); 0 unless
+  // tracked.
   double ideal_bits() const { return ideal_bits_; }
 
  private:
@@ -72,6 +75,7 @@ class Encoder {
   impl::StuffedBitWriter bits_;
   std::uint32_t low_ = 0, high_ = kTop, opposite_bits_ = 0;
   std::size_t frames_ = 0;
+  bool track_ideal_;
   double ideal_bits_ = 0;
 };
 

@@ -102,13 +102,13 @@ void Encoder::code(std::uint32_t start, std::uint32_t freq, std::uint32_t total)
 
 void Encoder::encode(ModelRef model, int symbol) {
   const std::uint32_t total = model.total(), freq = model.frequency(symbol);
-  ideal_bits_ += std::log2(static_cast<double>(total) / freq);
+  if (track_ideal_) ideal_bits_ += std::log2(static_cast<double>(total) / freq);
   code(model.prefix(symbol), freq, total);
   model.update(symbol);
 }
 
 void Encoder::encode_raw16(std::uint16_t v) {
-  ideal_bits_ += 16;
+  if (track_ideal_) ideal_bits_ += 16;
   range_ >>= 16;
   low_ += static_cast<std::uint64_t>(v) * range_;
   normalize();

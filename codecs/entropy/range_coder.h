@@ -61,6 +61,8 @@ class ModelSet {
 
 class Encoder {
  public:
+  // track_ideal_bits: also sum −log2 p per symbol (a log2 each), for reports; off in timed encodes.
+  explicit Encoder(bool track_ideal_bits = false) : track_ideal_(track_ideal_bits) {}
   void encode(ModelRef model, int symbol);  // codes then updates
   void encode_raw16(std::uint16_t v);       // 16 bits at even odds, for escaped raw values
   std::vector<std::byte> finish();          // flushes; the encoder is then empty
@@ -77,6 +79,7 @@ class Encoder {
   std::uint8_t cache_ = 0;
   std::uint64_t cache_size_ = 1;
   bool first_byte_ = true;  // the scheme's first output byte is always 0 and is not stored
+  bool track_ideal_;
   double ideal_bits_ = 0;
 };
 

@@ -79,21 +79,26 @@ Encoded encode(const Motion& m, const Params& p, CodingStats* stats) {
   h.rotation = q.rotation;
   h.step.assign(q.steps.begin(), q.steps.end());
 
+  // Entropy statistics (a sort per column, a log2 per symbol) only when asked: timed encodes skip them.
   CodingStats st;
   std::vector<std::int32_t> all, column;
   for (std::size_t c = 0; c < cols; ++c) {
     column.clear();
     for (Eigen::Index t = 0; t < q.frames; ++t)
       if (!q.is_iframe(t)) column.push_back(q.residual[static_cast<std::size_t>(t) * cols + c]);
-    st.order0_bits += order0_bits(column);
-    all.insert(all.end(), column.begin(), column.end());
+    if (stats) {
+      st.order0_bits += order0_bits(column);
+      all.insert(all.end(), column.begin(), column.end());
+    }
     const impl::ColumnRange r = impl::choose_range(column);
     h.range_min.push_back(r.min);
     h.range_size.push_back(static_cast<std::uint16_t>(r.size));
     st.max_alphabet = std::max<std::size_t>(st.max_alphabet, static_cast<std::size_t>(r.size) + 1);
   }
-  st.symbols = all.size();
-  st.order0_bits_pooled = order0_bits(all);
+  if (stats) {
+    st.symbols = all.size();
+    st.order0_bits_pooled = order0_bits(all);
+  }
 
   std::vector<int> symbols(cols);
   for (std::size_t c = 0; c < cols; ++c) symbols[c] = h.range_size[c] + 1;
@@ -113,13 +118,13 @@ Encoded encode(const Motion& m, const Params& p, CodingStats* stats) {
     std::vector<std::byte> bytes;
     if (p.backend == Backend::fba) {
       fba_models.reset_all();  // one model per column, reset at each I-frame
-      FbaCoder coder{fba_models, {}};
+      FbaCoder coder{fba_models, fba::Encoder(stats != nullptr)};
       code_segment(coder, q, h, first, end, st);
       st.ideal_adaptive_bits += coder.enc.ideal_bits();
       bytes = coder.enc.finish();
     } else {
       rc_models.reset_all();
-      RangeCoder coder{rc_models, {}};
+      RangeCoder coder{rc_models, rc::Encoder(stats != nullptr)};
       code_segment(coder, q, h, first, end, st);
       st.ideal_adaptive_bits += coder.enc.ideal_bits();
       bytes = coder.enc.finish();

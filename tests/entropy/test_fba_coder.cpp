@@ -53,7 +53,7 @@ struct Coded {
 
 Coded encode(const Frames& frames, const std::vector<int>& alphabets) {
   fba::ModelSet models(alphabets);
-  fba::Encoder enc;
+  fba::Encoder enc(true);
   for (const auto& f : frames) {
     for (const auto& it : f) {
       if (it.model < 0)

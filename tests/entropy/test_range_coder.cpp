@@ -53,7 +53,7 @@ TEST_CASE("Range coder round-trips seeded random streams over alphabets 2..4000"
       auto stream = draw_stream(rng, symbols, skewed, 20000);
       std::vector<int> sizes = {symbols, 5};
       rc::ModelSet enc_models(sizes), dec_models(sizes);
-      rc::Encoder enc;
+      rc::Encoder enc(true);
       std::vector<std::uint16_t> raws;
       for (std::size_t i = 0; i < stream.size(); ++i) {
         enc.encode(enc_models[0], stream[i]);

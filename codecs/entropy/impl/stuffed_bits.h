@@ -1,6 +1,7 @@
 #pragma once
 // MSB-first bit streams with MPEG-4's zero-run stuffing: a 1 is inserted after every 22
 // consecutive 0s and removed by the reader. Private to the FBA coder.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -27,8 +28,10 @@ class StuffedBitWriter {
   }
   std::size_t bits() const { return bits_; }
   std::size_t stuffed() const { return stuffed_; }
+  // Pads with 0s up to a byte boundary. The padding obeys the stuffing rule like any other bits,
+  // because the reader applies it to every bit it reads (a stuffed 1 may push the end one byte on).
   std::vector<std::byte> finish() {
-    if (bits_ % 8) bytes_.push_back(static_cast<std::byte>(acc_ << (8 - bits_ % 8)));
+    while (bits_ % 8) put(0);
     acc_ = 0;
     bits_ = 0;
     zero_run_ = 0;
@@ -91,9 +94,22 @@ class StuffedBitReader {
     logical_ = position;
     if (phys_ > nbits_) past_end();
   }
+  // What follows the last frame must be exactly the writer's padding: logical 0s, stuffed, up to
+  // the first byte boundary.
   void expect_end() const {
-    if ((phys_ + 7) / 8 != nbits_ / 8)
-      throw InputError::at_byte(file_, base_ + (phys_ + 7) / 8,
+    std::size_t p = phys_;
+    int run = zero_run_;
+    bool ok = p <= nbits_;
+    auto bit_at = [&](std::size_t i) { return i < nbits_ ? (data_[i >> 3] >> (7 - (i & 7))) & 1 : -1; };
+    while (ok && p % 8) {
+      ok = bit_at(p++) == 0;
+      if (ok && ++run == kStuffingZeros) {
+        ok = bit_at(p++) == 1;
+        run = 0;
+      }
+    }
+    if (!ok || p != nbits_)
+      throw InputError::at_byte(file_, base_ + std::min(p, nbits_) / 8,
                                 "unexpected data after the last frame of the segment");
   }
   [[noreturn]] void past_end() const {
