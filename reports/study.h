@@ -38,11 +38,12 @@ struct Timing {
   double median_ms = 0, min_ms = 0;
   std::size_t reps = 0;
   std::string meter = "steady_clock";
+  int threads = 1;  // OpenMP threads the timed work ran on
 };
 
 struct QcpChoice {
   bool searched = false;
-  bool feasible = false;   // some grid point met T ≤ f·4mn (eq. 6)
+  bool feasible = false;   // the chosen file's real bytes fit the budget (MPEG-4's file bytes)
   int fdf = 0, nd = 0, bits = 8;
   bool packed = false;
   std::size_t bytes = 0;   // the real file size at this point
@@ -56,12 +57,14 @@ struct GridCell {
   std::size_t size_bytes = 0;  // T of eq. 2–4 (with the format's c1), the model the search minimises
   std::size_t file_bytes = 0;  // the real file size at this point
   double def = 0, max_error = 0;
-  bool feasible = false;
+  bool feasible = false;       // file_bytes ≤ the budget (MPEG-4's file bytes)
 };
 
 struct CurveCell {
   double f = 0;
-  bool feasible = false;
+  std::size_t budget_bytes = 0;  // file bytes allowed: ⌊f·4mn⌋, or MPEG-4's exact bytes on its own point
+  bool mpeg4_point = false;      // the point at MPEG-4's size
+  bool feasible = false;         // file_bytes ≤ budget_bytes
   int fdf = 0, nd = 0;
   std::size_t file_bytes = 0;
   double def = 0;
@@ -77,12 +80,13 @@ struct ClipStudy {
   StreamFigures mpeg4, bai_fdf0, bai_fdf6;  // Table 1 (b = 8, nd = n − 1)
 
   double f = 0;                   // MPEG-4 bytes / raw bytes
-  std::size_t budget_bytes = 0;   // ⌊f·4mn⌋
+  std::size_t budget_bytes = 0;   // MPEG-4's file bytes, exactly: a BAI point is feasible when its file fits
   QcpChoice bai8, bai_packed, bai_closed;  // Table 2: b = 8; packed b ∈ {4..8}; b = 8 closed-loop
   StreamFigures bai8_stream, bai_packed_stream, bai_closed_stream;
   DecodeCost mpeg4_decode, bai8_decode, bai_packed_decode, bai_closed_decode;
 
-  Timing bai_encode, qcp_search, mpeg4_encode;  // Table 3
+  Timing bai_encode, qcp_search, mpeg4_encode;  // Table 3; qcp_search on all threads
+  Timing qcp_search_single;                     // the same search on one thread
 
   int nd_step = 1;
   std::vector<GridCell> grid8;     // Fig. 4 (DEF) and Fig. 6 (T) over FDF × nd, b = 8

@@ -59,12 +59,18 @@ void table2(std::string& o, const std::vector<ClipStudy>& clips) {
 }
 
 void table3(std::string& o, const std::vector<ClipStudy>& clips) {
-  o += "| motion | BAI encode ms (median/min) | QCP search ms (median/min, points) | MPEG-4 encode ms (median/min) |\n";
-  o += "|---|---:|---:|---:|\n";
+  const int threads = clips.empty() ? 1 : clips.front().qcp_search.threads;
+  o += fmt::format("| motion | BAI encode ms (median/min) | QCP search ms, 1 thread (median/min) | QCP search ms, {} "
+                   "threads (median/min, points) | MPEG-4 encode ms (median/min) |\n",
+                   threads);
+  o += "|---|---:|---:|---:|---:|\n";
   for (const auto& c : clips)
-    o += fmt::format("| {} | {} / {} | {} / {} ({}) | {} / {} |\n", c.motion, num(c.bai_encode.median_ms),
-                     num(c.bai_encode.min_ms), num(c.qcp_search.median_ms, 1), num(c.qcp_search.min_ms, 1),
+    o += fmt::format("| {} | {} / {} | {} / {} | {} / {} ({}) | {} / {} |\n", c.motion, num(c.bai_encode.median_ms),
+                     num(c.bai_encode.min_ms), num(c.qcp_search_single.median_ms, 1),
+                     num(c.qcp_search_single.min_ms, 1), num(c.qcp_search.median_ms, 1), num(c.qcp_search.min_ms, 1),
                      c.grid8.size(), num(c.mpeg4_encode.median_ms), num(c.mpeg4_encode.min_ms));
+  o += "\nThe MPEG-4 encode time leaves out the entropy statistics `bapbench encode` prints (order-0 entropy, ideal "
+       "code length): they are computed apart, untimed.\n";
 }
 
 }  // namespace
@@ -82,7 +88,8 @@ std::string summary_markdown(const std::vector<SummaryRun>& runs, const std::vec
   for (const auto& r : runs) {
     o += fmt::format("\n## {} (`{}/`)\n\n### Table 1: sizes and WNIC energy\n\n", r.title, r.folder);
     table1(o, r.clips);
-    o += "\n### Table 2: equal-size comparison (budget f = MPEG-4 bytes / raw bytes)\n\n";
+    o += "\n### Table 2: equal-size comparison (feasible: the BAP-Indexing file's real bytes ≤ MPEG-4's file bytes; "
+         "f = MPEG-4 bytes / raw bytes)\n\n";
     table2(o, r.clips);
     o += "\n### Table 3: compression time (steady_clock)\n\n";
     table3(o, r.clips);

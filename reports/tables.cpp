@@ -164,15 +164,20 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
 }
 
 CsvTable build_table3(const std::vector<ClipStudy>& clips) {
+  // The QCP search runs on `qcp_search_threads` OpenMP threads, and again on one (the _1t columns).
   CsvTable t({"motion", "clip", "frames", "fps", "bai_encode_ms_median", "bai_encode_ms_min", "bai_encode_reps",
               "qcp_search_ms_median", "qcp_search_ms_min", "qcp_search_reps", "qcp_search_grid_points",
+              "qcp_search_threads", "qcp_search_1t_ms_median", "qcp_search_1t_ms_min", "qcp_search_1t_reps",
               "mpeg4_encode_ms_median", "mpeg4_encode_ms_min", "mpeg4_encode_reps", "time_source"});
   for (const auto& c : clips) {
     id_cells(t, c);
-    for (const Timing* tm : {&c.bai_encode, &c.qcp_search}) {
-      t.cell(tm->median_ms, 4).cell(tm->min_ms, 4).cell_int(static_cast<long long>(tm->reps));
-      if (tm == &c.qcp_search) t.cell_int(static_cast<long long>(c.grid8.size()));
-    }
+    t.cell(c.bai_encode.median_ms, 4).cell(c.bai_encode.min_ms, 4).cell_int(static_cast<long long>(c.bai_encode.reps));
+    t.cell(c.qcp_search.median_ms, 4).cell(c.qcp_search.min_ms, 4).cell_int(static_cast<long long>(c.qcp_search.reps));
+    t.cell_int(static_cast<long long>(c.grid8.size())).cell_int(c.qcp_search.threads);
+    const bool single = c.qcp_search_single.reps > 0;
+    t.cell(single ? std::optional<double>(c.qcp_search_single.median_ms) : std::nullopt, 4);
+    t.cell(single ? std::optional<double>(c.qcp_search_single.min_ms) : std::nullopt, 4);
+    t.cell_int(static_cast<long long>(c.qcp_search_single.reps));
     t.cell(c.mpeg4_encode.median_ms, 4).cell(c.mpeg4_encode.min_ms, 4).cell_int(static_cast<long long>(c.mpeg4_encode.reps));
     t.cell("measured:" + c.mpeg4_encode.meter);
     t.end_row();
@@ -201,15 +206,17 @@ CsvTable build_fig6(const ClipStudy& c) {
 }
 
 CsvTable build_fig5(const ClipStudy& c) {
-  CsvTable t({"f", "budget_bytes", "feasible", "fdf", "nd", "file_bytes", "def", "def_cm"});
+  // budget_bytes is what a whole BAP-Indexing file may take; the mpeg4_point row is MPEG-4's exact size.
+  CsvTable t({"f", "budget_bytes", "feasible", "fdf", "nd", "file_bytes", "def", "def_cm", "mpeg4_point"});
   for (const auto& p : c.curve) {
-    t.cell(p.f, 4).cell_int(static_cast<long long>(p.f * static_cast<double>(c.raw_bytes))).cell_bool(p.feasible);
+    t.cell(p.f, 6).cell_int(static_cast<long long>(p.budget_bytes)).cell_bool(p.feasible);
     if (p.feasible) {
       t.cell_int(p.fdf).cell_int(p.nd).cell_int(static_cast<long long>(p.file_bytes)).cell(p.def);
       t.cell(p.def * c.metres_per_unit * 100, 4);
     } else {
       t.cell("").cell("").cell("").cell("").cell("");
     }
+    t.cell_bool(p.mpeg4_point);
     t.end_row();
   }
   return t;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <omp.h>
+
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -147,10 +149,17 @@ CodecOptions bai_options(int fdf, int bits, int nd, bool packed, bool closed_loo
   return o;
 }
 
-report::QcpChoice choice_of(const bapindex::SearchResult& r, const report::StreamFigures& real) {
+// The search compares the size model T against ⌊f·4mn⌋; a file of `budget` bytes holds T ≤ budget −
+// the fixed overhead. Half a byte above that integer keeps ⌊f·4mn⌋ exact in floating point.
+double model_fraction(std::size_t budget, std::size_t raw_bytes) {
+  const double t = budget > bapindex::kFileOverheadBytes ? static_cast<double>(budget - bapindex::kFileOverheadBytes) : 0.0;
+  return (t + 0.5) / static_cast<double>(raw_bytes);
+}
+
+report::QcpChoice choice_of(const bapindex::SearchResult& r, const report::StreamFigures& real, std::size_t budget) {
   report::QcpChoice q;
   q.searched = true;
-  q.feasible = r.feasible;
+  q.feasible = r.feasible && real.bytes <= budget;
   q.fdf = r.best.fdf;
   q.nd = r.best.nd;
   q.bits = r.best.bits;
@@ -236,28 +245,39 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
   c.bai_fdf0 = figures_of(b0, m, fk, original, opt);
   c.bai_fdf6 = figures_of(b6, m, fk, original, opt);
 
-  // Table 2: the budget is MPEG-4's size (eq. 6 with f = S_mpeg4 / 4mn).
+  // Table 2: the budget is MPEG-4's file, byte for byte (eq. 6 with f = S_mpeg4 / 4mn), and what must
+  // fit is BAP-Indexing's whole file, T + the fixed overhead.
   c.f = static_cast<double>(c.mpeg4.bytes) / static_cast<double>(c.raw_bytes);
-  c.budget_bytes = static_cast<std::size_t>(std::floor(c.f * static_cast<double>(c.raw_bytes)));
+  c.budget_bytes = c.mpeg4.bytes;
   const int nd_min = std::min<int>(opt.nd_min, std::max(1, whole));
   c.nd_step = opt.nd_step > 0 ? opt.nd_step : auto_nd_step(c.frames, nd_min, opt.max_nd_values);
 
   bapindex::SearchOptions so;
-  so.f = c.f;
+  so.f = model_fraction(c.budget_bytes, c.raw_bytes);
   so.bits = {8};
   so.packs = {false};
   so.nd_min = nd_min;
   so.nd_step = c.nd_step;
 
   stage("QCP search b=8");
+  // Table 3 times the search on one thread and on all of them, interleaved.
   bapindex::SearchResult r8;
-  std::vector<double> search_ms;
+  std::vector<double> search_ms, search_ms_single;
+  const int all_threads = omp_get_max_threads();
   for (int rep = 0; rep < std::max(1, opt.search_reps); ++rep) {
+    omp_set_num_threads(1);
     auto t0 = std::chrono::steady_clock::now();
+    r8 = bapindex::qcp_search(m, so);
+    search_ms_single.push_back(ms_since(t0));
+    omp_set_num_threads(all_threads);
+    t0 = std::chrono::steady_clock::now();
     r8 = bapindex::qcp_search(m, so);
     search_ms.push_back(ms_since(t0));
   }
   c.qcp_search = timing_of(search_ms);
+  c.qcp_search.threads = all_threads;
+  c.qcp_search_single = timing_of(search_ms_single);
+  c.qcp_search_single.threads = 1;
   for (const auto& g : r8.grid) {
     report::GridCell cell;
     cell.fdf = g.fdf;
@@ -268,25 +288,36 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
     cell.file_bytes = g.size_bytes + bapindex::kFileOverheadBytes;
     cell.def = g.def;
     cell.max_error = g.max_error;
-    cell.feasible = g.feasible;
+    cell.feasible = cell.file_bytes <= c.budget_bytes;
     c.grid8.push_back(cell);
   }
   std::vector<double> fs = opt.curve_f;
   if (fs.empty())
     for (int k = 2; k <= 60; ++k) fs.push_back(k / 100.0);
-  for (const auto& p : bapindex::def_t_curve(r8, fs)) {
+  // Fig. 5: each f allows ⌊f·4mn⌋ file bytes; MPEG-4's own point allows its exact file size.
+  std::vector<std::size_t> budgets;
+  for (double f : fs) budgets.push_back(static_cast<std::size_t>(std::floor(f * static_cast<double>(c.raw_bytes))));
+  fs.push_back(c.f);
+  budgets.push_back(c.budget_bytes);
+  std::vector<double> model_fs;
+  for (std::size_t b : budgets) model_fs.push_back(model_fraction(b, c.raw_bytes));
+  const auto curve = bapindex::def_t_curve(r8, model_fs);
+  for (std::size_t k = 0; k < curve.size(); ++k) {
+    const auto& p = curve[k];
     report::CurveCell cc;
-    cc.f = p.f;
-    cc.feasible = p.feasible;
+    cc.f = fs[k];
+    cc.budget_bytes = budgets[k];
+    cc.mpeg4_point = k + 1 == curve.size();
     cc.fdf = p.point.fdf;
     cc.nd = p.point.nd;
     cc.file_bytes = p.point.size_bytes + bapindex::kFileOverheadBytes;
+    cc.feasible = p.feasible && cc.file_bytes <= cc.budget_bytes;
     cc.def = p.point.def;
     c.curve.push_back(cc);
   }
   Stream s8 = encode_with("bapindex", bai_options(r8.best.fdf, 8, r8.best.nd, false, false), m);
   c.bai8_stream = figures_of(s8, m, fk, original, opt);
-  c.bai8 = choice_of(r8, c.bai8_stream);
+  c.bai8 = choice_of(r8, c.bai8_stream, c.budget_bytes);
   c.bai_encode = time_op([&] { (void)s8.codec->encode(m); }, 3, 0.02);
 
   stage("QCP search packed b=4..8");
@@ -296,7 +327,7 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
   bapindex::SearchResult rp = bapindex::qcp_search(m, sp);
   Stream spk = encode_with("bapindex", bai_options(rp.best.fdf, rp.best.bits, rp.best.nd, true, false), m);
   c.bai_packed_stream = figures_of(spk, m, fk, original, opt);
-  c.bai_packed = choice_of(rp, c.bai_packed_stream);
+  c.bai_packed = choice_of(rp, c.bai_packed_stream, c.budget_bytes);
 
   std::optional<Stream> scl;
   if (opt.closed_loop) {
@@ -306,7 +337,7 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
     bapindex::SearchResult rc = bapindex::qcp_search(m, sc);
     scl = encode_with("bapindex", bai_options(rc.best.fdf, 8, rc.best.nd, false, true), m);
     c.bai_closed_stream = figures_of(*scl, m, fk, original, opt);
-    c.bai_closed = choice_of(rc, c.bai_closed_stream);
+    c.bai_closed = choice_of(rc, c.bai_closed_stream, c.budget_bytes);
   }
 
   stage("decode cost");

@@ -88,7 +88,67 @@ TEST_CASE("table sizes equal the real files", "[tables]") {
   k.bits = static_cast<int>(num(t2, "bai_packed_bits"));
   k.pack = true;
   CHECK(num(t2, "bai_packed_bytes") == bapindex::encode(m, k).bytes.size());
-  if (t2.at(0, "bai8_feasible") == "true") CHECK(num(t2, "bai8_bytes") <= num(t2, "budget_bytes") + bapindex::kFileOverheadBytes);
+  CHECK(num(t2, "budget_bytes") == num(t2, "mpeg4_bytes"));
+  if (t2.at(0, "bai8_feasible") == "true") CHECK(num(t2, "bai8_bytes") <= num(t2, "mpeg4_bytes"));
+}
+
+// Issue 12 item 2: a point is feasible when its real file fits in MPEG-4's real file, byte for byte.
+TEST_CASE("every point marked feasible has file bytes <= MPEG-4 file bytes (jog and jump, 33 fps)", "[tables]") {
+  bench::ClipSpec jump = jog_spec();
+  jump.clip = "16_01";
+  jump.motion = "jump";
+  jump.file = bap::test::data_file("16_01.amc");
+  jump.asf = bap::test::data_file("16.asf");
+  bench::RunnerOptions ro;
+  ro.min_reps = 1;
+  ro.min_seconds = 0.001;
+  bench::Runner runner(ro);
+  bench::StudyOptions so;
+  so.fps = 33;
+  so.max_nd_values = 6;
+  so.packed_bits = {6, 7, 8};
+  so.closed_loop = false;
+  so.wnic = paper_wnic_profile();
+  so.cpu = load_cpu_profile(find_energy_profile("cpu", "amd-epyc-9654-tdp"));
+  so.bus = load_bus_profile(find_energy_profile("bus", "horowitz-2014-dram"));
+  const report::ClipStudy jump_study = bench::study_clip(jump, so, runner);
+  for (const report::ClipStudy* c : {&jog_study(), &jump_study}) {
+    INFO(c->motion);
+    const Motion m = resample(read_motion(bap::test::data_file(c->source)), 33);
+    const std::size_t mpeg4 = find_codec("mpeg4").create({})->encode(m).bytes.size();
+    REQUIRE(c->mpeg4.bytes == mpeg4);
+    REQUIRE(c->budget_bytes == mpeg4);
+    for (const report::QcpChoice* q : {&c->bai8, &c->bai_packed})
+      if (q->feasible) CHECK(q->bytes <= mpeg4);
+    CsvTable t2 = report::build_table2({*c});
+    for (const char* p : {"bai8", "bai_packed"})
+      if (t2.at(0, std::string(p) + "_feasible") == "true") CHECK(num(t2, std::string(p) + "_bytes") <= num(t2, "mpeg4_bytes"));
+    // Grid cells near the budget: encode them for real; feasible exactly when the file fits.
+    std::size_t near = 0;
+    for (const auto& g : c->grid8) {
+      CHECK(g.feasible == (g.file_bytes <= mpeg4));
+      if (g.file_bytes + 200 < mpeg4 || g.file_bytes > mpeg4 + 200) continue;
+      bapindex::Params p;
+      p.fdf = g.fdf;
+      p.nd = g.nd;
+      p.bits = g.bits;
+      const std::size_t real = bapindex::encode(m, p).bytes.size();
+      INFO("fdf " << g.fdf << " nd " << g.nd << " model file bytes " << g.file_bytes << " real " << real);
+      CHECK(real == g.file_bytes);
+      CHECK(g.feasible == (real <= mpeg4));
+      ++near;
+    }
+    CHECK(near > 0);
+    bool mpeg4_point = false;
+    for (const auto& p : c->curve) {
+      if (p.feasible) CHECK(p.file_bytes <= p.budget_bytes);
+      if (p.mpeg4_point) {
+        mpeg4_point = true;
+        CHECK(p.budget_bytes == mpeg4);
+      }
+    }
+    CHECK(mpeg4_point);
+  }
 }
 
 TEST_CASE("ratio columns equal their quotients", "[tables]") {
