@@ -8,6 +8,7 @@
 #include "codecs/codec.h"
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/error.h"
+#include "codecs/motion/euler.h"
 #include "codecs/motion/metrics.h"
 
 namespace bap::cli {
@@ -20,6 +21,7 @@ struct EncodeArgs {
   // Codec options: each is passed on only when given, so codecs keep their own defaults.
   std::map<std::string, std::string> values;
   std::map<std::string, bool> flags;
+  bool euler_continuity = false;
 };
 
 void run_encode(const EncodeArgs& a) {
@@ -31,8 +33,10 @@ void run_encode(const EncodeArgs& a) {
     if (on) opts[k] = "1";
   auto codec = entry.create(opts);
   Motion m = a.motion.load();
+  // The codec sees the continuous triples; DEF and max error compare against the motion as read.
+  const Motion coded = a.euler_continuity ? euler_continuous(m) : m;
   auto t0 = std::chrono::steady_clock::now();
-  Encoded enc = codec->encode(m);
+  Encoded enc = codec->encode(coded);
   auto t1 = std::chrono::steady_clock::now();
   write_file_atomic(a.out, enc.bytes);
   MotionMatrix back(m.frames(), m.dofs());
@@ -45,7 +49,7 @@ void run_encode(const EncodeArgs& a) {
              enc.size.header, enc.size.tables, enc.size.float_columns, enc.size.payload, enc.size.trailer);
   fmt::print("ratio  {:.4f} of raw {} bytes ({:.2f}:1)\n", static_cast<double>(enc.bytes.size()) / raw,
              static_cast<std::size_t>(raw), raw / static_cast<double>(enc.bytes.size()));
-  for (const auto& line : codec->encode_report(m)) fmt::print("{}\n", line);
+  for (const auto& line : codec->encode_report(coded)) fmt::print("{}\n", line);
   fmt::print("DEF    {:.6f} units ({:.4f} cm), eq. 8\n", d.def, d.def_cm());
   fmt::print("max    {:.6f} units ({:.4f} cm) per joint; p99 {:.4f} cm; RMS {:.4f} cm\n", d.max_error, d.max_cm(),
              d.p99_cm(), d.rms_cm());
@@ -90,6 +94,9 @@ const Registration encode_reg(
       value("rqt", "bapindex: resolution term M (default 10000)");
       flag("closed-loop", "bapindex: index against the reconstructed previous row");
       flag("unwrap", "bapindex: unwrap Euler angles across ±180° before differencing");
+      sub.add_flag("--euler-continuity", a->euler_continuity,
+                   "before encoding, give each frame the Euler triple nearest the previous frame's that keeps the "
+                   "pose (±360°, (a+180°, 180°−b, c+180°)); any codec");
       flag("pack", "bapindex: bit-pack the indices (b bits each)");
       // mpeg4
       value("step", "mpeg4: quantizer step q (default 16)");

@@ -12,6 +12,7 @@
 #include "codecs/bapindex/qcp_search.h"
 #include "codecs/codec.h"
 #include "codecs/common/error.h"
+#include "codecs/motion/euler.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/metrics.h"
 #include "codecs/motion/resample.h"
@@ -334,8 +335,10 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
     stage("QCP search b=8 closed-loop");
     bapindex::SearchOptions sc = so;
     sc.base.closed_loop = true;
-    bapindex::SearchResult rc = bapindex::qcp_search(m, sc);
-    scl = encode_with("bapindex", bai_options(rc.best.fdf, 8, rc.best.nd, false, true), m);
+    // Same poses, continuous Euler triples: no 180° flips for the closed loop to chase.
+    const Motion mc = opt.euler_continuity ? euler_continuous(m) : m;
+    bapindex::SearchResult rc = bapindex::qcp_search(mc, sc);
+    scl = encode_with("bapindex", bai_options(rc.best.fdf, 8, rc.best.nd, false, true), mc);
     c.bai_closed_stream = figures_of(*scl, m, fk, original, opt);
     c.bai_closed = choice_of(rc, c.bai_closed_stream, c.budget_bytes);
   }

@@ -31,6 +31,7 @@ struct StudyOptions {
   int max_nd_values = 24;
   std::vector<int> packed_bits{4, 5, 6, 7, 8};
   bool closed_loop = true;
+  bool euler_continuity = true;  // the closed-loop search codes euler_continuous(motion) (codecs/motion/euler.h)
   std::vector<double> curve_f;  // Fig. 5 budgets; default 0.02..0.60
   int search_reps = 1;
   WnicProfile wnic;
