@@ -143,8 +143,8 @@ inline std::uint64_t max_cells_per_byte(const std::string& codec) {
   if (codec == "bapindex") return 16;
   if (codec == "mpeg4") return 4 * 1024;
   if (codec == "mpeg4-fast") return std::uint64_t{1} << 17;
-  // bounded-rans: its likeliest symbol has p ≤ 2046/2048 (FORMAT.md: ≤ 6000 values a byte, 2^17 a segment).
-  if (codec == "bounded-rans") return 8192;
+  // bounded-rans (FORMAT.md): ≤ 6000 values a rANS byte plus 2^18 a segment of ≥ 67 bytes, < 10,000 a byte.
+  if (codec == "bounded-rans") return 16384;
   return 64;
 }
 inline constexpr std::uint64_t kCellAllowance = 1 << 16;
