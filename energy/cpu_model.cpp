@@ -2,10 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <regex>
 
 #include "codecs/common/error.h"
 #include "energy/impl/profile_json.h"
+#include "energy/profiles.h"
 
 namespace bap {
 
@@ -37,7 +40,60 @@ CpuProfile load_cpu_profile(const std::filesystem::path& file) {
     p = cpu_profile_from_tdp(name, tdp, static_cast<int>(cores), base);
   }
   p.citation = j.text_or("citation", "");
+  p.file = file;
+  p.match = j.strings_or_empty("match");
+  for (const auto& m : p.match) {
+    try {
+      std::regex re(m, std::regex::ECMAScript | std::regex::icase);
+    } catch (const std::regex_error& e) {
+      throw InputError::whole_file(j.file(), "field \"match\": '" + m + "' is not a regular expression: " + e.what());
+    }
+  }
   return p;
+}
+
+CpuProfileChoice choose_cpu_profile(const std::string& model_name, const std::string& requested,
+                                    const std::filesystem::path& dir) {
+  CpuProfileChoice c;
+  if (!requested.empty() && requested != "auto") {
+    std::filesystem::path p(requested);
+    std::error_code ec;
+    if (!(p.extension() == ".json" && std::filesystem::is_regular_file(p, ec))) {
+      p = dir / (requested + ".json");
+      if (!std::filesystem::is_regular_file(p, ec)) p = find_energy_profile("cpu", requested);  // throws, naming the known
+    }
+    c.profile = load_cpu_profile(p);
+    c.rule = fmt::format("--cpu-profile {} (CPU model '{}')", requested, model_name);
+    return c;
+  }
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  std::size_t best_len = 0;
+  std::string best_text;
+  for (const auto& f : files) {
+    CpuProfile p = load_cpu_profile(f);
+    for (const auto& m : p.match) {
+      std::smatch hit;
+      if (!std::regex_search(model_name, hit, std::regex(m, std::regex::ECMAScript | std::regex::icase))) continue;
+      const std::size_t len = static_cast<std::size_t>(hit.length(0));
+      if (!c.profile || len > best_len) {
+        best_len = len;
+        best_text = hit.str(0);
+        c.profile = p;
+      }
+    }
+  }
+  if (!c.profile) {
+    c.why_unavailable = fmt::format("no CPU energy profile for {} (none in {} matches; name one with --cpu-profile)",
+                                    model_name.empty() ? std::string("an unknown CPU model") : "'" + model_name + "'",
+                                    dir.string());
+    return c;
+  }
+  c.rule = fmt::format("matched '{}' in CPU model '{}'", best_text, model_name);
+  return c;
 }
 
 Measurement cpu_energy(const CpuProfile& p, std::optional<double> cycles, CycleKind kind,

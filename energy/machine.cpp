@@ -2,6 +2,9 @@
 
 #include <sys/utsname.h>
 
+#include <perfmon/pfmlib.h>
+
+#include <cerrno>
 #include <set>
 #include <sstream>
 
@@ -51,6 +54,7 @@ void read_cpuinfo(const std::filesystem::path& root, MachineInfo& m) {
   }
   std::istringstream in(f.text);
   std::string line, physical_id = "0";
+  std::set<std::string> packages;
   std::set<std::pair<std::string, std::string>> cores;
   bool first = true;
   int processors = 0;
@@ -62,7 +66,10 @@ void read_cpuinfo(const std::filesystem::path& root, MachineInfo& m) {
       if (processors > 0) first = false;
       ++processors;
     }
-    if (key == "physical id") physical_id = value;
+    if (key == "physical id") {
+      physical_id = value;
+      packages.insert(value);
+    }
     if (key == "core id") cores.insert({physical_id, value});
     if (!first) continue;
     if (key == "vendor_id") m.vendor = value;
@@ -71,6 +78,10 @@ void read_cpuinfo(const std::filesystem::path& root, MachineInfo& m) {
     else if (key == "model") m.model = to_int(value);
     else if (key == "stepping") m.stepping = to_int(value);
     else if (key == "cache size") m.cpuinfo_cache_bytes = parse_size(value);
+    else if (key == "cpu MHz") {
+      if (auto v = energy_impl::parse_double(value)) m.cpuinfo_mhz.number = *v;
+      else m.cpuinfo_mhz.why = "cpu MHz '" + value + "' is not a number";
+    }
     else if (key == "flags") {
       std::istringstream flags(value);
       std::string flag;
@@ -84,6 +95,86 @@ void read_cpuinfo(const std::filesystem::path& root, MachineInfo& m) {
   }
   m.logical_cpus = processors;
   if (!cores.empty()) m.physical_cores = static_cast<int>(cores.size());
+  if (!packages.empty()) m.sockets = static_cast<int>(packages.size());
+  if (!m.cpuinfo_mhz.number && m.cpuinfo_mhz.why.empty()) m.cpuinfo_mhz.why = path.string() + " has no cpu MHz line";
+  if (m.physical_cores && *m.physical_cores > 0)
+    m.threads_per_core.number = static_cast<double>(processors) / *m.physical_cores;
+  else
+    m.threads_per_core.why = path.string() + " has no core id lines";
+}
+
+std::string why_unreadable(const std::filesystem::path& p, int err) {
+  return err == ENOENT ? p.string() + " absent" : p.string() + ": " + energy_impl::errno_text(err);
+}
+
+SysFact text_fact(const std::filesystem::path& p) {
+  SysFact f;
+  auto t = read_small_file(p, 4096);
+  if (!t.ok()) f.why = why_unreadable(p, t.error);
+  else if (t.text.empty()) f.why = p.string() + " is empty";
+  else f.text = t.text;
+  return f;
+}
+
+// A frequency file in kHz, as MHz.
+SysFact khz_fact(const std::filesystem::path& p) {
+  SysFact f = text_fact(p);
+  if (!f.text) return f;
+  if (auto v = energy_impl::parse_u64(*f.text); v && *v > 0) f.number = static_cast<double>(*v) / 1000.0;
+  else f.why = p.string() + ": '" + *f.text + "' is not a frequency in kHz";
+  f.text.reset();
+  return f;
+}
+
+void read_cpufreq(const std::filesystem::path& root, MachineInfo& m) {
+  const auto cpu = under_root(root, "/sys/devices/system/cpu");
+  const auto freq = cpu / "cpu0" / "cpufreq";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(freq, ec)) {
+    // Most VMs: no cpufreq driver, so every frequency fact says why.
+    const std::string why = freq.string() + " absent (no cpufreq driver: a VM, or frequency scaling off)";
+    for (SysFact* f : {&m.governor, &m.scaling_driver, &m.min_mhz, &m.max_mhz, &m.current_mhz, &m.hw_min_mhz,
+                       &m.hw_max_mhz})
+      f->why = why;
+  } else {
+    m.governor = text_fact(freq / "scaling_governor");
+    m.scaling_driver = text_fact(freq / "scaling_driver");
+    m.min_mhz = khz_fact(freq / "scaling_min_freq");
+    m.max_mhz = khz_fact(freq / "scaling_max_freq");
+    m.current_mhz = khz_fact(freq / "scaling_cur_freq");
+    m.hw_min_mhz = khz_fact(freq / "cpuinfo_min_freq");
+    m.hw_max_mhz = khz_fact(freq / "cpuinfo_max_freq");
+  }
+  // Boost: acpi-cpufreq and amd-pstate expose cpufreq/boost (1 = on); intel_pstate exposes no_turbo (1 = off).
+  SysFact boost = text_fact(cpu / "cpufreq" / "boost");
+  SysFact no_turbo = text_fact(cpu / "intel_pstate" / "no_turbo");
+  if (boost.text && (*boost.text == "0" || *boost.text == "1")) {
+    m.boost.text = *boost.text == "1" ? "on (cpufreq/boost)" : "off (cpufreq/boost)";
+  } else if (no_turbo.text && (*no_turbo.text == "0" || *no_turbo.text == "1")) {
+    m.boost.text = *no_turbo.text == "0" ? "on (intel_pstate/no_turbo = 0)" : "off (intel_pstate/no_turbo = 1)";
+  } else {
+    m.boost.why = (boost.text ? "cpufreq/boost reads '" + *boost.text + "'" : boost.why) + "; " +
+                  (no_turbo.text ? "intel_pstate/no_turbo reads '" + *no_turbo.text + "'" : no_turbo.why);
+  }
+  m.smt_active = text_fact(cpu / "smt" / "active");
+  m.smt_control = text_fact(cpu / "smt" / "control");
+}
+
+void read_loadavg(const std::filesystem::path& root, MachineInfo& m) {
+  const auto p = under_root(root, "/proc/loadavg");
+  m.load_average = text_fact(p);
+  if (!m.load_average.text) return;
+  std::istringstream in(*m.load_average.text);
+  std::string one, five, fifteen;
+  in >> one >> five >> fifteen;
+  auto a = energy_impl::parse_double(one), b = energy_impl::parse_double(five), c = energy_impl::parse_double(fifteen);
+  if (!a || !b || !c) {
+    m.load_average.why = p.string() + ": '" + *m.load_average.text + "' is not three load averages";
+    m.load_average.text.reset();
+    return;
+  }
+  m.load_1min = *a;
+  m.load_average.text = one + " " + five + " " + fifteen;
 }
 
 void read_caches(const std::filesystem::path& root, MachineInfo& m) {
@@ -140,11 +231,24 @@ std::string describe_perf_event_paranoid(int level) {
   return std::to_string(level) + ": no restrictions";
 }
 
+nlohmann::json SysFact::to_json() const {
+  if (number) return *number;
+  if (text) return *text;
+  return "unavailable: " + (why.empty() ? std::string("not read") : why);
+}
+
+std::string libpfm_version() {
+  const int v = pfm_get_version();
+  return std::to_string(PFM_MAJ_VERSION(v)) + "." + std::to_string(PFM_MIN_VERSION(v));
+}
+
 MachineInfo probe_machine(const std::filesystem::path& root) {
   MachineInfo m;
   read_cpuinfo(root, m);
   read_caches(root, m);
   read_kernel(root, m);
+  read_cpufreq(root, m);
+  read_loadavg(root, m);
   m.perf_event_paranoid = read_perf_event_paranoid(root);
   if (!m.perf_event_paranoid) m.notes.push_back("perf_event_paranoid unreadable");
   return m;
@@ -164,8 +268,23 @@ nlohmann::json MachineInfo::to_json() const {
             {"stepping", opt(stepping)},
             {"logical_cpus", logical_cpus},
             {"physical_cores", opt(physical_cores)},
+            {"sockets", opt(sockets)},
+            {"threads_per_core", threads_per_core.to_json()},
+            {"smt_active", smt_active.to_json()},
+            {"smt_control", smt_control.to_json()},
             {"hypervisor", hypervisor},
             {"tsc_flags", tsc_flags}}},
+          {"frequency",
+           {{"governor", governor.to_json()},
+            {"scaling_driver", scaling_driver.to_json()},
+            {"min_mhz", min_mhz.to_json()},
+            {"max_mhz", max_mhz.to_json()},
+            {"current_mhz", current_mhz.to_json()},
+            {"hardware_min_mhz", hw_min_mhz.to_json()},
+            {"hardware_max_mhz", hw_max_mhz.to_json()},
+            {"cpuinfo_mhz", cpuinfo_mhz.to_json()},
+            {"boost", boost.to_json()}}},
+          {"load_average", load_average.to_json()},
           {"caches", caches_json},
           {"cpuinfo_cache_bytes", opt(cpuinfo_cache_bytes)},
           {"kernel", kernel},

@@ -17,6 +17,15 @@ struct CacheLevel {
   std::string shared_cpus;   // sysfs shared_cpu_list, e.g. "0-1"
 };
 
+// A value read from /sys or /proc, or why it could not be read. machine.json writes the number or text,
+// or "unavailable: <why>"; never a made-up zero.
+struct SysFact {
+  std::optional<std::string> text;
+  std::optional<double> number;
+  std::string why;  // set when neither is
+  nlohmann::json to_json() const;
+};
+
 struct MachineInfo {
   std::string vendor;        // /proc/cpuinfo vendor_id: "AuthenticAMD", "GenuineIntel"
   std::string model_name;    // "AMD EPYC"
@@ -29,6 +38,16 @@ struct MachineInfo {
   bool hypervisor = false;
   std::string kernel;        // "Linux 6.18.44 #1 SMP ... x86_64"
   std::optional<int> perf_event_paranoid;
+  std::optional<int> sockets;         // distinct physical ids
+  SysFact threads_per_core;           // logical CPUs / physical cores
+  SysFact smt_active, smt_control;    // /sys/devices/system/cpu/smt/{active,control}
+  SysFact governor, scaling_driver;   // cpu0/cpufreq/scaling_{governor,driver}
+  SysFact min_mhz, max_mhz, current_mhz;       // cpu0/cpufreq/scaling_{min,max,cur}_freq
+  SysFact hw_min_mhz, hw_max_mhz;              // cpu0/cpufreq/cpuinfo_{min,max}_freq
+  SysFact cpuinfo_mhz;                // /proc/cpuinfo "cpu MHz" of processor 0
+  SysFact boost;                      // "on"/"off": cpufreq/boost, or intel_pstate/no_turbo inverted
+  SysFact load_average;               // /proc/loadavg: "1 min, 5 min, 15 min"
+  std::optional<double> load_1min;
   std::vector<std::string> notes;  // what could not be read, and why
 
   bool is_amd() const { return vendor == "AuthenticAMD" || vendor == "HygonGenuine"; }
@@ -36,9 +55,13 @@ struct MachineInfo {
   nlohmann::json to_json() const;
 };
 
-// Reads /proc/cpuinfo, /sys/devices/system/cpu/cpu0/cache, /proc/sys/kernel/* under `root`
+// Reads /proc/cpuinfo, /proc/loadavg, /sys/devices/system/cpu/{cpu0/cache,cpu0/cpufreq,cpufreq,smt},
+// /proc/sys/kernel/* under `root`
 // (fixture trees in tests). With root "/", the kernel string comes from uname().
 MachineInfo probe_machine(const std::filesystem::path& root = "/");
+
+// libpfm4's version (pfm_get_version), "major.minor".
+std::string libpfm_version();
 
 // /proc/sys/kernel/perf_event_paranoid under root; empty when unreadable.
 std::optional<int> read_perf_event_paranoid(const std::filesystem::path& root = "/");

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <nlohmann/json.hpp>
+#include <cmath>
+#include <map>
+#include <set>
 
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/error.h"
@@ -12,13 +14,119 @@ namespace fs = std::filesystem;
 
 namespace {
 
+constexpr const char* kTscMeasure = "decode_tsc_ticks_per_frame";
+
+struct CellKey {
+  std::string clip, codec, measure;
+  auto operator<=>(const CellKey&) const = default;
+};
+
+struct CellData {
+  std::string unit, meter;
+  std::vector<double> samples;    // per repetition, per frame; empty for a median-only (old) run
+  std::optional<double> median;   // of the samples, or table2.csv's figure
+};
+
+struct Folder {
+  bool has_samples = false;
+  std::vector<CellKey> order;     // first appearance
+  std::map<CellKey, CellData> cells;
+  std::map<std::string, std::string> motion_of;            // clip -> motion (table2.csv)
+  std::map<std::string, std::map<std::string, std::string>> qcp;  // clip -> QCP column -> value
+};
+
 struct Run {
   fs::path dir;
   nlohmann::json machine;
-  std::string cpu;
+  std::string cpu, commit;
+  std::optional<double> tsc_hz;
   std::vector<std::string> folders;
-  std::vector<CsvTable> table2;
+  std::map<std::string, Folder> folder;
+  std::map<std::string, nlohmann::json> data;  // clip -> its machine.json data entry
 };
+
+const char* kOldCodecs[] = {"mpeg4", "bai8", "bai_packed", "bai_closed"};
+const char* kQcpColumns[] = {"bai8_fdf", "bai8_nd", "bai_packed_fdf", "bai_packed_nd", "bai_packed_bits",
+                             "bai_closed_fdf", "bai_closed_nd"};
+
+std::optional<double> number(const std::string& s) {
+  if (s.empty()) return std::nullopt;
+  try {
+    std::size_t used = 0;
+    double v = std::stod(s, &used);
+    if (used != s.size() || !std::isfinite(v)) return std::nullopt;
+    return v;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+bool has_column(const CsvTable& t, const std::string& c) {
+  for (const auto& h : t.header())
+    if (h == c) return true;
+  return false;
+}
+
+// "measured:perf:cycles" -> "perf:cycles"; "measured:tsc reference cycles at ..." -> "tsc".
+std::string meter_of_source(const std::string& source) {
+  std::string s = source.rfind("measured:", 0) == 0 ? source.substr(9) : source;
+  if (s.rfind("tsc", 0) == 0) return "tsc";
+  return s.substr(0, s.find(' '));
+}
+
+void add_cell(Folder& f, CellKey key, CellData d) {
+  if (!f.cells.count(key)) f.order.push_back(key);
+  f.cells[key] = std::move(d);
+}
+
+void read_samples(const fs::path& file, Folder& f) {
+  const CsvTable t = read_csv(file);
+  for (const char* c : {"clip", "codec", "measure", "unit", "meter", "rep", "value"})
+    if (!has_column(t, c)) throw InputError::at_line(file.string(), 1, std::string("no column ") + c);
+  for (std::size_t r = 0; r < t.rows().size(); ++r) {
+    const auto line = static_cast<std::uint64_t>(r + 2);
+    CellKey key{t.at(r, "clip"), t.at(r, "codec"), t.at(r, "measure")};
+    if (key.clip.empty() || key.codec.empty() || key.measure.empty())
+      throw InputError::at_line(file.string(), line, "empty clip, codec or measure");
+    auto v = number(t.at(r, "value"));
+    if (!v) throw InputError::at_line(file.string(), line, "value '" + t.at(r, "value") + "' is not a finite number");
+    if (!f.cells.count(key)) {
+      f.order.push_back(key);
+      f.cells[key] = {t.at(r, "unit"), t.at(r, "meter"), {}, std::nullopt};
+    }
+    CellData& d = f.cells[key];
+    if (d.unit != t.at(r, "unit"))
+      throw InputError::at_line(file.string(), line,
+                                fmt::format("unit '{}' differs from the cell's earlier '{}'", t.at(r, "unit"), d.unit));
+    d.samples.push_back(*v);
+  }
+  for (auto& [key, d] : f.cells) d.median = median_of(d.samples);
+}
+
+// table2.csv of a run made before samples.csv existed: one median per codec and figure.
+void read_old_table2(const CsvTable& t, Folder& f) {
+  for (std::size_t r = 0; r < t.rows().size(); ++r) {
+    const std::string clip = t.at(r, "clip");
+    for (const char* codec : kOldCodecs) {
+      const std::string p = std::string(codec) + "_decode_";
+      if (has_column(t, p + "cycles_per_frame") && has_column(t, p + "cycles_source")) {
+        const std::string src = t.at(r, p + "cycles_source");
+        const std::string meter = meter_of_source(src);
+        if (auto v = number(t.at(r, p + "cycles_per_frame")); v && src.rfind("measured:", 0) == 0) {
+          if (meter == "tsc") add_cell(f, {clip, codec, kTscMeasure}, {"ticks", meter, {}, v});
+          else add_cell(f, {clip, codec, "decode_cycles_per_frame"}, {"cycles", meter, {}, v});
+        }
+      }
+      if (has_column(t, p + "ns_per_frame"))
+        if (auto v = number(t.at(r, p + "ns_per_frame")))
+          add_cell(f, {clip, codec, "decode_wall_ns_per_frame"}, {"ns", "steady_clock", {}, v});
+      if (has_column(t, p + "energy_uJ_per_frame") && has_column(t, p + "energy_source"))
+        if (auto v = number(t.at(r, p + "energy_uJ_per_frame")))
+          add_cell(f, {clip, codec, "decode_energy_uJ_per_frame"},
+                   {"uJ", meter_of_source(t.at(r, p + "energy_source")), {}, v});
+    }
+  }
+}
 
 Run load_run(const fs::path& dir) {
   Run r;
@@ -41,123 +149,294 @@ Run load_run(const fs::path& dir) {
   for (const auto& f : j["folders"])
     if (!f.is_string()) bad_shape("folders holds a non-string entry");
   if (!j.contains("data") || !j["data"].is_array()) bad_shape("has no data array");
+  for (const auto& d : j["data"])
+    if (!d.is_object() || !d.contains("clip") || !d["clip"].is_string()) bad_shape("data holds an entry without a clip");
   if (!j.contains("git_commit") || !j["git_commit"].is_string()) bad_shape("has no git_commit string");
   if (j["machine"]["cpu"].contains("model_name") && !j["machine"]["cpu"]["model_name"].is_string())
     bad_shape("machine.cpu.model_name is not a string");
-  const auto& cpu = r.machine["machine"]["cpu"];
-  r.cpu = cpu.value("model_name", std::string("unknown CPU"));
-  for (const auto& f : r.machine.value("folders", nlohmann::json::array())) {
-    r.folders.push_back(f.get<std::string>());
-    r.table2.push_back(read_csv(dir / f.get<std::string>() / "table2.csv"));
+  r.cpu = j["machine"]["cpu"].value("model_name", std::string("unknown CPU"));
+  r.commit = j["git_commit"].get<std::string>();
+  // tsc_hz (top level) since machine.json records it there; tsc.hz before.
+  if (j.contains("tsc_hz") && j["tsc_hz"].is_number()) r.tsc_hz = j["tsc_hz"].get<double>();
+  else if (j.contains("tsc") && j["tsc"].is_object() && j["tsc"].contains("hz") && j["tsc"]["hz"].is_number())
+    r.tsc_hz = j["tsc"]["hz"].get<double>();
+  if (r.tsc_hz && !(*r.tsc_hz > 0)) r.tsc_hz.reset();
+  for (const auto& d : j["data"]) r.data[d["clip"].get<std::string>()] = d;
+  for (const auto& fj : j["folders"]) {
+    const std::string name = fj.get<std::string>();
+    if (name.empty() || name.find('/') != std::string::npos || name == "..")
+      bad_shape("folders holds '" + name + "', not a folder name");
+    r.folders.push_back(name);
+    Folder& f = r.folder[name];
+    const fs::path t2 = dir / name / "table2.csv";
+    const fs::path samples = dir / name / "samples.csv";
+    std::optional<CsvTable> table2;
+    if (fs::exists(t2)) table2 = read_csv(t2);
+    if (table2 && has_column(*table2, "clip") && has_column(*table2, "motion"))
+      for (std::size_t row = 0; row < table2->rows().size(); ++row) {
+        const std::string clip = table2->at(row, "clip");
+        f.motion_of[clip] = table2->at(row, "motion");
+        for (const char* q : kQcpColumns)
+          if (has_column(*table2, q)) f.qcp[clip][q] = table2->at(row, q);
+      }
+    if (fs::exists(samples)) {
+      f.has_samples = true;
+      read_samples(samples, f);
+    } else if (table2) {
+      if (!has_column(*table2, "clip")) throw InputError::at_line(t2.string(), 1, "no column clip");
+      read_old_table2(*table2, f);
+    } else {
+      throw UsageError(fmt::format("{}: neither samples.csv nor table2.csv", (dir / name).string()));
+    }
   }
   if (r.folders.empty()) throw InputError::whole_file(mj.string(), "lists no result folders");
   return r;
 }
 
-const char* kCodecs[] = {"mpeg4", "bai8", "bai_packed", "bai_closed"};
-const char* kQcpColumns[] = {"bai8_fdf", "bai8_nd", "bai_packed_fdf", "bai_packed_nd", "bai_packed_bits",
-                             "bai_closed_fdf", "bai_closed_nd"};
+std::string join(const std::vector<std::string>& v, const std::string& sep = ", ") {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+  return s;
+}
 
-std::optional<double> number(const std::string& s) {
-  if (s.empty()) return std::nullopt;
-  try {
-    return std::stod(s);
-  } catch (const std::exception&) {
-    return std::nullopt;
+std::string short_commit(const std::string& c) { return c.size() > 12 && c.find('-') > 12 ? c.substr(0, 12) : c; }
+
+// The codec a QCP column belongs to ("bai_packed_nd" -> "bai_packed").
+std::string qcp_codec(const std::string& column) { return column.substr(0, column.rfind('_')); }
+
+void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Comparison& out) {
+  const std::string A = a.dir.string(), B = b.dir.string();
+  if (a.commit != b.commit)
+    out.notes.push_back(fmt::format("different commits: {} is {}, {} is {}; the ratios include the code change", A,
+                                    short_commit(a.commit), B, short_commit(b.commit)));
+  for (const Run* r : {&a, &b})
+    if (r->commit.ends_with("-dirty"))
+      out.notes.push_back(fmt::format("{} was built from a tree with uncommitted changes", r->dir.string()));
+  if (a.cpu != b.cpu) out.notes.push_back(fmt::format("different CPUs: {} on {}, {} on {}", A, a.cpu, B, b.cpu));
+
+  // Data: a clip both runs hold must be the same bytes.
+  std::vector<std::string> clips_only_a, clips_only_b;
+  for (const auto& [clip, da] : a.data) {
+    auto it = b.data.find(clip);
+    if (it == b.data.end()) {
+      clips_only_a.push_back(clip);
+      continue;
+    }
+    for (const char* h : {"xxh64", "asf_xxh64"})
+      if (da.contains(h) && it->second.contains(h) && da[h] != it->second[h])
+        throw UsageError(fmt::format("clip {} differs between {} and {} ({} {} against {}): compare runs on the same data",
+                                     clip, A, B, h, da[h].dump(), it->second[h].dump()));
+  }
+  for (const auto& [clip, db] : b.data)
+    if (!a.data.count(clip)) clips_only_b.push_back(clip);
+  if (!clips_only_a.empty()) out.notes.push_back(fmt::format("left out, only in {}: clips {}", A, join(clips_only_a)));
+  if (!clips_only_b.empty()) out.notes.push_back(fmt::format("left out, only in {}: clips {}", B, join(clips_only_b)));
+
+  for (const auto& name : a.folders)
+    if (!b.folder.count(name)) out.notes.push_back(fmt::format("left out, only in {}: folder {}/", A, name));
+  for (const auto& name : b.folders)
+    if (!a.folder.count(name)) out.notes.push_back(fmt::format("left out, only in {}: folder {}/", B, name));
+
+  for (const auto& name : a.folders) {
+    auto fb_it = b.folder.find(name);
+    if (fb_it == b.folder.end()) continue;
+    const Folder& fa = a.folder.at(name);
+    const Folder& fb = fb_it->second;
+    const bool medians_only = !fa.has_samples || !fb.has_samples;
+    if (medians_only) {
+      std::vector<std::string> old;
+      if (!fa.has_samples) old.push_back(A);
+      if (!fb.has_samples) old.push_back(B);
+      out.notes.push_back(fmt::format("{}/: no samples.csv in {} (made before samples were kept): medians only, verdict unknown",
+                                      name, join(old, " and ")));
+    }
+    // QCPs: a different point is a different workload; say so on the cells it touches.
+    std::map<std::pair<std::string, std::string>, std::string> qcp_note;  // (clip, codec) -> note
+    for (const auto& [clip, qa] : fa.qcp) {
+      auto qb = fb.qcp.find(clip);
+      if (qb == fb.qcp.end()) continue;
+      for (const auto& [col, va] : qa) {
+        auto vb = qb->second.find(col);
+        if (vb == qb->second.end() || vb->second == va) continue;
+        std::string& n = qcp_note[{clip, qcp_codec(col)}];
+        n += fmt::format("{}{} {} vs {}", n.empty() ? "different QCPs: " : ", ", col, va, vb->second);
+      }
+    }
+    for (const auto& [k, n] : qcp_note) out.notes.push_back(fmt::format("{}/{} {}: {}", name, k.first, k.second, n));
+
+    std::vector<std::string> cells_only_a, cells_only_b;
+    for (const CellKey& key : fa.order) {
+      auto cb_it = fb.cells.find(key);
+      if (cb_it == fb.cells.end()) {
+        cells_only_a.push_back(fmt::format("{} {} {}", key.clip, key.codec, key.measure));
+        continue;
+      }
+      CellData ca = fa.cells.at(key), cb = cb_it->second;
+      CompareCell c;
+      c.folder = name;
+      c.clip = key.clip;
+      auto m = fa.motion_of.find(key.clip);
+      c.motion = m != fa.motion_of.end() ? m->second : "";
+      c.codec = key.codec;
+      c.measure = key.measure;
+      c.run_b = B;
+      c.unit = ca.unit;
+      c.meter = ca.meter == cb.meter ? ca.meter : ca.meter + " vs " + cb.meter;
+      std::vector<std::string> notes;
+      if (auto q = qcp_note.find({key.clip, key.codec}); q != qcp_note.end()) notes.push_back(q->second);
+      if (ca.meter != cb.meter) notes.push_back("different meters");
+      bool comparable = true;
+      if (key.measure == kTscMeasure) {
+        // Ticks of two TSCs are different units: seconds are not.
+        if (!a.tsc_hz || !b.tsc_hz) {
+          notes.push_back(fmt::format("no tsc_hz in {}/machine.json: TSC ticks cannot be converted to seconds",
+                                      !a.tsc_hz ? A : B));
+          comparable = false;
+        } else {
+          for (auto* d : {&ca, &cb}) {
+            const double hz = d == &ca ? *a.tsc_hz : *b.tsc_hz;
+            for (double& v : d->samples) v = v / hz * 1e9;
+            if (d->median) *d->median = *d->median / hz * 1e9;
+          }
+          c.unit = "ns";
+          notes.push_back(*a.tsc_hz == *b.tsc_hz
+                              ? fmt::format("TSC ticks / {:.0f} Hz, in ns", *a.tsc_hz)
+                              : fmt::format("TSC rates differ ({:.0f} Hz and {:.0f} Hz): ticks converted to ns",
+                                            *a.tsc_hz, *b.tsc_hz));
+        }
+      } else if (ca.unit != cb.unit) {
+        notes.push_back(fmt::format("units differ ({} vs {})", ca.unit, cb.unit));
+        comparable = false;
+      }
+      c.n_a = ca.samples.size();
+      c.n_b = cb.samples.size();
+      if (comparable) {
+        c.median_a = ca.median;
+        c.median_b = cb.median;
+        if (!medians_only && !ca.samples.empty() && !cb.samples.empty()) {
+          try {
+            ShiftTest t = shift_test(ca.samples, cb.samples, opt.confidence);
+            c.ratio = t.ratio;
+            c.ci_low = t.ci_low;
+            c.ci_high = t.ci_high;
+            c.p_value = t.p_value;
+            c.verdict = verdict_of(t, opt.threshold);
+            if (!t.ci_low)
+              notes.push_back(fmt::format("{} against {} samples: too few for a {:.0f} % interval", c.n_a, c.n_b,
+                                          opt.confidence * 100));
+          } catch (const std::invalid_argument&) {
+            notes.push_back("samples not all positive: no ratio");
+          }
+        } else if (ca.median && cb.median && *ca.median > 0 && *cb.median > 0) {
+          c.ratio = *cb.median / *ca.median;
+          notes.push_back("medians only: no samples");
+        }
+      }
+      c.note = join(notes, "; ");
+      out.cells.push_back(std::move(c));
+    }
+    for (const CellKey& key : fb.order)
+      if (!fa.cells.count(key)) cells_only_b.push_back(fmt::format("{} {} {}", key.clip, key.codec, key.measure));
+    if (!cells_only_a.empty())
+      out.notes.push_back(fmt::format("left out, only in {}: {}/ {}", A, name, join(cells_only_a)));
+    if (!cells_only_b.empty())
+      out.notes.push_back(fmt::format("left out, only in {}: {}/ {}", B, name, join(cells_only_b)));
   }
 }
 
-// Ratios only between figures of one kind: both measured core cycles, or both TSC reference cycles.
-std::string kind_of(const std::string& source) {
-  if (source.rfind("measured:perf:", 0) == 0) return "perf";
-  if (source.rfind("measured:tsc", 0) == 0) return "tsc";
-  if (source.rfind("measured:", 0) == 0) return source.substr(0, source.find(' '));
-  if (source.rfind("modeled:", 0) == 0) return "modeled";
-  return "unavailable";
+std::string fmt_opt(const std::optional<double>& v, int precision = 4) {
+  return v ? format_number(*v, precision) : std::string("n/a");
+}
+
+std::string fmt_cost(const std::optional<double>& v) {
+  if (!v) return "n/a";
+  return std::fabs(*v) >= 100 ? fmt::format("{:.0f}", *v) : fmt::format("{:.4g}", *v);
 }
 
 }  // namespace
 
-CsvTable compare_runs(const std::vector<fs::path>& dirs) {
+Comparison compare_runs(const std::vector<fs::path>& dirs, const CompareOptions& options) {
   if (dirs.size() < 2) throw UsageError("compare needs at least two run folders");
+  if (!(options.threshold >= 0) || !std::isfinite(options.threshold))
+    throw UsageError("--threshold must be a non-negative fraction (0.03 = 3 %)");
   std::vector<Run> runs;
   for (const auto& d : dirs) runs.push_back(load_run(d));
-  const Run& base = runs.front();
+  Comparison out;
+  out.run_a = runs.front().dir.string();
+  out.threshold = options.threshold;
+  out.confidence = options.confidence;
   for (std::size_t i = 1; i < runs.size(); ++i) {
-    const Run& r = runs[i];
-    if (r.machine["data"] != base.machine["data"])
-      throw UsageError(fmt::format("{} and {} were made on different data (clips or their hashes differ)",
-                                   base.dir.string(), r.dir.string()));
-    if (r.machine.value("git_commit", "") != base.machine.value("git_commit", ""))
-      throw UsageError(fmt::format("{} is commit {}, {} is commit {}: compare runs of one commit",
-                                   base.dir.string(), base.machine.value("git_commit", "?"), r.dir.string(),
-                                   r.machine.value("git_commit", "?")));
-    if (r.folders != base.folders)
-      throw UsageError(fmt::format("{} and {} hold different frame-rate folders", base.dir.string(), r.dir.string()));
-    for (std::size_t f = 0; f < base.folders.size(); ++f) {
-      const CsvTable& a = base.table2[f];
-      const CsvTable& b = r.table2[f];
-      if (a.rows().size() != b.rows().size())
-        throw UsageError(fmt::format("{}/{} and {}/{} hold different motions", base.dir.string(), base.folders[f],
-                                     r.dir.string(), r.folders[f]));
-      for (std::size_t row = 0; row < a.rows().size(); ++row) {
-        if (a.at(row, "motion") != b.at(row, "motion") || a.at(row, "frames") != b.at(row, "frames"))
-          throw UsageError(fmt::format("{}: row {} is {} in one run and {} in the other", base.folders[f], row + 1,
-                                       a.at(row, "motion"), b.at(row, "motion")));
-        for (const char* q : kQcpColumns)
-          if (a.at(row, q) != b.at(row, q))
-            throw UsageError(fmt::format("{} {}: different QCPs ({} = {} in {}, {} in {})", base.folders[f],
-                                         a.at(row, "motion"), q, a.at(row, q), base.dir.string(), b.at(row, q),
-                                         r.dir.string()));
-      }
-    }
+    out.runs_b.push_back(runs[i].dir.string());
+    compare_pair(runs.front(), runs[i], options, out);
   }
-
-  CsvTable out({"folder", "motion", "codec", "run", "run_dir", "cpu", "decode_cycles_per_frame", "decode_cycles_source",
-                "decode_cycles_ratio_to_first", "decode_energy_uJ_per_frame", "decode_energy_source",
-                "decode_energy_ratio_to_first", "decode_ns_per_frame", "decode_ns_ratio_to_first"});
-  for (std::size_t f = 0; f < base.folders.size(); ++f)
-    for (std::size_t row = 0; row < base.table2[f].rows().size(); ++row)
-      for (const char* codec : kCodecs) {
-        const std::string p = std::string(codec) + "_decode_";
-        const CsvTable& t0 = base.table2[f];
-        auto c0 = number(t0.at(row, p + "cycles_per_frame"));
-        auto e0 = number(t0.at(row, p + "energy_uJ_per_frame"));
-        auto n0 = number(t0.at(row, p + "ns_per_frame"));
-        const std::string ck0 = kind_of(t0.at(row, p + "cycles_source"));
-        const std::string ek0 = kind_of(t0.at(row, p + "energy_source"));
-        for (std::size_t i = 0; i < runs.size(); ++i) {
-          const CsvTable& t = runs[i].table2[f];
-          auto c = number(t.at(row, p + "cycles_per_frame"));
-          auto e = number(t.at(row, p + "energy_uJ_per_frame"));
-          auto n = number(t.at(row, p + "ns_per_frame"));
-          auto ratio = [](std::optional<double> a, std::optional<double> b, bool same_kind) -> std::optional<double> {
-            if (!a || !b || *b == 0 || !same_kind) return std::nullopt;
-            return *a / *b;
-          };
-          out.cell(base.folders[f]).cell(t0.at(row, "motion")).cell(codec).cell_int(static_cast<long long>(i + 1));
-          out.cell(runs[i].dir.string()).cell(runs[i].cpu);
-          out.cell(c, 1).cell(t.at(row, p + "cycles_source"))
-              .cell(ratio(c, c0, kind_of(t.at(row, p + "cycles_source")) == ck0), 6);
-          out.cell(e, 4).cell(t.at(row, p + "energy_source"))
-              .cell(ratio(e, e0, kind_of(t.at(row, p + "energy_source")) == ek0), 6);
-          out.cell(n, 1).cell(ratio(n, n0, true), 6);
-          out.end_row();
-        }
-      }
   return out;
 }
 
-std::string compare_text(const CsvTable& t) {
-  std::string o = fmt::format("{:<8} {:<14} {:<11} {:>3} {:<28} {:>14} {:>8} {:>12} {:>8}\n", "folder", "motion",
-                              "codec", "run", "cpu", "cycles/frame", "ratio", "ns/frame", "ratio");
-  for (std::size_t r = 0; r < t.rows().size(); ++r) {
-    auto v = [&](const char* c) { return t.at(r, c).empty() ? std::string("n/a") : t.at(r, c); };
-    o += fmt::format("{:<8} {:<14} {:<11} {:>3} {:<28} {:>14} {:>8} {:>12} {:>8}\n", t.at(r, "folder"),
-                     t.at(r, "motion"), t.at(r, "codec"), t.at(r, "run"), t.at(r, "cpu").substr(0, 28),
-                     v("decode_cycles_per_frame"), v("decode_cycles_ratio_to_first"), v("decode_ns_per_frame"),
-                     v("decode_ns_ratio_to_first"));
+CsvTable Comparison::table() const {
+  CsvTable t({"folder", "clip", "motion", "codec", "measure", "unit", "meter", "n_a", "n_b", "median_a", "median_b",
+              "ratio", "ratio_ci_low", "ratio_ci_high", "p_value", "verdict", "note", "run_a", "run_b"});
+  for (const auto& c : cells) {
+    t.cell(c.folder).cell(c.clip).cell(c.motion).cell(c.codec).cell(c.measure).cell(c.unit).cell(c.meter);
+    t.cell_int(static_cast<long long>(c.n_a)).cell_int(static_cast<long long>(c.n_b));
+    t.cell(c.median_a, 4).cell(c.median_b, 4).cell(c.ratio, 6).cell(c.ci_low, 6).cell(c.ci_high, 6).cell(c.p_value, 6);
+    t.cell(std::string(to_string(c.verdict))).cell(c.note).cell(run_a).cell(c.run_b);
+    t.end_row();
   }
+  return t;
+}
+
+nlohmann::json Comparison::json() const {
+  using nlohmann::json;
+  auto opt = [](const std::optional<double>& v) -> json { return v ? json(*v) : json(nullptr); };
+  json cj = json::array();
+  for (const auto& c : cells)
+    cj.push_back({{"folder", c.folder}, {"clip", c.clip}, {"motion", c.motion}, {"codec", c.codec},
+                  {"measure", c.measure}, {"unit", c.unit}, {"meter", c.meter}, {"n_a", c.n_a}, {"n_b", c.n_b},
+                  {"median_a", opt(c.median_a)}, {"median_b", opt(c.median_b)}, {"ratio", opt(c.ratio)},
+                  {"ratio_ci_low", opt(c.ci_low)}, {"ratio_ci_high", opt(c.ci_high)}, {"p_value", opt(c.p_value)},
+                  {"verdict", std::string(to_string(c.verdict))}, {"note", c.note}, {"run_b", c.run_b}});
+  return {{"run_a", run_a},
+          {"runs_b", runs_b},
+          {"threshold", threshold},
+          {"confidence", confidence},
+          {"method", "Mann-Whitney U test (two-sided) and Hodges-Lehmann/Moses interval on log values; "
+                     "ratio = median B / median A"},
+          {"notes", notes},
+          {"cells", cj}};
+}
+
+std::string Comparison::markdown() const {
+  std::string o = fmt::format("# compare: B / A, A = `{}`\n\n", run_a);
+  o += fmt::format("Verdict `faster`/`slower` only when the {:.0f} % interval excludes 1 and the ratio is beyond "
+                   "{:.1f} %; ratio = median B / median A.\n\n",
+                   confidence * 100, threshold * 100);
+  for (const auto& n : notes) o += "- " + n + "\n";
+  if (!notes.empty()) o += "\n";
+  o += "| folder | motion | codec | measure | unit | n A/B | median A | median B | ratio | 95 % CI | p | verdict | note |\n";
+  o += "|---|---|---|---|---|---:|---:|---:|---:|---|---:|---|---|\n";
+  for (const auto& c : cells)
+    o += fmt::format("| {} | {} | {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} |\n", c.folder,
+                     c.motion.empty() ? c.clip : c.motion, c.codec, c.measure, c.unit, c.n_a, c.n_b,
+                     fmt_cost(c.median_a), fmt_cost(c.median_b), fmt_opt(c.ratio),
+                     c.ci_low ? fmt::format("[{}, {}]", fmt_opt(c.ci_low), fmt_opt(c.ci_high)) : std::string("n/a"),
+                     c.p_value ? fmt::format("{:.2g}", *c.p_value) : std::string("n/a"), to_string(c.verdict),
+                     c.note);
+  return o;
+}
+
+std::string Comparison::text() const {
+  std::string o;
+  o += fmt::format("A = {}\n", run_a);
+  for (const auto& b : runs_b) o += fmt::format("B = {}\n", b);
+  for (const auto& n : notes) o += "note: " + n + "\n";
+  o += fmt::format("{:<7} {:<13} {:<10} {:<30} {:>11} {:>11} {:>7} {:>17} {:>8}  {}\n", "folder", "motion", "codec",
+                   "measure", "median A", "median B", "ratio", "95% CI", "p", "verdict");
+  for (const auto& c : cells)
+    o += fmt::format("{:<7} {:<13} {:<10} {:<30} {:>11} {:>11} {:>7} {:>17} {:>8}  {}\n", c.folder,
+                     c.motion.empty() ? c.clip : c.motion, c.codec, c.measure, fmt_cost(c.median_a),
+                     fmt_cost(c.median_b), fmt_opt(c.ratio, 3),
+                     c.ci_low ? fmt::format("[{}, {}]", fmt_opt(c.ci_low, 3), fmt_opt(c.ci_high, 3)) : std::string("n/a"),
+                     c.p_value ? fmt::format("{:.2g}", *c.p_value) : std::string("n/a"), to_string(c.verdict));
   return o;
 }
 

@@ -1,18 +1,50 @@
 #pragma once
-// bapbench compare: decode costs of `tables` runs made on different machines, side by side.
+// bapbench compare: decode costs of `tables` runs (two machines, or before/after a change), cell by cell,
+// with a ratio B/A, its 95 % confidence interval from the per-repetition samples, and a verdict.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "reports/compare_stats.h"
 #include "reports/csv.h"
 
 namespace bap::report {
 
-// Reads each run folder (machine.json + <fps folder>/table2.csv) and matches rows on folder, motion
-// and codec. Throws UsageError when the runs used different data, a different commit or different QCPs.
-CsvTable compare_runs(const std::vector<std::filesystem::path>& runs);
+struct CompareOptions {
+  double threshold = 0.03;   // noise floor: a verdict other than `same` needs |shift| above it
+  double confidence = 0.95;
+};
 
-// A fixed-width rendering of the comparison for the terminal.
-std::string compare_text(const CsvTable& t);
+// One clip × codec × measure of one rate folder, run B against run A.
+struct CompareCell {
+  std::string folder, clip, motion, codec, measure, unit, meter;
+  std::string run_b;                      // the B run folder (a compare of N runs has N − 1 per cell)
+  std::size_t n_a = 0, n_b = 0;           // samples; 0 when a side has medians only (no samples.csv)
+  std::optional<double> median_a, median_b, ratio, ci_low, ci_high, p_value;
+  Verdict verdict = Verdict::unknown;
+  std::string note;                       // why unknown, converted units, differing QCPs or meters
+};
+
+struct Comparison {
+  std::string run_a;
+  std::vector<std::string> runs_b;
+  double threshold = 0.03, confidence = 0.95;
+  std::vector<std::string> notes;         // commits, CPUs, what was left out, old formats
+  std::vector<CompareCell> cells;
+
+  CsvTable table() const;                 // compare.csv
+  nlohmann::json json() const;
+  std::string markdown() const;
+  std::string text() const;               // for the terminal
+};
+
+// Reads each run folder (machine.json, then <folder>/samples.csv, or <folder>/table2.csv's medians for runs
+// made before samples.csv existed) and compares every later run with the first on the cells both hold.
+// TSC ticks are converted to ns with each run's tsc_hz, never divided across machines.
+// Throws UsageError when a clip both runs hold has different data (hashes), InputError on malformed files.
+Comparison compare_runs(const std::vector<std::filesystem::path>& runs, const CompareOptions& options = {});
 
 }  // namespace bap::report

@@ -1,12 +1,34 @@
 #include "reports/machine_report.h"
 
 #include <cstdio>
+#include <cstdlib>
+#include <span>
 #include <ctime>
 #include <fstream>
 
+#include <fmt/format.h>
+
 #include "codecs/common/atomic_file.h"
+#include "codecs/common/checksum.h"
+#include "codecs/common/error.h"
 #include "energy/clock.h"
 #include "energy/machine.h"
+
+#if __has_include(<xxhash.h>)
+#include <xxhash.h>
+#endif
+#if __has_include(<zstd.h>)
+#include <zstd.h>
+#endif
+#if __has_include(<lzma.h>)
+#include <lzma.h>
+#endif
+#if __has_include(<zfp.h>)
+#include <zfp.h>
+#endif
+#if __has_include(<CLI/Version.hpp>)
+#include <CLI/Version.hpp>
+#endif
 
 namespace bap::report {
 namespace {
@@ -39,18 +61,77 @@ std::string utc_now_iso8601() {
   return buf;
 }
 
-nlohmann::json machine_json(const BuildInfo& build) {
+nlohmann::json library_versions() {
+  nlohmann::json v;
+  v["fmt"] = fmt::format("{}.{}.{} (header)", FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100);
+  v["nlohmann_json"] = fmt::format("{}.{}.{} (header)", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
+                                   NLOHMANN_JSON_VERSION_PATCH);
+  v["libpfm4"] = libpfm_version() + " (runtime)";
+#ifdef XXH_VERSION_MAJOR
+  v["xxhash"] = fmt::format("{}.{}.{} (header)", XXH_VERSION_MAJOR, XXH_VERSION_MINOR, XXH_VERSION_RELEASE);
+#else
+  v["xxhash"] = "unavailable: xxhash.h not found at build time";
+#endif
+#ifdef ZSTD_VERSION_STRING
+  v["zstd"] = std::string(ZSTD_VERSION_STRING) + " (header)";
+#else
+  v["zstd"] = "unavailable: zstd.h not found at build time";
+#endif
+#ifdef LZMA_VERSION_STRING
+  v["liblzma"] = std::string(LZMA_VERSION_STRING) + " (header)";
+#else
+  v["liblzma"] = "unavailable: lzma.h not found at build time";
+#endif
+#ifdef ZFP_VERSION_STRING
+  v["zfp"] = std::string(ZFP_VERSION_STRING) + " (header)";
+#else
+  v["zfp"] = "unavailable: zfp.h not found at build time";
+#endif
+#ifdef CLI11_VERSION
+  v["cli11"] = std::string(CLI11_VERSION) + " (header)";
+#else
+  v["cli11"] = "unavailable: CLI/Version.hpp not found at build time";
+#endif
+  return v;
+}
+
+nlohmann::json profile_record(const std::filesystem::path& file) {
+  const std::string text = read_text_file(file, 1 << 20);
+  nlohmann::json values;
+  try {
+    values = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError::whole_file(file.string(), std::string("not valid JSON: ") + e.what());
+  }
+  return {{"file", file.string()},
+          {"xxh64", fmt::format("{:016x}", hash64(std::string_view(text)))},
+          {"values", values}};
+}
+
+nlohmann::json machine_json(const BuildInfo& build, const RunOptions& options) {
   nlohmann::json j;
   j["machine"] = probe_machine().to_json();
   if (tsc_supported()) {
     const auto& cal = tsc_calibration();
     j["tsc"] = {{"hz", cal.hz}, {"source", "measured: rdtsc against steady_clock"}};
+    if (cal.available && cal.hz > 0) j["tsc_hz"] = cal.hz;
+    else j["tsc_hz"] = "unavailable: " + cal.why_unavailable;
   } else {
     j["tsc"] = {{"hz", nullptr}, {"source", "unavailable: no TSC on this CPU"}};
+    j["tsc_hz"] = "unavailable: no TSC on this CPU";
   }
-  j["build"] = {{"bapbench_version", build.version}, {"compiler", build.compiler}, {"cxx_flags", build.cxx_flags}};
+  j["build"] = {{"bapbench_version", build.version},
+                {"compiler", build.compiler},
+                {"cxx_flags", build.cxx_flags},
+                {"libraries", library_versions()},
+                {"openmp_threads", build.openmp_threads > 0
+                                       ? nlohmann::json(build.openmp_threads)
+                                       : nlohmann::json("unavailable: not an OpenMP build")}};
+  if (const char* omp = std::getenv("OMP_NUM_THREADS")) j["build"]["OMP_NUM_THREADS"] = omp;
   j["git_commit"] = git_commit(build.source_dir);
   j["date"] = utc_now_iso8601();
+  j["options"] = nlohmann::json::object();
+  for (const auto& [k, v] : options) j["options"][k] = v;
   return j;
 }
 

@@ -2,6 +2,7 @@
 // machine.json: where a run was made (CPU, caches, TSC, kernel, compiler, commit, date) and which meters
 // were used or unavailable, and why.
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -11,14 +12,27 @@ namespace bap::report {
 
 struct BuildInfo {
   std::string version, compiler, cxx_flags, source_dir;
+  int openmp_threads = 0;  // omp_get_max_threads() of the caller; 0 when not an OpenMP build
 };
+
+// Every option of the run, by name ("min-time" -> 0.05): filled by the command from its parsed options,
+// so a new option is recorded without touching machine_report.
+using RunOptions = std::map<std::string, nlohmann::json>;
 
 // `git rev-parse HEAD` of the source tree (with "-dirty" when it has uncommitted changes), or "unknown".
 std::string git_commit(const std::string& source_dir);
 std::string utc_now_iso8601();
 
-// Machine facts + build; the caller adds "meters", "models", "data" and "options".
-nlohmann::json machine_json(const BuildInfo& build);
+// Machine facts (CPU, frequency, SMT, load), TSC rate (top-level "tsc_hz" number, or "unavailable: <why>"),
+// build (compiler, flags, library versions, OpenMP threads), commit, date and "options".
+// The caller adds "meters", "models" and "data".
+nlohmann::json machine_json(const BuildInfo& build, const RunOptions& options = {});
+
+// Library versions: runtime where the library reports one, else the header the build was compiled against.
+nlohmann::json library_versions();
+
+// An energy-model parameter file as machine.json records it: path, xxh64 of its bytes, and its values.
+nlohmann::json profile_record(const std::filesystem::path& file);
 
 // The commit a results folder was made from (its machine.json), or empty when there is none.
 std::string results_commit(const std::filesystem::path& dir);

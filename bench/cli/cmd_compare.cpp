@@ -1,7 +1,9 @@
-// bapbench compare: `tables` runs from different machines, side by side.
+// bapbench compare: `tables` runs (two machines, or before and after a change), cell by cell, with
+// confidence intervals and verdicts.
 #include <fmt/format.h>
 
 #include "bench/cli/command.h"
+#include "codecs/common/atomic_file.h"
 #include "reports/compare.h"
 
 namespace bap::cli {
@@ -10,23 +12,34 @@ namespace {
 struct CompareArgs {
   std::vector<std::string> runs;
   std::string out = "compare.csv";
+  double threshold_pct = 3;
+  bool json = false, markdown = false;
 };
 
 const Registration reg(
-    "compare", "compare decode cycles, energy and time of `tables` runs made on different CPUs",
+    "compare", "compare decode costs of `tables` runs: ratio B/A with a 95 % CI and a verdict per cell",
     [](CLI::App& sub) {
       auto a = std::make_shared<CompareArgs>();
-      sub.add_option("runs", a->runs, "two or more `tables` output folders; ratios are to the first")
+      sub.add_option("runs", a->runs, "two or more `tables` output folders; each is compared with the first (A)")
           ->required()
           ->expected(2, -1)
           ->check(CLI::ExistingDirectory);
       sub.add_option("-o,--output", a->out, "CSV to write")->capture_default_str();
+      sub.add_option("--threshold", a->threshold_pct,
+                     "noise floor in %: `faster`/`slower` need the ratio beyond it as well as a CI excluding 1")
+          ->capture_default_str()
+          ->check(CLI::Range(0.0, 1000.0));
+      auto* j = sub.add_flag("--json", a->json, "print the comparison as JSON instead of the text table");
+      sub.add_flag("--markdown", a->markdown, "print the comparison as a Markdown table")->excludes(j);
       sub.callback([a] {
         std::vector<std::filesystem::path> dirs(a->runs.begin(), a->runs.end());
-        report::CsvTable t = report::compare_runs(dirs);
-        t.write(a->out);
-        fmt::print("{}", report::compare_text(t));
-        fmt::print("wrote {} ({} rows)\n", a->out, t.rows().size());
+        report::CompareOptions o;
+        o.threshold = a->threshold_pct / 100;
+        report::Comparison c = report::compare_runs(dirs, o);
+        c.table().write(a->out);
+        if (a->json) fmt::print("{}\n", c.json().dump(2));
+        else if (a->markdown) fmt::print("{}", c.markdown());
+        else fmt::print("{}wrote {} ({} cells)\n", c.text(), a->out, c.cells.size());
       });
     },
     60);

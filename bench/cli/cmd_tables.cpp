@@ -1,5 +1,6 @@
 // bapbench tables: Tables 1–3 and the Fig. 4–6 data, at the paper's 33 fps and the native rate.
 #include <fmt/format.h>
+#include <omp.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -13,6 +14,8 @@
 #include "codecs/common/checksum.h"
 #include "codecs/common/error.h"
 #include "energy/clock.h"
+#include "energy/cpu_model.h"
+#include "energy/machine.h"
 #include "energy/profiles.h"
 #include "reports/machine_report.h"
 #include "reports/summary.h"
@@ -33,7 +36,7 @@ struct TablesArgs {
   int min_reps = 5;
   bool closed_loop = true, plots = false, force = false;
   std::string clips;
-  std::string wnic = "paper-eq10", cpu = "amd-epyc-9654-tdp", bus = "horowitz-2014-dram";
+  std::string wnic = "paper-eq10", cpu = "auto", bus = "horowitz-2014-dram";
 };
 
 fs::path default_data_dir() {
@@ -80,7 +83,22 @@ std::string hash_file(const fs::path& p) {
   return fmt::format("{:016x}", hash64(bytes));
 }
 
-void run_tables(const TablesArgs& a, const std::string& command_line) {
+// Every option of the command as parsed: the value given, or the default (so options added later are recorded too).
+report::RunOptions options_of(const CLI::App& app) {
+  report::RunOptions o;
+  for (const CLI::Option* opt : app.get_options()) {
+    std::string name = opt->get_single_name();
+    if (name.empty() || name == "help") continue;
+    std::vector<std::string> given = opt->results();
+    if (opt->get_type_size() == 0 && given.empty()) given.push_back(opt->count() ? "true" : "false");  // flags
+    nlohmann::json v = given.size() == 1 ? nlohmann::json(given[0]) : nlohmann::json(given);
+    if (given.empty()) v = opt->get_default_str();
+    o[name] = {{"value", v}, {"given", opt->count() > 0}};
+  }
+  return o;
+}
+
+void run_tables(const TablesArgs& a, const std::string& command_line, const report::RunOptions& run_options) {
   const auto t_start = std::chrono::steady_clock::now();
   const fs::path data = a.data.empty() ? default_data_dir() : fs::path(a.data);
   const fs::path out = a.out;
@@ -119,7 +137,10 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   so.search_reps = a.search_reps;
   so.closed_loop = a.closed_loop;
   so.wnic = a.wnic == "paper-eq10" ? paper_wnic_profile() : load_wnic_profile(find_energy_profile("wnic", a.wnic));
-  so.cpu = load_cpu_profile(find_energy_profile("cpu", a.cpu));
+  const MachineInfo host = probe_machine();
+  CpuProfileChoice cpu_choice = choose_cpu_profile(host.model_name, a.cpu, energy_profile_dir() / "cpu");
+  so.cpu = cpu_choice.profile;
+  so.cpu_unavailable = cpu_choice.why_unavailable;
   so.bus = load_bus_profile(find_energy_profile("bus", a.bus));
 
   struct RunSpec { std::string folder, title; double fps; };
@@ -151,7 +172,8 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
 
   // machine.json
   report::BuildInfo build{BAPBENCH_VERSION, BAPBENCH_COMPILER, BAPBENCH_CXX_FLAGS, BAPBENCH_SOURCE_DIR};
-  nlohmann::json mj = report::machine_json(build);
+  build.openmp_threads = omp_get_max_threads();
+  nlohmann::json mj = report::machine_json(build, run_options);
   std::vector<std::string> meter_lines;
   nlohmann::json counters = nlohmann::json::array();
   for (const auto& e : runner.counter_events()) {
@@ -168,16 +190,27 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
                   {"rapl_available", runner.rapl_available()},
                   {"tsc", tsc_supported() ? tsc_calibration().label() : "unavailable"},
                   {"clock", "steady_clock"}};
-  mj["models"] = {{"wnic", a.wnic}, {"cpu", so.cpu.name + ": " + std::to_string(so.cpu.nJ_per_cycle) + " nJ/cycle (" + so.cpu.derivation + ")"},
-                  {"bus", so.bus.name}};
+  nlohmann::json cpu_model;
+  if (so.cpu) {
+    cpu_model = report::profile_record(so.cpu->file);
+    cpu_model["name"] = so.cpu->name;
+    cpu_model["nJ_per_cycle"] = so.cpu->nJ_per_cycle;
+    cpu_model["derivation"] = so.cpu->derivation;
+    cpu_model["chosen"] = cpu_choice.rule;
+  } else {
+    cpu_model = {{"name", "unavailable: " + cpu_choice.why_unavailable}};
+  }
+  mj["models"] = {{"wnic", report::profile_record(find_energy_profile("wnic", a.wnic))},
+                  {"cpu", cpu_model},
+                  {"bus", report::profile_record(find_energy_profile("bus", a.bus))}};
+  mj["models"]["wnic"]["name"] = so.wnic.name;
+  mj["models"]["bus"]["name"] = so.bus.name;
   nlohmann::json dj = nlohmann::json::array();
   for (const auto& s : specs)
     dj.push_back({{"clip", s.clip}, {"motion", s.motion}, {"file", s.file.filename().string()},
                   {"xxh64", hash_file(s.file)}, {"asf", s.asf.filename().string()}, {"asf_xxh64", hash_file(s.asf)},
                   {"source_fps", s.source_fps}});
   mj["data"] = dj;
-  mj["options"] = {{"fps", a.fps}, {"native", a.native}, {"nd_min", a.nd_min}, {"nd_step", a.nd_step},
-                   {"max_nd_values", a.max_nd_values}, {"closed_loop", a.closed_loop}, {"meters", a.meters}};
   mj["folders"] = nlohmann::json::array();
   for (const auto& r : runs) mj["folders"].push_back(r.folder);
   mj["command"] = command_line;
@@ -229,9 +262,12 @@ const Registration reg(
       sub.add_flag("--force", a->force, "write into a folder that holds another commit's results");
       sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)");
       sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->capture_default_str();
-      sub.add_option("--cpu-profile", a->cpu, "CPU energy profile used when RAPL is missing")->capture_default_str();
+      sub.add_option("--cpu-profile", a->cpu,
+                     "CPU energy profile NAME|FILE used when RAPL is missing; auto: the profile whose \"match\" fits "
+                     "the CPU model, else modeled CPU energy is unavailable")
+          ->capture_default_str();
       sub.add_option("--bus-profile", a->bus, "bus energy profile")->capture_default_str();
-      sub.callback([a] { run_tables(*a, command_line()); });
+      sub.callback([a, &sub] { run_tables(*a, command_line(), options_of(sub)); });
     },
     50);
 

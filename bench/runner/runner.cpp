@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "energy/clock.h"
+#include "energy/rapl_package.h"
 
 namespace bap::bench {
 
@@ -154,15 +155,7 @@ Measurement OpMeasurement::wall_ns_per_frame() const {
 
 Measurement OpMeasurement::rapl_energy_per_frame_J() const {
   if (!energy) return Measurement::unavailable("energy_per_frame", "J", energy_unavailable);
-  for (const auto& d : energy->domains) {
-    if (d.domain.rfind("package", 0) != 0) continue;
-    if (d.net_per_frame_J)
-      return {"energy_per_frame", *d.net_per_frame_J, "J", Provenance::measured(d.source + " net of idle"), 1.0};
-    if (d.gross_per_frame_J)
-      return {"energy_per_frame", *d.gross_per_frame_J, "J", Provenance::measured(d.source + " gross"), 1.0};
-    return Measurement::unavailable("energy_per_frame", "J", d.why_unavailable);
-  }
-  return Measurement::unavailable("energy_per_frame", "J", "RAPL reader has no package domain");
+  return package_energy(*energy).per_frame;  // every package domain summed (multi-socket)
 }
 
 OpMeasurement measure_decode(Runner& runner, const std::string& label, const Codec& codec,

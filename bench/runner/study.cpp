@@ -179,10 +179,13 @@ report::DecodeCost decode_cost(Runner& runner, const std::string& label, const S
   Measurement rapl = op.rapl_energy_per_frame_J();
   if (rapl.value) {
     c.energy_per_frame_J = rapl;
+  } else if (!opt.cpu) {
+    c.energy_per_frame_J = Measurement::unavailable("energy_per_frame", "J",
+                                                    opt.cpu_unavailable + "; RAPL " + rapl.provenance.detail);
   } else {
     // No RAPL: model it from the cycles, and say so.
     const bool core = c.cycles_per_frame.provenance.detail.rfind("perf:", 0) == 0;
-    c.energy_per_frame_J = cpu_energy(opt.cpu, c.cycles_per_frame.value, core ? CycleKind::core : CycleKind::tsc_reference,
+    c.energy_per_frame_J = cpu_energy(*opt.cpu, c.cycles_per_frame.value, core ? CycleKind::core : CycleKind::tsc_reference,
                                       c.cycles_per_frame.provenance.label() + "; RAPL " + rapl.provenance.detail,
                                       "energy_per_frame");
   }

@@ -3,6 +3,7 @@
 // runner's meters, and the modeled energies. Fills a report::ClipStudy.
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,8 @@ struct StudyOptions {
   std::vector<double> curve_f;  // Fig. 5 budgets; default 0.02..0.60
   int search_reps = 1;
   WnicProfile wnic;
-  CpuProfile cpu;
+  std::optional<CpuProfile> cpu;  // empty: no profile fits this CPU, modeled CPU energy is unavailable
+  std::string cpu_unavailable = "no CPU energy profile chosen";
   BusProfile bus;
 };
 

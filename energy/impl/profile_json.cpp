@@ -60,4 +60,15 @@ std::vector<double> ProfileJson::numbers(const std::string& key) const {
   return out;
 }
 
+std::vector<std::string> ProfileJson::strings_or_empty(const std::string& key) const {
+  std::vector<std::string> out;
+  if (!j_.contains(key)) return out;
+  if (!j_[key].is_array()) fail(key, "must be an array of strings");
+  for (const auto& x : j_[key]) {
+    if (!x.is_string() || x.get<std::string>().empty()) fail(key, "must contain non-empty strings only");
+    out.push_back(x.get<std::string>());
+  }
+  return out;
+}
+
 }  // namespace bap::energy_impl

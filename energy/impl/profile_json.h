@@ -18,6 +18,7 @@ class ProfileJson {
   double number(const std::string& key, bool allow_zero) const;      // required finite, > 0 (or >= 0)
   double number_or(const std::string& key, double fallback, bool allow_zero) const;
   std::vector<double> numbers(const std::string& key) const;         // required non-empty array of finite > 0
+  std::vector<std::string> strings_or_empty(const std::string& key) const;  // optional array of strings
   bool has(const std::string& key) const { return j_.contains(key); }
   const std::string& file() const { return file_; }
 

@@ -97,3 +97,38 @@ TEST_CASE("measure: runs a command under counters", "[probe][measure]") {
   CHECK_THROWS_AS(run_counted({"/no/such/program"}, {"perf::TASK-CLOCK"}), UsageError);
   CHECK_THROWS_AS(run_counted({}, {"perf::TASK-CLOCK"}), UsageError);
 }
+
+TEST_CASE("Machine frequency, SMT and load facts from a fixture tree; missing ones say why", "[machine]") {
+  MachineInfo m = probe_machine(test::energy_fixture("machine"));
+  CHECK(m.governor.text == "powersave");
+  CHECK(m.scaling_driver.text == "intel_pstate");
+  CHECK(m.min_mhz.number == 800.0);
+  CHECK(m.max_mhz.number == 3600.0);
+  CHECK(m.current_mhz.number == Approx(3192.001));
+  CHECK(m.hw_max_mhz.number == 3600.0);
+  CHECK(m.cpuinfo_mhz.number == 3200.0);
+  CHECK(m.boost.text == "on (intel_pstate/no_turbo = 0)");
+  CHECK(m.smt_active.text == "1");
+  CHECK(m.smt_control.text == "on");
+  CHECK(m.sockets == 1);
+  CHECK(m.threads_per_core.number == 2.0);
+  CHECK(m.load_average.text == "0.52 0.41 0.30");
+  CHECK(m.load_1min == 0.52);
+  auto j = m.to_json();
+  CHECK(j["frequency"]["max_mhz"] == 3600.0);
+  CHECK(j["frequency"]["governor"] == "powersave");
+  CHECK(j["cpu"]["smt_control"] == "on");
+
+  MachineInfo none = probe_machine(test::energy_fixture("powercap-empty"));
+  auto k = none.to_json();
+  for (const char* f : {"governor", "scaling_driver", "min_mhz", "max_mhz", "current_mhz", "boost", "cpuinfo_mhz"}) {
+    INFO(f);
+    REQUIRE(k["frequency"][f].is_string());
+    CHECK_THAT(k["frequency"][f].get<std::string>(), Catch::StartsWith("unavailable: "));
+  }
+  CHECK_THAT(k["frequency"]["governor"].get<std::string>(), Catch::Contains("cpufreq absent"));
+  CHECK_THAT(k["load_average"].get<std::string>(), Catch::Contains("loadavg absent"));
+  CHECK_THAT(k["cpu"]["smt_active"].get<std::string>(), Catch::StartsWith("unavailable: "));
+  CHECK_FALSE(none.load_1min);
+  CHECK_THAT(libpfm_version(), Catch::Matches("[0-9]+\\.[0-9]+"));
+}

@@ -157,14 +157,17 @@ TEST_CASE("tables CLI writes every file, refuses another commit's folder, and co
                         "fps33/fig4_jog.csv", "fps33/fig5_jog.csv", "fps33/fig6_jog.csv"})
     CHECK(std::filesystem::exists(dir / "a" / f));
   REQUIRE(run(base + " --out " + (dir / "b").string()) == 0);
-  CsvTable cmp = report::compare_runs({dir / "a", dir / "b"});
-  CHECK(cmp.rows().size() == 8);  // 4 codecs × 2 runs
-  CHECK(cmp.at(0, "decode_cycles_ratio_to_first") == "1");
+  report::Comparison cmp = report::compare_runs({dir / "a", dir / "b"});
+  REQUIRE_FALSE(cmp.cells.empty());
+  for (const auto& c : cmp.cells) {
+    CHECK(c.clip == "02_03");
+    CHECK(c.ratio);  // every cell both runs hold gets a ratio
+  }
   REQUIRE(run(bapbench() + " compare " + (dir / "a").string() + " " + (dir / "b").string() + " -o " +
               (dir / "cmp.csv").string()) == 0);
   CHECK(std::filesystem::exists(dir / "cmp.csv"));
 
-  // Different QCPs are refused.
+  // Different QCPs compare, with a note on the cells they touch.
   std::filesystem::copy(dir / "b", dir / "c", std::filesystem::copy_options::recursive);
   CsvTable t2 = report::read_csv(dir / "c" / "fps33" / "table2.csv");
   std::string text = read_text_file(dir / "c" / "fps33" / "table2.csv", 1 << 20);
@@ -178,9 +181,13 @@ TEST_CASE("tables CLI writes every file, refuses another commit's folder, and co
     edited.end_row();
   }
   edited.write(dir / "c" / "fps33" / "table2.csv");
-  CHECK_THROWS_AS(report::compare_runs({dir / "a", dir / "c"}), UsageError);
-  CHECK(run(bapbench() + " compare " + (dir / "a").string() + " " + (dir / "c").string() + " -o " +
-            (dir / "cmp2.csv").string()) == 2);
+  report::Comparison qcp = report::compare_runs({dir / "a", dir / "c"});
+  bool noted = false;
+  for (const auto& c : qcp.cells)
+    if (c.codec == "bai8") noted = noted || c.note.find("different QCPs: bai8_nd") != std::string::npos;
+  CHECK(noted);
+  CHECK(run(bapbench() + " compare --markdown " + (dir / "a").string() + " " + (dir / "c").string() + " -o " +
+            (dir / "cmp2.csv").string()) == 0);
 
   // Another commit's results are not overwritten without --force.
   std::string mj = read_text_file(dir / "a" / "machine.json", 1 << 20);

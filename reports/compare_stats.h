@@ -1,0 +1,42 @@
+#pragma once
+// The statistics behind `bapbench compare`: a two-sided Mann–Whitney U test between two sample sets and
+// the Hodges–Lehmann estimate of their ratio with its distribution-free (Moses) confidence interval, all on
+// log values, so a shift is a ratio. As Google Benchmark's compare.py, a rank test: no normality assumed.
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+namespace bap::report {
+
+struct ShiftTest {
+  std::size_t n_a = 0, n_b = 0;
+  double median_a = 0, median_b = 0;
+  double ratio = 0;            // median_b / median_a
+  double hl_ratio = 0;         // exp(median over all pairs of log b_j − log a_i): Hodges–Lehmann
+  // The confidence interval of the B/A ratio (Moses: order statistics of the pairwise log differences).
+  // Empty when the samples are too few for the confidence level (e.g. 3 against 3 at 95 %).
+  std::optional<double> ci_low, ci_high;
+  double u = 0;                // U of B: #{b_j > a_i} + ½ #{b_j = a_i}
+  double p_value = 1;          // two-sided
+  bool exact = false;          // p and CI from the exact null distribution (no ties, n ≤ 50); else normal
+};
+
+// Both sets must hold positive, finite values (costs per frame); throws std::invalid_argument otherwise.
+ShiftTest shift_test(std::span<const double> a, std::span<const double> b, double confidence = 0.95);
+
+enum class Verdict { faster, slower, same, unknown };
+std::string_view to_string(Verdict v);
+
+// `slower` when the CI lies above 1 and ratio > 1 + threshold; `faster` when it lies below 1 and
+// ratio < 1 / (1 + threshold); `unknown` without a CI; else `same`.
+Verdict verdict_of(const ShiftTest& t, double threshold);
+
+// Exact null distribution of U for sample sizes m and n without ties: counts of U = 0..m·n
+// (coefficients of the Gaussian binomial [m+n choose m]_q). m, n ≤ 50.
+std::vector<double> mann_whitney_counts(std::size_t m, std::size_t n);
+
+double median_of(std::vector<double> v);
+
+}  // namespace bap::report

@@ -1,0 +1,347 @@
+// compare: the U test, the Hodges–Lehmann ratio and its interval, verdicts on synthetic samples with known
+// answers, and run folders (TSC rates, intersections, old formats) written here.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <map>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "codecs/common/error.h"
+#include "reports/compare.h"
+#include "reports/compare_stats.h"
+#include "test_data.h"
+
+using namespace bap;
+using namespace bap::report;
+namespace fs = std::filesystem;
+
+namespace {
+
+// splitmix64 and Box–Muller: the same numbers on every platform and standard library.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : s_(seed) {}
+  double uniform() {
+    std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return (static_cast<double>(z >> 11) + 0.5) / 9007199254740992.0;
+  }
+  double normal() {
+    const double u1 = uniform(), u2 = uniform();
+    return std::sqrt(-2 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+  }
+
+ private:
+  std::uint64_t s_;
+};
+
+// n costs around `median` with multiplicative noise of relative spread `sigma`.
+std::vector<double> costs(Rng& rng, std::size_t n, double median, double sigma) {
+  std::vector<double> v;
+  for (std::size_t i = 0; i < n; ++i) v.push_back(median * std::exp(sigma * rng.normal()));
+  return v;
+}
+
+// The exact null distribution of U by enumerating every way to split ranks 1..m+n into A and B.
+std::vector<double> brute_force_counts(int m, int n) {
+  std::vector<double> counts(static_cast<std::size_t>(m * n + 1), 0.0);
+  for (std::uint32_t mask = 0; mask < (1u << (m + n)); ++mask) {
+    if (__builtin_popcount(mask) != n) continue;  // bits set: ranks in B
+    int u = 0, a_below = 0;
+    for (int r = 0; r < m + n; ++r) {
+      if (mask & (1u << r)) u += a_below;  // B's value at rank r exceeds every A below it
+      else ++a_below;
+    }
+    counts[static_cast<std::size_t>(u)] += 1;
+  }
+  return counts;
+}
+
+struct FakeCell {
+  std::string clip, codec, measure, unit, meter;
+  std::vector<double> values;
+};
+
+// A `tables` folder as compare reads it: machine.json and <folder>/samples.csv.
+void write_run(const fs::path& dir, const std::string& commit, std::optional<double> tsc_hz,
+               const std::vector<std::string>& clips, const std::map<std::string, std::vector<FakeCell>>& folders) {
+  fs::create_directories(dir);
+  nlohmann::json j;
+  j["machine"] = {{"cpu", {{"model_name", "Test CPU"}}}};
+  j["git_commit"] = commit;
+  if (tsc_hz) j["tsc_hz"] = *tsc_hz;
+  j["data"] = nlohmann::json::array();
+  for (const auto& c : clips) j["data"].push_back({{"clip", c}, {"xxh64", "hash-of-" + c}, {"asf_xxh64", "asf"}});
+  j["folders"] = nlohmann::json::array();
+  for (const auto& [name, cells] : folders) {
+    j["folders"].push_back(name);
+    fs::create_directories(dir / name);
+    std::ofstream s(dir / name / "samples.csv");
+    s << "clip,codec,measure,unit,meter,rep,value\n";
+    for (const auto& c : cells)
+      for (std::size_t i = 0; i < c.values.size(); ++i)
+        s << c.clip << "," << c.codec << "," << c.measure << "," << c.unit << "," << c.meter << "," << i << ","
+          << fmt::format("{:.17g}", c.values[i]) << "\n";
+  }
+  std::ofstream(dir / "machine.json") << j.dump(2);
+}
+
+FakeCell cpu_cell(const std::string& clip, const std::string& codec, std::vector<double> v) {
+  return {clip, codec, "decode_cpu_ns_per_frame", "ns", "thread-cputime", std::move(v)};
+}
+
+const CompareCell& cell_of(const Comparison& c, const std::string& clip, const std::string& codec,
+                           const std::string& measure) {
+  for (const auto& x : c.cells)
+    if (x.clip == clip && x.codec == codec && x.measure == measure) return x;
+  FAIL("no cell " << clip << " " << codec << " " << measure);
+  throw std::logic_error("unreachable");
+}
+
+bool any_note(const Comparison& c, const std::string& part) {
+  return std::any_of(c.notes.begin(), c.notes.end(), [&](const std::string& n) { return n.find(part) != std::string::npos; });
+}
+
+}  // namespace
+
+TEST_CASE("exact U distribution equals enumeration of every rank split", "[compare][stats]") {
+  for (auto [m, n] : {std::pair{1, 1}, {3, 4}, {5, 5}, {6, 8}, {2, 9}}) {
+    auto q = mann_whitney_counts(static_cast<std::size_t>(m), static_cast<std::size_t>(n));
+    auto e = brute_force_counts(m, n);
+    REQUIRE(q.size() == e.size());
+    for (std::size_t u = 0; u < q.size(); ++u) CHECK(q[u] == e[u]);
+  }
+  // 40 choose 20 ways in all, far beyond enumeration: the q-Pascal sums stay exact in doubles.
+  auto big = mann_whitney_counts(20, 20);
+  double total = 0;
+  for (double c : big) total += c;
+  CHECK(total == Approx(137846528820.0).epsilon(1e-12));
+  CHECK(big.front() == 1);
+  CHECK(big.back() == 1);
+}
+
+TEST_CASE("U test: exact p-value and the Moses interval of 5 against 5", "[compare][stats]") {
+  // Every B above every A: U = 25, the most extreme of 252 splits on either side, p = 2/252.
+  std::vector<double> a{10, 11, 12, 13, 14}, b{20, 21, 22, 23, 24};
+  ShiftTest t = shift_test(a, b);
+  CHECK(t.exact);
+  CHECK(t.u == 25);
+  CHECK(t.p_value == Approx(2.0 / 252));
+  CHECK(t.ratio == Approx(22.0 / 12));
+  // The two-sided 5 % critical value of U for 5 and 5 is 2 (published tables): the interval runs from the
+  // 3rd smallest to the 3rd largest of the 25 ratios b_j / a_i.
+  std::vector<double> r;
+  for (double x : a)
+    for (double y : b) r.push_back(y / x);
+  std::sort(r.begin(), r.end());
+  REQUIRE(t.ci_low);
+  CHECK(*t.ci_low == Approx(r[2]));
+  CHECK(*t.ci_high == Approx(r[22]));
+  CHECK(t.hl_ratio == Approx(r[12]));
+  CHECK(verdict_of(t, 0.03) == Verdict::slower);
+
+  // p by brute force over the 252 splits of these ten values, for one interleaved case.
+  std::vector<double> a2{1.0, 1.3, 1.6, 2.1, 2.2}, b2{1.1, 1.8, 2.5, 2.6, 3.0};
+  ShiftTest t2 = shift_test(a2, b2);
+  std::vector<double> pooled = a2;
+  pooled.insert(pooled.end(), b2.begin(), b2.end());
+  int extreme = 0, all = 0;
+  const double centre = 12.5, observed = std::fabs(t2.u - centre);
+  for (std::uint32_t mask = 0; mask < 1024; ++mask) {
+    if (__builtin_popcount(mask) != 5) continue;
+    double u = 0;
+    for (int i = 0; i < 10; ++i)
+      for (int j = 0; j < 10; ++j)
+        if ((mask & (1u << j)) && !(mask & (1u << i)) && pooled[j] > pooled[i]) u += 1;
+    ++all;
+    if (std::fabs(u - centre) >= observed - 1e-9) ++extreme;
+  }
+  CHECK(all == 252);
+  CHECK(t2.p_value == Approx(static_cast<double>(extreme) / all));
+}
+
+TEST_CASE("U test: ties take the normal approximation with the tie correction", "[compare][stats]") {
+  std::vector<double> a, b;
+  for (int i = 1; i <= 20; ++i) a.push_back(i), b.push_back(i + 10);  // values 11..20 in both
+  ShiftTest t = shift_test(a, b);
+  CHECK_FALSE(t.exact);
+  // b_j = j + 10 exceeds a_i for i < j + 10 and ties at i = j + 10 (j ≤ 10): 145 + 10·½ + 200.
+  CHECK(t.u == 350);
+  CHECK(t.p_value < 1e-3);
+  CHECK(t.p_value > 1e-6);
+  CHECK_THROWS_AS(shift_test(std::vector<double>{1, 0}, b), std::invalid_argument);
+  CHECK_THROWS_AS(shift_test(std::vector<double>{}, b), std::invalid_argument);
+}
+
+TEST_CASE("verdicts on synthetic samples: one distribution, a 10 % shift, a shift lost in noise", "[compare][stats]") {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    Rng rng(seed);
+    // Two sample sets from one distribution: same.
+    auto a = costs(rng, 30, 1000, 0.02), b = costs(rng, 30, 1000, 0.02);
+    ShiftTest same = shift_test(a, b);
+    CHECK(verdict_of(same, 0.03) == Verdict::same);
+    // Shifted by 10 %: slower, and the interval excludes 1; the other way round: faster.
+    auto c = costs(rng, 30, 1100, 0.02);
+    ShiftTest slow = shift_test(a, c);
+    CHECK(verdict_of(slow, 0.03) == Verdict::slower);
+    REQUIRE(slow.ci_low);
+    CHECK(*slow.ci_low > 1);
+    CHECK(slow.ratio == Approx(1.1).epsilon(0.03));
+    CHECK(*slow.ci_low <= slow.hl_ratio);
+    CHECK(slow.hl_ratio <= *slow.ci_high);
+    CHECK(slow.p_value < 1e-6);
+    CHECK(verdict_of(shift_test(c, a), 0.03) == Verdict::faster);
+  }
+  // Identical distributions in 5 % noise: the 95 % interval excludes 1 for about 1 pair in 20 and the verdict
+  // stays `same` for at least 95 %. A 1 % drift in 0.5 % noise (two runs of one binary on a drifting machine):
+  // the bare interval excludes 1 nearly always, the 3 % floor keeps every verdict `same`. A true 1 % shift in
+  // 5 % noise is `same` for most pairs; the few `slower` ones are pairs whose medians happen to differ by
+  // more than 3 % with an interval above 1, which is what the rule says.
+  int bare_null = 0, same_null = 0, bare_drift = 0, same_drift = 0, same_small = 0, faster_small = 0;
+  const int trials = 200;
+  for (int seed = 0; seed < trials; ++seed) {
+    Rng rng(1000 + static_cast<std::uint64_t>(seed));
+    ShiftTest null = shift_test(costs(rng, 30, 1000, 0.05), costs(rng, 30, 1000, 0.05));
+    bare_null += *null.ci_low > 1 || *null.ci_high < 1;
+    same_null += verdict_of(null, 0.03) == Verdict::same;
+    ShiftTest drift = shift_test(costs(rng, 30, 1000, 0.005), costs(rng, 30, 1010, 0.005));
+    bare_drift += *drift.ci_low > 1;
+    same_drift += verdict_of(drift, 0.03) == Verdict::same;
+    Verdict small = verdict_of(shift_test(costs(rng, 30, 1000, 0.05), costs(rng, 30, 1010, 0.05)), 0.03);
+    same_small += small == Verdict::same;
+    faster_small += small == Verdict::faster;
+  }
+  CAPTURE(bare_null, same_null, bare_drift, same_drift, same_small, faster_small);
+  CHECK(bare_null > 0);
+  CHECK(bare_null <= trials / 10);
+  CHECK(same_null >= trials * 95 / 100);
+  CHECK(bare_drift >= trials * 9 / 10);
+  CHECK(same_drift == trials);
+  CHECK(same_small >= trials * 3 / 4);
+  CHECK(faster_small == 0);
+  // A real but small shift (2 % in 0.1 % noise): the interval excludes 1, the noise floor keeps it `same`,
+  // and a 1 % floor lets it through.
+  Rng rng(99);
+  auto a = costs(rng, 20, 1000, 0.001), b = costs(rng, 20, 1020, 0.001);
+  ShiftTest t = shift_test(a, b);
+  REQUIRE(t.ci_low);
+  CHECK(*t.ci_low > 1);
+  CHECK(verdict_of(t, 0.03) == Verdict::same);
+  CHECK(verdict_of(t, 0.01) == Verdict::slower);
+  // 3 against 3 cannot reach 95 %: no interval, verdict unknown.
+  ShiftTest few = shift_test(std::vector<double>{1, 2, 3}, std::vector<double>{10, 20, 30});
+  CHECK_FALSE(few.ci_low);
+  CHECK(verdict_of(few, 0.03) == Verdict::unknown);
+}
+
+TEST_CASE("compare runs: TSC ticks of two rates compare in seconds", "[compare][runs]") {
+  auto dir = test::scratch_dir("compare-tsc");
+  Rng rng(7);
+  // 1000 ns per frame on both machines: 2000 ticks at 2 GHz, 3000 ticks at 3 GHz.
+  auto tsc = [](std::vector<double> v) {
+    return FakeCell{"02_03", "mpeg4", "decode_tsc_ticks_per_frame", "ticks", "tsc", std::move(v)};
+  };
+  write_run(dir / "a", "c1", 2e9, {"02_03"}, {{"fps33", {tsc(costs(rng, 25, 2000, 0.01))}}});
+  write_run(dir / "b", "c1", 3e9, {"02_03"}, {{"fps33", {tsc(costs(rng, 25, 3000, 0.01))}}});
+  write_run(dir / "c", "c1", 3e9, {"02_03"}, {{"fps33", {tsc(costs(rng, 25, 3300, 0.01))}}});
+  write_run(dir / "d", "c1", std::nullopt, {"02_03"}, {{"fps33", {tsc(costs(rng, 25, 3000, 0.01))}}});
+  Comparison ab = compare_runs({dir / "a", dir / "b"});
+  const auto& c = cell_of(ab, "02_03", "mpeg4", "decode_tsc_ticks_per_frame");
+  CHECK(c.unit == "ns");
+  CHECK(*c.median_a == Approx(1000).epsilon(0.01));
+  CHECK(*c.median_b == Approx(1000).epsilon(0.01));
+  CHECK(*c.ratio == Approx(1.0).epsilon(0.01));  // in ticks it would be 1.5
+  CHECK(c.verdict == Verdict::same);
+  CHECK_THAT(c.note, Catch::Contains("TSC rates differ"));
+  Comparison ac = compare_runs({dir / "a", dir / "c"});
+  CHECK(*ac.cells.at(0).ratio == Approx(1.1).epsilon(0.02));
+  CHECK(ac.cells.at(0).verdict == Verdict::slower);
+  // Without tsc_hz there are no seconds, so no ratio.
+  Comparison ad = compare_runs({dir / "a", dir / "d"});
+  CHECK_FALSE(ad.cells.at(0).ratio);
+  CHECK(ad.cells.at(0).verdict == Verdict::unknown);
+  CHECK_THAT(ad.cells.at(0).note, Catch::Contains("no tsc_hz"));
+}
+
+TEST_CASE("compare runs: intersection of folders, clips and cells, with what was left out named", "[compare][runs]") {
+  auto dir = test::scratch_dir("compare-intersect");
+  Rng rng(11);
+  write_run(dir / "a", "aaaa", 2e9, {"02_03", "02_01"},
+            {{"fps33", {cpu_cell("02_03", "mpeg4", costs(rng, 10, 5000, 0.01)),
+                        cpu_cell("02_03", "bai8", costs(rng, 10, 80, 0.01)),
+                        cpu_cell("02_01", "mpeg4", costs(rng, 10, 4000, 0.01))}},
+             {"native", {cpu_cell("02_03", "mpeg4", costs(rng, 10, 3000, 0.01))}}});
+  write_run(dir / "b", "bbbb", 2e9, {"02_03", "05_02"},
+            {{"fps33", {cpu_cell("02_03", "mpeg4", costs(rng, 10, 5000, 0.01)),
+                        cpu_cell("05_02", "mpeg4", costs(rng, 10, 9000, 0.01))}}});
+  Comparison c = compare_runs({dir / "a", dir / "b"});
+  REQUIRE(c.cells.size() == 1);
+  CHECK(c.cells[0].clip == "02_03");
+  CHECK(c.cells[0].codec == "mpeg4");
+  CHECK(c.cells[0].n_a == 10);
+  CHECK(c.cells[0].n_b == 10);
+  CHECK(c.cells[0].verdict == Verdict::same);
+  CHECK(any_note(c, "different commits"));
+  CHECK(any_note(c, "clips 02_01"));
+  CHECK(any_note(c, "clips 05_02"));
+  CHECK(any_note(c, "folder native/"));
+  CHECK(any_note(c, "02_03 bai8 decode_cpu_ns_per_frame"));
+  CHECK(any_note(c, "05_02 mpeg4"));
+
+  // Outputs carry the agreed columns and the notes.
+  CsvTable t = c.table();
+  for (const char* col : {"ratio", "ratio_ci_low", "ratio_ci_high", "verdict", "n_a", "n_b", "p_value", "meter"})
+    CHECK_NOTHROW(t.column(col));
+  CHECK(t.at(0, "verdict") == "same");
+  auto j = c.json();
+  CHECK(j["cells"].size() == 1);
+  CHECK(j["cells"][0]["verdict"] == "same");
+  CHECK(j["notes"].size() == c.notes.size());
+  CHECK_THAT(c.markdown(), Catch::Contains("| fps33 |") && Catch::Contains("different commits"));
+
+  // The same clip with other bytes is refused.
+  write_run(dir / "e", "aaaa", 2e9, {"02_03"}, {{"fps33", {cpu_cell("02_03", "mpeg4", {1, 2, 3})}}});
+  auto mj = nlohmann::json::parse(std::ifstream(dir / "e" / "machine.json"));
+  mj["data"][0]["xxh64"] = "other";
+  std::ofstream(dir / "e" / "machine.json") << mj.dump();
+  CHECK_THROWS_AS(compare_runs({dir / "a", dir / "e"}), UsageError);
+}
+
+TEST_CASE("compare runs: a run without samples.csv falls back to medians, verdict unknown", "[compare][runs]") {
+  auto dir = test::scratch_dir("compare-old");
+  Rng rng(5);
+  write_run(dir / "new", "c1", 2e9, {"02_03"},
+            {{"fps33", {cpu_cell("02_03", "mpeg4", costs(rng, 9, 5000, 0.01)),
+                        {"02_03", "mpeg4", "decode_wall_ns_per_frame", "ns", "steady_clock", {5100, 5200, 5300}}}}});
+  write_run(dir / "old", "c0", 2e9, {"02_03"}, {{"fps33", {}}});
+  fs::remove(dir / "old" / "fps33" / "samples.csv");
+  std::ofstream(dir / "old" / "fps33" / "table2.csv")
+      << "motion,clip,frames,bai8_nd,mpeg4_decode_cycles_per_frame,mpeg4_decode_cycles_source,mpeg4_decode_ns_per_frame\n"
+         "jog,02_03,48,12,8000,measured:tsc reference cycles at 2000000000 Hz,4000\n";
+  Comparison c = compare_runs({dir / "old", dir / "new"});
+  const auto& wall = cell_of(c, "02_03", "mpeg4", "decode_wall_ns_per_frame");
+  CHECK(wall.verdict == Verdict::unknown);
+  CHECK(*wall.ratio == Approx(5200.0 / 4000));
+  CHECK_FALSE(wall.ci_low);
+  CHECK(wall.motion == "jog");
+  CHECK(any_note(c, "no samples.csv"));
+  CHECK(any_note(c, "decode_cpu_ns_per_frame"));  // only in the new run: named as left out
+  CHECK(any_note(c, "decode_tsc_ticks_per_frame"));
+
+  // A malformed sample is bad input, with its line.
+  std::ofstream(dir / "new" / "fps33" / "samples.csv", std::ios::app) << "02_03,mpeg4,decode_cpu_ns_per_frame,ns,x,9,fast\n";
+  try {
+    compare_runs({dir / "old", dir / "new"});
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.position() == 14);
+    CHECK_THAT(e.reason(), Catch::Contains("not a finite number"));
+  }
+}
