@@ -268,7 +268,8 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
     for (const CellKey& key : fa.order) {
       auto cb_it = fb.cells.find(key);
       if (cb_it == fb.cells.end()) {
-        cells_only_a.push_back(fmt::format("{} {} {}", key.clip, key.codec, key.measure));
+        if (b.data.count(key.clip))  // a clip B lacks altogether is named once, above
+          cells_only_a.push_back(fmt::format("{} {} {}", key.clip, key.codec, key.measure));
         continue;
       }
       CellData ca = fa.cells.at(key), cb = cb_it->second;
@@ -299,8 +300,9 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
             if (d->median) *d->median = *d->median / hz * 1e9;
           }
           c.unit = "ns";
-          notes.push_back(*a.tsc_hz == *b.tsc_hz
-                              ? fmt::format("TSC ticks / {:.0f} Hz, in ns", *a.tsc_hz)
+          // Two calibrations of one TSC differ in the last digits; only a real difference is worth a word.
+          notes.push_back(std::fabs(*a.tsc_hz - *b.tsc_hz) <= 1e-3 * *a.tsc_hz
+                              ? fmt::format("TSC ticks at {:.4g} GHz, in ns", *a.tsc_hz / 1e9)
                               : fmt::format("TSC rates differ ({:.0f} Hz and {:.0f} Hz): ticks converted to ns",
                                             *a.tsc_hz, *b.tsc_hz));
         }
@@ -336,7 +338,7 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
       out.cells.push_back(std::move(c));
     }
     for (const CellKey& key : fb.order)
-      if (!fa.cells.count(key)) cells_only_b.push_back(fmt::format("{} {} {}", key.clip, key.codec, key.measure));
+      if (!fa.cells.count(key) && a.data.count(key.clip)) cells_only_b.push_back(fmt::format("{} {} {}", key.clip, key.codec, key.measure));
     if (!cells_only_a.empty())
       out.notes.push_back(fmt::format("left out, only in {}: {}/ {}", A, name, join(cells_only_a)));
     if (!cells_only_b.empty())

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <set>
@@ -89,11 +90,23 @@ report::RunOptions options_of(const CLI::App& app) {
   for (const CLI::Option* opt : app.get_options()) {
     std::string name = opt->get_single_name();
     if (name.empty() || name == "help") continue;
+    const bool flag = opt->get_expected_max() == 0;
+    if (flag) {  // passed or not (a "!--no-x" flag's result text is its negation, so the count says it)
+      o[name] = {{"value", opt->count() > 0}, {"given", opt->count() > 0}};
+      continue;
+    }
     std::vector<std::string> given = opt->results();
-    if (opt->get_type_size() == 0 && given.empty()) given.push_back(opt->count() ? "true" : "false");  // flags
-    nlohmann::json v = given.size() == 1 ? nlohmann::json(given[0]) : nlohmann::json(given);
-    if (given.empty()) v = opt->get_default_str();
-    o[name] = {{"value", v}, {"given", opt->count() > 0}};
+    if (given.empty()) given.push_back(opt->get_default_str());
+    auto typed = [](const std::string& t) -> nlohmann::json {
+      if (t == "true" || t == "false") return t == "true";
+      char* end = nullptr;
+      const double d = std::strtod(t.c_str(), &end);
+      if (!t.empty() && end == t.c_str() + t.size() && std::isfinite(d)) return d;
+      return t;
+    };
+    nlohmann::json v = nlohmann::json::array();
+    for (const auto& g : given) v.push_back(typed(g));
+    o[name] = {{"value", v.size() == 1 ? v[0] : v}, {"given", opt->count() > 0}};
   }
   return o;
 }

@@ -293,7 +293,7 @@ TEST_CASE("compare runs: intersection of folders, clips and cells, with what was
   CHECK(any_note(c, "clips 05_02"));
   CHECK(any_note(c, "folder native/"));
   CHECK(any_note(c, "02_03 bai8 decode_cpu_ns_per_frame"));
-  CHECK(any_note(c, "05_02 mpeg4"));
+  CHECK_FALSE(any_note(c, "05_02 mpeg4"));  // a clip only B holds is named once, not per cell
 
   // Outputs carry the agreed columns and the notes.
   CsvTable t = c.table();
