@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <algorithm>
 
 #include "bench/runner/study.h"
 #include "codecs/bapindex/bapindex.h"
@@ -36,6 +37,7 @@ const report::ClipStudy& jog_study() {
     bench::RunnerOptions ro;
     ro.min_reps = 3;
     ro.min_seconds = 0.01;
+    ro.max_seconds = 0.05;
     bench::Runner runner(ro);
     bench::StudyOptions so;
     so.fps = 33;
@@ -88,7 +90,67 @@ TEST_CASE("table sizes equal the real files", "[tables]") {
   k.bits = static_cast<int>(num(t2, "bai_packed_bits"));
   k.pack = true;
   CHECK(num(t2, "bai_packed_bytes") == bapindex::encode(m, k).bytes.size());
-  if (t2.at(0, "bai8_feasible") == "true") CHECK(num(t2, "bai8_bytes") <= num(t2, "budget_bytes") + bapindex::kFileOverheadBytes);
+  CHECK(num(t2, "budget_bytes") == num(t2, "mpeg4_bytes"));
+  if (t2.at(0, "bai8_feasible") == "true") CHECK(num(t2, "bai8_bytes") <= num(t2, "mpeg4_bytes"));
+}
+
+// Issue 12 item 2: a point is feasible when its real file fits in MPEG-4's real file, byte for byte.
+TEST_CASE("every point marked feasible has file bytes <= MPEG-4 file bytes (jog and jump, 33 fps)", "[tables]") {
+  bench::ClipSpec jump = jog_spec();
+  jump.clip = "16_01";
+  jump.motion = "jump";
+  jump.file = bap::test::data_file("16_01.amc");
+  jump.asf = bap::test::data_file("16.asf");
+  bench::RunnerOptions ro;
+  ro.min_reps = 1;
+  ro.min_seconds = 0.001;
+  bench::Runner runner(ro);
+  bench::StudyOptions so;
+  so.fps = 33;
+  so.max_nd_values = 6;
+  so.packed_bits = {6, 7, 8};
+  so.closed_loop = false;
+  so.wnic = paper_wnic_profile();
+  so.cpu = load_cpu_profile(find_energy_profile("cpu", "amd-epyc-9654-tdp"));
+  so.bus = load_bus_profile(find_energy_profile("bus", "horowitz-2014-dram"));
+  const report::ClipStudy jump_study = bench::study_clip(jump, so, runner);
+  for (const report::ClipStudy* c : {&jog_study(), &jump_study}) {
+    INFO(c->motion);
+    const Motion m = resample(read_motion(bap::test::data_file(c->source)), 33);
+    const std::size_t mpeg4 = find_codec("mpeg4").create({})->encode(m).bytes.size();
+    REQUIRE(c->mpeg4.bytes == mpeg4);
+    REQUIRE(c->budget_bytes == mpeg4);
+    for (const report::QcpChoice* q : {&c->bai8, &c->bai_packed})
+      if (q->feasible) CHECK(q->bytes <= mpeg4);
+    CsvTable t2 = report::build_table2({*c});
+    for (const char* p : {"bai8", "bai_packed"})
+      if (t2.at(0, std::string(p) + "_feasible") == "true") CHECK(num(t2, std::string(p) + "_bytes") <= num(t2, "mpeg4_bytes"));
+    // Grid cells near the budget: encode them for real; feasible exactly when the file fits.
+    std::size_t near = 0;
+    for (const auto& g : c->grid8) {
+      CHECK(g.feasible == (g.file_bytes <= mpeg4));
+      if (g.file_bytes + 200 < mpeg4 || g.file_bytes > mpeg4 + 200) continue;
+      bapindex::Params p;
+      p.fdf = g.fdf;
+      p.nd = g.nd;
+      p.bits = g.bits;
+      const std::size_t real = bapindex::encode(m, p).bytes.size();
+      INFO("fdf " << g.fdf << " nd " << g.nd << " model file bytes " << g.file_bytes << " real " << real);
+      CHECK(real == g.file_bytes);
+      CHECK(g.feasible == (real <= mpeg4));
+      ++near;
+    }
+    CHECK(near > 0);
+    bool mpeg4_point = false;
+    for (const auto& p : c->curve) {
+      if (p.feasible) CHECK(p.file_bytes <= p.budget_bytes);
+      if (p.mpeg4_point) {
+        mpeg4_point = true;
+        CHECK(p.budget_bytes == mpeg4);
+      }
+    }
+    CHECK(mpeg4_point);
+  }
 }
 
 TEST_CASE("ratio columns equal their quotients", "[tables]") {
@@ -103,9 +165,11 @@ TEST_CASE("ratio columns equal their quotients", "[tables]") {
           Approx(num(t1, std::string("bai_fdf0_energy_mJ_") + bw) / num(t1, std::string("mpeg4_energy_mJ_") + bw))
               .epsilon(1e-3));
   CHECK(num(t2, "f") == Approx(num(t2, "mpeg4_bytes") / num(t2, "raw_bytes")).epsilon(1e-5));
-  if (!t2.at(0, "bai8_over_mpeg4_decode_cycles").empty())
-    CHECK(num(t2, "bai8_over_mpeg4_decode_cycles") ==
-          Approx(num(t2, "bai8_decode_cycles_per_frame") / num(t2, "mpeg4_decode_cycles_per_frame")).epsilon(2e-3));
+  REQUIRE(!t2.at(0, "bai8_over_mpeg4_decode_cost").empty());  // one meter for both
+  CHECK(num(t2, "bai8_over_mpeg4_decode_cost") ==
+        Approx(num(t2, "bai8_decode_cost_per_frame") / num(t2, "mpeg4_decode_cost_per_frame")).epsilon(2e-3));
+  CHECK(num(t2, "bai8_over_mpeg4_fast_decode_cost") ==
+        Approx(num(t2, "bai8_decode_cost_per_frame") / num(t2, "mpeg4_fast_decode_cost_per_frame")).epsilon(2e-3));
 }
 
 TEST_CASE("WNIC energies equal eq. 10 recomputed", "[tables]") {
@@ -142,9 +206,16 @@ TEST_CASE("every cost column has a source, and no figure stands where its meter 
       CHECK(unavailable == value.empty());
     }
   }
-  // On a machine without hardware counters the cycles come from the TSC and say so.
+  // Cycles are perf cycles or nothing; without them the headline cost is CPU time in ns, named so.
   const auto& cyc = c.mpeg4_decode.cycles_per_frame;
-  if (cyc.provenance.detail.rfind("perf:", 0) != 0) CHECK(cyc.provenance.detail.find("tsc reference cycles") == 0);
+  if (cyc.value) {
+    CHECK(cyc.provenance.detail == "perf:cycles");
+    CHECK(c.mpeg4_decode.cost_meter == "perf:cycles");
+  } else {
+    CHECK((c.mpeg4_decode.cost_meter == "task-clock" || c.mpeg4_decode.cost_meter == "thread-cputime"));
+    CHECK(c.mpeg4_decode.cost_unit == "ns");
+  }
+  CHECK(c.mpeg4_decode.tsc_per_frame.provenance.detail.find("not core cycles") != std::string::npos);
   const auto& ins = c.mpeg4_decode.instructions_per_frame;
   if (!ins.value) CHECK(!ins.provenance.detail.empty());
 }
@@ -156,12 +227,32 @@ TEST_CASE("tables CLI writes every file, refuses another commit's folder, and co
   for (const char* f : {"machine.json", "summary.md", "fps33/table1.csv", "fps33/table2.csv", "fps33/table3.csv",
                         "fps33/fig4_jog.csv", "fps33/fig5_jog.csv", "fps33/fig6_jog.csv"})
     CHECK(std::filesystem::exists(dir / "a" / f));
+  {
+    // samples.csv: one row per timed repetition; table2's counts and medians agree with it.
+    CsvTable smp = report::read_csv(dir / "a" / "fps33" / "samples.csv");
+    CHECK(smp.header() == std::vector<std::string>{"clip", "codec", "measure", "unit", "meter", "rep", "value"});
+    CsvTable t2a = report::read_csv(dir / "a" / "fps33" / "table2.csv");
+    for (const auto& [codec, prefix] : std::vector<std::pair<std::string, std::string>>{
+             {"mpeg4", "mpeg4"}, {"mpeg4-fast", "mpeg4_fast"}, {"bai8", "bai8"}, {"bai_packed", "bai_packed"}}) {
+      std::vector<double> v;
+      for (std::size_t r = 0; r < smp.rows().size(); ++r)
+        if (smp.at(r, "codec") == codec && smp.at(r, "measure") == "decode_cpu_ns_per_frame") v.push_back(std::stod(smp.at(r, "value")));
+      INFO(codec);
+      REQUIRE(!v.empty());
+      CHECK(static_cast<double>(v.size()) == num(t2a, prefix + "_decode_cpu_ns_per_frame_n"));
+      std::sort(v.begin(), v.end());
+      const double med = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+      CHECK(num(t2a, prefix + "_decode_cpu_ns_per_frame_median") == Approx(med).epsilon(1e-3));
+      CHECK(num(t2a, prefix + "_decode_cpu_ns_per_frame_min") == Approx(v.front()).epsilon(1e-3));
+    }
+  }
   REQUIRE(run(base + " --out " + (dir / "b").string()) == 0);
   report::Comparison cmp = report::compare_runs({dir / "a", dir / "b"});
   REQUIRE_FALSE(cmp.cells.empty());
   for (const auto& c : cmp.cells) {
     CHECK(c.clip == "02_03");
     CHECK(c.ratio);  // every cell both runs hold gets a ratio
+    CHECK(c.n_a > 0);  // from samples.csv
   }
   REQUIRE(run(bapbench() + " compare " + (dir / "a").string() + " " + (dir / "b").string() + " -o " +
               (dir / "cmp.csv").string()) == 0);
