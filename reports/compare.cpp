@@ -318,7 +318,8 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
         if (!medians_only && !ca.samples.empty() && !cb.samples.empty()) {
           try {
             ShiftTest t = shift_test(ca.samples, cb.samples, opt.confidence);
-            c.ratio = t.ratio;
+            c.ratio = t.hl_ratio;
+            c.median_ratio = t.ratio;
             c.ci_low = t.ci_low;
             c.ci_high = t.ci_high;
             c.p_value = t.p_value;
@@ -330,7 +331,7 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
             notes.push_back("samples not all positive: no ratio");
           }
         } else if (ca.median && cb.median && *ca.median > 0 && *cb.median > 0) {
-          c.ratio = *cb.median / *ca.median;
+          c.ratio = c.median_ratio = *cb.median / *ca.median;
           notes.push_back("medians only: no samples");
         }
       }
@@ -376,11 +377,11 @@ Comparison compare_runs(const std::vector<fs::path>& dirs, const CompareOptions&
 
 CsvTable Comparison::table() const {
   CsvTable t({"folder", "clip", "motion", "codec", "measure", "unit", "meter", "n_a", "n_b", "median_a", "median_b",
-              "ratio", "ratio_ci_low", "ratio_ci_high", "p_value", "verdict", "note", "run_a", "run_b"});
+              "median_ratio", "ratio", "ratio_ci_low", "ratio_ci_high", "p_value", "verdict", "note", "run_a", "run_b"});
   for (const auto& c : cells) {
     t.cell(c.folder).cell(c.clip).cell(c.motion).cell(c.codec).cell(c.measure).cell(c.unit).cell(c.meter);
     t.cell_int(static_cast<long long>(c.n_a)).cell_int(static_cast<long long>(c.n_b));
-    t.cell(c.median_a, 4).cell(c.median_b, 4).cell(c.ratio, 6).cell(c.ci_low, 6).cell(c.ci_high, 6).cell(c.p_value, 6);
+    t.cell(c.median_a, 4).cell(c.median_b, 4).cell(c.median_ratio, 6).cell(c.ratio, 6).cell(c.ci_low, 6).cell(c.ci_high, 6).cell(c.p_value, 6);
     t.cell(std::string(to_string(c.verdict))).cell(c.note).cell(run_a).cell(c.run_b);
     t.end_row();
   }
@@ -394,7 +395,7 @@ nlohmann::json Comparison::json() const {
   for (const auto& c : cells)
     cj.push_back({{"folder", c.folder}, {"clip", c.clip}, {"motion", c.motion}, {"codec", c.codec},
                   {"measure", c.measure}, {"unit", c.unit}, {"meter", c.meter}, {"n_a", c.n_a}, {"n_b", c.n_b},
-                  {"median_a", opt(c.median_a)}, {"median_b", opt(c.median_b)}, {"ratio", opt(c.ratio)},
+                  {"median_a", opt(c.median_a)}, {"median_b", opt(c.median_b)}, {"median_ratio", opt(c.median_ratio)}, {"ratio", opt(c.ratio)},
                   {"ratio_ci_low", opt(c.ci_low)}, {"ratio_ci_high", opt(c.ci_high)}, {"p_value", opt(c.p_value)},
                   {"verdict", std::string(to_string(c.verdict))}, {"note", c.note}, {"run_b", c.run_b}});
   return {{"run_a", run_a},
@@ -402,7 +403,7 @@ nlohmann::json Comparison::json() const {
           {"threshold", threshold},
           {"confidence", confidence},
           {"method", "Mann-Whitney U test (two-sided) and Hodges-Lehmann/Moses interval on log values; "
-                     "ratio = median B / median A"},
+                     "ratio = Hodges-Lehmann B/A (median of all pairwise ratios); median_ratio = median B / median A"},
           {"notes", notes},
           {"cells", cj}};
 }
@@ -410,7 +411,7 @@ nlohmann::json Comparison::json() const {
 std::string Comparison::markdown() const {
   std::string o = fmt::format("# compare: B / A, A = `{}`\n\n", run_a);
   o += fmt::format("Verdict `faster`/`slower` only when the {:.0f} % interval excludes 1 and the ratio is beyond "
-                   "{:.1f} %; ratio = median B / median A.\n\n",
+                   "{:.1f} %; ratio = Hodges–Lehmann B/A (the median of all pairwise ratios b/a), whose interval it is.\n\n",
                    confidence * 100, threshold * 100);
   for (const auto& n : notes) o += "- " + n + "\n";
   if (!notes.empty()) o += "\n";

@@ -23,7 +23,10 @@ struct CompareCell {
   std::string folder, clip, motion, codec, measure, unit, meter;
   std::string run_b;                      // the B run folder (a compare of N runs has N − 1 per cell)
   std::size_t n_a = 0, n_b = 0;           // samples; 0 when a side has medians only (no samples.csv)
-  std::optional<double> median_a, median_b, ratio, ci_low, ci_high, p_value;
+  std::optional<double> median_a, median_b;
+  std::optional<double> ratio;            // Hodges–Lehmann B/A with samples; median B / median A without
+  std::optional<double> median_ratio;     // median B / median A
+  std::optional<double> ci_low, ci_high, p_value;
   Verdict verdict = Verdict::unknown;
   std::string note;                       // why unknown, converted units, differing QCPs or meters
 };

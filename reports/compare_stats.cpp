@@ -140,8 +140,8 @@ std::string_view to_string(Verdict v) {
 
 Verdict verdict_of(const ShiftTest& t, double threshold) {
   if (!t.ci_low || !t.ci_high) return Verdict::unknown;
-  if (*t.ci_low > 1 && t.ratio > 1 + threshold) return Verdict::slower;
-  if (*t.ci_high < 1 && t.ratio < 1 / (1 + threshold)) return Verdict::faster;
+  if (*t.ci_low > 1 && t.hl_ratio > 1 + threshold) return Verdict::slower;
+  if (*t.ci_high < 1 && t.hl_ratio < 1 / (1 + threshold)) return Verdict::faster;
   return Verdict::same;
 }
 

@@ -29,8 +29,10 @@ ShiftTest shift_test(std::span<const double> a, std::span<const double> b, doubl
 enum class Verdict { faster, slower, same, unknown };
 std::string_view to_string(Verdict v);
 
-// `slower` when the CI lies above 1 and ratio > 1 + threshold; `faster` when it lies below 1 and
-// ratio < 1 / (1 + threshold); `unknown` without a CI; else `same`.
+// `slower` when the CI lies above 1 and hl_ratio > 1 + threshold; `faster` when it lies below 1 and
+// hl_ratio < 1 / (1 + threshold); `unknown` without a CI; else `same`. (The Hodges–Lehmann ratio, not the
+// ratio of medians, since the interval belongs to it: with two-humped samples the medians' ratio can fall
+// outside the interval.)
 Verdict verdict_of(const ShiftTest& t, double threshold);
 
 // Exact null distribution of U for sample sizes m and n without ties: counts of U = 0..m·n
