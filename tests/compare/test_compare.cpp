@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <sys/wait.h>
 #include <fstream>
 #include <map>
 
@@ -344,4 +346,37 @@ TEST_CASE("compare runs: a run without samples.csv falls back to medians, verdic
     CHECK(e.position() == 14);
     CHECK_THAT(e.reason(), Catch::Contains("not a finite number"));
   }
+}
+
+TEST_CASE("compare CLI: --json, --markdown, --threshold and compare.csv", "[compare][cli]") {
+  auto dir = test::scratch_dir("compare-cli");
+  Rng rng(3);
+  write_run(dir / "a", "c1", 2e9, {"02_03"}, {{"fps33", {cpu_cell("02_03", "mpeg4", costs(rng, 20, 1000, 0.002))}}});
+  write_run(dir / "b", "c1", 2e9, {"02_03"}, {{"fps33", {cpu_cell("02_03", "mpeg4", costs(rng, 20, 1020, 0.002))}}});
+  const std::string bin = std::string(BAPBENCH_BINARY_DIR) + "/bench/bapbench compare ";
+  const std::string runs = (dir / "a").string() + " " + (dir / "b").string() + " -o " + (dir / "cmp.csv").string();
+  auto capture = [](const std::string& cmd, int& rc) {
+    std::string out;
+    FILE* p = ::popen((cmd + " 2>/dev/null").c_str(), "r");
+    REQUIRE(p);
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+    rc = WEXITSTATUS(::pclose(p));
+    return out;
+  };
+  int rc = -1;
+  auto j = nlohmann::json::parse(capture(bin + "--json " + runs, rc));
+  CHECK(rc == 0);
+  REQUIRE(j["cells"].size() == 1);
+  CHECK(j["cells"][0]["verdict"] == "same");  // a 2 % shift is under the default 3 % floor
+  CHECK(j["threshold"] == Approx(0.03));
+  j = nlohmann::json::parse(capture(bin + "--json --threshold 1 " + runs, rc));
+  CHECK(j["cells"][0]["verdict"] == "slower");
+  CHECK(read_csv(dir / "cmp.csv").at(0, "verdict") == "slower");
+  CHECK_THAT(capture(bin + "--markdown " + runs, rc), Catch::Contains("| fps33 | 02_03 | mpeg4 |"));
+  capture(bin + "--threshold -1 " + runs, rc);
+  CHECK(rc == 2);
+  capture(bin + "--json --markdown " + runs, rc);
+  CHECK(rc == 2);
 }
