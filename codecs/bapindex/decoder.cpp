@@ -1,11 +1,13 @@
 // The decoder: header checks before anything is read, then per segment one table lookup and one
-// add per value (the loop the harness measures: branch-free, no allocation).
+// add per value (the loop the harness measures: branch-free, no allocation), in the loop the
+// run-time dispatch picks (impl/decode_kernels.h).
 #include <fmt/format.h>
 
 #include <cmath>
 #include <cstring>
 
 #include "codecs/bapindex/bapindex.h"
+#include "codecs/bapindex/impl/decode_kernels.h"
 #include "codecs/bapindex/impl/format.h"
 #include "codecs/common/bytes.h"
 #include "codecs/common/checksum.h"
@@ -31,24 +33,7 @@ inline std::uint16_t load_u16(const std::byte* p) {
   return v;
 }
 
-enum class Layout { u8, u16, packed };
-
-// The index of value j (0-based within the segment) for each layout.
-template <Layout L>
-inline std::uint32_t index_at(const std::byte* base, std::size_t j, int bits, std::uint32_t mask) {
-  if constexpr (L == Layout::u8) {
-    (void)bits, (void)mask;
-    return static_cast<std::uint32_t>(base[j]);
-  } else if constexpr (L == Layout::u16) {
-    (void)bits, (void)mask;
-    return load_u16(base + 2 * j);
-  } else {
-    // LSB-first bit stream: shift and mask. At least 3 bytes (the trailer) follow any index byte,
-    // so the 4-byte load stays inside the file.
-    const std::size_t bit = j * static_cast<std::size_t>(bits);
-    return (load_u32(base + (bit >> 3)) >> (bit & 7)) & mask;
-  }
-}
+using impl::Layout;
 
 struct SegmentView {
   const std::byte* table;
@@ -58,35 +43,32 @@ struct SegmentView {
   std::size_t index_offset;  // file offset of `indices`, for errors
 };
 
-// X̂ rows of one segment. `acc` collects every index so one check after the loop finds any
-// index ≥ 2^b; the lookup itself masks, so a bad index never reads outside the table.
-template <Layout L, bool DOnly>
-std::uint32_t decode_segment(const SegmentView& v, std::size_t m, std::size_t fdf, int bits, float* out,
-                             const float* prev, const std::byte* prev_floats_row) {
+// "d only": d̂ rows of one segment (scalar; callers that integrate themselves).
+template <Layout L>
+std::uint32_t decode_d_segment(const SegmentView& v, std::size_t m, std::size_t fdf, int bits, float* out,
+                               const std::byte* prev_floats_row) {
   const std::uint32_t mask = (1u << bits) - 1;
   const std::size_t w = m - fdf;
   std::uint32_t acc = 0;
   for (std::size_t r = 0; r < v.rows; ++r) {
     float* x = out + r * m;
     const std::byte* f = v.floats + r * fdf * 4;
-    if constexpr (DOnly) {
-      // d̂ = X̂[i] − X̂[i−1] for the float columns, the table entry for the others.
-      const std::byte* pf = r == 0 ? prev_floats_row : f - fdf * 4;
-      for (std::size_t c = 0; c < fdf; ++c) x[c] = load_f32(f + 4 * c) - load_f32(pf + 4 * c);
-    } else {
-      std::memcpy(x, f, fdf * 4);
-    }
-    const float* p = r == 0 ? prev : x - m;
+    // d̂ = X̂[i] − X̂[i−1] for the float columns, the table entry for the others.
+    const std::byte* pf = r == 0 ? prev_floats_row : f - fdf * 4;
+    for (std::size_t c = 0; c < fdf; ++c) x[c] = load_f32(f + 4 * c) - load_f32(pf + 4 * c);
     for (std::size_t c = 0; c < w; ++c) {
-      const std::uint32_t k = index_at<L>(v.indices, r * w + c, bits, mask);
-      acc |= k;
-      const float t = load_f32(v.table + 4 * (k & mask));
-      if constexpr (DOnly) {
-        x[fdf + c] = t;
-        (void)p;
+      const std::size_t j = r * w + c;
+      std::uint32_t k;
+      if constexpr (L == Layout::u8) {
+        k = static_cast<std::uint32_t>(v.indices[j]);
+      } else if constexpr (L == Layout::u16) {
+        k = load_u16(v.indices + 2 * j);
       } else {
-        x[fdf + c] = p[fdf + c] + t;
+        const std::size_t bit = j * static_cast<std::size_t>(bits);
+        k = (load_u32(v.indices + (bit >> 3)) >> (bit & 7)) & mask;
       }
+      acc |= k;
+      x[fdf + c] = load_f32(v.table + 4 * (k & mask));
     }
   }
   return acc;
@@ -114,9 +96,21 @@ void check_table(const std::byte* table, int bits, std::size_t offset, const std
       throw InputError::at_byte(file, offset + 4 * t, fmt::format("table entry {} is not a finite number", t));
 }
 
+// Stream column j is motion column order[j]: move each row's values to their columns, in place
+// through a stack row (m ≤ kMaxDofs).
+void apply_order(const std::byte* order, std::size_t rows, std::size_t m, float* X) {
+  float row[kMaxDofs];
+  for (std::size_t i = 0; i < rows; ++i) {
+    float* x = X + i * m;
+    std::memcpy(row, x, m * 4);
+    for (std::size_t j = 0; j < m; ++j) x[load_u16(order + 2 * j)] = row[j];
+  }
+}
+
 template <bool DOnly>
-void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file) {
-  const Header h = read_header(bytes, file);
+void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file, const DecodeOptions& o) {
+  const impl::SegmentKernel kernel = impl::kernel_for(o.path);
+  const Header h = read_header(bytes, file, o.verify);
   const Shape s = h.shape();
   const std::size_t n = h.n, m = h.m, fdf = h.fdf;
   const std::size_t want_rows = DOnly ? n - 1 : n;
@@ -131,8 +125,9 @@ void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std:
   const std::size_t table_bytes = std::size_t{4} << h.bits;
   const Layout layout = h.pack ? Layout::packed : (h.bits <= 8 ? Layout::u8 : Layout::u16);
   const bool may_overflow = !h.pack && h.bits % 8 != 0;
-  std::size_t off = kHeaderFixedBytes + 4 * m;
+  std::size_t off = kHeaderFixedBytes + 4 * m + order_bytes(s);
   const std::byte* prev_floats = I;
+  const std::byte* file_end = base + bytes.size();
   for (std::size_t k = 0; k < segs; ++k) {
     const std::size_t row0 = k * nd, rows = k + 1 < segs ? nd : rows_total - row0;
     const std::uint32_t word = load_u32(base + off);
@@ -149,33 +144,39 @@ void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std:
     float* seg_out = DOnly ? X + row0 * m : X + (row0 + 1) * m;
     const float* prev = DOnly ? nullptr : X + row0 * m;
     std::uint32_t acc = 0;
-    switch (layout) {
-      case Layout::u8: acc = decode_segment<Layout::u8, DOnly>(v, m, fdf, h.bits, seg_out, prev, prev_floats); break;
-      case Layout::u16: acc = decode_segment<Layout::u16, DOnly>(v, m, fdf, h.bits, seg_out, prev, prev_floats); break;
-      case Layout::packed:
-        acc = decode_segment<Layout::packed, DOnly>(v, m, fdf, h.bits, seg_out, prev, prev_floats);
-        break;
+    if constexpr (DOnly) {
+      switch (layout) {
+        case Layout::u8: acc = decode_d_segment<Layout::u8>(v, m, fdf, h.bits, seg_out, prev_floats); break;
+        case Layout::u16: acc = decode_d_segment<Layout::u16>(v, m, fdf, h.bits, seg_out, prev_floats); break;
+        case Layout::packed: acc = decode_d_segment<Layout::packed>(v, m, fdf, h.bits, seg_out, prev_floats); break;
+      }
+    } else {
+      const impl::SegmentArgs args{v.table, v.floats, v.indices, file_end, rows, m, fdf, h.bits, layout, seg_out, prev};
+      acc = kernel(args);
     }
     if (may_overflow && (acc >> h.bits) != 0) bad_index(v, m - fdf, h.bits, h.bits > 8, file);
     if (rows > 0) prev_floats = v.floats + (rows - 1) * fdf * 4;
     off += kSegmentOverheadBytes + table_bytes + rows * fdf * 4 + segment_index_bytes(s, rows);
   }
+  if (h.ordered) apply_order(base + h.order_offset, want_rows, m, X);
 }
 
 }  // namespace
 
-Header read_header(std::span<const std::byte> bytes, const std::string& file) {
+Header read_header(std::span<const std::byte> bytes, const std::string& file, bool verify) {
   ByteReader r(bytes, file);
   const std::uint32_t magic = r.get<std::uint32_t>("magic");
   if (magic != kMagic)
     r.fail_at(0, fmt::format("magic 0x{:08x} is not a BAP-Indexing stream (expected 0x{:08x}, \"BAI1\")", magic, kMagic));
   Header h;
   h.version = r.get<std::uint16_t>("version");
-  if (h.version != kVersion)
-    r.fail_at(4, fmt::format("unsupported BAP-Indexing format version {} (this build reads version {})", h.version,
-                             kVersion));
+  if (h.version != kVersion && h.version != 1)
+    r.fail_at(4, fmt::format("unsupported BAP-Indexing format version {} (this build reads versions 1 and {})",
+                             h.version, kVersion));
   const std::uint16_t flags = r.get<std::uint16_t>("flags");
-  if (flags & ~impl::kKnownFlags) r.fail_at(6, fmt::format("unknown flags 0x{:04x}", flags));
+  const std::uint16_t known = h.version == 1 ? impl::kKnownFlagsV1 : impl::kKnownFlags;
+  if (flags & ~known) r.fail_at(6, fmt::format("unknown flags 0x{:04x}", flags));
+  h.ordered = flags & impl::kFlagColumnOrder;
   h.pack = flags & impl::kFlagPack;
   h.closed_loop = flags & impl::kFlagClosedLoop;
   h.unwrap = flags & impl::kFlagUnwrap;
@@ -208,10 +209,23 @@ Header read_header(std::span<const std::byte> bytes, const std::string& file) {
                                         bytes.size()));
   if (bytes.size() > expected)
     r.fail_at(expected, fmt::format("{} unexpected bytes after the end of the stream", bytes.size() - expected));
+  if (h.ordered) {
+    // A permutation of 0..m−1: every entry below m, none twice.
+    h.order_offset = kHeaderFixedBytes + 4 * std::size_t{h.m};
+    std::uint64_t seen[kMaxDofs / 64] = {};
+    for (std::size_t j = 0; j < h.m; ++j) {
+      const std::uint16_t c = load_u16(bytes.data() + h.order_offset + 2 * j);
+      if (c >= h.m || (seen[c / 64] >> (c % 64) & 1))
+        r.fail_at(h.order_offset + 2 * j,
+                  fmt::format("column order entry {} is {}: not a permutation of 0..{}", j, c, h.m - 1));
+      seen[c / 64] |= std::uint64_t{1} << (c % 64);
+    }
+  }
+  if (!verify) return h;
   const std::size_t body = expected - kTrailerBytes;
   std::uint32_t stored;
   std::memcpy(&stored, bytes.data() + body, 4);
-  const std::uint32_t computed = checksum32(bytes.first(body));
+  const std::uint32_t computed = h.version == 1 ? checksum32(bytes.first(body)) : checksum_xxh3_32(bytes.first(body));
   if (stored != computed)
     r.fail_at(body, fmt::format("checksum mismatch (stored 0x{:08x}, computed 0x{:08x}): the file is corrupt", stored,
                                 computed));
@@ -229,12 +243,12 @@ StreamInfo probe(std::span<const std::byte> bytes, const std::string& file) {
   return info;
 }
 
-void decode(std::span<const std::byte> bytes, MotionMatrix& X, const std::string& file) {
-  decode_impl<false>(bytes, X, file);
+void decode(std::span<const std::byte> bytes, MotionMatrix& X, const std::string& file, const DecodeOptions& o) {
+  decode_impl<false>(bytes, X, file, o);
 }
 
 void decode_d(std::span<const std::byte> bytes, MotionMatrix& d, const std::string& file) {
-  decode_impl<true>(bytes, d, file);
+  decode_impl<true>(bytes, d, file, DecodeOptions{});
 }
 
 std::size_t decode_working_bytes(std::span<const std::byte> bytes) {

@@ -18,6 +18,7 @@ namespace {
 
 void put_header(ByteWriter& w, const Motion& mo, const Params& p, const Shape& s) {
   std::uint16_t flags = 0;
+  if (s.ordered) flags |= impl::kFlagColumnOrder;
   if (p.pack) flags |= impl::kFlagPack;
   if (p.closed_loop) flags |= impl::kFlagClosedLoop;
   if (p.unwrap) flags |= impl::kFlagUnwrap;
@@ -60,9 +61,8 @@ void put_packed(ByteWriter& w, const std::uint16_t* idx, std::size_t rows, std::
   (void)expected_bytes;
 }
 
-}  // namespace
-
-Encoded encode(const Motion& mo, const Params& p) {
+// `mo` in stream column order; `order` (FdfOrder::level) maps stream columns to the motion's.
+Encoded encode_columns(const Motion& mo, const Params& p, const std::vector<std::uint16_t>* order) {
   const impl::Prepared pr = impl::prepare(mo, p);
   const std::size_t n = pr.n, m = pr.m, fdf = static_cast<std::size_t>(p.fdf);
   const Shape s = shape_of(p, n, m);
@@ -72,6 +72,8 @@ Encoded encode(const Motion& mo, const Params& p) {
   w.bytes().reserve(size.total());
   put_header(w, mo, p, s);
   for (std::size_t c = 0; c < m; ++c) w.put<float>(mo.X(0, static_cast<Eigen::Index>(c)));  // I
+  if (order)
+    for (std::uint16_t c : *order) w.put<std::uint16_t>(c);
 
   const std::size_t rows_total = n - 1, nd = effective_nd(s), segs = segment_count(s);
   const int K = 1 << p.bits;
@@ -108,7 +110,7 @@ Encoded encode(const Motion& mo, const Params& p) {
         for (std::size_t c = fdf; c < m; ++c) w.put<std::uint16_t>(idx[r * m + c]);
     }
   }
-  w.put<std::uint32_t>(checksum32(w.bytes()));
+  w.put<std::uint32_t>(checksum_xxh3_32(w.bytes()));
   if (w.size() != size.total())
     throw std::logic_error(fmt::format("bapindex: wrote {} bytes, size model says {}", w.size(), size.total()));
   Encoded e;
@@ -116,6 +118,26 @@ Encoded encode(const Motion& mo, const Params& p) {
   e.bytes = w.take();
   e.size = size;
   return e;
+}
+
+}  // namespace
+
+Motion motion_in_order(const Motion& mo, const std::vector<std::uint16_t>& order) {
+  Motion pm = mo;
+  for (std::size_t j = 0; j < order.size(); ++j) {
+    pm.X.col(static_cast<Eigen::Index>(j)) = mo.X.col(order[j]);
+    pm.columns[j] = mo.columns[order[j]];
+  }
+  return pm;
+}
+
+Encoded encode(const Motion& mo, const Params& p) {
+  if (p.fdf_order == FdfOrder::file) return encode_columns(mo, p, nullptr);
+  if (mo.columns.size() != static_cast<std::size_t>(mo.dofs()))
+    throw UsageError(fmt::format("{}: motion has {} columns but {} column levels", mo.source, mo.dofs(),
+                                 mo.columns.size()));
+  const std::vector<std::uint16_t> order = column_order(mo, p.fdf_order);
+  return encode_columns(motion_in_order(mo, order), p, &order);
 }
 
 }  // namespace bap::bapindex

@@ -16,7 +16,7 @@ class BapIndexCodec final : public Codec {
     return bapindex::probe(bytes, file);
   }
   void decode(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file) const override {
-    bapindex::decode(bytes, out, file);
+    bapindex::decode(bytes, out, file, p_.decode);
   }
   std::size_t decode_working_bytes(std::span<const std::byte> bytes) const override {
     return bapindex::decode_working_bytes(bytes);

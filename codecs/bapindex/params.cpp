@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -24,6 +25,21 @@ TableMode parse_table_mode(const std::string& s) {
   throw UsageError(fmt::format("bapindex: unknown lut '{}' (selective, mean or weighted)", s));
 }
 
+FdfOrder parse_fdf_order(const std::string& s) {
+  if (s == "file") return FdfOrder::file;
+  if (s == "level") return FdfOrder::level;
+  throw UsageError(fmt::format("bapindex: unknown fdf-order '{}' (file or level)", s));
+}
+
+std::vector<std::uint16_t> column_order(const Motion& mo, FdfOrder o) {
+  std::vector<std::uint16_t> order(mo.columns.size());
+  for (std::size_t c = 0; c < order.size(); ++c) order[c] = static_cast<std::uint16_t>(c);
+  if (o == FdfOrder::level)
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::uint16_t a, std::uint16_t b) { return mo.columns[a].level < mo.columns[b].level; });
+  return order;
+}
+
 std::string Params::describe() const {
   std::string s = fmt::format("FDF={} b={} nd={} lut={}", fdf, bits, nd > 0 ? std::to_string(nd) : "n-1",
                               table_mode_name(lut));
@@ -32,6 +48,9 @@ std::string Params::describe() const {
   if (pack) s += " packed";
   if (closed_loop) s += " closed-loop";
   if (unwrap) s += " unwrap";
+  if (fdf_order == FdfOrder::level) s += " fdf-order=level";
+  if (decode.path != DecoderPath::automatic) s += fmt::format(" decoder={}", decoder_path_name(decode.path));
+  if (!decode.verify) s += " verify=0";
   return s;
 }
 
@@ -86,9 +105,13 @@ Params parse_options(const CodecOptions& opt) {
     else if (k == "closed-loop") p.closed_loop = parse_flag(k, v);
     else if (k == "unwrap") p.unwrap = parse_flag(k, v);
     else if (k == "pack") p.pack = parse_flag(k, v);
+    else if (k == "fdf-order") p.fdf_order = parse_fdf_order(v);
+    else if (k == "decoder") p.decode.path = parse_decoder_path(v);
+    else if (k == "verify") p.decode.verify = parse_flag(k, v);
     else
-      throw UsageError(fmt::format(
-          "bapindex: unknown option '{}' (known: fdf, bits, nd, lut, alpha, rqt, closed-loop, unwrap, pack)", k));
+      throw UsageError(fmt::format("bapindex: unknown option '{}' (known: fdf, bits, nd, lut, alpha, rqt, closed-loop, "
+                                   "unwrap, pack, fdf-order, decoder, verify)",
+                                   k));
   }
   if (alpha_given && p.lut != TableMode::weighted)
     throw UsageError("bapindex: --alpha applies only to --lut weighted");
@@ -105,6 +128,7 @@ Shape shape_of(const Params& p, std::size_t n, std::size_t m) {
   s.bits = p.bits;
   s.nd = static_cast<std::size_t>(p.nd);
   s.packed = p.pack;
+  s.ordered = p.fdf_order == FdfOrder::level;
   return s;
 }
 
@@ -116,6 +140,7 @@ Shape Header::shape() const {
   s.bits = bits;
   s.nd = nd;
   s.packed = pack;
+  s.ordered = ordered;
   return s;
 }
 

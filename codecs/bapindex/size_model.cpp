@@ -23,7 +23,7 @@ std::size_t segment_index_bytes(const Shape& s, std::size_t rows) {
 
 SizeBreakdown size_breakdown(const Shape& s) {
   SizeBreakdown b;
-  b.header = kHeaderFixedBytes + 4 * s.m;  // eq. 2: I costs 4m
+  b.header = kHeaderFixedBytes + 4 * s.m + order_bytes(s);  // eq. 2: I costs 4m
   b.trailer = kTrailerBytes;
   const std::size_t rows = d_rows(s), nd = effective_nd(s), segs = segment_count(s);
   const std::size_t table = std::size_t{4} << s.bits;  // 4·2^b
@@ -39,7 +39,8 @@ SizeBreakdown size_breakdown(const Shape& s) {
 std::size_t size_model(const Shape& s, std::size_t c1) {
   SizeBreakdown b = size_breakdown(s);
   const std::size_t segs = segment_count(s);
-  return b.tables - segs * kSegmentOverheadBytes + segs * c1 + b.float_columns + b.payload + 4 * s.m;
+  return b.tables - segs * kSegmentOverheadBytes + segs * c1 + b.float_columns + b.payload + 4 * s.m +
+         order_bytes(s);
 }
 
 std::size_t file_bytes(const Shape& s) { return size_breakdown(s).total(); }

@@ -1,11 +1,25 @@
 #include "codecs/common/checksum.h"
 
+#include <xxh_x86dispatch.h>
+#include <cstring>
 #include <xxhash.h>
 
 namespace bap {
 
 std::uint32_t checksum32(std::span<const std::byte> bytes, std::uint32_t seed) {
   return XXH32(bytes.data(), bytes.size(), seed);
+}
+std::uint32_t checksum_xxh3_32(std::span<const std::byte> bytes) {
+  return static_cast<std::uint32_t>(XXH3_64bits_dispatch(bytes.data(), bytes.size()));
+}
+std::uint32_t container_checksum(std::span<const std::byte> body) {
+  const unsigned char bai[4] = {'B', 'A', 'I', '1'};
+  if (body.size() >= 6 && std::memcmp(body.data(), bai, 4) == 0) {
+    std::uint16_t version;
+    std::memcpy(&version, body.data() + 4, 2);
+    if (version >= 2) return checksum_xxh3_32(body);
+  }
+  return checksum32(body);
 }
 std::uint64_t hash64(std::span<const std::byte> bytes, std::uint64_t seed) {
   return XXH64(bytes.data(), bytes.size(), seed);

@@ -1,5 +1,6 @@
 // Corrupt, truncated and crafted .bai files: each gets an InputError naming the file and the byte.
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 
 #include <cstring>
 
@@ -29,7 +30,7 @@ void poke(std::vector<std::byte>& b, std::size_t off, T v) {
 
 // Re-seals a crafted file so only the check under test can fire.
 void reseal(std::vector<std::byte>& b) {
-  const std::uint32_t c = checksum32(std::span(b).first(b.size() - 4));
+  const std::uint32_t c = container_checksum(std::span(b).first(b.size() - 4));
   poke(b, b.size() - 4, c);
 }
 
@@ -120,9 +121,11 @@ TEST_CASE("a header with absurd n, m, b or nd is refused before allocating", "[b
 
 TEST_CASE("a version mismatch or a foreign magic is refused", "[bapindex][bad]") {
   std::vector<std::byte> b = sample().bytes;
-  poke<std::uint16_t>(b, 4, 2);
-  reseal(b);
-  CHECK_THAT(decode_error(b), Catch::Contains("unsupported BAP-Indexing format version 2"));
+  for (std::uint16_t v : {0, 3, 0xffff}) {
+    poke<std::uint16_t>(b, 4, v);
+    reseal(b);
+    CHECK_THAT(decode_error(b), Catch::Contains(fmt::format("unsupported BAP-Indexing format version {}", v)));
+  }
   b = sample().bytes;
   poke<std::uint32_t>(b, 0, 0x3134504du);
   CHECK_THAT(decode_error(b), Catch::Contains("not a BAP-Indexing stream"));

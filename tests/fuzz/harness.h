@@ -182,7 +182,7 @@ inline void fuzz_decoder(const std::string& codec_name, Bytes in) {
   }
   if (bytes.size() <= 4) return;
   std::vector<std::byte> fixed(bytes.begin(), bytes.end());
-  const std::uint32_t sum = checksum32(std::span(fixed).first(fixed.size() - 4));
+  const std::uint32_t sum = container_checksum(std::span(fixed).first(fixed.size() - 4));
   std::memcpy(fixed.data() + fixed.size() - 4, &sum, 4);
   decode_once(*codec, fixed);
 }

@@ -39,7 +39,7 @@ void put_u32(std::vector<std::byte>& b, std::size_t off, std::uint32_t v) { std:
 
 // Recomputes the XXH32 trailer, so a test reaches the header checks rather than the checksum.
 void reseal(std::vector<std::byte>& b) {
-  const std::uint32_t sum = checksum32(std::span(b).first(b.size() - 4));
+  const std::uint32_t sum = container_checksum(std::span(b).first(b.size() - 4));
   std::memcpy(b.data() + b.size() - 4, &sum, 4);
 }
 

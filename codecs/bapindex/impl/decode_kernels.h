@@ -1,0 +1,42 @@
+#pragma once
+// The decoder's per-segment loops, one per instruction set (scalar reference, AVX2, AVX-512 VBMI),
+// chosen at run time. Every path does the same float additions in the same order, so X̂ is
+// bit-identical whichever runs (tests/bapindex/simd_test.cpp).
+#include <cstddef>
+#include <cstdint>
+
+#include "codecs/bapindex/bapindex.h"
+
+namespace bap::bapindex::impl {
+
+enum class Layout { u8, u16, packed };
+
+struct SegmentArgs {
+  const std::byte* table;     // 2^b float32, unaligned
+  const std::byte* floats;    // rows × fdf float32: X itself for the float columns
+  const std::byte* indices;   // the segment's indices in `layout`
+  const std::byte* file_end;  // one past the file's last byte: no load reaches it
+  std::size_t rows, m, fdf;
+  int bits;
+  Layout layout;
+  float* out;          // rows × m: X̂ rows of the segment
+  const float* prev;   // the X̂ row before the segment
+};
+
+// X̂ rows of one segment. Returns the OR of every unmasked index (u8/u16 layouts) so that one
+// check after the loop finds an index ≥ 2^b; lookups mask, so a bad index never reads outside
+// the table. Packed indices are masked by construction: 0.
+using SegmentKernel = std::uint32_t (*)(const SegmentArgs&);
+
+std::uint32_t decode_segment_scalar(const SegmentArgs& a);
+std::uint32_t decode_segment_avx2(const SegmentArgs& a);
+std::uint32_t decode_segment_avx512(const SegmentArgs& a);  // falls back to AVX2 for b > 8
+
+bool cpu_has_avx2();
+bool cpu_has_avx512vbmi();  // AVX-512 F, BW, VL and VBMI, and the OS saves the zmm state
+
+// The path `auto` picks on this CPU; the kernel of a path (UsageError when the CPU lacks it).
+DecoderPath best_decoder_path();
+SegmentKernel kernel_for(DecoderPath p);
+
+}  // namespace bap::bapindex::impl
