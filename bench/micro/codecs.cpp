@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bench/runner/study.h"
+#include "codecs/bapindex/bapindex.h"
 #include "codecs/codec.h"
 #include "codecs/motion/io.h"
 #include "energy/clock.h"
@@ -84,8 +85,8 @@ void BM_Encode(benchmark::State& state, std::string codec_name, const Clip* clip
   meter.report(static_cast<std::size_t>(clip->motion.frames()), static_cast<std::size_t>(clip->motion.X.size()) * 4);
 }
 
-void BM_Decode(benchmark::State& state, std::string codec_name, const Clip* clip) {
-  auto codec = bap::find_codec(codec_name).create({});
+void BM_Decode(benchmark::State& state, std::string codec_name, const Clip* clip, bap::CodecOptions opt) {
+  auto codec = bap::find_codec(codec_name).create(opt);
   const auto enc = codec->encode(clip->motion);
   bap::MotionMatrix out(clip->motion.frames(), clip->motion.dofs());
   Metered meter(state);
@@ -120,9 +121,19 @@ const bool registered = [] {
   for (const auto& clip : clips()) {
     benchmark::RegisterBenchmark(("BM_Memcpy/" + clip.name).c_str(), BM_Memcpy, &clip);
     for (const auto& entry : bap::codec_registry()) {
-      benchmark::RegisterBenchmark(("BM_Decode/" + entry.name + "/" + clip.name).c_str(), BM_Decode, entry.name, &clip);
+      benchmark::RegisterBenchmark(("BM_Decode/" + entry.name + "/" + clip.name).c_str(), BM_Decode, entry.name, &clip,
+                                   bap::CodecOptions{});
       benchmark::RegisterBenchmark(("BM_Encode/" + entry.name + "/" + clip.name).c_str(), BM_Encode, entry.name, &clip)
           ->Unit(benchmark::kMicrosecond);
+    }
+    // BAP-Indexing per decoder loop this CPU runs, with and without the checksum
+    // (BM_Decode/bapindex above is decoder=auto, verify=1).
+    for (const char* path : {"scalar", "avx2", "avx512"}) {
+      if (!bap::bapindex::decoder_path_supported(bap::bapindex::parse_decoder_path(path))) continue;
+      for (const char* verify : {"1", "0"})
+        benchmark::RegisterBenchmark(
+            ("BM_Decode/bapindex:decoder=" + std::string(path) + ",verify=" + verify + "/" + clip.name).c_str(),
+            BM_Decode, "bapindex", &clip, bap::CodecOptions{{"decoder", path}, {"verify", verify}});
     }
   }
   return true;

@@ -77,8 +77,10 @@ constexpr double kDeg = M_PI / 180.0;
 // before the segment is computed exactly, so drift stays within one segment (≈ 1e-14).
 struct AngleTracker {
   std::vector<double> table_sc;  // 2^b × 2
+  // xhat, idx in stream column order; sc written at motion column dst[c] of stream column c.
   void segment(const float* xhat, const std::uint16_t* idx, const float* table, int bits, std::size_t x_row0,
-               std::size_t rows, std::size_t m, std::size_t fdf, const std::vector<int>& rot_cols, double* sc) {
+               std::size_t rows, std::size_t m, std::size_t fdf, const std::vector<int>& rot_cols,
+               const std::uint16_t* dst, double* sc) {
     const std::size_t K = std::size_t{1} << bits;
     table_sc.resize(2 * K);
     for (std::size_t k = 0; k < K; ++k) {
@@ -94,8 +96,8 @@ struct AngleTracker {
       for (std::size_t q = first; q < rot_cols.size(); ++q) {
         const std::size_t c = static_cast<std::size_t>(rot_cols[q]);
         const double a = static_cast<double>(x[c]) * kDeg;
-        o[2 * c] = std::sin(a);
-        o[2 * c + 1] = std::cos(a);
+        o[2 * dst[c]] = std::sin(a);
+        o[2 * dst[c] + 1] = std::cos(a);
       }
     }
     for (std::size_t r = 0; r < rows; ++r) {
@@ -112,8 +114,9 @@ struct AngleTracker {
         const double st = table_sc[2 * k[c]], ct = table_sc[2 * k[c] + 1];
         const double h = 1.0 - 0.5 * eps * eps;
         const double sd = st * h + ct * eps, cd = ct * h - st * eps;
-        o[2 * c] = p[2 * c] * cd + p[2 * c + 1] * sd;
-        o[2 * c + 1] = p[2 * c + 1] * cd - p[2 * c] * sd;
+        const std::size_t u = dst[c];
+        o[2 * u] = p[2 * u] * cd + p[2 * u + 1] * sd;
+        o[2 * u + 1] = p[2 * u + 1] * cd - p[2 * u] * sd;
       }
     }
   }
@@ -150,19 +153,25 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
   base.fdf = 0;
   base.nd = 0;
   base.bits = R.bits.front();
-  const impl::Prepared pr = impl::prepare(motion, base);
+  // Bucketing and reconstruction run in stream column order (sm); FK and DEF in the motion's.
+  const bool ordered = base.fdf_order == FdfOrder::level;
+  if (motion.columns.size() != m) impl::prepare(motion, base);  // its error for mismatched columns
+  const std::vector<std::uint16_t> order = column_order(motion, base.fdf_order);
+  const Motion permuted = ordered ? motion_in_order(motion, order) : Motion{};
+  const Motion& sm = ordered ? permuted : motion;
+  const impl::Prepared pr = impl::prepare(sm, base);
   if (n < 2) throw UsageError(fmt::format("search: {} has {} frame(s); nothing to index", motion.source, n));
 
   // Original joint positions, once per clip. ASF skeletons take the cached FK (exact columns and
   // bones reused across grid points); others the general one.
   const bool cached = impl::CachedFk::supports(motion.skeleton);
   std::optional<impl::CachedFk> cfk;
-  if (cached) cfk.emplace(motion.skeleton, motion.X);
+  if (cached) cfk.emplace(motion.skeleton, motion.X, ordered ? &order : nullptr);
   const JointPositions original = cached ? cfk->original() : ForwardKinematics(motion.skeleton).positions(motion.X);
   const int J = static_cast<int>(original.cols() / 3);
   std::vector<int> rot_cols;
   for (std::size_t c = 0; c < m; ++c)
-    if (is_rotation(motion.columns[c].dof)) rot_cols.push_back(static_cast<int>(c));
+    if (is_rotation(sm.columns[c].dof)) rot_cols.push_back(static_cast<int>(c));
 
   const std::size_t F = R.fdf.size(), P = R.packs.size(), ND = R.nd.size();
   SearchResult res;
@@ -172,7 +181,7 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
   res.gamma = o.gamma;
   res.delta = o.delta;
   res.grid.resize(R.bits.size() * ND * F * P);
-  const std::vector<float> x(motion.X.data(), motion.X.data() + n * m);
+  const std::vector<float> x(sm.X.data(), sm.X.data() + n * m);
   const std::size_t rows_total = n - 1;
   const long tasks = static_cast<long>(R.bits.size() * ND);
 
@@ -180,7 +189,8 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
   {
     ForwardKinematics fk(motion.skeleton);  // not thread-safe: one per thread
     JointPositions pos(static_cast<Eigen::Index>(n), original.cols());
-    MotionMatrix xhat(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(m));
+    MotionMatrix xhat(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(m));  // stream order
+    MotionMatrix xhat_motion(ordered ? static_cast<Eigen::Index>(n) : 0, static_cast<Eigen::Index>(m));
     std::copy(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(m), xhat.data());
     std::vector<impl::Entry> sorted;
     std::vector<impl::Entry> seg_entries;
@@ -226,13 +236,19 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
           impl::SegmentRows sr{table.data(), bits, m, fdf, rows, row0 + 1, x.data(), pr.xu.data()};
           if (base.closed_loop) impl::reconstruct_closed(sr, seg_idx, xhat.data());
           else impl::reconstruct_open(sr, seg_idx, xhat.data());
-          if (track) tracker.segment(xhat.data(), seg_idx, table.data(), bits, row0, rows, m, fdf, rot_cols, sc_hat.data());
+          if (track)
+            tracker.segment(xhat.data(), seg_idx, table.data(), bits, row0, rows, m, fdf, rot_cols, order.data(),
+                            sc_hat.data());
         }
+        if (ordered)
+          for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t j = 0; j < m; ++j) xhat_motion.data()[i * m + order[j]] = xhat.data()[i * m + j];
+        const MotionMatrix& xm = ordered ? xhat_motion : xhat;
         joints.clear();
         for (int j = 0; j < J; ++j)
           if (!cached || !cfk->joint_exact(j, fdf)) joints.push_back(j);
-        if (cached) cfk->positions(xhat.data(), fdf, pos, fk_scratch, track ? sc_hat.data() : nullptr);
-        else fk.positions(xhat, pos);
+        if (cached) cfk->positions(xm.data(), fdf, pos, fk_scratch, track ? sc_hat.data() : nullptr);
+        else fk.positions(xm, pos);
         double def = 0, max_error = 0;
         compare(original, pos, joints, def, max_error);
         for (std::size_t pi = 0; pi < P; ++pi) {
@@ -243,6 +259,7 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
           s.bits = bits;
           s.nd = static_cast<std::size_t>(R.nd[ni]);
           s.packed = R.packs[pi];
+          s.ordered = ordered;
           GridPoint& g = res.grid[((bi * ND + ni) * F + fi) * P + pi];
           g.fdf = static_cast<int>(fdf);
           g.nd = R.nd[ni];

@@ -37,8 +37,11 @@ TEST_CASE("the cached FK agrees with bap::ForwardKinematics on every ASF clip", 
 
 TEST_CASE("grid DEF equals the DEF of encode → decode → FK", "[bapindex][search]") {
   const Motion& mo = test::clip("02_03");
-  for (bool closed : {false, true}) {
+  for (int variant = 0; variant < 4; ++variant) {
+    const bool closed = variant & 1;
+    const FdfOrder order = variant & 2 ? FdfOrder::level : FdfOrder::file;
     SearchOptions o;
+    o.base.fdf_order = order;
     o.fdf_min = 0;
     o.fdf_max = 12;
     o.nd_min = 40;
@@ -54,7 +57,8 @@ TEST_CASE("grid DEF equals the DEF of encode → decode → FK", "[bapindex][sea
       p.fdf = g.fdf;
       p.nd = g.nd;
       p.bits = g.bits;
-      INFO("FDF=" << g.fdf << " nd=" << g.nd << " b=" << g.bits << " closed=" << closed);
+      INFO("FDF=" << g.fdf << " nd=" << g.nd << " b=" << g.bits << " closed=" << closed << " level order="
+                   << (order == FdfOrder::level));
       CHECK(g.def == Approx(def_of(mo, p)).epsilon(1e-9));
       CHECK(g.size_bytes + kFileOverheadBytes == encode(mo, p).bytes.size());
     }

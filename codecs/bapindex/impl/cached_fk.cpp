@@ -40,12 +40,18 @@ inline void mul33(const double* a, const double* b, double* out) {
 
 }  // namespace
 
-CachedFk::CachedFk(const Skeleton& s, const MotionMatrix& X) {
+CachedFk::CachedFk(const Skeleton& s, const MotionMatrix& X, const std::vector<std::uint16_t>* column_order) {
   if (!supports(s)) throw UsageError("CachedFk: only the ASF convention is supported");
   n_ = static_cast<std::size_t>(X.rows());
   m_ = static_cast<std::size_t>(X.cols());
   if (m_ != s.dof_count()) throw UsageError("CachedFk: motion and skeleton differ in dof count");
   root_position_ = s.root_position;
+  rank_.resize(m_);
+  for (std::size_t c = 0; c < m_; ++c) rank_[c] = c;
+  if (column_order) {
+    if (column_order->size() != m_) throw UsageError("CachedFk: column order and motion differ in dof count");
+    for (std::size_t j = 0; j < m_; ++j) rank_[(*column_order)[j]] = j;
+  }
   const std::size_t J = s.bones.size();
   bones_.resize(J);
   std::vector<Eigen::Matrix3d> C(J);
@@ -90,7 +96,9 @@ CachedFk::CachedFk(const Skeleton& s, const MotionMatrix& X) {
           bi.D);
     const Eigen::Vector3d o = Cinv * (bone.length * bone.direction);
     bi.o[0] = o.x(), bi.o[1] = o.y(), bi.o[2] = o.z();
-    bi.needs_cols = static_cast<std::size_t>(bi.first_col) + bone.dofs.size();
+    bi.needs_cols = 0;  // 1 + the highest stream position among the bone's columns
+    for (std::size_t k = 0; k < bone.dofs.size(); ++k)
+      bi.needs_cols = std::max(bi.needs_cols, rank_[static_cast<std::size_t>(bi.first_col) + k] + 1);
     if (bi.parent >= 0) bi.needs_cols = std::max(bi.needs_cols, bones_[static_cast<std::size_t>(bi.parent)].needs_cols);
   }
   sc_.resize(n_ * m_ * 2);
@@ -128,7 +136,7 @@ void CachedFk::pose(const float* row, const double* sc_row, const double* sc_hat
     for (int k = 0; k < bi.rotations; ++k) {
       const std::size_t c = static_cast<std::size_t>(bi.rot_col[k]);
       double s, co;
-      if (c < fdf) {
+      if (rank_[c] < fdf) {
         s = sc_row[2 * c];
         co = sc_row[2 * c + 1];
       } else if (sc_hat_row) {

@@ -4,6 +4,7 @@
 // 3×3 product plus one column rotation per dof, and with the original motion's sines, cosines
 // and poses cached: columns [0, FDF) are exact, so bones made only of them (and of exact
 // ancestors) are copied from the original instead of recomputed.
+#include <cstdint>
 #include <vector>
 
 #include "codecs/motion/kinematics.h"
@@ -12,13 +13,16 @@ namespace bap::bapindex::impl {
 
 class CachedFk {
  public:
-  CachedFk(const Skeleton& s, const MotionMatrix& original);
+  // `column_order` (stream column j = motion column order[j], FdfOrder::level): the first FDF
+  // stream columns are the exact ones; default: the first FDF motion columns.
+  CachedFk(const Skeleton& s, const MotionMatrix& original, const std::vector<std::uint16_t>* column_order = nullptr);
   static bool supports(const Skeleton& s) { return s.convention == Skeleton::Convention::asf; }
 
   const JointPositions& original() const { return pos_; }
   int joints() const { return static_cast<int>(bones_.size()); }
 
-  // Joint positions of xhat (n × m, row-major) whose columns [0, fdf) equal the original's.
+  // Joint positions of xhat (n × m, row-major, motion column order) whose first fdf stream columns
+  // equal the original's.
   // `scratch` is per thread; out must be n × 3J.
   // `sc_hat` (n × m × 2, optional): sin, cos of xhat's angles in radians for columns ≥ fdf, when the
   // caller has them (the search tracks them by angle addition); otherwise they are computed.
@@ -39,7 +43,7 @@ class CachedFk {
     int tr_axis[3] = {0, 0, 0}, tr_col[3] = {0, 0, 0};
     double D[9];   // C⁻¹_parent · C (root: C)
     double o[3];   // C⁻¹ · length · direction
-    std::size_t needs_cols = 0;  // 1 + the last column of the bone and its ancestors
+    std::size_t needs_cols = 0;  // 1 + the last stream column of the bone and its ancestors
   };
   void pose(const float* row, const double* sc_row, const double* sc_hat_row, std::size_t fdf, std::size_t frame,
             double* Q, double* p) const;
@@ -48,6 +52,7 @@ class CachedFk {
   Eigen::Vector3d root_position_;
   std::vector<BoneInfo> bones_;
   std::vector<int> order_;     // parents first
+  std::vector<std::size_t> rank_;  // motion column → stream position
   std::vector<double> sc_;     // n × m × 2: sin, cos of the original angles
   std::vector<double> Q_;      // n × J × 9: the original's Q = R·C
   JointPositions pos_;         // the original's positions
