@@ -86,6 +86,7 @@ struct ClipStudy {
 
   int nd_step = 1;
   std::vector<GridCell> grid8;     // Fig. 4 (DEF) and Fig. 6 (T) over FDF × nd, b = 8
+  std::vector<GridCell> grid8_level;  // the same grid with fdf-order=level (columns sorted by level)
   std::vector<CurveCell> curve;    // Fig. 5: DEF against T, sweeping f
 };
 

@@ -69,6 +69,32 @@ void table3(std::string& o, const std::vector<ClipStudy>& clips) {
 
 }  // namespace
 
+// Issue 12 item 5: Fig. 4 in both FDF orders, compared at equal FDF and nd (equal size but for the
+// level order's 2m-byte column order).
+void fdf_order_sentence(std::string& o, const std::vector<ClipStudy>& clips) {
+  std::string parts;
+  for (const auto& c : clips) {
+    if (c.grid8_level.size() != c.grid8.size() || c.grid8.empty()) continue;
+    std::size_t lower = 0, compared = 0;
+    double sum_file = 0, sum_level = 0;
+    for (std::size_t k = 0; k < c.grid8.size(); ++k) {
+      const GridCell &f = c.grid8[k], &l = c.grid8_level[k];
+      if (f.fdf != l.fdf || f.nd != l.nd || f.fdf == 0) continue;  // FDF 0 is the same stream in both orders
+      ++compared;
+      lower += l.def < f.def;
+      sum_file += f.def, sum_level += l.def;
+    }
+    if (compared == 0) continue;
+    parts += fmt::format("{}{}: level order lower at {} of {} points, mean DEF {} cm (file) vs {} cm (level)",
+                         parts.empty() ? "" : "; ", c.motion, lower, compared,
+                         num(sum_file / double(compared) * c.metres_per_unit * 100, 2),
+                         num(sum_level / double(compared) * c.metres_per_unit * 100, 2));
+  }
+  if (parts.empty()) return;
+  o += "\nFDF order (Fig. 4, `fig4_<motion>.csv` file order, `fig4_<motion>_level.csv` level order), at equal FDF "
+       "and nd, where the level order costs 2m bytes more for its stored column order: " + parts + ".\n";
+}
+
 std::string summary_markdown(const std::vector<SummaryRun>& runs, const std::vector<std::string>& meters,
                              const std::string& command, const std::string& machine_line, double elapsed_s) {
   std::string o = "# bapbench tables\n\n";
@@ -86,6 +112,7 @@ std::string summary_markdown(const std::vector<SummaryRun>& runs, const std::vec
     table2(o, r.clips);
     o += "\n### Table 3: compression time (steady_clock)\n\n";
     table3(o, r.clips);
+    fdf_order_sentence(o, r.clips);
     if (!r.pictures.empty()) {
       o += "\n### Figures\n\n";
       for (const auto& p : r.pictures) o += fmt::format("![{}]({})\n", p, p);

@@ -221,6 +221,11 @@ void write_tables(const std::filesystem::path& dir, const std::vector<ClipStudy>
   build_table3(clips).write(dir / "table3.csv");
   for (const auto& c : clips) {
     build_fig4(c).write(dir / ("fig4_" + c.motion + ".csv"));
+    if (!c.grid8_level.empty()) {  // Fig. 4 again with fdf-order=level
+      ClipStudy level = c;
+      level.grid8 = c.grid8_level;
+      build_fig4(level).write(dir / ("fig4_" + c.motion + "_level.csv"));
+    }
     build_fig5(c).write(dir / ("fig5_" + c.motion + ".csv"));
     build_fig6(c).write(dir / ("fig6_" + c.motion + ".csv"));
   }

@@ -91,6 +91,8 @@ const Registration encode_reg(
       flag("closed-loop", "bapindex: index against the reconstructed previous row");
       flag("unwrap", "bapindex: unwrap Euler angles across ±180° before differencing");
       flag("pack", "bapindex: bit-pack the indices (b bits each)");
+      value("fdf-order", "bapindex: which columns are the first FDF: file (ASF order, default) | level");
+      value("decoder", "bapindex: decoder loop scalar | avx2 | avx512 | auto (default)");
       // mpeg4
       value("step", "mpeg4: quantizer step q (default 16)");
       value("iframe", "mpeg4: an I-frame every K frames (default: only the first)");

@@ -189,8 +189,10 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
       const std::string cmd = fmt::format("'{}' '{}' >&2", plot, (out / sr.folder).string());
       if (std::system(cmd.c_str()) != 0) throw IoError((out / sr.folder).string(), "scripts/plot failed");
       for (const auto& c : sr.clips)
-        for (const char* fig : {"fig4", "fig6", "fig5"}) {
-          std::string rel = sr.folder + "/" + fig + "_" + c.motion + ".png";
+        for (const char* fig : {"fig4", "fig4_level", "fig6", "fig5"}) {
+          const std::string f = fig;
+          std::string rel = f == "fig4_level" ? sr.folder + "/fig4_" + c.motion + "_level.png"
+                                              : sr.folder + "/" + f + "_" + c.motion + ".png";
           if (fs::exists(out / rel)) sr.pictures.push_back(rel);
         }
     }

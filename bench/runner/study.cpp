@@ -258,6 +258,27 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
     search_ms.push_back(ms_since(t0));
   }
   c.qcp_search = timing_of(search_ms);
+  auto cells_of = [](const bapindex::SearchResult& r, std::vector<report::GridCell>& out) {
+    for (const auto& g : r.grid) {
+      report::GridCell cell;
+      cell.fdf = g.fdf;
+      cell.nd = g.nd;
+      cell.bits = g.bits;
+      cell.packed = g.packed;
+      cell.size_bytes = g.size_bytes;
+      cell.file_bytes = g.size_bytes + bapindex::kFileOverheadBytes;
+      cell.def = g.def;
+      cell.max_error = g.max_error;
+      cell.feasible = g.feasible;
+      out.push_back(cell);
+    }
+  };
+  {
+    stage("QCP search b=8 fdf-order=level");
+    bapindex::SearchOptions sl = so;
+    sl.base.fdf_order = bapindex::FdfOrder::level;
+    cells_of(bapindex::qcp_search(m, sl), c.grid8_level);
+  }
   for (const auto& g : r8.grid) {
     report::GridCell cell;
     cell.fdf = g.fdf;

@@ -17,6 +17,10 @@
 using namespace bap;
 using namespace bap::bapindex;
 
+namespace bap {
+CodecEntry bapindex_codec_entry();  // codecs/bapindex/entry.cpp (the registry's, without linking it)
+}
+
 TEST_CASE("lossless when FDF = m, on every default clip", "[bapindex][codec]") {
   for (const auto& name : test::default_clips()) {
     if (name == "131_01") continue;  // the BVH twin of 131_01.amc is read by the motion tests
@@ -283,4 +287,29 @@ TEST_CASE("unwrap option: --unwrap turns a ±180° jump into a small step", "[ba
   const double unwrapped = max_angle_error(test::decode_X(encode(mo, p), rows.size(), 2));
   CHECK(unwrapped < 1e-3);  // every step is 3°: one bucket reproduces it
   CHECK(open > 5);          // the jump lands in a bucket averaged with small steps
+}
+
+TEST_CASE("the registry entry documents every option parse_options accepts, and its frontier grids", "[bapindex][codec]") {
+  const CodecEntry e = bapindex_codec_entry();
+  for (const auto& o : e.options) {
+    INFO(o.name);
+    const std::string v = o.type == "FLAG" ? "1" : o.default_value == "n-1" ? "40" : o.default_value;
+    CodecOptions opt{{o.name, v}};
+    if (o.name == "alpha") opt["lut"] = "weighted";
+    CHECK_NOTHROW(parse_options(opt));
+  }
+  CHECK_THROWS_AS(parse_options({{"no-such-option", "1"}}), UsageError);
+  const auto full = e.frontier_grid(false), reduced = e.frontier_grid(true);
+  CHECK(full.size() == 2 * 6 * 2 * 3);
+  REQUIRE(reduced.size() == 3);
+  for (const auto& o : reduced) {
+    const Params p = parse_options(o);
+    CHECK(p.closed_loop);
+    CHECK(p.pack);
+    CHECK(p.fdf == 0);
+    CHECK((p.bits == 4 || p.bits == 6 || p.bits == 8));
+  }
+  std::set<std::string> distinct;
+  for (const auto& o : full) distinct.insert(parse_options(o).describe());
+  CHECK(distinct.size() == full.size());
 }
