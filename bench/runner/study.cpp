@@ -353,6 +353,27 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
   c.qcp_search.threads = all_threads;
   c.qcp_search_single = timing_of(search_ms_single);
   c.qcp_search_single.threads = 1;
+  auto cells_of = [&c](const bapindex::SearchResult& r, std::vector<report::GridCell>& out) {
+    for (const auto& g : r.grid) {
+      report::GridCell cell;
+      cell.fdf = g.fdf;
+      cell.nd = g.nd;
+      cell.bits = g.bits;
+      cell.packed = g.packed;
+      cell.size_bytes = g.size_bytes;
+      cell.file_bytes = g.size_bytes + bapindex::kFileOverheadBytes;
+      cell.def = g.def;
+      cell.max_error = g.max_error;
+      cell.feasible = cell.file_bytes <= c.budget_bytes;
+      out.push_back(cell);
+    }
+  };
+  {
+    stage("QCP search b=8 fdf-order=level");
+    bapindex::SearchOptions sl = so;
+    sl.base.fdf_order = bapindex::FdfOrder::level;
+    cells_of(bapindex::qcp_search(m, sl), c.grid8_level);
+  }
   for (const auto& g : r8.grid) {
     report::GridCell cell;
     cell.fdf = g.fdf;
