@@ -212,12 +212,15 @@ report::DecodeCost decode_cost(const OpMeasurement& op, const std::string& codec
   Measurement rapl = op.rapl_energy_per_frame_J();
   if (rapl.value) {
     c.energy_per_frame_J = rapl;
+  } else if (!opt.cpu) {
+    c.energy_per_frame_J = Measurement::unavailable("energy_per_frame", "J",
+                                                    opt.cpu_unavailable + "; RAPL " + rapl.provenance.detail);
   } else {
     // No RAPL: model it from cycles (perf core cycles, else TSC reference ticks), and say so.
     const bool core = c.cycles_per_frame.value.has_value();
     const Measurement& cyc = core ? c.cycles_per_frame : c.tsc_per_frame;
     if (cyc.value)
-      c.energy_per_frame_J = cpu_energy(opt.cpu, cyc.value, core ? CycleKind::core : CycleKind::tsc_reference,
+      c.energy_per_frame_J = cpu_energy(*opt.cpu, cyc.value, core ? CycleKind::core : CycleKind::tsc_reference,
                                         cyc.provenance.label() + "; RAPL " + rapl.provenance.detail, "energy_per_frame");
     else
       c.energy_per_frame_J = Measurement::unavailable("energy_per_frame", "J",
@@ -350,6 +353,27 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
   c.qcp_search.threads = all_threads;
   c.qcp_search_single = timing_of(search_ms_single);
   c.qcp_search_single.threads = 1;
+  auto cells_of = [&c](const bapindex::SearchResult& r, std::vector<report::GridCell>& out) {
+    for (const auto& g : r.grid) {
+      report::GridCell cell;
+      cell.fdf = g.fdf;
+      cell.nd = g.nd;
+      cell.bits = g.bits;
+      cell.packed = g.packed;
+      cell.size_bytes = g.size_bytes;
+      cell.file_bytes = g.size_bytes + bapindex::kFileOverheadBytes;
+      cell.def = g.def;
+      cell.max_error = g.max_error;
+      cell.feasible = cell.file_bytes <= c.budget_bytes;
+      out.push_back(cell);
+    }
+  };
+  {
+    stage("QCP search b=8 fdf-order=level");
+    bapindex::SearchOptions sl = so;
+    sl.base.fdf_order = bapindex::FdfOrder::level;
+    cells_of(bapindex::qcp_search(m, sl), c.grid8_level);
+  }
   for (const auto& g : r8.grid) {
     report::GridCell cell;
     cell.fdf = g.fdf;
