@@ -238,7 +238,8 @@ CsvTable build_table3(const std::vector<ClipStudy>& clips) {
                                 "qcp_search_1t_ms_min", "qcp_search_1t_reps", "mpeg4_encode_ms_median",
                                 "mpeg4_encode_ms_min", "mpeg4_encode_reps", "time_source"};
   // The spread of every timing: wall (steady_clock) and, for the single-threaded encodes, thread CPU time.
-  for (const char* m : {"bai_encode_ms", "bai_encode_cpu_ms", "qcp_search_ms", "mpeg4_encode_ms", "mpeg4_encode_cpu_ms"})
+  for (const char* m : {"bai_encode_ms", "bai_encode_cpu_ms", "qcp_search_ms", "qcp_search_1t_ms", "mpeg4_encode_ms",
+                        "mpeg4_encode_cpu_ms"})
     stat_header(h, m, false);
   CsvTable t(h);
   for (const auto& c : clips) {
@@ -255,6 +256,7 @@ CsvTable build_table3(const std::vector<ClipStudy>& clips) {
     stat_cells(t, &c.bai_encode.wall_ms, false, 4);
     stat_cells(t, &c.bai_encode.cpu_ms, false, 4);
     stat_cells(t, &c.qcp_search.wall_ms, false, 4);
+    stat_cells(t, &c.qcp_search_single.wall_ms, false, 4);
     stat_cells(t, &c.mpeg4_encode.wall_ms, false, 4);
     stat_cells(t, &c.mpeg4_encode.cpu_ms, false, 4);
     t.end_row();
@@ -281,6 +283,7 @@ CsvTable build_samples(const std::vector<ClipStudy>& clips) {
     rows(c.clip, "bai8", "encode_wall_ms", "ms", c.bai_encode.meter, c.bai_encode.wall_ms);
     rows(c.clip, "bai8", "encode_cpu_ms", "ms", "thread-cputime", c.bai_encode.cpu_ms);
     rows(c.clip, "bai8", "qcp_search_ms", "ms", c.qcp_search.meter, c.qcp_search.wall_ms);
+    rows(c.clip, "bai8", "qcp_search_1t_ms", "ms", c.qcp_search_single.meter, c.qcp_search_single.wall_ms);
   }
   return t;
 }
