@@ -36,19 +36,24 @@ void measurement_cells(CsvTable& t, const Measurement& m, double scale, int prec
 // the median's 95 % half-width, where asked).
 const char* const kStatSuffixes[] = {"_n", "_min", "_median", "_mean", "_mad", "_cv"};
 
-void stat_header(std::vector<std::string>& h, const std::string& measure, bool ci) {
-  for (const char* s : kStatSuffixes) h.push_back(measure + s);
+// `has_min_median`: the table already has <measure>_min and _median (Table 3's timings), so only
+// _n, _mean, _mad, _cv are added.
+void stat_header(std::vector<std::string>& h, const std::string& measure, bool ci, bool has_min_median = false) {
+  for (const char* s : kStatSuffixes)
+    if (!has_min_median || (std::string(s) != "_min" && std::string(s) != "_median")) h.push_back(measure + s);
   if (ci) h.push_back(measure + "_ci95");
 }
 
-void stat_cells(CsvTable& t, const std::vector<double>* v, bool ci, int precision) {
+void stat_cells(CsvTable& t, const std::vector<double>* v, bool ci, int precision, bool has_min_median = false) {
+  const std::size_t cells = std::size(kStatSuffixes) - (has_min_median ? 2 : 0) + (ci ? 1 : 0);
   if (!v || v->empty()) {
-    for (std::size_t k = 0; k < std::size(kStatSuffixes) + (ci ? 1 : 0); ++k) t.cell(std::string());
+    for (std::size_t k = 0; k < cells; ++k) t.cell(std::string());
     return;
   }
   const stats::Summary s = stats::summarize(*v);
-  t.cell_int(static_cast<long long>(s.n)).cell(s.min, precision).cell(s.median, precision).cell(s.mean, precision);
-  t.cell(s.mad, precision).cell(s.cv, 4);
+  t.cell_int(static_cast<long long>(s.n));
+  if (!has_min_median) t.cell(s.min, precision).cell(s.median, precision);
+  t.cell(s.mean, precision).cell(s.mad, precision).cell(s.cv, 4);
   if (ci) t.cell(s.median_ci95_half, precision);
 }
 
@@ -240,7 +245,7 @@ CsvTable build_table3(const std::vector<ClipStudy>& clips) {
   // The spread of every timing: wall (steady_clock) and, for the single-threaded encodes, thread CPU time.
   for (const char* m : {"bai_encode_ms", "bai_encode_cpu_ms", "qcp_search_ms", "qcp_search_1t_ms", "mpeg4_encode_ms",
                         "mpeg4_encode_cpu_ms"})
-    stat_header(h, m, false);
+    stat_header(h, m, false, std::string(m).find("cpu") == std::string::npos);
   CsvTable t(h);
   for (const auto& c : clips) {
     id_cells(t, c);
@@ -253,11 +258,11 @@ CsvTable build_table3(const std::vector<ClipStudy>& clips) {
     t.cell_int(static_cast<long long>(c.qcp_search_single.reps));
     t.cell(c.mpeg4_encode.median_ms, 4).cell(c.mpeg4_encode.min_ms, 4).cell_int(static_cast<long long>(c.mpeg4_encode.reps));
     t.cell("measured:" + c.mpeg4_encode.meter);
-    stat_cells(t, &c.bai_encode.wall_ms, false, 4);
+    stat_cells(t, &c.bai_encode.wall_ms, false, 4, true);
     stat_cells(t, &c.bai_encode.cpu_ms, false, 4);
-    stat_cells(t, &c.qcp_search.wall_ms, false, 4);
-    stat_cells(t, &c.qcp_search_single.wall_ms, false, 4);
-    stat_cells(t, &c.mpeg4_encode.wall_ms, false, 4);
+    stat_cells(t, &c.qcp_search.wall_ms, false, 4, true);
+    stat_cells(t, &c.qcp_search_single.wall_ms, false, 4, true);
+    stat_cells(t, &c.mpeg4_encode.wall_ms, false, 4, true);
     stat_cells(t, &c.mpeg4_encode.cpu_ms, false, 4);
     t.end_row();
   }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <set>
 
 #include "bench/runner/runner.h"
 #include "reports/stats.h"
@@ -140,4 +141,25 @@ TEST_CASE("busy-machine rule", "[stats]") {
   CHECK_FALSE(bench::machine_busy(2.0, 2));   // one more runnable thread on 2 CPUs: 0.5 per CPU
   CHECK(bench::machine_busy(2.5, 2));
   CHECK_FALSE(bench::machine_busy(-1, 2));    // unreadable
+}
+
+#include "reports/tables.h"
+
+TEST_CASE("table2 and table3 never repeat a column name", "[stats][tables]") {
+  report::ClipStudy c;
+  c.motion = "m";
+  c.clip = "c";
+  c.bai_encode.wall_ms = {1, 2, 3};
+  c.bai_encode.median_ms = 2;
+  for (const report::CsvTable& t : {report::build_table2({c}), report::build_table3({c}), report::build_samples({c})}) {
+    std::set<std::string> seen;
+    for (const auto& h : t.header()) {
+      INFO(h);
+      CHECK(seen.insert(h).second);
+    }
+  }
+  const report::CsvTable t3 = report::build_table3({c});
+  CHECK(t3.at(0, "bai_encode_ms_n") == "3");
+  CHECK(t3.at(0, "bai_encode_ms_mad") == "1");
+  CHECK(t3.at(0, "bai_encode_ms_median") == "2");
 }
