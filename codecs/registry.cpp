@@ -4,6 +4,7 @@
 
 #include "codecs/codec.h"
 #include "codecs/common/error.h"
+#include "codecs/peers/peers.h"
 
 namespace bap {
 
@@ -13,8 +14,10 @@ CodecEntry mpeg4_codec_entry();
 CodecEntry mpeg4_fast_codec_entry();
 
 const std::vector<CodecEntry>& codec_registry() {
-  static const std::vector<CodecEntry> entries = {bapindex_codec_entry(), mpeg4_codec_entry(),
-                                                  mpeg4_fast_codec_entry()};
+  static const std::vector<CodecEntry> entries = {
+      bapindex_codec_entry(),          mpeg4_codec_entry(),            mpeg4_fast_codec_entry(),
+      peers::quant_zstd_codec_entry(), peers::quant_xz_codec_entry(), peers::quant_rans_codec_entry(),
+      peers::zfp_codec_entry()};
   return entries;
 }
 

@@ -1,0 +1,116 @@
+// bapbench frontier: every codec over its whole knob range on the chosen clips (bench/runner/frontier.h).
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <set>
+
+#include "bench/cli/command.h"
+#include "bench/runner/frontier.h"
+#include "codecs/common/error.h"
+#include "energy/profiles.h"
+#include "reports/machine_report.h"
+
+namespace bap::cli {
+namespace {
+namespace fs = std::filesystem;
+
+struct FrontierArgs {
+  std::string data, out = "out/frontier", clips, codecs, meters = "perf,rapl";
+  double fps = 33, min_time = 0.02;
+  int min_reps = 3;
+  bool reduced = false, json = false, plots = true;
+  std::string wnic = "paper-eq10", cpu = "amd-epyc-9654-tdp";
+};
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t i = 0;
+  while (i <= s.size()) {
+    auto j = s.find(',', i);
+    if (j == std::string::npos) j = s.size();
+    if (j > i) out.push_back(s.substr(i, j - i));
+    i = j + 1;
+  }
+  return out;
+}
+
+void run(const FrontierArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const fs::path data = !a.data.empty() ? fs::path(a.data)
+                        : fs::exists("data/clips.csv") ? fs::path("data")
+                                                       : fs::path(BAPBENCH_SOURCE_DIR) / "data";
+  std::vector<bench::ClipSpec> specs = bench::read_clip_manifest(data);
+  if (!a.clips.empty()) {
+    const auto w = split(a.clips);
+    const std::set<std::string> want(w.begin(), w.end());
+    std::erase_if(specs, [&](const auto& s) { return !want.count(s.clip) && !want.count(s.motion); });
+    if (specs.empty()) throw UsageError("--clips " + a.clips + " matches no clip in " + data.string());
+  }
+  bench::FrontierOptions fo;
+  fo.fps = a.fps;
+  fo.reduced = a.reduced;
+  fo.codecs = split(a.codecs);
+  for (const auto& c : fo.codecs) (void)find_codec(c);  // unknown names are usage errors, before any work
+  fo.wnic = a.wnic == "paper-eq10" ? paper_wnic_profile() : load_wnic_profile(find_energy_profile("wnic", a.wnic));
+  fo.cpu = load_cpu_profile(find_energy_profile("cpu", a.cpu));
+  const auto meters = split(a.meters);
+  bench::RunnerOptions ro;
+  ro.counters = std::find(meters.begin(), meters.end(), "perf") != meters.end();
+  ro.rapl = std::find(meters.begin(), meters.end(), "rapl") != meters.end();
+  ro.min_seconds = a.min_time;
+  ro.min_reps = a.min_reps;
+  ro.warmup = 1;
+  bench::Runner runner(ro);
+  const std::string commit = report::git_commit(BAPBENCH_SOURCE_DIR);
+  nlohmann::json meta = {{"command", command_line()}, {"commit", commit}, {"fps", a.fps}, {"reduced", a.reduced},
+                         {"wnic_profile", a.wnic}, {"cpu_profile", fo.cpu.name}, {"rapl", runner.rapl_status()}};
+  const bool tty = ::isatty(2);
+  auto progress = [&](const std::string& clip, const std::string& stage) {
+    if (tty) fmt::print(stderr, "\r\033[K{}: {}", clip, stage);
+  };
+  const bench::FrontierRun r = bench::run_frontier(specs, fo, runner, a.out, a.plots, commit, meta.dump(), progress);
+  if (tty) fmt::print(stderr, "\r\033[K");
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (a.json) {
+    std::ifstream in(fs::path(a.out) / "frontier.json");
+    fmt::print("{}", std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()));
+    return;
+  }
+  std::set<std::string> codecs, front;
+  for (const auto& p : r.points) {
+    codecs.insert(p.codec);
+    if (p.pareto_max) front.insert(p.clip + ": " + p.codec);
+  }
+  fmt::print("wrote {}/frontier.csv, frontier.json, frontier_equal_error.csv ({} points, {} codecs, {} clips{}) in {:.1f} s\n",
+             a.out, r.points.size(), codecs.size(), specs.size(),
+             r.pictures.empty() ? "" : fmt::format(", {} pictures", r.pictures.size()), elapsed);
+  std::string f;
+  for (const auto& s : front) f += (f.empty() ? "" : ", ") + s;
+  fmt::print("  Pareto set (max error): {}\n", f);
+}
+
+const Registration reg(
+    "frontier", "every codec over its knob grid: bytes, DEF/max/p99/RMS error, decode cost and energies, Pareto sets",
+    [](CLI::App& sub) {
+      auto a = std::make_shared<FrontierArgs>();
+      sub.add_option("--data", a->data, "folder with clips.csv (default: data/)");
+      sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)");
+      sub.add_option("--codecs", a->codecs, "only these codecs (comma-separated; default: all)");
+      sub.add_option("--out", a->out, "results folder")->capture_default_str();
+      sub.add_option("--fps", a->fps, "frame rate to resample to; 0 = the clip's own")->capture_default_str();
+      sub.add_flag("--reduced", a->reduced, "the coarser grid the main job runs");
+      sub.add_flag("--json", a->json, "print frontier.json on stdout");
+      sub.add_flag("!--no-plots", a->plots, "skip the pictures (scripts/plot-frontier, gnuplot)");
+      sub.add_option("--meters", a->meters, "perf,rapl | perf | rapl | none")->capture_default_str();
+      sub.add_option("--min-time", a->min_time, "seconds of timed decode repetitions per point")->capture_default_str();
+      sub.add_option("--min-reps", a->min_reps, "minimum timed decode repetitions per point")->capture_default_str();
+      sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->capture_default_str();
+      sub.add_option("--cpu-profile", a->cpu, "CPU energy profile used when RAPL is missing")->capture_default_str();
+      sub.callback([a] { run(*a); });
+    },
+    55);
+
+}  // namespace
+}  // namespace bap::cli

@@ -1,0 +1,193 @@
+#include "bench/runner/frontier.h"
+
+#include <fmt/format.h>
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+
+#include "codecs/codec.h"
+#include "codecs/common/error.h"
+#include "codecs/motion/io.h"
+#include "codecs/motion/kinematics.h"
+#include "codecs/motion/metrics.h"
+#include "codecs/motion/resample.h"
+
+namespace bap::bench {
+
+std::string settings_label(const CodecOptions& o) {
+  std::string s;
+  for (const auto& [k, v] : o) s += fmt::format("{}{}={}", s.empty() ? "" : ";", k, v);
+  return s.empty() ? "default" : s;
+}
+
+std::vector<CodecOptions> frontier_grid_of(const CodecEntry& codec, bool reduced) {
+  if (codec.frontier_grid) {
+    auto g = codec.frontier_grid(reduced);
+    if (!g.empty()) return g;
+  }
+  std::vector<CodecOptions> g;
+  if (codec.name == "bapindex") {
+    // Open and closed loop, b = 3..8, byte and packed indices, FDF 0, 6, 12 (reduced: b 4, 6, 8 bytes; FDF 0).
+    for (int closed = 0; closed <= 1; ++closed)
+      for (int bits = 3; bits <= 8; ++bits)
+        for (int pack = 0; pack <= 1; ++pack)
+          for (int fdf : {0, 6, 12}) {
+            if (reduced && (bits % 2 || pack || fdf)) continue;
+            CodecOptions o{{"bits", std::to_string(bits)}, {"fdf", std::to_string(fdf)}};
+            if (closed) o.emplace("closed-loop", std::string(1, '1'));
+            if (pack) o.emplace("pack", std::string(1, '1'));
+            g.push_back(std::move(o));
+          }
+  } else if (codec.name == "mpeg4" || codec.name == "mpeg4-fast") {
+    for (int s = reduced ? 4 : 1; s <= 4096; s *= reduced ? 4 : 2) g.push_back({{"step", std::to_string(s)}});
+  }
+  return g;
+}
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The one place the frontier reads the runner's decode figures (its API is being reworked).
+void fill_decode_cost(report::FrontierPoint& p, Runner& runner, const std::string& label, const Codec& codec,
+                      const Encoded& enc, const MotionMatrix& reference, const CpuProfile& cpu) {
+  MotionMatrix out(reference.rows(), reference.cols());
+  const OpMeasurement op = measure_decode(runner, label, codec, enc.bytes, reference, out);
+  const double frames = static_cast<double>(std::max<std::size_t>(1, op.frames_per_call));
+  p.decode_reps = op.reps;
+  p.ns_per_frame_median = op.wall_ns.median / frames;
+  p.ns_per_frame_min = op.wall_ns.min / frames;
+  p.ns_per_frame_max = op.wall_ns.max / frames;
+  p.cycles_per_frame = op.cycles_per_frame();
+  p.instructions_per_frame = op.instructions_per_frame();
+  const Measurement rapl = op.rapl_energy_per_frame_J();
+  if (rapl.value) {
+    p.decode_energy_per_frame = rapl;
+  } else {
+    const bool core = p.cycles_per_frame.provenance.detail.rfind("perf:", 0) == 0;
+    p.decode_energy_per_frame =
+        cpu_energy(cpu, p.cycles_per_frame.value, core ? CycleKind::core : CycleKind::tsc_reference,
+                   p.cycles_per_frame.provenance.label() + "; RAPL " + rapl.provenance.detail, "energy_per_frame");
+  }
+}
+
+}  // namespace
+
+std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const FrontierOptions& opt, Runner& runner,
+                                                 const ProgressFn& progress) {
+  ReadOptions ro;
+  ro.fps = spec.source_fps;
+  Motion m = read_amc(spec.file, read_asf(spec.asf, ro), ro);
+  if (opt.fps > 0 && opt.fps < m.fps) m = resample(m, opt.fps);
+  ForwardKinematics fk(m.skeleton);
+  const JointPositions original = fk.positions(m.X);
+
+  std::vector<const CodecEntry*> entries;
+  if (opt.codecs.empty()) {
+    for (const auto& e : codec_registry()) entries.push_back(&e);
+  } else {
+    for (const auto& n : opt.codecs) entries.push_back(&find_codec(n));
+  }
+  std::vector<report::FrontierPoint> out;
+  for (const CodecEntry* e : entries) {
+    const auto grid = frontier_grid_of(*e, opt.reduced);
+    for (const auto& o : grid) {
+      if (progress) progress(spec.clip, fmt::format("{} {}", e->name, settings_label(o)));
+      report::FrontierPoint p;
+      p.clip = spec.clip;
+      p.motion = spec.motion;
+      p.codec = e->name;
+      p.settings = settings_label(o);
+      p.fps = m.fps;
+      p.duration_s = m.duration_s();
+      p.frames = static_cast<std::size_t>(m.frames());
+      const auto codec = e->create(o);
+      p.params = codec->describe();
+      Encoded enc = codec->encode(m);
+      std::vector<double> ms;
+      for (int r = 0; r < std::max(1, opt.encode_reps); ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        enc = codec->encode(m);
+        ms.push_back(ms_since(t0));
+      }
+      const Stat es = Stat::of(ms);
+      p.encode_ms_median = es.median;
+      p.encode_ms_min = es.min;
+      p.encode_reps = ms.size();
+      p.bytes = enc.bytes.size();
+      MotionMatrix decoded(m.frames(), m.dofs());
+      const std::string label = fmt::format("{} {} {}", spec.clip, e->name, p.settings);
+      codec->decode(enc.bytes, decoded, label);
+      const Distortion d = distortion(original, fk.positions(decoded), m.skeleton.metres_per_unit);
+      p.max_error_cm = d.max_cm();
+      p.def_cm = d.def_cm();
+      p.p99_cm = d.p99_cm();
+      p.rms_cm = d.rms_cm();
+      for (const WnicEnergy& w : wnic_energy_all(opt.wnic, p.bytes, p.duration_s)) {
+        report::WnicFigure f;
+        f.bandwidth_bps = w.bandwidth_bps;
+        f.bandwidth_label = format_bandwidth(w.bandwidth_bps);
+        f.energy_mJ = w.energy_mJ;
+        f.realtime = w.realtime;
+        f.source = w.provenance.label();
+        p.wnic.push_back(std::move(f));
+      }
+      fill_decode_cost(p, runner, label, *codec, enc, decoded, opt.cpu);
+      p.callgrind_instructions_per_frame =
+          Measurement::unavailable("instructions_per_frame", "instructions", "callgrind not run (--instructions)");
+      out.push_back(std::move(p));
+    }
+  }
+  return out;
+}
+
+extern "C" char** environ;
+
+void run_program(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ);
+  if (rc != 0) throw IoError(argv[0], std::string("cannot start: ") + std::strerror(rc));
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw IoError(argv[0], std::string("waitpid: ") + std::strerror(errno));
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw IoError(argv[0], WIFEXITED(status) ? fmt::format("exited with status {}", WEXITSTATUS(status))
+                                             : fmt::format("killed by signal {}", WTERMSIG(status)));
+}
+
+FrontierRun run_frontier(const std::vector<ClipSpec>& clips, const FrontierOptions& opt, Runner& runner,
+                         const std::filesystem::path& out, bool plots, const std::string& commit,
+                         const std::string& meta_json_text, const ProgressFn& progress) {
+  FrontierRun r;
+  for (const auto& c : clips) {
+    auto pts = frontier_clip(c, opt, runner, progress);
+    r.points.insert(r.points.end(), std::make_move_iterator(pts.begin()), std::make_move_iterator(pts.end()));
+  }
+  report::mark_pareto(r.points);
+  r.table = report::equal_error_table(r.points);
+  std::filesystem::create_directories(out);
+  report::write_frontier(out, r.points, r.table, meta_json_text);
+  if (plots) {
+    const std::string script = (std::filesystem::path(BAPBENCH_SOURCE_DIR) / "scripts" / "plot-frontier").string();
+    run_program({script, out.string(), "--commit", commit});
+    for (const auto& c : clips)
+      for (const char* kind : {"size", "cost", "energy"}) {
+        std::string safe;
+        for (char ch : c.clip) safe += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '.') ? ch : '_';
+        const std::string rel = fmt::format("frontier_{}_{}.png", safe, kind);
+        if (std::filesystem::exists(out / rel)) r.pictures.push_back(rel);
+      }
+  }
+  return r;
+}
+
+}  // namespace bap::bench

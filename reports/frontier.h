@@ -1,0 +1,60 @@
+#pragma once
+// The size–error–energy frontier (`bapbench frontier`, and the reduced one `tables` runs): one row
+// per codec setting per clip, the Pareto sets, the equal-error table, and their CSV/JSON/Markdown.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "energy/measurement.h"
+#include "reports/study.h"
+
+namespace bap::report {
+
+struct FrontierPoint {
+  std::string clip, motion, codec;
+  std::string settings;  // the swept options, "step=16" / "bits=8;closed-loop=1;fdf=0"
+  std::string params;    // Codec::describe()
+  double fps = 0, duration_s = 0;
+  std::size_t frames = 0, bytes = 0;
+  double max_error_cm = 0, def_cm = 0, p99_cm = 0, rms_cm = 0;
+  // Decode cost per frame: cycles (perf, or TSC reference cycles, labelled), wall ns with spread.
+  Measurement cycles_per_frame, instructions_per_frame, callgrind_instructions_per_frame;
+  double ns_per_frame_median = 0, ns_per_frame_min = 0, ns_per_frame_max = 0;
+  std::size_t decode_reps = 0;
+  double encode_ms_median = 0, encode_ms_min = 0;
+  std::size_t encode_reps = 0;
+  std::vector<WnicFigure> wnic;         // eq. 10 at each bandwidth, for the whole clip [mJ]
+  Measurement decode_energy_per_frame;  // J: RAPL, or the CPU model from the cycles
+  bool pareto_max = false, pareto_def = false;
+
+  // Client energy per second of motion [mJ/s = mW]: WNIC reception at `wnic[i]` plus decode.
+  std::optional<double> client_mW(std::size_t i) const;
+};
+
+// Marks pareto_max / pareto_def within each clip: no other point of the clip has fewer or equal
+// bytes and lower or equal error, one of them strictly.
+void mark_pareto(std::vector<FrontierPoint>& points);
+
+// Bytes of one codec on one clip at max joint error E, log–log interpolated between the codec's own
+// Pareto points that bracket E; empty with the reason outside its range (never extrapolated).
+struct EqualErrorCell {
+  std::string clip, codec;
+  double error_cm = 0;
+  std::optional<double> bytes;
+  std::string note;  // "interpolated between step=8 and step=16", or why empty
+};
+inline const std::vector<double> kEqualErrorLevelsCm = {0.01, 0.1, 1, 5};
+std::vector<EqualErrorCell> equal_error_table(const std::vector<FrontierPoint>& points,
+                                              const std::vector<double>& levels_cm = kEqualErrorLevelsCm);
+
+// frontier.csv, frontier.json and frontier_equal_error.csv in `dir` (atomic writes).
+void write_frontier(const std::filesystem::path& dir, const std::vector<FrontierPoint>& points,
+                    const std::vector<EqualErrorCell>& table, const std::string& meta_json_text = "{}");
+std::vector<std::string> frontier_csv_header();
+
+// The summary.md section: the equal-error table per clip and the pictures (paths relative to summary.md).
+std::string frontier_markdown(const std::vector<FrontierPoint>& points, const std::vector<EqualErrorCell>& table,
+                              const std::vector<std::string>& pictures, const std::string& heading);
+
+}  // namespace bap::report
