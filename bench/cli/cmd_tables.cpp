@@ -8,6 +8,7 @@
 #include <set>
 
 #include "bench/cli/command.h"
+#include "bench/runner/frontier.h"
 #include "bench/runner/study.h"
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/checksum.h"
@@ -31,7 +32,7 @@ struct TablesArgs {
   int nd_step = 0, max_nd_values = 24, nd_min = 30, search_reps = 1;
   double min_time = 0.05;
   int min_reps = 5;
-  bool closed_loop = true, plots = false, force = false;
+  bool closed_loop = true, plots = false, force = false, frontier = true;
   std::string clips;
   std::string wnic = "paper-eq10", cpu = "amd-epyc-9654-tdp", bus = "horowitz-2014-dram";
 };
@@ -149,6 +150,36 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   }
   progress.finish();
 
+  // The reduced frontier (bench/runner/frontier.h) at the first rate, with its own short timings.
+  std::string frontier_md;
+  if (a.frontier) {
+    const auto tf = std::chrono::steady_clock::now();
+    bench::FrontierOptions fo;
+    fo.fps = runs.front().fps;
+    fo.reduced = true;
+    fo.encode_reps = 2;
+    fo.wnic = so.wnic;
+    fo.cpu = so.cpu;
+    bench::RunnerOptions fro = ro;
+    fro.min_seconds = std::min(a.min_time, 0.01);
+    fro.min_reps = 3;
+    fro.warmup = 1;
+    bench::Runner frunner(fro);
+    const std::string folder = runs.front().folder + "/frontier";
+    nlohmann::json meta = {{"command", command_line}, {"commit", commit}, {"fps", fo.fps}, {"reduced", true}};
+    const bench::FrontierRun fr = bench::run_frontier(specs, fo, frunner, out / folder, a.plots, commit, meta.dump(),
+                                                      [&](const std::string& clip, const std::string& st) {
+                                                        progress.stage(folder, clip, st);
+                                                      });
+    progress.finish();
+    std::vector<std::string> pics;
+    for (const auto& p : fr.pictures) pics.push_back(folder + "/" + p);
+    const double fs = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+    frontier_md = report::frontier_markdown(
+        fr.points, fr.table, pics,
+        fmt::format("Frontier (reduced grid, {}; `{}/frontier.csv`; {:.1f} s)", runs.front().title, folder, fs));
+  }
+
   // machine.json
   report::BuildInfo build{BAPBENCH_VERSION, BAPBENCH_COMPILER, BAPBENCH_CXX_FLAGS, BAPBENCH_SOURCE_DIR};
   nlohmann::json mj = report::machine_json(build);
@@ -200,7 +231,8 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   const auto& machine = mj["machine"]["cpu"];
   std::string machine_line = fmt::format("{} ({} logical CPUs), commit {}", machine.value("model_name", std::string("?")),
                                          machine.value("logical_cpus", 0), commit.substr(0, 12));
-  write_file_atomic(out / "summary.md", report::summary_markdown(summary, meter_lines, command_line, machine_line, elapsed));
+  write_file_atomic(out / "summary.md",
+                    report::summary_markdown(summary, meter_lines, command_line, machine_line, elapsed) + frontier_md);
   write_file_atomic(out / "machine.json", mj.dump(2) + "\n");  // last: marks the folder complete
   fmt::print("wrote {} (", out.string());
   for (std::size_t i = 0; i < runs.size(); ++i) fmt::print("{}{}/", i ? ", " : "", runs[i].folder);
@@ -226,6 +258,7 @@ const Registration reg(
       sub.add_option("--min-reps", a->min_reps, "minimum timed repetitions")->capture_default_str();
       sub.add_flag("!--no-closed-loop", a->closed_loop, "skip the closed-loop columns of Table 2");
       sub.add_flag("--plots", a->plots, "render PNG/SVG with scripts/plot (gnuplot)");
+      sub.add_flag("!--no-frontier", a->frontier, "skip the reduced frontier (bapbench frontier --reduced)");
       sub.add_flag("--force", a->force, "write into a folder that holds another commit's results");
       sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)");
       sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->capture_default_str();
