@@ -27,12 +27,13 @@ target_link_libraries(bap_mpeg4 PUBLIC bap_motion bap_entropy PRIVATE PkgConfig:
 bap_library(bap_peers peers)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZMA REQUIRED IMPORTED_TARGET liblzma)
+pkg_check_modules(BROTLI REQUIRED IMPORTED_TARGET libbrotlienc libbrotlidec)
 find_package(zfp REQUIRED CONFIG)
 find_path(HTSCODECS_INCLUDE_DIR htscodecs/rANS_static4x16.h REQUIRED)  # Debian ships no .pc for htscodecs
 find_library(HTSCODECS_LIBRARY htscodecs REQUIRED)
 target_include_directories(bap_peers PRIVATE ${HTSCODECS_INCLUDE_DIR})
 target_link_libraries(bap_peers PUBLIC bap_motion bap_mpeg4
-  PRIVATE PkgConfig::ZSTD PkgConfig::LZMA zfp::zfp ${HTSCODECS_LIBRARY})
+  PRIVATE PkgConfig::ZSTD PkgConfig::LZMA PkgConfig::BROTLI zfp::zfp ${HTSCODECS_LIBRARY})
 
 # The registry ties the codecs together by name.
 add_library(bap_codecs STATIC ${CMAKE_CURRENT_SOURCE_DIR}/registry.cpp)

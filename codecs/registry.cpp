@@ -17,7 +17,7 @@ const std::vector<CodecEntry>& codec_registry() {
   static const std::vector<CodecEntry> entries = {
       bapindex_codec_entry(),          mpeg4_codec_entry(),            mpeg4_fast_codec_entry(),
       peers::quant_zstd_codec_entry(), peers::quant_xz_codec_entry(), peers::quant_rans_codec_entry(),
-      peers::zfp_codec_entry()};
+      peers::quant_brotli_codec_entry(), peers::zfp_codec_entry()};
   return entries;
 }
 

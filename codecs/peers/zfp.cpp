@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 
 #include "codecs/common/error.h"
@@ -119,9 +120,10 @@ class ZfpCodec final : public Codec {
     for (std::size_t c = 0; c < cols; ++c) {
       const double f = mpeg4::impl::from_unit_factor(h.rotation[c], h.angle_unit_rad, h.translation_unit);
       for (std::size_t t = 0; t < n; ++t) {
-        const double v = units[c * n + t];
+        const double v = units[c * n + t] * f;
+        // Only a corrupt block gives a NaN or a value beyond float's range.
         out(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(c)) =
-            std::isfinite(v) ? static_cast<float>(v * f) : 0.0f;  // a corrupt block may give NaN
+            std::abs(v) <= std::numeric_limits<float>::max() ? static_cast<float>(v) : 0.0f;
       }
     }
   }

@@ -143,6 +143,13 @@ inline std::uint64_t max_cells_per_byte(const std::string& codec) {
   if (codec == "bapindex") return 16;
   if (codec == "mpeg4") return 4 * 1024;
   if (codec == "mpeg4-fast") return std::uint64_t{1} << 17;
+  // Peers (codecs/peers/FORMAT.md): zstd's RLE blocks give 128 KiB from 4 bytes (≤ 2^15 int16 cells a
+  // byte); LZMA2 stays under 8,192 raw bytes a byte; zfp spends ≥ 1 bit per 4×4 block (128 cells a
+  // byte); a one-symbol rANS stream costs no bits and brotli repeats a match for megabytes, so only the container's 2^24-cell cap bounds it.
+  if (codec == "quant-zstd") return std::uint64_t{1} << 15;
+  if (codec == "quant-xz") return std::uint64_t{1} << 13;
+  if (codec == "quant-rans" || codec == "quant-brotli") return std::uint64_t{1} << 18;
+  if (codec == "zfp") return 128;
   return 64;
 }
 inline constexpr std::uint64_t kCellAllowance = 1 << 16;
@@ -212,6 +219,11 @@ inline const std::vector<Target>& targets() {
       {"bapindex", [](Bytes in) { fuzz_decoder("bapindex", in); }, [] { return codec_unavailable("bapindex"); }},
       {"mpeg4", [](Bytes in) { fuzz_decoder("mpeg4", in); }, [] { return codec_unavailable("mpeg4"); }},
       {"mpeg4-fast", [](Bytes in) { fuzz_decoder("mpeg4-fast", in); }, [] { return codec_unavailable("mpeg4-fast"); }},
+      {"quant-zstd", [](Bytes in) { fuzz_decoder("quant-zstd", in); }, [] { return codec_unavailable("quant-zstd"); }},
+      {"quant-xz", [](Bytes in) { fuzz_decoder("quant-xz", in); }, [] { return codec_unavailable("quant-xz"); }},
+      {"quant-rans", [](Bytes in) { fuzz_decoder("quant-rans", in); }, [] { return codec_unavailable("quant-rans"); }},
+      {"quant-brotli", [](Bytes in) { fuzz_decoder("quant-brotli", in); }, [] { return codec_unavailable("quant-brotli"); }},
+      {"zfp", [](Bytes in) { fuzz_decoder("zfp", in); }, [] { return codec_unavailable("zfp"); }},
   };
   return t;
 }

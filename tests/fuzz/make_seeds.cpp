@@ -56,6 +56,10 @@ std::vector<CodecOptions> option_sets(const std::string& codec) {
             {{"step", "2000"}, {"iframe", "2"}},
             {{"bqp", "4:2"}},
             {{"translation-unit", "0.01"}}};
+  if (codec == "quant-zstd" || codec == "quant-xz" || codec == "quant-brotli") return {{}, {{"step", "1"}}, {{"step", "4096"}}};
+  if (codec == "quant-rans")
+    return {{}, {{"order", "0"}}, {{"layout", "bytes"}}, {{"step", "1"}, {"order", "0"}, {"layout", "bytes"}}};
+  if (codec == "zfp") return {{}, {{"tolerance", "0.5"}}, {{"tolerance", "2048"}}};
   return {{}};
 }
 

@@ -1,0 +1,86 @@
+// quant-brotli: the closed-loop quantised differences (quantized.h), compressed by brotli at
+// quality 11 with the window sized to the input. In draco's place (FORMAT.md says why).
+#include <brotli/decode.h>
+#include <brotli/encode.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <bit>
+
+#include "codecs/common/error.h"
+#include "codecs/peers/peers.h"
+#include "codecs/peers/quantized.h"
+
+namespace bap::peers {
+namespace {
+
+int window_bits_for(std::size_t bytes) {
+  const int need = bytes <= 1 ? 1 : static_cast<int>(std::bit_width(bytes - 1));
+  return std::clamp(need, BROTLI_MIN_WINDOW_BITS, BROTLI_MAX_WINDOW_BITS);
+}
+
+class QuantBrotli final : public QuantCodec {
+ public:
+  QuantBrotli(int step, int quality) : QuantCodec("quant-brotli", kMagicQuantBrotli, step), quality_(quality) {}
+  std::string describe() const override {
+    const std::uint32_t v = BrotliEncoderVersion();
+    return fmt::format("step={} unit=1e-5rad brotli quality={} (libbrotli {}.{}.{})", step(), quality_, v >> 24,
+                       (v >> 12) & 0xfff, v & 0xfff);
+  }
+
+ protected:
+  std::uint8_t variant() const override { return static_cast<std::uint8_t>(quality_); }
+  std::vector<std::byte> compress(std::span<const std::byte> raw, int) const override {
+    std::vector<std::byte> out(BrotliEncoderMaxCompressedSize(raw.size()) + 16);
+    std::size_t size = out.size();
+    if (!BrotliEncoderCompress(quality_, window_bits_for(raw.size()), BROTLI_MODE_GENERIC, raw.size(),
+                               reinterpret_cast<const std::uint8_t*>(raw.data()), &size,
+                               reinterpret_cast<std::uint8_t*>(out.data())))
+      throw std::runtime_error("quant-brotli: BrotliEncoderCompress failed");
+    out.resize(size);
+    return out;
+  }
+  void decompress(const Header& h, std::span<const std::byte> payload, std::span<std::byte> raw_out,
+                  const std::string& file) const override {
+    std::size_t size = raw_out.size();  // the decoder never writes past it
+    const BrotliDecoderResult r =
+        BrotliDecoderDecompress(payload.size(), reinterpret_cast<const std::uint8_t*>(payload.data()), &size,
+                                reinterpret_cast<std::uint8_t*>(raw_out.data()));
+    if (r != BROTLI_DECODER_RESULT_SUCCESS || size != raw_out.size())
+      throw InputError::at_byte(file, h.payload_offset,
+                                fmt::format("brotli payload does not decode to {} bytes", raw_out.size()));
+  }
+  // Brotli can repeat a short match for megabytes: only kMaxCells bounds the output.
+  std::uint64_t max_raw_per_payload_byte() const override { return 0; }
+
+ private:
+  int quality_;
+};
+
+}  // namespace
+
+CodecEntry quant_brotli_codec_entry() {
+  CodecEntry e;
+  e.name = "quant-brotli";
+  e.summary = "peer: mpeg4's closed-loop quantised differences, column-major int16/int32, brotli quality 11";
+  e.extension = ".qbr";
+  e.magic = kMagicQuantBrotli;
+  e.create = [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
+    int step = 16, quality = BROTLI_MAX_QUALITY;
+    for (const auto& [k, v] : opt) {
+      if (k == "step")
+        step = parse_int_option("quant-brotli", k, v, 1, 65535);
+      else if (k == "quality")
+        quality = parse_int_option("quant-brotli", k, v, BROTLI_MIN_QUALITY, BROTLI_MAX_QUALITY);
+      else
+        throw UsageError(fmt::format("quant-brotli: unknown option '{}' (known: step, quality)", k));
+    }
+    return std::make_unique<QuantBrotli>(step, quality);
+  };
+  e.options = {{"step", "INT", "16", "quantiser step in 1e-5 rad (and 1e-5 length) units, as mpeg4"},
+               {"quality", "INT", "11", "brotli quality 0..11"}};
+  e.frontier_grid = [](bool reduced) { return step_grid(reduced); };
+  return e;
+}
+
+}  // namespace bap::peers
