@@ -3,7 +3,7 @@ file(GLOB _runner CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runner/*.cpp)
 if(_runner)
   add_library(bap_runner STATIC ${_runner})
   target_include_directories(bap_runner PUBLIC ${BAPBENCH_ROOT})
-  target_link_libraries(bap_runner PUBLIC bap_codecs bap_energy bap_reports)
+  target_link_libraries(bap_runner PUBLIC bap_codecs bap_energy bap_reports PRIVATE OpenMP::OpenMP_CXX)
   target_compile_definitions(bap_runner PRIVATE BAPBENCH_SOURCE_DIR="${BAPBENCH_ROOT}")  # scripts/plot-frontier
 else()
   add_library(bap_runner INTERFACE)

@@ -61,7 +61,8 @@ void run(const FrontierArgs& a) {
   ro.rapl = std::find(meters.begin(), meters.end(), "rapl") != meters.end();
   ro.min_seconds = a.min_time;
   ro.min_reps = a.min_reps;
-  ro.warmup = 1;
+  ro.warmup_min = 1;
+  ro.max_seconds = std::max(ro.min_seconds, 0.05);
   bench::Runner runner(ro);
   const std::string commit = report::git_commit(BAPBENCH_SOURCE_DIR);
   nlohmann::json meta = {{"command", command_line()}, {"commit", commit}, {"fps", a.fps}, {"reduced", a.reduced},

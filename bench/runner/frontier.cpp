@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 
@@ -54,26 +55,33 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The one place the frontier reads the runner's decode figures (its API is being reworked).
+// The one place the frontier reads the runner's decode figures.
 void fill_decode_cost(report::FrontierPoint& p, Runner& runner, const std::string& label, const Codec& codec,
                       const Encoded& enc, const MotionMatrix& reference, const CpuProfile& cpu) {
   MotionMatrix out(reference.rows(), reference.cols());
   const OpMeasurement op = measure_decode(runner, label, codec, enc.bytes, reference, out);
-  const double frames = static_cast<double>(std::max<std::size_t>(1, op.frames_per_call));
   p.decode_reps = op.reps;
-  p.ns_per_frame_median = op.wall_ns.median / frames;
-  p.ns_per_frame_min = op.wall_ns.min / frames;
-  p.ns_per_frame_max = op.wall_ns.max / frames;
-  p.cycles_per_frame = op.cycles_per_frame();
+  std::vector<double> wall = op.wall.per_frame;
+  if (!wall.empty()) {
+    std::sort(wall.begin(), wall.end());
+    p.ns_per_frame_min = wall.front();
+    p.ns_per_frame_max = wall.back();
+    p.ns_per_frame_median = wall.size() % 2 ? wall[wall.size() / 2] : (wall[wall.size() / 2 - 1] + wall[wall.size() / 2]) / 2;
+  }
+  // Cycles: perf core cycles where measured, else the TSC's reference ticks, labelled as such.
+  const Measurement core = op.cycles_per_frame();
+  p.cycles_per_frame = core.value ? core : op.tsc_ticks_per_frame();
   p.instructions_per_frame = op.instructions_per_frame();
   const Measurement rapl = op.rapl_energy_per_frame_J();
   if (rapl.value) {
     p.decode_energy_per_frame = rapl;
-  } else {
-    const bool core = p.cycles_per_frame.provenance.detail.rfind("perf:", 0) == 0;
+  } else if (p.cycles_per_frame.value) {
     p.decode_energy_per_frame =
-        cpu_energy(cpu, p.cycles_per_frame.value, core ? CycleKind::core : CycleKind::tsc_reference,
+        cpu_energy(cpu, p.cycles_per_frame.value, core.value ? CycleKind::core : CycleKind::tsc_reference,
                    p.cycles_per_frame.provenance.label() + "; RAPL " + rapl.provenance.detail, "energy_per_frame");
+  } else {
+    p.decode_energy_per_frame = Measurement::unavailable("energy_per_frame", "J",
+                                                         "no cycle count to model from; RAPL " + rapl.provenance.detail);
   }
 }
 
@@ -116,9 +124,9 @@ std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const Fro
         enc = codec->encode(m);
         ms.push_back(ms_since(t0));
       }
-      const Stat es = Stat::of(ms);
-      p.encode_ms_median = es.median;
-      p.encode_ms_min = es.min;
+      std::sort(ms.begin(), ms.end());
+      p.encode_ms_median = ms.size() % 2 ? ms[ms.size() / 2] : (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]) / 2;
+      p.encode_ms_min = ms.front();
       p.encode_reps = ms.size();
       p.bytes = enc.bytes.size();
       MotionMatrix decoded(m.frames(), m.dofs());

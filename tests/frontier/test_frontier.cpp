@@ -83,7 +83,8 @@ TEST_CASE("a reduced frontier of the jog clip: every codec's grid, consistent Pa
   bench::RunnerOptions ro;
   ro.min_seconds = 0.001;
   ro.min_reps = 2;
-  ro.warmup = 1;
+  ro.warmup_min = 1;
+  ro.max_seconds = std::max(ro.min_seconds, 0.05);
   ro.rapl = false;
   bench::Runner runner(ro);
   const auto dir = test::scratch_dir("frontier");
