@@ -98,6 +98,8 @@ const Registration encode_reg(
                    "before encoding, give each frame the Euler triple nearest the previous frame's that keeps the "
                    "pose (±360°, (a+180°, 180°−b, c+180°)); any codec");
       flag("pack", "bapindex: bit-pack the indices (b bits each)");
+      value("fdf-order", "bapindex: which columns are the first FDF: file (ASF order, default) | level");
+      value("decoder", "bapindex: decoder loop scalar | avx2 | avx512 | auto (default)");
       // mpeg4
       value("step", "mpeg4: quantizer step q (default 16)");
       value("iframe", "mpeg4: an I-frame every K frames (default: only the first)");
