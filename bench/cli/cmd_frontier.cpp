@@ -9,6 +9,8 @@
 #include "bench/cli/command.h"
 #include "bench/runner/frontier.h"
 #include "codecs/common/error.h"
+#include "energy/cpu_model.h"
+#include "energy/machine.h"
 #include "energy/profiles.h"
 #include "reports/machine_report.h"
 
@@ -21,7 +23,7 @@ struct FrontierArgs {
   double fps = 33, min_time = 0.02;
   int min_reps = 3;
   bool reduced = false, json = false, plots = true;
-  std::string wnic = "paper-eq10", cpu = "amd-epyc-9654-tdp";
+  std::string wnic = "paper-eq10", cpu = "auto";
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -54,7 +56,9 @@ void run(const FrontierArgs& a) {
   fo.codecs = split(a.codecs);
   for (const auto& c : fo.codecs) (void)find_codec(c);  // unknown names are usage errors, before any work
   fo.wnic = a.wnic == "paper-eq10" ? paper_wnic_profile() : load_wnic_profile(find_energy_profile("wnic", a.wnic));
-  fo.cpu = load_cpu_profile(find_energy_profile("cpu", a.cpu));
+  const CpuProfileChoice cpu = choose_cpu_profile(probe_machine().model_name, a.cpu, energy_profile_dir() / "cpu");
+  fo.cpu = cpu.profile;
+  fo.cpu_unavailable = cpu.why_unavailable;
   const auto meters = split(a.meters);
   bench::RunnerOptions ro;
   ro.counters = std::find(meters.begin(), meters.end(), "perf") != meters.end();
@@ -66,7 +70,7 @@ void run(const FrontierArgs& a) {
   bench::Runner runner(ro);
   const std::string commit = report::git_commit(BAPBENCH_SOURCE_DIR);
   nlohmann::json meta = {{"command", command_line()}, {"commit", commit}, {"fps", a.fps}, {"reduced", a.reduced},
-                         {"wnic_profile", a.wnic}, {"cpu_profile", fo.cpu.name}, {"rapl", runner.rapl_status()}};
+                         {"wnic_profile", a.wnic}, {"cpu_profile", fo.cpu ? fo.cpu->name : "none: " + fo.cpu_unavailable}, {"rapl", runner.rapl_status()}};
   const bool tty = ::isatty(2);
   auto progress = [&](const std::string& clip, const std::string& stage) {
     if (tty) fmt::print(stderr, "\r\033[K{}: {}", clip, stage);
@@ -108,7 +112,7 @@ const Registration reg(
       sub.add_option("--min-time", a->min_time, "seconds of timed decode repetitions per point")->capture_default_str();
       sub.add_option("--min-reps", a->min_reps, "minimum timed decode repetitions per point")->capture_default_str();
       sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->capture_default_str();
-      sub.add_option("--cpu-profile", a->cpu, "CPU energy profile used when RAPL is missing")->capture_default_str();
+      sub.add_option("--cpu-profile", a->cpu, "CPU energy profile used when RAPL is missing (auto: matched to this CPU)")->capture_default_str();
       sub.callback([a] { run(*a); });
     },
     55);

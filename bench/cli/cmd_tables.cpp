@@ -197,6 +197,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
     fo.encode_reps = 2;
     fo.wnic = so.wnic;
     fo.cpu = so.cpu;
+    fo.cpu_unavailable = so.cpu_unavailable;
     bench::RunnerOptions fro = ro;
     fro.min_seconds = std::min(a.min_time, 0.01);
     fro.min_reps = 3;

@@ -57,7 +57,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 // The one place the frontier reads the runner's decode figures.
 void fill_decode_cost(report::FrontierPoint& p, Runner& runner, const std::string& label, const Codec& codec,
-                      const Encoded& enc, const MotionMatrix& reference, const CpuProfile& cpu) {
+                      const Encoded& enc, const MotionMatrix& reference, const FrontierOptions& opt) {
   MotionMatrix out(reference.rows(), reference.cols());
   const OpMeasurement op = measure_decode(runner, label, codec, enc.bytes, reference, out);
   p.decode_reps = op.reps;
@@ -75,9 +75,12 @@ void fill_decode_cost(report::FrontierPoint& p, Runner& runner, const std::strin
   const Measurement rapl = op.rapl_energy_per_frame_J();
   if (rapl.value) {
     p.decode_energy_per_frame = rapl;
+  } else if (!opt.cpu) {
+    p.decode_energy_per_frame =
+        Measurement::unavailable("energy_per_frame", "J", opt.cpu_unavailable + "; RAPL " + rapl.provenance.detail);
   } else if (p.cycles_per_frame.value) {
     p.decode_energy_per_frame =
-        cpu_energy(cpu, p.cycles_per_frame.value, core.value ? CycleKind::core : CycleKind::tsc_reference,
+        cpu_energy(*opt.cpu, p.cycles_per_frame.value, core.value ? CycleKind::core : CycleKind::tsc_reference,
                    p.cycles_per_frame.provenance.label() + "; RAPL " + rapl.provenance.detail, "energy_per_frame");
   } else {
     p.decode_energy_per_frame = Measurement::unavailable("energy_per_frame", "J",
@@ -146,7 +149,7 @@ std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const Fro
         f.source = w.provenance.label();
         p.wnic.push_back(std::move(f));
       }
-      fill_decode_cost(p, runner, label, *codec, enc, decoded, opt.cpu);
+      fill_decode_cost(p, runner, label, *codec, enc, decoded, opt);
       p.callgrind_instructions_per_frame =
           Measurement::unavailable("instructions_per_frame", "instructions", "callgrind not run (--instructions)");
       out.push_back(std::move(p));

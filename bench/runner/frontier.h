@@ -4,6 +4,7 @@
 // time) and costed (WNIC eq. 10, decode energy from RAPL or the CPU model).
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,8 @@ struct FrontierOptions {
   std::vector<std::string> codecs;   // empty: every registered codec with a grid
   int encode_reps = 3;
   WnicProfile wnic;
-  CpuProfile cpu;
+  std::optional<CpuProfile> cpu;  // empty: modeled decode energy is unavailable, with cpu_unavailable
+  std::string cpu_unavailable = "no CPU energy profile chosen";
 };
 
 // The grid swept for `codec`: its CodecEntry::frontier_grid, or, while bapindex/mpeg4 define none,
