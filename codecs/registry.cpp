@@ -4,6 +4,7 @@
 
 #include "codecs/codec.h"
 #include "codecs/common/error.h"
+#include "codecs/peers/peers.h"
 
 namespace bap {
 
@@ -14,8 +15,11 @@ CodecEntry mpeg4_fast_codec_entry();
 CodecEntry bounded_rans_codec_entry();
 
 const std::vector<CodecEntry>& codec_registry() {
-  static const std::vector<CodecEntry> entries = {bapindex_codec_entry(), mpeg4_codec_entry(),
-                                                  mpeg4_fast_codec_entry(), bounded_rans_codec_entry()};
+  static const std::vector<CodecEntry> entries = {
+      bapindex_codec_entry(),          mpeg4_codec_entry(),            mpeg4_fast_codec_entry(),
+      bounded_rans_codec_entry(),
+      peers::quant_zstd_codec_entry(), peers::quant_xz_codec_entry(), peers::quant_rans_codec_entry(),
+      peers::quant_brotli_codec_entry(), peers::zfp_codec_entry()};
   return entries;
 }
 
