@@ -113,20 +113,42 @@ class Mpeg4Codec final : public Codec {
   mpeg4::Params p_;
 };
 
+std::vector<OptionDoc> mpeg4_options() {
+  return {{"step", "INT", "16", "uniform quantizer step q in units (1e-5 rad; translation units), 1..65535"},
+          {"iframe", "INT", "0", "an I-frame every K frames; 0 = only the first"},
+          {"bqp", "B[:I[,I...]]", "", "MPEG-4 step: BQP × bap_pred_scale[I] (one index for all columns, or one per column)"},
+          {"translation-unit", "FLOAT", "1e-05", "integer unit of root translations, in length units"}};
+}
+
+// The frontier sweeps the quantizer step: 1, 2, 4, … 4096; the main job's reduced grid every fourth power of 2.
+std::vector<CodecOptions> mpeg4_frontier_grid(bool reduced) {
+  std::vector<CodecOptions> g;
+  if (reduced) {
+    for (int step : {4, 16, 64, 256, 1024}) g.push_back({{"step", std::to_string(step)}});
+  } else {
+    for (int step = 1; step <= 4096; step *= 2) g.push_back({{"step", std::to_string(step)}});
+  }
+  return g;
+}
+
 }  // namespace
 
 CodecEntry mpeg4_codec_entry() {
   return {"mpeg4", "MPEG-4-style baseline: 1e-5 rad units, closed-loop prediction, step 16, FBA arithmetic coder",
-          ".m4b", mpeg4::kMagicFba, [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
+          ".m4b", mpeg4::kMagicFba,
+          [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
             return std::make_unique<Mpeg4Codec>(parse_options(opt, mpeg4::Backend::fba));
-          }};
+          },
+          mpeg4_options(), mpeg4_frontier_grid};
 }
 
 CodecEntry mpeg4_fast_codec_entry() {
   return {"mpeg4-fast", "the mpeg4 pipeline with a 32-bit range coder and Fenwick-tree models", ".m4f",
-          mpeg4::kMagicRange, [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
+          mpeg4::kMagicRange,
+          [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
             return std::make_unique<Mpeg4Codec>(parse_options(opt, mpeg4::Backend::range));
-          }};
+          },
+          mpeg4_options(), mpeg4_frontier_grid};
 }
 
 }  // namespace bap
