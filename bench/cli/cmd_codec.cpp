@@ -1,7 +1,11 @@
 // bapbench encode / decode: any registered codec, chosen by --codec (encode) or by the stream's magic (decode).
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <cstring>
+#include <filesystem>
 
 #include "bench/cli/command.h"
 #include "bench/cli/motion_args.h"
@@ -61,13 +65,27 @@ struct DecodeArgs {
   std::string in, out, asf, levels = "clamp:6";
 };
 
+bool has_extension(const std::string& path, const char* ext) {
+  const std::string e = std::filesystem::path(path).extension().string();
+  return e.size() == std::strlen(ext) && std::equal(e.begin(), e.end(), ext, [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == y;
+         });
+}
+
 void run_decode(const DecodeArgs& a) {
   auto bytes = read_binary_file(a.in, kDefaultMaxFileBytes);
   if (a.asf.empty())
-    throw UsageError("decode needs the skeleton the stream was encoded for: pass --asf SKELETON.asf");
-  Skeleton s = read_asf(a.asf);
+    throw UsageError("decode needs the skeleton the stream was encoded for: pass --skeleton SKELETON.asf|.bvh");
+  // A BVH file carries its skeleton in its HIERARCHY; its motion is not used.
+  const bool bvh = has_extension(a.asf, ".bvh");
+  Skeleton s = bvh ? read_bvh(a.asf).skeleton : read_asf(a.asf);
   Motion m = decode_motion(bytes, a.in, s, LevelMap::parse(a.levels));
-  write_amc(a.out, m);
+  if (has_extension(a.out, ".bvh"))
+    write_bvh(a.out, m);
+  else if (bvh)
+    throw UsageError("a BVH skeleton decodes to BVH: give -o OUT.bvh");
+  else
+    write_amc(a.out, m);
   fmt::print("{} → {}: {} frames × {} dof at {} fps ({})\n", a.in, a.out, m.frames(), m.dofs(), m.fps,
              codec_for_stream(bytes, a.in).name);
 }
@@ -107,12 +125,14 @@ const Registration encode_reg(
     },
     30);
 
-const Registration decode_reg("decode", "decode a .bai / .m4b stream back to AMC",
+const Registration decode_reg("decode", "decode a .bai / .m4b / .m4f stream back to AMC (ASF skeleton) or BVH",
                               [](CLI::App& sub) {
                                 auto a = std::make_shared<DecodeArgs>();
                                 sub.add_option("file", a->in, "encoded stream")->required()->check(CLI::ExistingFile);
-                                sub.add_option("-o,--output", a->out, "AMC to write")->required();
-                                sub.add_option("--asf", a->asf, "the skeleton it was encoded for")
+                                sub.add_option("-o,--output", a->out, "AMC or BVH (.bvh) to write")->required();
+                                sub.add_option("--skeleton,--asf", a->asf,
+                                               "the skeleton it was encoded for: an ASF, or a BVH file's HIERARCHY "
+                                               "(--asf is an alias)")
                                     ->check(CLI::ExistingFile);
                                 sub.add_option("--levels", a->levels, "depth → level map (as for encode)");
                                 sub.callback([a] { run_decode(*a); });

@@ -87,11 +87,9 @@ Motion parse_bvh(std::string_view text, const std::string& name, const ReadOptio
     } else if (t == "OFFSET") {
       Eigen::Vector3d o;
       for (int k = 0; k < 3; ++k) o[k] = impl::number_or_fail(sc, tk.next("an OFFSET value"), "OFFSET");
-      if (!top.end_site) {
-        Bone& b = s.bones[static_cast<std::size_t>(top.bone)];
-        b.length = o.norm();
-        b.direction = b.length > 0 ? Eigen::Vector3d(o / b.length) : Eigen::Vector3d::Zero();
-      }
+      Bone& b = s.bones[static_cast<std::size_t>(top.bone)];
+      b.length = o.norm();
+      b.direction = b.length > 0 ? Eigen::Vector3d(o / b.length) : Eigen::Vector3d::Zero();
     } else if (t == "CHANNELS") {
       if (top.end_site) sc.fail("an End Site has no CHANNELS");
       long long n;
@@ -111,9 +109,22 @@ Motion parse_bvh(std::string_view text, const std::string& name, const ReadOptio
       if (top.end_site) sc.fail("JOINT inside an End Site");
       add_joint(top.bone);
     } else if (t == "End") {
+      if (top.end_site) sc.fail("End Site inside an End Site");
       tk.expect("Site");
       tk.expect("{");
-      stack.push_back({top.bone, true});
+      // An End Site is a point: a bone without channels, named after its joint.
+      Bone b;
+      b.name = s.bones[static_cast<std::size_t>(top.bone)].name + "_End";
+      while (s.find_bone(b.name) >= 0) b.name += "_";
+      b.parent = top.bone;
+      b.id = static_cast<int>(s.bones.size());
+      b.depth = s.bones[static_cast<std::size_t>(top.bone)].depth + 1;
+      b.end_site = true;
+      if (s.bones.size() >= 100000) sc.fail("more than 100000 joints");
+      const int idx = static_cast<int>(s.bones.size());
+      s.bones[static_cast<std::size_t>(top.bone)].children.push_back(idx);
+      s.bones.push_back(std::move(b));
+      stack.push_back({idx, true});
     } else {
       sc.fail(fmt::format("unexpected '{}' in HIERARCHY", t.substr(0, 40)));
     }

@@ -38,4 +38,8 @@ Motion read_motion(const std::filesystem::path& path, const std::optional<std::f
 std::string format_amc(const Motion& m);
 void write_amc(const std::filesystem::path& path, const Motion& m);  // atomic
 
+// Writes BVH text for a motion on a BVH skeleton (End Sites included), floats round-tripping exactly.
+std::string format_bvh(const Motion& m);
+void write_bvh(const std::filesystem::path& path, const Motion& m);  // atomic
+
 }  // namespace bap

@@ -106,6 +106,13 @@ void ForwardKinematics::pose(const float* row, double* out) const {
   }
 }
 
+std::vector<int> distinct_joints(const Skeleton& s) {
+  std::vector<int> out;
+  for (std::size_t b = 0; b < s.bones.size(); ++b)
+    if (s.bones[b].parent < 0 || s.bones[b].length > 0) out.push_back(static_cast<int>(b));
+  return out;
+}
+
 void ForwardKinematics::positions(const MotionMatrix& X, JointPositions& out) const {
   if (static_cast<std::size_t>(X.cols()) != skeleton_->dof_count())
     throw UsageError("FK: motion has " + std::to_string(X.cols()) + " columns, skeleton has " +

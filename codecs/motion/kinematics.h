@@ -35,6 +35,10 @@ class ForwardKinematics {
   mutable std::vector<Eigen::Matrix3d> R_;  // world rotations of the current frame (scratch)
 };
 
+// The joints DEF counts: every position once. A bone of zero length (a BVH joint with a zero OFFSET)
+// sits on its parent's point, so it is left out; End Sites are points and count.
+std::vector<int> distinct_joints(const Skeleton& s);
+
 // Rotation for Euler angles in degrees applied in `order` ("XYZ": R = Rz·Ry·Rx, x applied first).
 Eigen::Matrix3d euler_to_matrix(const Eigen::Vector3d& deg_xyz, std::string_view order);
 

@@ -30,17 +30,25 @@ double def_only(const JointPositions& a, const JointPositions& b) {
   return sum / static_cast<double>(n);
 }
 
-Distortion distortion(const JointPositions& a, const JointPositions& b, double metres_per_unit) {
+Distortion distortion(const JointPositions& a, const JointPositions& b, double metres_per_unit,
+                      std::span<const int> joints) {
   check_shapes(a, b);
   Distortion d;
   d.metres_per_unit = metres_per_unit;
-  const Eigen::Index n = a.rows(), J = a.cols() / 3;
-  if (n == 0) return d;
+  const Eigen::Index n = a.rows();
+  std::vector<int> all;
+  if (joints.empty()) {
+    for (int j = 0; j < a.cols() / 3; ++j) all.push_back(j);
+    joints = all;
+  }
+  for (int j : joints)
+    if (j < 0 || 3 * static_cast<Eigen::Index>(j) >= a.cols()) throw UsageError("DEF: joint index out of range");
+  if (n == 0 || joints.empty()) return d;
   std::vector<double> e;
-  e.reserve(static_cast<std::size_t>(n * J));
+  e.reserve(static_cast<std::size_t>(n) * joints.size());
   double sum = 0, sq = 0;
   for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = 0; j < J; ++j) {
+    for (int j : joints) {
       const double dist = (a.block<1, 3>(i, 3 * j) - b.block<1, 3>(i, 3 * j)).norm();
       e.push_back(dist);
       sum += dist;
@@ -58,7 +66,8 @@ Distortion distortion(const JointPositions& a, const JointPositions& b, double m
 
 Distortion distortion(const Motion& original, const MotionMatrix& reconstructed) {
   ForwardKinematics fk(original.skeleton);
-  return distortion(fk.positions(original.X), fk.positions(reconstructed), original.skeleton.metres_per_unit);
+  return distortion(fk.positions(original.X), fk.positions(reconstructed), original.skeleton.metres_per_unit,
+                    distinct_joints(original.skeleton));
 }
 
 }  // namespace bap

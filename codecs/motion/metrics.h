@@ -1,5 +1,6 @@
 #pragma once
 // The paper's distortion DEF (eq. 7–8) and companions, on FK joint positions.
+#include <span>
 #include <vector>
 
 #include "codecs/motion/kinematics.h"
@@ -18,12 +19,14 @@ struct Distortion {
   double rms_cm() const { return rms_error * metres_per_unit * 100; }
 };
 
-// Both matrices n × 3J from ForwardKinematics.
-Distortion distortion(const JointPositions& original, const JointPositions& reconstructed, double metres_per_unit);
+// Both matrices n × 3J from ForwardKinematics; `joints` lists the joints counted (empty: all;
+// distinct_joints() counts each point once).
+Distortion distortion(const JointPositions& original, const JointPositions& reconstructed, double metres_per_unit,
+                      std::span<const int> joints = {});
 // DEF only (eq. 7–8), no percentile: the fast path the QCP search calls per grid point.
 double def_only(const JointPositions& original, const JointPositions& reconstructed);
 
-// Convenience: FK both motions then compare (same skeleton, same n×m).
+// Convenience: FK both motions then compare (same skeleton, same n×m), over distinct_joints().
 Distortion distortion(const Motion& original, const MotionMatrix& reconstructed);
 
 }  // namespace bap

@@ -75,7 +75,8 @@ int Skeleton::find_bone(std::string_view n) const {
 
 int Skeleton::max_depth() const {
   int d = 0;
-  for (const auto& b : bones) d = std::max(d, b.depth);
+  for (const auto& b : bones)
+    if (!b.end_site) d = std::max(d, b.depth);
   return d;
 }
 
@@ -88,6 +89,7 @@ std::size_t Skeleton::dof_count() const {
 std::uint64_t Skeleton::layout_hash() const {
   std::string s;
   for (const auto& b : bones) {
+    if (b.end_site) continue;
     s += b.name;
     s += '/';
     s += std::to_string(b.parent);

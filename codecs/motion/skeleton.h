@@ -35,6 +35,7 @@ struct Bone {
   int parent = -1;                   // index into Skeleton::bones; -1 for the root
   std::vector<int> children;
   int depth = 1;                     // root = 1, its children 2, ...
+  bool end_site = false;             // a BVH End Site: a point at its OFFSET, no channels, no children
 };
 
 // How hierarchy depths become the paper's skeleton levels (1..6). The choice is printed by `info`.
@@ -64,7 +65,7 @@ struct Skeleton {
   std::vector<Bone> bones;
 
   int find_bone(std::string_view name) const;  // -1 when absent
-  int max_depth() const;
+  int max_depth() const;  // over joints (End Sites are not levels)
   std::size_t dof_count() const;  // sum of dofs over all bones, root included (CMU: 62)
   // How bones compose (kinematics.h): ASF bones rotate their own segment, R = R_parent·C·M·C⁻¹;
   // BVH joints offset from their parent, p = p_parent + R_parent·offset, R = R_parent·M.
@@ -72,8 +73,8 @@ struct Skeleton {
   Convention convention = Convention::asf;
   // metres per length unit: CMU ASF 0.0254/0.45 (inches scaled by `length 0.45`); BVH: as given
   double metres_per_unit = 0.0254 / 0.45;
-  // A hash of the bone names, parents and dof layout (not the lengths): a decoded file can be
-  // matched to a skeleton of the same layout.
+  // A hash of the bone names, parents and dof layout (not the lengths, not the End Sites): a decoded
+  // file can be matched to a skeleton of the same layout.
   std::uint64_t layout_hash() const;
 };
 

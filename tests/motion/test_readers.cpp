@@ -1,6 +1,8 @@
 // ASF/AMC/BVH readers on the real CMU clips, and the AMC writer.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "codecs/common/error.h"
 #include "codecs/motion/io.h"
 #include "test_data.h"
@@ -90,7 +92,10 @@ TEST_CASE("AMC writer: reading the written file gives the same matrix", "[motion
 
 TEST_CASE("BVH 131_01: 31 joints, 96 channels, 120 fps from Frame Time", "[motion][bvh]") {
   Motion b = read_motion(data_file("131_01.bvh"));
-  CHECK(b.skeleton.bones.size() == 31);
+  const auto end_sites = std::count_if(b.skeleton.bones.begin(), b.skeleton.bones.end(), [](const Bone& x) { return x.end_site; });
+  CHECK(b.skeleton.bones.size() - static_cast<std::size_t>(end_sites) == 31);
+  CHECK(end_sites == 7);  // hands, thumbs, toes and head end in an End Site
+  CHECK(b.skeleton.max_depth() == 10);  // as the ASF: End Sites are not a level
   CHECK(b.dofs() == 96);
   CHECK(b.frames() == 994);
   CHECK(b.fps == 120.0);
@@ -130,18 +135,20 @@ TEST_CASE("line endings: CRLF, LF and mixed read the same", "[motion][eol]") {
   CHECK(v1.X == v2.X);
 }
 
-TEST_CASE("the shared CMU set reads too", "[motion][shared]") {
-  auto dir = bap::test::shared_cmu_dir();
-  if (dir.empty()) {
-    WARN("../shared/data/cmu is not here; skipping the shared-set read");
-    return;
-  }
-  int files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    if (e.path().extension() != ".amc") continue;
-    Motion m = read_motion(e.path());
-    CHECK(m.dofs() == 62);
-    ++files;
-  }
-  CHECK(files == 17);
+TEST_CASE("every CMU clip reads: data/, and the shared set where it is checked out", "[motion][shared]") {
+  auto read_all = [](const std::filesystem::path& dir) {
+    int files = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+      if (e.path().extension() != ".amc") continue;
+      INFO(e.path().string());
+      Motion m = read_motion(e.path());
+      CHECK(m.dofs() == 62);
+      CHECK(m.frames() > 100);
+      ++files;
+    }
+    return files;
+  };
+  CHECK(read_all(bap::test::data_dir()) == 7);
+  const auto shared = bap::test::shared_cmu_dir();
+  if (!shared.empty()) CHECK(read_all(shared) == 17);
 }

@@ -56,3 +56,34 @@ TEST_CASE("mpeg4 encode without statistics gives the same stream as with them", 
     CHECK(static_cast<double>(with.size.payload) * 8 >= st.ideal_adaptive_bits);
   }
 }
+
+TEST_CASE("mpeg4 file size follows FORMAT.md's layout, computed from the spec, not the encoder", "[mpeg4][size]") {
+  const Motion& m = test::clip("02_03");
+  for (int K : {0, 1, 15, 40}) {
+    mpeg4::Params p;
+    p.iframe_interval = K;
+    const Encoded e = mpeg4::encode(m, p);
+    const std::size_t n = static_cast<std::size_t>(m.frames()), dofs = static_cast<std::size_t>(m.dofs());
+    const std::size_t S = K == 0 ? 1 : (n + static_cast<std::size_t>(K) - 1) / static_cast<std::size_t>(K);
+    const std::size_t P = test::peek<std::uint32_t>(e.bytes, 56);
+    INFO("K = " << K);
+    CHECK(test::peek<std::uint32_t>(e.bytes, 52) == S);
+    // 60 fixed + 5m layout + 6m ranges + 4S offsets + 4Sm I rows + P + 4 checksum
+    CHECK(e.bytes.size() == 60 + 11 * dofs + 4 * S + 4 * S * dofs + P + 4);
+    CHECK(e.size.header == 60 + 5 * dofs + 4 * S + 4 * S * dofs);
+    CHECK(e.size.tables == 6 * dofs);
+    CHECK(e.size.payload == P);
+    CHECK(e.size.trailer == 4);
+    // Segment offsets: first 0, non-decreasing, ≤ P; a lone I-frame segment (K = 1) has no bytes.
+    const std::size_t offsets = 60 + 11 * dofs;
+    std::uint32_t prev = 0;
+    for (std::size_t s = 0; s < S; ++s) {
+      const auto o = test::peek<std::uint32_t>(e.bytes, offsets + 4 * s);
+      if (s == 0) CHECK(o == 0);
+      CHECK(o >= prev);
+      CHECK(o <= P);
+      prev = o;
+    }
+    if (K == 1) CHECK(P == 0);
+  }
+}
