@@ -197,3 +197,31 @@ TEST_CASE("mpeg4 rejects non-finite and out-of-range input values, naming the mo
   empty.X.resize(0, m.dofs());
   REQUIRE_THROWS_AS(mpeg4::encode(empty, {}), InputError);
 }
+
+// Hand-made edge streams (tests/fuzz/corpus/mpeg4/hand-*.m4b, written field by field from FORMAT.md,
+// payloads from the FBA coder alone): the fuzzer starts from them, and here each decodes or is
+// rejected as the format says.
+TEST_CASE("mpeg4 hand-made edge streams: padding with a stuffed 1, no payload, escapes; bad padding rejected",
+          "[mpeg4][bad-input]") {
+  const auto dir = bap::test::source_dir() / "tests" / "fuzz" / "corpus" / "mpeg4";
+  auto load = [&](const char* name) { return read_binary_file(dir / name, 1 << 20); };
+  for (const char* ok : {"hand-padding-stuffed-1.m4b", "hand-only-iframes.m4b", "hand-one-frame.m4b", "hand-escapes.m4b"}) {
+    INFO(ok);
+    const auto bytes = load(ok);
+    MotionMatrix X;
+    REQUIRE_NOTHROW(X = bap::test::decode_fresh(bytes, ok));
+    CHECK(X.rows() >= 1);
+  }
+  // Escapes: raw zigzag 127 → Q = −64, step 16, from the I-frame's 0: −1024 units of 1e-5 rad.
+  const MotionMatrix E = bap::test::decode_fresh(load("hand-escapes.m4b"), "hand-escapes.m4b");
+  CHECK(E(1, 0) == Approx(-1024 * 1e-5 * 180 / M_PI));
+  for (const char* bad : {"hand-padding-nonzero.m4b", "hand-padding-extra-byte.m4b"}) {
+    INFO(bad);
+    try {
+      bap::test::decode_fresh(load(bad), bad);
+      FAIL("accepted");
+    } catch (const InputError& e) {
+      CHECK(std::string(e.what()).find("unexpected data after the last frame") != std::string::npos);
+    }
+  }
+}
