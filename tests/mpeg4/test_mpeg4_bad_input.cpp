@@ -199,9 +199,9 @@ TEST_CASE("mpeg4 rejects non-finite and out-of-range input values, naming the mo
 }
 
 // Hand-made edge streams (tests/fuzz/corpus/mpeg4/hand-*.m4b, written field by field from FORMAT.md,
-// payloads from the FBA coder alone): the fuzzer starts from them, and here each decodes or is
-// rejected as the format says.
-TEST_CASE("mpeg4 hand-made edge streams: padding with a stuffed 1, no payload, escapes; bad padding rejected",
+// payloads from the FBA coder alone): the fuzzer starts from them; each decodes, and altered padding
+// is rejected.
+TEST_CASE("mpeg4 hand-made edge streams: padding with a stuffed 1, no payload, escapes; altered padding rejected",
           "[mpeg4][bad-input]") {
   const auto dir = bap::test::source_dir() / "tests" / "fuzz" / "corpus" / "mpeg4";
   auto load = [&](const char* name) { return read_binary_file(dir / name, 1 << 20); };
@@ -215,10 +215,18 @@ TEST_CASE("mpeg4 hand-made edge streams: padding with a stuffed 1, no payload, e
   // Escapes: raw zigzag 127 → Q = −64, step 16, from the I-frame's 0: −1024 units of 1e-5 rad.
   const MotionMatrix E = bap::test::decode_fresh(load("hand-escapes.m4b"), "hand-escapes.m4b");
   CHECK(E(1, 0) == Approx(-1024 * 1e-5 * 180 / M_PI));
-  for (const char* bad : {"hand-padding-nonzero.m4b", "hand-padding-extra-byte.m4b"}) {
-    INFO(bad);
+  // From the stuffed-padding stream: a 1 in the padding, and one more zero byte after it.
+  const auto good = load("hand-padding-stuffed-1.m4b");
+  auto nonzero = good;
+  nonzero[nonzero.size() - 5] |= std::byte{0x40};
+  bap::test::reseal(nonzero);
+  auto longer = good;
+  longer.insert(longer.end() - 4, std::byte{0});
+  bap::test::poke<std::uint32_t>(longer, 56, bap::test::peek<std::uint32_t>(longer, 56) + 1);
+  bap::test::reseal(longer);
+  for (const auto* bad : {&nonzero, &longer}) {
     try {
-      bap::test::decode_fresh(load(bad), bad);
+      bap::test::decode_fresh(*bad, "bad.m4b");
       FAIL("accepted");
     } catch (const InputError& e) {
       CHECK(std::string(e.what()).find("unexpected data after the last frame") != std::string::npos);
