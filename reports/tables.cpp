@@ -220,11 +220,11 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
       if (a.cost_meter != b.cost_meter || a.cost_unit != b.cost_unit) return std::optional<double>();
       return quotient(a.cost_per_frame.value, b.cost_per_frame.value);
     };
-    t.cell(ratio(c.mpeg4_fast_decode, c.mpeg4_decode), 6).cell(ratio(c.bai8_decode, c.mpeg4_decode), 6);
-    t.cell(ratio(c.bai_packed_decode, c.mpeg4_decode), 6).cell(ratio(c.bai8_decode, c.mpeg4_fast_decode), 6);
+    t.cell(ratio(c.mpeg4_fast_decode, c.mpeg4_decode), 9).cell(ratio(c.bai8_decode, c.mpeg4_decode), 9);
+    t.cell(ratio(c.bai_packed_decode, c.mpeg4_decode), 9).cell(ratio(c.bai8_decode, c.mpeg4_fast_decode), 9);
     choice_cells(t, c.bai_closed);
     decode_cells(t, c.bai_closed_decode);
-    t.cell(ratio(c.bai_closed_decode, c.mpeg4_decode), 6);
+    t.cell(ratio(c.bai_closed_decode, c.mpeg4_decode), 9);
     t.cell_int(static_cast<long long>(c.bai8.grid_points)).cell_int(c.nd_step);
     t.cell_int(c.decode_cpu).cell(c.decode_pinning);
     t.cell(c.load_before >= 0 ? std::optional<double>(c.load_before) : std::nullopt, 2);
