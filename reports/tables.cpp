@@ -126,6 +126,7 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
   choice_header(h, "bai_packed");
   h.push_back("mpeg4_def");
   h.push_back("mpeg4_def_cm");
+  h.push_back("mpeg4_max_error_cm");
   decode_header(h, "mpeg4");
   decode_header(h, "bai8");
   decode_header(h, "bai_packed");
@@ -143,7 +144,7 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
     t.cell_int(static_cast<long long>(c.budget_bytes));
     choice_cells(t, c.bai8);
     choice_cells(t, c.bai_packed);
-    t.cell(c.mpeg4.def).cell(c.mpeg4.def_cm, 4);
+    t.cell(c.mpeg4.def).cell(c.mpeg4.def_cm, 4).cell(c.mpeg4.max_error_cm);
     decode_cells(t, c.mpeg4_decode);
     decode_cells(t, c.bai8_decode);
     decode_cells(t, c.bai_packed_decode);

@@ -5,9 +5,11 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "bench/cli/command.h"
+#include "bench/runner/corpus.h"
 #include "bench/runner/study.h"
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/checksum.h"
@@ -31,8 +33,8 @@ struct TablesArgs {
   int nd_step = 0, max_nd_values = 24, nd_min = 30, search_reps = 1;
   double min_time = 0.05;
   int min_reps = 5;
-  bool closed_loop = true, plots = false, force = false;
-  std::string clips;
+  bool closed_loop = true, plots = false, force = false, keep_going = false;
+  std::string clips, shard = "1/1";
   std::string wnic = "paper-eq10", cpu = "amd-epyc-9654-tdp", bus = "horowitz-2014-dram";
 };
 
@@ -75,22 +77,24 @@ class Progress {
   std::chrono::steady_clock::time_point t0_;
 };
 
-std::string hash_file(const fs::path& p) {
-  auto bytes = read_binary_file(p, kDefaultMaxFileBytes);
-  return fmt::format("{:016x}", hash64(bytes));
-}
-
 void run_tables(const TablesArgs& a, const std::string& command_line) {
   const auto t_start = std::chrono::steady_clock::now();
   const fs::path data = a.data.empty() ? default_data_dir() : fs::path(a.data);
   const fs::path out = a.out;
-  std::vector<bench::ClipSpec> specs = bench::read_clip_manifest(data);
+  const bench::Shard shard = bench::parse_shard(a.shard);
+  bench::Corpus corpus = bench::discover_corpus(data, a.keep_going);
+  for (const auto& s : corpus.skipped) fmt::print(stderr, "bapbench: {} (skipped: --keep-going)\n", s.error);
   if (!a.clips.empty()) {
     auto wanted = split_list(a.clips);
     std::set<std::string> w(wanted.begin(), wanted.end());
-    std::erase_if(specs, [&](const auto& s) { return !w.count(s.clip) && !w.count(s.motion); });
-    if (specs.empty()) throw UsageError("--clips " + a.clips + " matches no clip in " + data.string());
+    std::erase_if(corpus.clips, [&](const auto& s) { return !w.count(s.clip) && !w.count(s.motion); });
+    if (corpus.clips.empty()) throw UsageError("--clips " + a.clips + " matches no clip in " + data.string());
   }
+  std::map<std::string, std::size_t> corpus_index;  // position in the whole corpus: a merge's row order
+  for (std::size_t i = 0; i < corpus.clips.size(); ++i) corpus_index[corpus.clips[i].clip] = i;
+  std::vector<bench::ClipSpec> specs = bench::select_shard(corpus.clips, shard.k, shard.n);
+  std::vector<bench::SkippedFile> skipped = corpus.skipped;
+  std::set<std::string> failed;  // clips that failed to parse (--keep-going), skipped at every rate
   const std::string commit = report::git_commit(BAPBENCH_SOURCE_DIR);
   const std::string previous = report::results_commit(out);
   if (!previous.empty() && previous != commit && !a.force)
@@ -137,9 +141,18 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
     sr.title = r.title;
     so.fps = r.fps;
     for (const auto& spec : specs) {
-      sr.clips.push_back(bench::study_clip(spec, so, runner, [&](const std::string& clip, const std::string& st) {
-        progress.stage(r.folder, clip, st);
-      }));
+      if (failed.count(spec.clip)) continue;
+      try {
+        sr.clips.push_back(bench::study_clip(spec, so, runner, [&](const std::string& clip, const std::string& st) {
+          progress.stage(r.folder, clip, st);
+        }));
+      } catch (const InputError& e) {
+        if (!a.keep_going) throw;
+        progress.finish();
+        fmt::print(stderr, "bapbench: {} (skipped: --keep-going)\n", e.what());
+        skipped.push_back({spec.path, e.what()});
+        failed.insert(spec.clip);
+      }
       progress.clip_done();
     }
     fs::create_directories(out / r.folder);
@@ -171,13 +184,30 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   mj["models"] = {{"wnic", a.wnic}, {"cpu", so.cpu.name + ": " + std::to_string(so.cpu.nJ_per_cycle) + " nJ/cycle (" + so.cpu.derivation + ")"},
                   {"bus", so.bus.name}};
   nlohmann::json dj = nlohmann::json::array();
-  for (const auto& s : specs)
-    dj.push_back({{"clip", s.clip}, {"motion", s.motion}, {"file", s.file.filename().string()},
-                  {"xxh64", hash_file(s.file)}, {"asf", s.asf.filename().string()}, {"asf_xxh64", hash_file(s.asf)},
-                  {"source_fps", s.source_fps}});
+  for (const auto& s : specs) {
+    if (failed.count(s.clip)) continue;
+    nlohmann::json d = {{"clip", s.clip}, {"motion", s.motion}, {"file", s.file.filename().string()},
+                        {"xxh64", bench::file_xxh64(s.file)}, {"source_fps", s.source_fps},
+                        {"path", s.path}, {"index", corpus_index.at(s.clip)}};
+    d["asf"] = s.asf.empty() ? "" : s.asf.filename().string();
+    d["asf_xxh64"] = s.asf.empty() ? "" : bench::file_xxh64(s.asf);
+    dj.push_back(std::move(d));
+  }
   mj["data"] = dj;
+  // What a merge checks: every option that changes a figure, the corpus the shards were cut from.
   mj["options"] = {{"fps", a.fps}, {"native", a.native}, {"nd_min", a.nd_min}, {"nd_step", a.nd_step},
-                   {"max_nd_values", a.max_nd_values}, {"closed_loop", a.closed_loop}, {"meters", a.meters}};
+                   {"max_nd_values", a.max_nd_values}, {"closed_loop", a.closed_loop}, {"meters", a.meters},
+                   {"events", a.events}, {"search_reps", a.search_reps}, {"min_time", a.min_time},
+                   {"min_reps", a.min_reps}, {"clips", a.clips}, {"wnic_profile", a.wnic},
+                   {"cpu_profile", a.cpu}, {"bus_profile", a.bus}};
+  mj["keep_going"] = a.keep_going;
+  mj["corpus"] = {{"source", corpus.source}, {"clips", corpus.clips.size()},
+                  {"fingerprint", bench::corpus_fingerprint(corpus)}};
+  mj["shard"] = {{"k", shard.k}, {"n", shard.n}, {"clips", specs.size()},
+                 {"assignment", "floor(xxh64(relative path) * n / 2^64) = k - 1"}};
+  nlohmann::json sj = nlohmann::json::array();
+  for (const auto& s : skipped) sj.push_back({{"path", s.path}, {"error", s.error}});
+  mj["skipped"] = sj;
   mj["folders"] = nlohmann::json::array();
   for (const auto& r : runs) mj["folders"].push_back(r.folder);
   mj["command"] = command_line;
@@ -200,11 +230,23 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   const auto& machine = mj["machine"]["cpu"];
   std::string machine_line = fmt::format("{} ({} logical CPUs), commit {}", machine.value("model_name", std::string("?")),
                                          machine.value("logical_cpus", 0), commit.substr(0, 12));
-  write_file_atomic(out / "summary.md", report::summary_markdown(summary, meter_lines, command_line, machine_line, elapsed));
+  std::string md = report::summary_markdown(summary, meter_lines, command_line, machine_line, elapsed);
+  if (shard.n > 1)
+    md += fmt::format("\n## Shard\n\nShard {} of the {} clips of {} ({} here); `bapbench merge` joins the shards.\n",
+                      shard.label(), corpus.clips.size(), data.string(), specs.size() - failed.size());
+  if (!skipped.empty()) {
+    md += "\n## Skipped files (--keep-going)\n\n";
+    for (const auto& s : skipped) md += "- `" + s.error + "`\n";
+  }
+  write_file_atomic(out / "summary.md", md);
   write_file_atomic(out / "machine.json", mj.dump(2) + "\n");  // last: marks the folder complete
   fmt::print("wrote {} (", out.string());
   for (std::size_t i = 0; i < runs.size(); ++i) fmt::print("{}{}/", i ? ", " : "", runs[i].folder);
-  fmt::print(", summary.md, machine.json) for {} clips in {:.1f} s\n", specs.size(), elapsed);
+  fmt::print(", summary.md, machine.json) for {} clips{} in {:.1f} s\n", specs.size() - failed.size(),
+             shard.n > 1 ? " (shard " + shard.label() + ")" : std::string(), elapsed);
+  if (!skipped.empty())
+    fmt::print("  skipped {} files that failed to read (--keep-going; listed in summary.md and machine.json)\n",
+               skipped.size());
   for (const auto& l : meter_lines) fmt::print("  {}\n", l);
 }
 
@@ -212,7 +254,11 @@ const Registration reg(
     "tables", "reproduce Tables 1–3 and the Fig. 4–6 data on the default clips (33 fps and native)",
     [](CLI::App& sub) {
       auto a = std::make_shared<TablesArgs>();
-      sub.add_option("--data", a->data, "folder with clips.csv (default: data/)");
+      sub.add_option("--data", a->data,
+                     "folder with clips.csv, or with .amc (SS.asf beside) and .bvh files below it (default: data/)");
+      sub.add_option("--shard", a->shard, "measure shard K of N (K/N, 1-based) of the clips, for `bapbench merge`")
+          ->capture_default_str();
+      sub.add_flag("--keep-going", a->keep_going, "skip a file that fails to read (reported) instead of stopping");
       sub.add_option("--out", a->out, "results folder")->capture_default_str();
       sub.add_option("--fps", a->fps, "the paper's reduced rate; 0 skips it")->capture_default_str();
       sub.add_flag("!--no-native", a->native, "skip the native-rate run");

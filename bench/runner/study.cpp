@@ -19,47 +19,6 @@ namespace bap::bench {
 namespace fs = std::filesystem;
 using report::ClipStudy;
 
-std::vector<ClipSpec> read_clip_manifest(const fs::path& dir) {
-  std::vector<ClipSpec> out;
-  const fs::path manifest = dir / "clips.csv";
-  if (fs::exists(manifest)) {
-    report::CsvTable t = report::read_csv(manifest);
-    std::set<std::string> motions;
-    for (std::size_t r = 0; r < t.rows().size(); ++r) {
-      ClipSpec s;
-      s.clip = t.at(r, "clip");
-      s.motion = t.at(r, "motion");
-      s.file = dir / t.at(r, "file");
-      s.asf = dir / t.at(r, "asf");
-      double fps = 0;
-      try {
-        fps = std::stod(t.at(r, "source_fps"));
-      } catch (const std::exception&) {
-        fps = 0;
-      }
-      if (!(fps > 0)) throw InputError::at_line(manifest.string(), r + 2, "source_fps must be a positive number");
-      s.source_fps = fps;
-      if (!motions.insert(s.motion).second)
-        throw InputError::at_line(manifest.string(), r + 2, "motion '" + s.motion + "' listed twice (one clip per motion)");
-      out.push_back(std::move(s));
-    }
-    return out;
-  }
-  std::vector<fs::path> amcs;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".amc") amcs.push_back(e.path());
-  std::sort(amcs.begin(), amcs.end());
-  for (const auto& p : amcs) {
-    ClipSpec s;
-    s.clip = s.motion = p.stem().string();
-    s.file = p;
-    s.asf = find_asf_for(p);
-    out.push_back(std::move(s));
-  }
-  if (out.empty()) throw UsageError("no clips.csv and no .amc files in " + dir.string());
-  return out;
-}
-
 int auto_nd_step(std::size_t n, int nd_min, int max_nd_values) {
   const long long span = static_cast<long long>(n) - nd_min;  // nd runs nd_min..n
   if (span <= 0 || max_nd_values <= 1) return 1;
@@ -142,8 +101,9 @@ report::StreamFigures figures_of(const Stream& s, const Motion& m, const Forward
 
 CodecOptions bai_options(int fdf, int bits, int nd, bool packed, bool closed_loop) {
   CodecOptions o{{"fdf", std::to_string(fdf)}, {"bits", std::to_string(bits)}, {"nd", std::to_string(nd)}};
-  if (packed) o["pack"] = "1";
-  if (closed_loop) o["closed-loop"] = "1";
+  // emplace, not operator[] = "1": GCC 12 -O3 raises a false -Wrestrict on the latter here
+  if (packed) o.emplace("pack", "1");
+  if (closed_loop) o.emplace("closed-loop", "1");
   return o;
 }
 
@@ -203,20 +163,19 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
     if (progress) progress(spec.clip, s);
   };
   stage("read");
-  ReadOptions ro;
-  ro.fps = spec.source_fps;
-  Motion m = read_amc(spec.file, read_asf(spec.asf, ro), ro);
+  Motion m = read_clip(spec);
+  const double source_fps = m.fps;  // a BVH's own rate
   if (opt.fps > 0 && opt.fps < m.fps) m = resample(m, opt.fps);
 
   ClipStudy c;
   c.motion = spec.motion;
   c.clip = spec.clip;
   c.source = spec.file.filename().string();
-  c.asf = spec.asf.filename().string();
+  c.asf = spec.asf.empty() ? std::string() : spec.asf.filename().string();
   c.frames = static_cast<std::size_t>(m.frames());
   c.dofs = static_cast<std::size_t>(m.dofs());
   c.fps = m.fps;
-  c.source_fps = spec.source_fps;
+  c.source_fps = source_fps;
   c.duration_s = m.duration_s();
   c.raw_bytes = bapindex::raw_bytes(c.frames, c.dofs);
   c.metres_per_unit = m.skeleton.metres_per_unit;

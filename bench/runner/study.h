@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/runner/corpus.h"
 #include "bench/runner/runner.h"
 #include "energy/bus_model.h"
 #include "energy/cpu_model.h"
@@ -13,16 +14,6 @@
 #include "reports/study.h"
 
 namespace bap::bench {
-
-// One line of data/clips.csv: clip,motion,file,asf,source_fps
-struct ClipSpec {
-  std::string clip, motion;
-  std::filesystem::path file, asf;
-  double source_fps = 120;
-};
-
-// Reads DIR/clips.csv; without one, every .amc in DIR (motion = clip id).
-std::vector<ClipSpec> read_clip_manifest(const std::filesystem::path& dir);
 
 struct StudyOptions {
   double fps = 33;        // 0: the clip's own rate

@@ -1,0 +1,45 @@
+// bapbench merge: `tables --shard K/N` folders back into one run, with distributions across motions.
+#include <fmt/format.h>
+
+#include "bench/cli/command.h"
+#include "reports/merge.h"
+
+namespace bap::cli {
+namespace {
+
+struct MergeArgs {
+  std::string out;
+  std::vector<std::string> shards;
+  bool plots = true, force = false;
+};
+
+const Registration reg(
+    "merge", "join the shard folders of `tables --shard K/N` into one run, with distributions across motions",
+    [](CLI::App& sub) {
+      auto a = std::make_shared<MergeArgs>();
+      sub.add_option("out", a->out, "folder to write (one run; one per CPU type plus compare.csv when shards ran on several)")
+          ->required();
+      sub.add_option("shards", a->shards, "shard folders written by `bapbench tables --shard K/N --out DIR`")
+          ->required()
+          ->expected(1, -1);
+      sub.add_flag("!--no-plots", a->plots, "skip the distribution pictures (gnuplot)");
+      sub.add_flag("--force", a->force, "write into a folder that holds another commit's results");
+      sub.footer(
+          "Exit codes: 2 when the shards do not belong together (commit, options, corpus or shard set differ;\n"
+          "a shard missing or given twice); 3 when a shard folder is unfinished or malformed; 4 on I/O failure.");
+      sub.callback([a] {
+        std::vector<std::filesystem::path> dirs(a->shards.begin(), a->shards.end());
+        report::MergeOptions opt;
+        opt.plots = a->plots;
+        opt.force = a->force;
+        opt.command = command_line();
+        report::MergeResult r = report::merge_shards(a->out, dirs, opt);
+        for (const auto& run : r.runs) fmt::print("wrote {} ({} clips from {} shards)\n", run.string(), r.clips, r.shards);
+        if (r.compared) fmt::print("wrote {}/compare.csv ({} CPU types)\n", a->out, r.runs.size());
+        fmt::print("  distribution.csv, distribution_values.csv, {} pictures, summary.md\n", r.pictures.size());
+      });
+    },
+    55);
+
+}  // namespace
+}  // namespace bap::cli

@@ -1,0 +1,58 @@
+#pragma once
+// The clips a run measures: a data folder's clips.csv, or every .amc (with its SS.asf beside it) and
+// .bvh found below the folder, as in CMU's `subjects/NN/NN_TT.amc` layout. And the shard of them one
+// task of a cluster job measures.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "codecs/motion/motion.h"
+
+namespace bap::bench {
+
+struct ClipSpec {
+  std::string clip, motion;      // id and label; motion names the fig*_<motion>.csv files, so it is unique
+  std::string path;              // relative to the data folder, '/'-separated: the shard key
+  std::filesystem::path file, asf;  // asf is empty for BVH
+  double source_fps = 120;       // AMC stores none (CMU captured at 120); BVH files carry their own
+  bool bvh() const;
+};
+
+// A file that discovery or parsing refused, and why (the `bapbench: <file>:<line>: <reason>` text).
+struct SkippedFile {
+  std::string path, error;
+};
+
+struct Corpus {
+  std::filesystem::path root;
+  std::string source;               // "clips.csv" or "discovered"
+  std::vector<ClipSpec> clips;      // manifest order, or sorted by path
+  std::vector<SkippedFile> skipped; // only with keep_going
+};
+
+// DIR/clips.csv (clip,motion,file,asf,source_fps; asf empty for a .bvh) when there is one; otherwise
+// every .amc and .bvh below DIR, sorted by relative path, labelled by file name (131_01; 131_01-bvh
+// when an .amc of that name is there too). An .amc without its SS.asf beside it is an InputError, or,
+// with keep_going, a SkippedFile. Throws UsageError when nothing is found.
+Corpus discover_corpus(const std::filesystem::path& dir, bool keep_going = false);
+std::vector<ClipSpec> read_clip_manifest(const std::filesystem::path& dir);  // discover_corpus(dir).clips
+
+// The motion of one clip (AMC with its ASF at source_fps, or BVH at its own frame time).
+Motion read_clip(const ClipSpec& spec);
+
+// xxh64 of a file's bytes, 16 hex digits.
+std::string file_xxh64(const std::filesystem::path& p);
+// xxh64 over every clip's path and byte size: equal for two runs that saw the same corpus.
+std::string corpus_fingerprint(const Corpus& c);
+
+// --shard K/N: task K (1..N) of N measures the clips with ⌊xxh64(path)·N / 2^64⌋ = K − 1. The
+// assignment depends on a clip's own path only, so adding clips never moves the others.
+struct Shard {
+  int k = 1, n = 1;
+  std::string label() const;  // "2/4"
+};
+Shard parse_shard(const std::string& text);  // throws UsageError
+int shard_of(const std::string& path, int n);  // 1..n
+std::vector<ClipSpec> select_shard(const std::vector<ClipSpec>& clips, int k, int n);
+
+}  // namespace bap::bench

@@ -1,0 +1,403 @@
+#include "reports/merge.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "codecs/common/atomic_file.h"
+#include "codecs/common/error.h"
+#include "reports/compare.h"
+#include "reports/csv.h"
+#include "reports/distribution.h"
+#include "reports/machine_report.h"
+
+namespace bap::report {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct ShardRun {
+  fs::path dir;
+  json mj;
+  int k = 1, n = 1;
+  std::string cpu_key, cpu_name;
+};
+
+ShardRun load_shard(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw IoError(dir.string(), "not a folder");
+  const fs::path mjp = dir / "machine.json";
+  if (!fs::exists(mjp))
+    throw InputError::whole_file(mjp.string(), "missing: not a finished `bapbench tables` folder (did the shard fail, or is it still running?)");
+  ShardRun s;
+  s.dir = dir;
+  try {
+    s.mj = json::parse(read_text_file(mjp, 1 << 26));
+  } catch (const json::exception& e) {
+    throw InputError::whole_file(mjp.string(), std::string("not valid JSON: ") + e.what());
+  }
+  const json& j = s.mj;
+  auto bad = [&](const std::string& what) { return InputError::whole_file(mjp.string(), what); };
+  if (!j.is_object()) throw bad("is not a JSON object");
+  if (!j.contains("git_commit") || !j["git_commit"].is_string()) throw bad("has no git_commit string");
+  if (!j.contains("options") || !j["options"].is_object()) throw bad("has no options object");
+  if (!j.contains("folders") || !j["folders"].is_array()) throw bad("has no folders array");
+  for (const auto& f : j["folders"])
+    if (!f.is_string() || f.get<std::string>().empty() || f.get<std::string>().find('/') != std::string::npos)
+      throw bad("folders holds something other than a folder name");
+  if (!j.contains("data") || !j["data"].is_array()) throw bad("has no data array");
+  for (const auto& d : j["data"])
+    if (!d.is_object() || !d.contains("clip") || !d["clip"].is_string() || !d.contains("index") ||
+        !d["index"].is_number_unsigned())
+      throw bad("a data entry has no clip name or corpus index (made by a bapbench without --shard?)");
+  if (!j.contains("corpus") || !j["corpus"].is_object() || !j["corpus"].contains("fingerprint") ||
+      !j["corpus"]["fingerprint"].is_string() || !j["corpus"].contains("clips") || !j["corpus"]["clips"].is_number_unsigned())
+    throw bad("has no corpus fingerprint (made by a bapbench without --shard?)");
+  if (!j.contains("shard") || !j["shard"].is_object() || !j["shard"].contains("k") || !j["shard"]["k"].is_number_integer() ||
+      !j["shard"].contains("n") || !j["shard"]["n"].is_number_integer() || !j["shard"].contains("clips") ||
+      !j["shard"]["clips"].is_number_unsigned())
+    throw bad("has no shard {k, n, clips}");
+  s.k = j["shard"]["k"].get<int>();
+  s.n = j["shard"]["n"].get<int>();
+  if (s.n < 1 || s.k < 1 || s.k > s.n) throw bad(fmt::format("shard {}/{} does not exist", s.k, s.n));
+  if (j.contains("skipped") && !j["skipped"].is_array()) throw bad("skipped is not an array");
+  // The CPU type: shards of one type make one run; several types make a comparison.
+  const json cpu = j.contains("machine") && j["machine"].is_object() && j["machine"].contains("cpu") ? j["machine"]["cpu"] : json::object();
+  if (!cpu.is_object()) throw bad("machine.cpu is not an object");
+  auto str = [&](const char* key) { return cpu.contains(key) ? cpu[key].dump() : std::string("null"); };
+  s.cpu_key = str("vendor") + "|" + str("family") + "|" + str("model") + "|" + str("stepping") + "|" + str("model_name");
+  s.cpu_name = cpu.contains("model_name") && cpu["model_name"].is_string() ? cpu["model_name"].get<std::string>() : "unknown CPU";
+  return s;
+}
+
+std::string where(const ShardRun& s) { return fmt::format("{} (shard {}/{})", s.dir.string(), s.k, s.n); }
+
+// Everything that must agree across shards, in the order a user would fix it.
+void check_agree(const std::vector<ShardRun>& shards) {
+  const ShardRun& a = shards.front();
+  for (const auto& b : shards) {
+    if (b.mj["git_commit"] != a.mj["git_commit"])
+      throw UsageError(fmt::format("commit differs: {} is {}, {} is {}; merge shards of one commit", where(a),
+                                   a.mj["git_commit"].get<std::string>(), where(b), b.mj["git_commit"].get<std::string>()));
+    const json &oa = a.mj["options"], &ob = b.mj["options"];
+    std::set<std::string> keys;
+    for (auto it = oa.begin(); it != oa.end(); ++it) keys.insert(it.key());
+    for (auto it = ob.begin(); it != ob.end(); ++it) keys.insert(it.key());
+    for (const auto& key : keys) {
+      const std::string va = oa.contains(key) ? oa[key].dump() : "(absent)";
+      const std::string vb = ob.contains(key) ? ob[key].dump() : "(absent)";
+      if (va != vb)
+        throw UsageError(fmt::format("options differ: {} is {} in {} and {} in {}", key, va, where(a), vb, where(b)));
+    }
+    if (b.mj["corpus"] != a.mj["corpus"])
+      throw UsageError(fmt::format("data differs: {} and {} were cut from different corpora (fingerprint {} of {} clips "
+                                   "against {} of {}: files, sizes or labels differ)",
+                                   where(a), where(b), a.mj["corpus"]["fingerprint"].get<std::string>(),
+                                   a.mj["corpus"]["clips"].get<std::size_t>(),
+                                   b.mj["corpus"]["fingerprint"].get<std::string>(), b.mj["corpus"]["clips"].get<std::size_t>()));
+    if (b.n != a.n)
+      throw UsageError(fmt::format("shard counts differ: {} and {}; merge the shards of one --shard K/N split", where(a), where(b)));
+    if (b.mj["folders"] != a.mj["folders"])
+      throw UsageError(fmt::format("frame-rate folders differ: {} has {}, {} has {}", where(a), a.mj["folders"].dump(),
+                                   where(b), b.mj["folders"].dump()));
+  }
+}
+
+void check_complete(const std::vector<ShardRun>& group, const std::string& cpu) {
+  const int n = group.front().n;
+  std::map<int, const ShardRun*> seen;
+  for (const auto& s : group) {
+    auto [it, fresh] = seen.emplace(s.k, &s);
+    if (!fresh)
+      throw UsageError(fmt::format("shard {}/{} is given twice on {}: {} and {}", s.k, n, cpu, it->second->dir.string(),
+                                   s.dir.string()));
+  }
+  std::string missing;
+  for (int k = 1; k <= n; ++k)
+    if (!seen.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
+  if (!missing.empty())
+    throw UsageError(fmt::format("shards {} of {} are missing on {} (decode costs of different CPU types never share "
+                                 "a table: run every shard of a split on one CPU type)",
+                                 missing, n, cpu));
+  std::size_t clips = 0;
+  for (const auto& s : group) clips += s.mj["shard"]["clips"].get<std::size_t>();
+  const std::size_t corpus = group.front().mj["corpus"]["clips"].get<std::size_t>();
+  if (clips != corpus)
+    throw UsageError(fmt::format("the shards on {} hold {} clips, their corpus {}", cpu, clips, corpus));
+}
+
+std::vector<std::string> files_in(const fs::path& dir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (!e.is_regular_file() || name.empty() || name[0] == '.' || name.find(".tmp.") != std::string::npos) continue;
+    out.push_back(name);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool has_column(const CsvTable& t, const std::string& c) {
+  return std::find(t.header().begin(), t.header().end(), c) != t.header().end();
+}
+
+// Per-clip tables are concatenated in corpus order; per-motion files come from the one shard that has them.
+CsvTable merge_csv(const std::vector<std::pair<const ShardRun*, fs::path>>& parts, const std::map<std::string, std::size_t>& index) {
+  std::vector<CsvTable> tables;
+  for (const auto& [s, p] : parts) tables.push_back(read_csv(p));
+  const CsvTable& first = tables.front();
+  for (std::size_t i = 1; i < tables.size(); ++i)
+    if (tables[i].header() != first.header())
+      throw UsageError(fmt::format("{} and {} have different columns", parts[0].second.string(), parts[i].second.string()));
+  struct Row {
+    std::size_t index;
+    const std::vector<std::string>* cells;
+  };
+  std::vector<Row> rows;
+  const std::size_t clip_col = first.column("clip");
+  for (std::size_t i = 0; i < tables.size(); ++i)
+    for (std::size_t r = 0; r < tables[i].rows().size(); ++r) {
+      const auto& cells = tables[i].rows()[r];
+      auto it = index.find(cells.at(clip_col));
+      if (it == index.end())
+        throw InputError::at_line(parts[i].second.string(), r + 2,
+                                  "clip '" + cells.at(clip_col) + "' is not in the shards' machine.json data");
+      rows.push_back({it->second, &cells});
+    }
+  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.index < b.index; });
+  CsvTable out(first.header());
+  for (const auto& r : rows) {
+    for (const auto& c : *r.cells) out.cell(c);
+    out.end_row();
+  }
+  return out;
+}
+
+std::string slug(const std::string& s) {
+  std::string o;
+  for (unsigned char c : s) {
+    if (std::isalnum(c)) o += static_cast<char>(std::tolower(c));
+    else if (!o.empty() && o.back() != '-') o += '-';
+  }
+  while (!o.empty() && o.back() == '-') o.pop_back();
+  return o.empty() ? "cpu" : o;
+}
+
+std::string num(double v, int p = 3) { return format_number(v, p); }
+std::string g4(const std::string& cell) { return fmt::format("{:.4g}", std::stod(cell)); }  // 4 significant digits
+
+struct MergedFolder {
+  std::string name;
+  std::optional<CsvTable> table1, table2;
+};
+
+std::string summary_md(const std::vector<ShardRun>& group, const json& mj, const std::vector<MergedFolder>& folders,
+                       const CsvTable& dist, const std::vector<std::string>& pictures, const MergeOptions& opt) {
+  const ShardRun& a = group.front();
+  std::string o = "# bapbench merge\n\n";
+  o += fmt::format("`{}` joined {} shards of commit {} made on {}, cut from a corpus of {} clips ({}, fingerprint {}). "
+                   "Sizes, DEF and the chosen QCPs are those of one run over the whole corpus; each timing comes from "
+                   "the shard that measured its clip, on the machine named below.\n\n",
+                   opt.command.empty() ? std::string("bapbench merge") : opt.command, group.size(),
+                   a.mj["git_commit"].get<std::string>().substr(0, 12), a.cpu_name, mj["corpus"]["clips"].get<std::size_t>(),
+                   mj["corpus"].value("source", std::string("?")), mj["corpus"]["fingerprint"].get<std::string>());
+  o += "| shard | folder | CPU | clips | elapsed s | date |\n|---|---|---|---:|---:|---|\n";
+  for (const auto& s : group)
+    o += fmt::format("| {}/{} | `{}` | {} | {} | {} | {} |\n", s.k, s.n, s.dir.string(), s.cpu_name,
+                     s.mj["shard"]["clips"].get<std::size_t>(),
+                     s.mj.contains("elapsed_s") && s.mj["elapsed_s"].is_number() ? num(s.mj["elapsed_s"].get<double>(), 1) : "?",
+                     s.mj.value("date", std::string("?")));
+  if (!mj["skipped"].empty()) {
+    o += "\n## Skipped files (--keep-going)\n\n";
+    for (const auto& s : mj["skipped"]) o += "- `" + s.value("error", std::string("?")) + "`\n";
+  }
+  for (const auto& f : folders) {
+    o += fmt::format("\n## `{}/`: across motions\n\n", f.name);
+    o += "| codec | metric | clips | p10 | median | p90 | source |\n|---|---|---:|---:|---:|---:|---|\n";
+    for (std::size_t r = 0; r < dist.rows().size(); ++r) {
+      if (dist.at(r, "folder") != f.name) continue;
+      o += fmt::format("| {} | {} ({}) | {}{} | {} | {} | {} | {} |\n", dist.at(r, "codec"), dist.at(r, "metric"),
+                       dist.at(r, "unit"), dist.at(r, "clips"),
+                       dist.at(r, "missing") == "0" ? "" : " (" + dist.at(r, "missing") + " n/a)", g4(dist.at(r, "p10")),
+                       g4(dist.at(r, "median")), g4(dist.at(r, "p90")), dist.at(r, "source"));
+    }
+    std::string pics;
+    for (const auto& p : pictures)
+      if (p.rfind("distribution_" + f.name + "_", 0) == 0 && p.size() > 4 && p.compare(p.size() - 4, 4, ".png") == 0)
+        pics += fmt::format("![{}]({})\n", p, p);
+    if (!pics.empty()) o += "\n" + pics;
+    if (f.table2) {
+      const CsvTable& t = *f.table2;
+      o += "\n| motion | frames | raw B | MPEG-4 B | b=8 feasible | b=8 B | b=8 DEF cm | packed b / B | MPEG-4 DEF cm |\n"
+           "|---|---:|---:|---:|---|---:|---:|---|---:|\n";
+      auto v = [&](std::size_t r, const char* c) { return has_column(t, c) ? t.at(r, c) : std::string("?"); };
+      for (std::size_t r = 0; r < t.rows().size(); ++r)
+        o += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} / {} | {} |\n", v(r, "motion"), v(r, "frames"),
+                         v(r, "raw_bytes"), v(r, "mpeg4_bytes"), v(r, "bai8_feasible"), v(r, "bai8_bytes"),
+                         v(r, "bai8_def_cm"), v(r, "bai_packed_bits"), v(r, "bai_packed_bytes"), v(r, "mpeg4_def_cm"));
+    }
+  }
+  o += "\nThe per-clip tables (`table1.csv`, `table2.csv`, `table3.csv`, figures) beside this page are those of one run; "
+       "`distribution.csv` holds the rows above and `distribution_values.csv` the value of every motion behind them. "
+       "Percentiles interpolate linearly between order statistics.\n";
+  return o;
+}
+
+// One CPU type: the shards back into one run in `out`.
+void merge_group(const fs::path& out, std::vector<ShardRun> group, const MergeOptions& opt, MergeResult& res,
+                 const std::string& rel) {
+  std::sort(group.begin(), group.end(), [](const auto& a, const auto& b) { return a.k < b.k; });
+  const ShardRun& base = group.front();
+  const std::string commit = base.mj["git_commit"].get<std::string>();
+  const std::string previous = results_commit(out);
+  if (!previous.empty() && previous != commit && !opt.force)
+    throw UsageError(fmt::format("{} holds results of commit {}, these shards are {}; use another OUT or pass --force",
+                                 out.string(), previous, commit));
+
+  // Data: every clip once, in corpus order.
+  json data = json::array(), skipped = json::array();
+  std::map<std::string, std::string> owner;
+  std::set<std::string> skipped_paths;
+  for (const auto& s : group) {
+    for (const auto& d : s.mj["data"]) {
+      auto [it, fresh] = owner.emplace(d["clip"].get<std::string>(), s.dir.string());
+      if (!fresh)
+        throw UsageError(fmt::format("clip {} is in two shards: {} and {}", it->first, it->second, s.dir.string()));
+      data.push_back(d);
+    }
+    if (s.mj.contains("skipped"))
+      for (const auto& k : s.mj["skipped"])
+        if (skipped_paths.insert(k.dump()).second) skipped.push_back(k);
+  }
+  std::stable_sort(data.begin(), data.end(),
+                   [](const json& a, const json& b) { return a["index"].get<std::size_t>() < b["index"].get<std::size_t>(); });
+  std::map<std::string, std::size_t> index;
+  for (const auto& d : data) index[d["clip"].get<std::string>()] = d["index"].get<std::size_t>();
+
+  fs::create_directories(out);
+  remove_stale_temporaries(out);
+  std::vector<MergedFolder> folders;
+  for (const auto& fj : base.mj["folders"]) {
+    MergedFolder mf;
+    mf.name = fj.get<std::string>();
+    const fs::path od = out / mf.name;
+    fs::create_directories(od);
+    remove_stale_temporaries(od);
+    std::map<std::string, std::vector<std::pair<const ShardRun*, fs::path>>> files;
+    for (const auto& s : group)
+      for (const auto& name : files_in(s.dir / mf.name)) files[name].push_back({&s, s.dir / mf.name / name});
+    for (const auto& [name, parts] : files) {
+      const bool csv = name.size() > 4 && name.compare(name.size() - 4, 4, ".csv") == 0;
+      std::optional<CsvTable> first;
+      if (csv) first = read_csv(parts.front().second);
+      if (csv && has_column(*first, "clip")) {
+        CsvTable t = merge_csv(parts, index);
+        t.write(od / name);
+        if (name == "table1.csv") mf.table1 = std::move(t);
+        else if (name == "table2.csv") mf.table2 = std::move(t);
+        continue;
+      }
+      const auto bytes = read_binary_file(parts.front().second, kDefaultMaxFileBytes);
+      for (std::size_t i = 1; i < parts.size(); ++i)
+        if (read_binary_file(parts[i].second, kDefaultMaxFileBytes) != bytes)
+          throw UsageError(fmt::format("{} and {} differ and have no clip column to merge by", parts[0].second.string(),
+                                       parts[i].second.string()));
+      write_file_atomic(od / name, bytes);
+    }
+    folders.push_back(std::move(mf));
+  }
+
+  // Distributions across motions.
+  std::vector<FolderFigures> figures;
+  for (const auto& f : folders)
+    if (f.table1 && f.table2) figures.push_back(folder_figures(f.name, *f.table1, *f.table2));
+  const CsvTable dist = distribution_table(figures);
+  dist.write(out / "distribution.csv");
+  distribution_values_table(figures).write(out / "distribution_values.csv");
+  std::vector<std::string> pictures;
+  if (opt.plots) pictures = plot_distributions(out, figures);
+  for (const auto& p : pictures) res.pictures.push_back(rel.empty() ? p : rel + "/" + p);
+
+  // machine.json: the first shard's machine, the whole corpus's data, and where each part was made.
+  json mj = base.mj;
+  mj["data"] = data;
+  mj["skipped"] = skipped;
+  mj["shard"] = {{"k", 1}, {"n", 1}, {"clips", mj["corpus"]["clips"]}, {"merged_from", group.size()}};
+  json parts = json::array();
+  double elapsed = 0;
+  for (const auto& s : group) {
+    const double e = s.mj.contains("elapsed_s") && s.mj["elapsed_s"].is_number() ? s.mj["elapsed_s"].get<double>() : 0;
+    elapsed += e;
+    parts.push_back({{"k", s.k}, {"n", s.n}, {"dir", fs::absolute(s.dir).lexically_normal().string()},
+                     {"cpu", s.cpu_name}, {"date", s.mj.value("date", std::string())}, {"elapsed_s", e},
+                     {"clips", s.mj["shard"]["clips"]},
+                     {"command", s.mj.value("command", std::string())}});
+  }
+  mj["shards"] = parts;
+  mj["elapsed_s"] = elapsed;  // the shards' sum: machine time, not the wall time of the job
+  mj["merged"] = {{"date", utc_now_iso8601()}, {"command", opt.command}};
+  write_file_atomic(out / "summary.md", summary_md(group, mj, folders, dist, pictures, opt));
+  write_file_atomic(out / "machine.json", mj.dump(2) + "\n");  // last: marks the folder complete
+  res.runs.push_back(out);
+  res.clips = data.size();
+}
+
+}  // namespace
+
+MergeResult merge_shards(const fs::path& out, const std::vector<fs::path>& dirs, const MergeOptions& opt) {
+  if (dirs.empty()) throw UsageError("merge needs at least one shard folder");
+  std::vector<ShardRun> shards;
+  for (const auto& d : dirs) {
+    std::error_code ec;
+    if (fs::exists(out, ec) && fs::equivalent(out, d, ec))
+      throw UsageError("OUT " + out.string() + " is one of the shard folders; merge into a new folder");
+    shards.push_back(load_shard(d));
+  }
+  check_agree(shards);
+
+  // Group by CPU type, in the order first seen.
+  std::vector<std::string> keys;
+  std::map<std::string, std::vector<ShardRun>> groups;
+  for (auto& s : shards) {
+    if (!groups.count(s.cpu_key)) keys.push_back(s.cpu_key);
+    groups[s.cpu_key].push_back(s);
+  }
+  for (const auto& k : keys) check_complete(groups[k], groups[k].front().cpu_name);
+
+  MergeResult res;
+  res.shards = shards.size();
+  if (keys.size() == 1) {
+    merge_group(out, groups[keys[0]], opt, res, "");
+    return res;
+  }
+  // Several CPU types: one run each, then the comparison of `compare` across them.
+  std::set<std::string> used;
+  for (const auto& k : keys) {
+    std::string name = slug(groups[k].front().cpu_name);
+    for (int i = 2; used.count(name); ++i) name = slug(groups[k].front().cpu_name) + "-" + std::to_string(i);
+    used.insert(name);
+    merge_group(out / name, groups[k], opt, res, name);
+  }
+  CsvTable cmp = compare_runs(res.runs);
+  cmp.write(out / "compare.csv");
+  std::string md = "# bapbench merge: several CPU types\n\n";
+  md += fmt::format("`{}` found shards of {} CPU types; each is merged into its own run, then compared by the rules of "
+                    "`bapbench compare` (ratios to the first, only between figures of one kind):\n\n",
+                    opt.command.empty() ? std::string("bapbench merge") : opt.command, keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    md += fmt::format("- [{}]({}/summary.md): {}, {} shards\n", res.runs[i].filename().string(),
+                      res.runs[i].filename().string(), groups[keys[i]].front().cpu_name, groups[keys[i]].size());
+  md += "\n```\n" + compare_text(cmp) + "```\n\n`compare.csv` holds every column.\n";
+  write_file_atomic(out / "summary.md", md);
+  res.compared = true;
+  return res;
+}
+
+}  // namespace bap::report
