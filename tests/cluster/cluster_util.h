@@ -1,0 +1,111 @@
+#pragma once
+// Helpers of the cluster tests: run a command, find the shared corpus, and compare the deterministic
+// columns of two `tables` folders (a single-process run and a merge of shards).
+#include <catch2/catch.hpp>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "codecs/common/atomic_file.h"
+#include "reports/csv.h"
+#include "test_data.h"
+
+namespace bap::test {
+
+struct Result {
+  int code = -1;
+  std::string out;  // stdout and stderr together
+};
+
+inline std::string quote(const std::string& s) {
+  std::string o = "'";
+  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return o + "'";
+}
+
+inline Result run_shell(const std::string& cmd) {
+  Result r;
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  REQUIRE(p);
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+inline std::string bapbench() { return std::string(BAPBENCH_BINARY_DIR) + "/bench/bapbench"; }
+inline Result run_bapbench(const std::string& args) { return run_shell(quote(bapbench()) + " " + args); }
+
+// The shared corpus (17 CMU trials and two BVH files): $BAPBENCH_SHARED_DATA, or shared/data beside
+// the checkout (CI) or beside its parent (a worktree under wt/). Missing data fails the test.
+inline std::filesystem::path shared_data_dir() {
+  namespace fs = std::filesystem;
+  if (const char* e = std::getenv("BAPBENCH_SHARED_DATA"); e && *e) return e;
+  for (const fs::path& p : {source_dir().parent_path() / "shared" / "data",
+                            source_dir().parent_path().parent_path() / "shared" / "data"})
+    if (fs::is_directory(p / "cmu")) return p;
+  FAIL("the shared corpus is missing: expected ../shared/data (with cmu/ and cmu-bvh/) beside the checkout, "
+       "or BAPBENCH_SHARED_DATA");
+  return {};
+}
+
+inline nlohmann::json read_json(const std::filesystem::path& p) {
+  return nlohmann::json::parse(read_text_file(p, 1 << 26));
+}
+
+// Timing columns differ between any two runs; everything else in the tables is deterministic.
+inline bool timing_column(const std::string& table, const std::string& col) {
+  if (table == "table3.csv")
+    return !(col == "motion" || col == "clip" || col == "frames" || col == "fps" || col == "qcp_search_grid_points");
+  return col.find("decode") != std::string::npos;
+}
+
+// Asserts that `merged` holds the single-process run `one`'s tables and figures, cell for cell in the
+// deterministic columns (sizes, DEF, chosen QCPs, grids). Returns the number of cells compared.
+inline std::size_t check_same_deterministic(const std::filesystem::path& one, const std::filesystem::path& merged) {
+  namespace fs = std::filesystem;
+  const auto mj1 = read_json(one / "machine.json"), mj2 = read_json(merged / "machine.json");
+  REQUIRE(mj1["folders"] == mj2["folders"]);
+  REQUIRE(mj1["data"].size() == mj2["data"].size());
+  for (std::size_t i = 0; i < mj1["data"].size(); ++i) {
+    INFO("data entry " << i);
+    for (const char* k : {"clip", "motion", "path", "xxh64", "asf_xxh64", "index"})
+      CHECK(mj1["data"][i][k] == mj2["data"][i][k]);
+  }
+  std::size_t cells = 0;
+  for (const auto& f : mj1["folders"]) {
+    const fs::path a = one / f.get<std::string>(), b = merged / f.get<std::string>();
+    std::set<std::string> fa, fb;
+    for (const auto& e : fs::directory_iterator(a))
+      if (e.path().extension() == ".csv" && e.path().filename() != "samples.csv") fa.insert(e.path().filename().string());
+    for (const auto& e : fs::directory_iterator(b))
+      if (e.path().extension() == ".csv" && e.path().filename() != "samples.csv") fb.insert(e.path().filename().string());
+    CHECK(fa == fb);
+    for (const auto& name : fa) {
+      if (!fb.count(name)) continue;
+      INFO(f.get<std::string>() << "/" << name);
+      const report::CsvTable ta = report::read_csv(a / name), tb = report::read_csv(b / name);
+      REQUIRE(ta.header() == tb.header());
+      REQUIRE(ta.rows().size() == tb.rows().size());
+      for (std::size_t c = 0; c < ta.header().size(); ++c) {
+        if (timing_column(name, ta.header()[c])) continue;
+        for (std::size_t r = 0; r < ta.rows().size(); ++r) {
+          INFO("row " << r + 1 << " column " << ta.header()[c]);
+          CHECK(ta.rows()[r][c] == tb.rows()[r][c]);
+          ++cells;
+        }
+      }
+    }
+  }
+  return cells;
+}
+
+}  // namespace bap::test
