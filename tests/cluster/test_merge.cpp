@@ -116,6 +116,36 @@ TEST_CASE("merge refuses shards that do not belong together, naming the differen
     INFO(r.out);
     REQUIRE(r.code == 0);
   }
+  SECTION("samples.csv rows of every shard, in corpus order") {
+    // The format of OWNERS.md, one row per repetition; written here so the test does not depend on
+    // which meters this machine has.
+    copy_tree(d / "s1", d / "y1");
+    copy_tree(d / "s2", d / "y2");
+    std::vector<std::string> order;
+    const auto one = test::read_json(d / "out" / "machine.json");
+    for (const auto& e : one["data"]) order.push_back(e["clip"]);
+    REQUIRE(order.size() == 3);
+    for (const char* y : {"y1", "y2"}) {
+      const auto mj = test::read_json(d / y / "machine.json");
+      std::string text = "clip,codec,measure,unit,meter,rep,value\n";
+      for (auto it = mj["data"].rbegin(); it != mj["data"].rend(); ++it)  // reversed: the merge must sort
+        for (int rep = 1; rep <= 2; ++rep)
+          text += (*it)["clip"].get<std::string>() + ",mpeg4,decode_wall_ns_per_frame,ns,steady_clock," +
+                  std::to_string(rep) + "," + std::to_string(100 * rep) + "\n";
+      std::ofstream(d / y / "fps33" / "samples.csv") << text;
+    }
+    const fs::path out = d / "samples-out";
+    test::Result r = test::run_bapbench("merge " + quote(out.string()) + " " + quote((d / "y2").string()) + " " +
+                                        quote((d / "y1").string()));
+    INFO(r.out);
+    REQUIRE(r.code == 0);
+    const auto t = report::read_csv(out / "fps33" / "samples.csv");
+    REQUIRE(t.rows().size() == 6);
+    for (std::size_t i = 0; i < 6; ++i) {
+      CHECK(t.at(i, "clip") == order[i / 2]);
+      CHECK(t.at(i, "rep") == std::to_string(i % 2 + 1));
+    }
+  }
   SECTION("another commit") {
     copy_tree(d / "s2", d / "x");
     edit_json(d / "x" / "machine.json", [](auto& j) { j["git_commit"] = "0123456789abcdef"; });
