@@ -89,6 +89,8 @@ void check_agree(const std::vector<ShardRun>& shards) {
     for (auto it = oa.begin(); it != oa.end(); ++it) keys.insert(it.key());
     for (auto it = ob.begin(); it != ob.end(); ++it) keys.insert(it.key());
     for (const auto& key : keys) {
+      // What the machine offered, not what was asked: recorded per shard, and per row in the tables.
+      if (key == "decode_cpu_time_meter") continue;
       const std::string va = oa.contains(key) ? oa[key].dump() : "(absent)";
       const std::string vb = ob.contains(key) ? ob[key].dump() : "(absent)";
       if (va != vb)
