@@ -40,14 +40,14 @@ bool has(const CsvTable& t, const std::string& col) {
   return std::find(h.begin(), h.end(), col) != h.end();
 }
 
-// Codecs of a table: every prefix P with both P_bytes and P_def_cm columns.
+// Codecs of a table: every prefix P with a P_bytes column and a DEF or decode-cost column.
 std::vector<std::string> codecs_of(const CsvTable& t) {
   std::vector<std::string> out;
   for (const auto& c : t.header()) {
     const std::string suffix = "_bytes";
     if (c.size() <= suffix.size() || c.compare(c.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
     const std::string p = c.substr(0, c.size() - suffix.size());
-    if (p != "raw" && p != "budget" && has(t, p + "_def_cm")) out.push_back(p);
+    if (p != "raw" && p != "budget" && (has(t, p + "_def_cm") || has(t, p + "_decode_cost_per_frame"))) out.push_back(p);
   }
   return out;
 }
@@ -107,7 +107,9 @@ void stream_metrics(Reader& rd, const std::string& p, const std::string& table) 
     if (!b || !raw || *raw <= 0) return {std::nullopt, ""};
     return {*b / *raw, "deterministic: " + table};
   });
-  rd.metric(p, "def_cm", "cm", [&](std::size_t r) -> Value { return {rd.number(r, p + "_def_cm"), "deterministic: " + table}; });
+  if (has(t, p + "_def_cm"))
+    rd.metric(p, "def_cm", "cm",
+              [&](std::size_t r) -> Value { return {rd.number(r, p + "_def_cm"), "deterministic: " + table}; });
   if (has(t, p + "_max_error_cm"))
     rd.metric(p, "max_error_cm", "cm",
               [&](std::size_t r) -> Value { return {rd.number(r, p + "_max_error_cm"), "deterministic: " + table}; });
@@ -122,9 +124,12 @@ FolderFigures folder_figures(const std::string& folder, const CsvTable& table1, 
   for (const auto& p : codecs2) {
     stream_metrics(t2, p, "table2.csv");
     if (p == "mpeg4") continue;
-    if (has(table2, p + "_over_mpeg4_decode_cycles"))
-      t2.metric(p, "decode_cycles_over_mpeg4", "ratio", [&](std::size_t r) -> Value {
-        return {t2.number(r, p + "_over_mpeg4_decode_cycles"), kind_of(table2.at(r, p + "_decode_cycles_source"))};
+    // Table 2's own ratio: it is only there between figures of one meter and unit.
+    if (has(table2, p + "_over_mpeg4_decode_cost"))
+      t2.metric(p, "decode_cost_over_mpeg4", "ratio", [&](std::size_t r) -> Value {
+        std::string meter = has(table2, p + "_decode_cost_meter") ? table2.at(r, p + "_decode_cost_meter") : "";
+        if (has(table2, p + "_decode_cost_unit")) meter += " " + table2.at(r, p + "_decode_cost_unit");
+        return {t2.number(r, p + "_over_mpeg4_decode_cost"), "measured:" + meter};
       });
     if (has(table2, p + "_decode_energy_uJ_per_frame") && has(table2, "mpeg4_decode_energy_uJ_per_frame"))
       t2.metric(p, "decode_energy_over_mpeg4", "ratio", [&](std::size_t r) -> Value {

@@ -28,7 +28,8 @@ struct FigureValue {
 
 // Every figure the distributions summarise, from one rate folder's table1.csv and table2.csv:
 //   size_ratio (bytes / raw bytes), def_cm, max_error_cm (deterministic);
-//   decode_cycles_over_mpeg4, decode_energy_over_mpeg4 (only between figures of one kind);
+//   decode_cost_over_mpeg4 (Table 2's ratio of decode cost per frame, one meter and unit),
+//   decode_energy_over_mpeg4 (only between figures of one kind);
 //   wnic_energy_over_mpeg4_<link> (Table 1's modeled WNIC energies, eq. 10).
 // Empty cells (unavailable) give no value; `missing` counts them per (codec, metric).
 struct FolderFigures {

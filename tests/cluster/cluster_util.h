@@ -65,7 +65,7 @@ inline nlohmann::json read_json(const std::filesystem::path& p) {
 inline bool timing_column(const std::string& table, const std::string& col) {
   if (table == "table3.csv")
     return !(col == "motion" || col == "clip" || col == "frames" || col == "fps" || col == "qcp_search_grid_points");
-  return col.find("decode") != std::string::npos;
+  return col.find("decode") != std::string::npos || col == "load_before" || col == "load_after" || col == "online_cpus";
 }
 
 // Asserts that `merged` holds the single-process run `one`'s tables and figures, cell for cell in the

@@ -86,7 +86,7 @@ TEST_CASE("two shards of the default tables, merged, equal one run in the determ
     }
   }
   CHECK(found);
-  for (const char* metric : {"size_ratio", "def_cm", "max_error_cm", "decode_cycles_over_mpeg4", "decode_energy_over_mpeg4",
+  for (const char* metric : {"size_ratio", "def_cm", "max_error_cm", "decode_cost_over_mpeg4", "decode_energy_over_mpeg4",
                              "wnic_energy_over_mpeg4_128kbps"})
     CHECK(metrics.count(metric) == 1);
   for (const char* folder : {"fps33", "native"})
