@@ -198,6 +198,7 @@ std::string g4(const std::string& cell) { return fmt::format("{:.4g}", std::stod
 struct MergedFolder {
   std::string name;
   std::optional<CsvTable> table1, table2;
+  std::set<std::string> not_merged;  // subfolders (e.g. a frontier's): their tables are not per clip
 };
 
 std::string summary_md(const std::vector<ShardRun>& group, const json& mj, const std::vector<MergedFolder>& folders,
@@ -230,6 +231,9 @@ std::string summary_md(const std::vector<ShardRun>& group, const json& mj, const
                        dist.at(r, "missing") == "0" ? "" : " (" + dist.at(r, "missing") + " n/a)", g4(dist.at(r, "p10")),
                        g4(dist.at(r, "median")), g4(dist.at(r, "p90")), dist.at(r, "source"));
     }
+    for (const auto& sub : f.not_merged)
+      o += fmt::format("\n`{}/{}/` is not merged: its tables span the clips of one shard; see each shard's folder.\n",
+                       f.name, sub);
     std::string pics;
     for (const auto& p : pictures)
       if (p.rfind("distribution_" + f.name + "_", 0) == 0 && p.size() > 4 && p.compare(p.size() - 4, 4, ".png") == 0)
@@ -295,6 +299,15 @@ void merge_group(const fs::path& out, std::vector<ShardRun> group, const MergeOp
     std::map<std::string, std::vector<std::pair<const ShardRun*, fs::path>>> files;
     for (const auto& s : group)
       for (const auto& name : files_in(s.dir / mf.name)) files[name].push_back({&s, s.dir / mf.name / name});
+    for (const auto& s : group) {
+      std::error_code ec;
+      if (fs::is_directory(s.dir / mf.name, ec))
+        for (const auto& e : fs::directory_iterator(s.dir / mf.name))
+          if (e.is_directory()) mf.not_merged.insert(e.path().filename().string());
+    }
+    for (const auto& sub : mf.not_merged)
+      fmt::print(stderr, "bapbench merge: {}/{}/ of the shards is not merged (not per-clip tables); it stays in each shard\n",
+                 mf.name, sub);
     for (const auto& [name, parts] : files) {
       const bool csv = name.size() > 4 && name.compare(name.size() - 4, 4, ".csv") == 0;
       std::optional<CsvTable> first;

@@ -1,5 +1,6 @@
 // bapbench merge: shards back into one run, distributions across motions, and every refusal.
 #include <algorithm>
+#include <functional>
 
 #include "cluster_util.h"
 #include "reports/distribution.h"
