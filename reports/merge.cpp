@@ -89,8 +89,10 @@ void check_agree(const std::vector<ShardRun>& shards) {
     for (auto it = oa.begin(); it != oa.end(); ++it) keys.insert(it.key());
     for (auto it = ob.begin(); it != ob.end(); ++it) keys.insert(it.key());
     for (const auto& key : keys) {
-      // What the machine offered, not what was asked: recorded per shard, and per row in the tables.
-      if (key == "decode_cpu_time_meter") continue;
+      // Per shard by design (its slice, its folder), or what the machine offered rather than what was
+      // asked (recorded per shard, and per row in the tables).
+      if (key == "shard" || key == "out" || key == "force" || key == "keep-going" || key == "decode_cpu_time_meter")
+        continue;
       const std::string va = oa.contains(key) ? oa[key].dump() : "(absent)";
       const std::string vb = ob.contains(key) ? ob[key].dump() : "(absent)";
       if (va != vb)
@@ -400,16 +402,18 @@ MergeResult merge_shards(const fs::path& out, const std::vector<fs::path>& dirs,
     used.insert(name);
     merge_group(out / name, groups[k], opt, res, name);
   }
-  CsvTable cmp = compare_runs(res.runs);
-  cmp.write(out / "compare.csv");
+  const Comparison cmp = compare_runs(res.runs);
+  cmp.table().write(out / "compare.csv");
+  write_file_atomic(out / "compare.json", cmp.json().dump(2) + "\n");
   std::string md = "# bapbench merge: several CPU types\n\n";
   md += fmt::format("`{}` found shards of {} CPU types; each is merged into its own run, then compared by the rules of "
-                    "`bapbench compare` (ratios to the first, only between figures of one kind):\n\n",
+                    "`bapbench compare` (ratio to the first with its 95 % confidence interval from the samples; TSC ticks "
+                    "converted to seconds with each run's tsc_hz, never divided across machines):\n\n",
                     opt.command.empty() ? std::string("bapbench merge") : opt.command, keys.size());
   for (std::size_t i = 0; i < keys.size(); ++i)
     md += fmt::format("- [{}]({}/summary.md): {}, {} shards\n", res.runs[i].filename().string(),
                       res.runs[i].filename().string(), groups[keys[i]].front().cpu_name, groups[keys[i]].size());
-  md += "\n```\n" + compare_text(cmp) + "```\n\n`compare.csv` holds every column.\n";
+  md += "\n" + cmp.markdown() + "\n`compare.csv` and `compare.json` hold every cell.\n";
   write_file_atomic(out / "summary.md", md);
   res.compared = true;
   return res;

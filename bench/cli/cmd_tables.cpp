@@ -1,8 +1,10 @@
 // bapbench tables: Tables 1–3 and the Fig. 4–6 data, at the paper's 33 fps and the native rate.
 #include <fmt/format.h>
+#include <omp.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -15,6 +17,8 @@
 #include "codecs/common/checksum.h"
 #include "codecs/common/error.h"
 #include "energy/clock.h"
+#include "energy/cpu_model.h"
+#include "energy/machine.h"
 #include "energy/profiles.h"
 #include "reports/machine_report.h"
 #include "reports/summary.h"
@@ -35,7 +39,7 @@ struct TablesArgs {
   int min_reps = 6, pin_cpu = -1;
   bool closed_loop = true, plots = false, force = false, keep_going = false;
   std::string clips, shard = "1/1";
-  std::string wnic = "paper-eq10", cpu = "amd-epyc-9654-tdp", bus = "horowitz-2014-dram";
+  std::string wnic = "paper-eq10", cpu = "auto", bus = "horowitz-2014-dram";
 };
 
 fs::path default_data_dir() {
@@ -77,7 +81,34 @@ class Progress {
   std::chrono::steady_clock::time_point t0_;
 };
 
-void run_tables(const TablesArgs& a, const std::string& command_line) {
+// Every option of the command as parsed: the value given, or the default (so options added later are recorded too).
+report::RunOptions options_of(const CLI::App& app) {
+  report::RunOptions o;
+  for (const CLI::Option* opt : app.get_options()) {
+    std::string name = opt->get_single_name();
+    if (name.empty() || name == "help") continue;
+    const bool flag = opt->get_expected_max() == 0;
+    if (flag) {  // passed or not (a "!--no-x" flag's result text is its negation, so the count says it)
+      o[name] = {{"value", opt->count() > 0}, {"given", opt->count() > 0}};
+      continue;
+    }
+    std::vector<std::string> given = opt->results();
+    if (given.empty()) given.push_back(opt->get_default_str());
+    auto typed = [](const std::string& t) -> nlohmann::json {
+      if (t == "true" || t == "false") return t == "true";
+      char* end = nullptr;
+      const double d = std::strtod(t.c_str(), &end);
+      if (!t.empty() && end == t.c_str() + t.size() && std::isfinite(d)) return d;
+      return t;
+    };
+    nlohmann::json v = nlohmann::json::array();
+    for (const auto& g : given) v.push_back(typed(g));
+    o[name] = {{"value", v.size() == 1 ? v[0] : v}, {"given", opt->count() > 0}};
+  }
+  return o;
+}
+
+void run_tables(const TablesArgs& a, const std::string& command_line, const report::RunOptions& run_options) {
   const auto t_start = std::chrono::steady_clock::now();
   const fs::path data = a.data.empty() ? default_data_dir() : fs::path(a.data);
   const fs::path out = a.out;
@@ -126,7 +157,10 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   so.search_reps = a.search_reps;
   so.closed_loop = a.closed_loop;
   so.wnic = a.wnic == "paper-eq10" ? paper_wnic_profile() : load_wnic_profile(find_energy_profile("wnic", a.wnic));
-  so.cpu = load_cpu_profile(find_energy_profile("cpu", a.cpu));
+  const MachineInfo host = probe_machine();
+  CpuProfileChoice cpu_choice = choose_cpu_profile(host.model_name, a.cpu, energy_profile_dir() / "cpu");
+  so.cpu = cpu_choice.profile;
+  so.cpu_unavailable = cpu_choice.why_unavailable;
   so.bus = load_bus_profile(find_energy_profile("bus", a.bus));
 
   struct RunSpec { std::string folder, title; double fps; };
@@ -167,7 +201,8 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
 
   // machine.json
   report::BuildInfo build{BAPBENCH_VERSION, BAPBENCH_COMPILER, BAPBENCH_CXX_FLAGS, BAPBENCH_SOURCE_DIR};
-  nlohmann::json mj = report::machine_json(build);
+  build.openmp_threads = omp_get_max_threads();
+  nlohmann::json mj = report::machine_json(build, run_options);
   std::vector<std::string> meter_lines;
   nlohmann::json counters = nlohmann::json::array();
   for (const auto& e : runner.counter_events()) {
@@ -187,8 +222,21 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
                   {"rapl_available", runner.rapl_available()},
                   {"tsc", tsc_supported() ? tsc_calibration().label() : "unavailable"},
                   {"clock", "steady_clock"}};
-  mj["models"] = {{"wnic", a.wnic}, {"cpu", so.cpu.name + ": " + std::to_string(so.cpu.nJ_per_cycle) + " nJ/cycle (" + so.cpu.derivation + ")"},
-                  {"bus", so.bus.name}};
+  nlohmann::json cpu_model;
+  if (so.cpu) {
+    cpu_model = report::profile_record(so.cpu->file);
+    cpu_model["name"] = so.cpu->name;
+    cpu_model["nJ_per_cycle"] = so.cpu->nJ_per_cycle;
+    cpu_model["derivation"] = so.cpu->derivation;
+    cpu_model["chosen"] = cpu_choice.rule;
+  } else {
+    cpu_model = {{"name", "unavailable: " + cpu_choice.why_unavailable}};
+  }
+  mj["models"] = {{"wnic", report::profile_record(find_energy_profile("wnic", a.wnic))},
+                  {"cpu", cpu_model},
+                  {"bus", report::profile_record(find_energy_profile("bus", a.bus))}};
+  mj["models"]["wnic"]["name"] = so.wnic.name;
+  mj["models"]["bus"]["name"] = so.bus.name;
   nlohmann::json dj = nlohmann::json::array();
   for (const auto& s : specs) {
     if (failed.count(s.clip)) continue;
@@ -200,13 +248,12 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
     dj.push_back(std::move(d));
   }
   mj["data"] = dj;
-  // What a merge checks: every option that changes a figure, the corpus the shards were cut from.
-  mj["options"] = {{"fps", a.fps}, {"native", a.native}, {"nd_min", a.nd_min}, {"nd_step", a.nd_step},
+  // What the run resolved, beside the command line's options that machine_json recorded.
+  mj["options"].update(nlohmann::json{{"fps", a.fps}, {"native", a.native}, {"nd_min", a.nd_min}, {"nd_step", a.nd_step},
                    {"max_nd_values", a.max_nd_values}, {"closed_loop", a.closed_loop}, {"meters", a.meters},
                    {"min_time_s", a.min_time}, {"min_reps", a.min_reps}, {"max_time_s", ro.max_seconds},
-                   {"target_ci_pct", a.target_ci}, {"pin_cpu", a.pin_cpu}, {"decode_cpu_time_meter", runner.cpu_time_meter()},
-                   {"events", a.events}, {"search_reps", a.search_reps}, {"clips", a.clips}, {"wnic_profile", a.wnic},
-                   {"cpu_profile", a.cpu}, {"bus_profile", a.bus}};
+                   {"target_ci_pct", a.target_ci}, {"pin_cpu", a.pin_cpu}, {"decode_cpu_time_meter", runner.cpu_time_meter()}});
+  // What a merge checks besides the options: the corpus the shards were cut from.
   mj["keep_going"] = a.keep_going;
   mj["corpus"] = {{"source", corpus.source}, {"clips", corpus.clips.size()},
                   {"fingerprint", bench::corpus_fingerprint(corpus)}};
@@ -226,8 +273,10 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
       const std::string cmd = fmt::format("'{}' '{}' >&2", plot, (out / sr.folder).string());
       if (std::system(cmd.c_str()) != 0) throw IoError((out / sr.folder).string(), "scripts/plot failed");
       for (const auto& c : sr.clips)
-        for (const char* fig : {"fig4", "fig6", "fig5"}) {
-          std::string rel = sr.folder + "/" + fig + "_" + c.motion + ".png";
+        for (const char* fig : {"fig4", "fig4_level", "fig6", "fig5"}) {
+          const std::string f = fig;
+          std::string rel = f == "fig4_level" ? sr.folder + "/fig4_" + c.motion + "_level.png"
+                                              : sr.folder + "/" + f + "_" + c.motion + ".png";
           if (fs::exists(out / rel)) sr.pictures.push_back(rel);
         }
     }
@@ -290,9 +339,12 @@ const Registration reg(
       sub.add_flag("--force", a->force, "write into a folder that holds another commit's results");
       sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)");
       sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->capture_default_str();
-      sub.add_option("--cpu-profile", a->cpu, "CPU energy profile used when RAPL is missing")->capture_default_str();
+      sub.add_option("--cpu-profile", a->cpu,
+                     "CPU energy profile NAME|FILE used when RAPL is missing; auto: the profile whose \"match\" fits "
+                     "the CPU model, else modeled CPU energy is unavailable")
+          ->capture_default_str();
       sub.add_option("--bus-profile", a->bus, "bus energy profile")->capture_default_str();
-      sub.callback([a] { run_tables(*a, command_line()); });
+      sub.callback([a, &sub] { run_tables(*a, command_line(), options_of(sub)); });
     },
     50);
 

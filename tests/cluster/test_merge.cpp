@@ -202,11 +202,14 @@ TEST_CASE("merge refuses shards that do not belong together, naming the differen
     REQUIRE(c.code == 0);
     CHECK(fs::exists(cmp / "compare.csv"));
     CHECK(fs::exists(cmp / "other-cpu-9000" / "fps33" / "table2.csv"));
+    CHECK(fs::exists(cmp / "compare.json"));
     const auto t = report::read_csv(cmp / "compare.csv");
-    CHECK(t.rows().size() == 3 * 4 * 2);  // motions × codecs × runs
-    std::set<std::string> cpus;
-    for (std::size_t i = 0; i < t.rows().size(); ++i) cpus.insert(t.at(i, "cpu"));
-    CHECK(cpus.count("Other CPU 9000") == 1);
-    CHECK(cpus.size() == 2);
+    REQUIRE(t.rows().size() > 0);
+    std::set<std::string> clips;
+    for (std::size_t i = 0; i < t.rows().size(); ++i) {
+      CHECK(t.at(i, "run_b").find("other-cpu-9000") != std::string::npos);  // the second CPU against the first
+      clips.insert(t.at(i, "clip"));
+    }
+    CHECK(clips.size() == 3);  // every clip of the merged runs, from both splits
   }
 }
