@@ -130,7 +130,7 @@ TEST_CASE("tables --keep-going skips a file that fails to parse, says so in one 
   CHECK(read_text_file(out / "b" / "summary.md", 1 << 20).find("16_05.amc") != std::string::npos);
 }
 
-TEST_CASE("--shard K/N: every clip in exactly one shard, by its path alone", "[corpus][shard]") {
+TEST_CASE("shards (--shard K/N): every clip in exactly one shard, by its path alone", "[corpus][shard]") {
   const bench::Corpus c = bench::discover_corpus(test::shared_data_dir());
   REQUIRE(c.clips.size() >= 10);
   for (int n = 1; n <= 8; ++n) {
