@@ -413,7 +413,7 @@ MergeResult merge_shards(const fs::path& out, const std::vector<fs::path>& dirs,
   for (std::size_t i = 0; i < keys.size(); ++i)
     md += fmt::format("- [{}]({}/summary.md): {}, {} shards\n", res.runs[i].filename().string(),
                       res.runs[i].filename().string(), groups[keys[i]].front().cpu_name, groups[keys[i]].size());
-  md += "\n" + cmp.markdown() + "\n`compare.csv` and `compare.json` hold every cell.\n";
+  md += fmt::format("\n{}\n`compare.csv` and `compare.json` hold every cell.\n", cmp.markdown());
   write_file_atomic(out / "summary.md", md);
   res.compared = true;
   return res;

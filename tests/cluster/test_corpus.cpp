@@ -30,7 +30,7 @@ fs::path cmu_layout(const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("--data discovers a CMU-layout folder recursively: AMC with the ASF beside it, and BVH", "[corpus]") {
+TEST_CASE("discovery: --data finds a CMU-layout folder recursively: AMC with the ASF beside it, and BVH", "[corpus]") {
   const fs::path d = cmu_layout("corpus-cmu");
   bench::Corpus c = bench::discover_corpus(d);
   CHECK(c.source == "discovered");
