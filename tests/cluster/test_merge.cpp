@@ -87,9 +87,12 @@ TEST_CASE("two shards of the default tables, merged, equal one run in the determ
     }
   }
   CHECK(found);
-  for (const char* metric : {"size_ratio", "def_cm", "max_error_cm", "decode_cost_over_mpeg4", "decode_energy_over_mpeg4",
-                             "wnic_energy_over_mpeg4_128kbps"})
+  for (const char* metric : {"size_ratio", "def_cm", "max_error_cm", "decode_cost_over_mpeg4", "wnic_energy_over_mpeg4_128kbps"})
     CHECK(metrics.count(metric) == 1);
+  // Decode energy has a row only where some clip has a figure (RAPL, or a CPU profile for this model).
+  bool energy = false;
+  for (std::size_t r = 0; r < t2.rows().size(); ++r) energy = energy || !t2.at(r, "bai8_decode_energy_uJ_per_frame").empty();
+  CHECK(metrics.count("decode_energy_over_mpeg4") == (energy ? 1u : 0u));
   for (const char* folder : {"fps33", "native"})
     CHECK(fs::file_size(d / "m" / (std::string("distribution_") + folder + "_def_cm.png")) > 1000);
   const std::string md = read_text_file(d / "m" / "summary.md", 1 << 22);
