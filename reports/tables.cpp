@@ -186,6 +186,7 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
   choice_header(h, "bai_packed");
   h.push_back("mpeg4_def");
   h.push_back("mpeg4_def_cm");
+  h.push_back("mpeg4_max_error_cm");
   h.push_back("mpeg4_fast_bytes");
   decode_header(h, "mpeg4");
   decode_header(h, "mpeg4_fast");
@@ -209,7 +210,7 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
     t.cell_int(static_cast<long long>(c.budget_bytes));
     choice_cells(t, c.bai8);
     choice_cells(t, c.bai_packed);
-    t.cell(c.mpeg4.def).cell(c.mpeg4.def_cm, 4);
+    t.cell(c.mpeg4.def).cell(c.mpeg4.def_cm, 4).cell(c.mpeg4.max_error_cm);
     t.cell_int(static_cast<long long>(c.mpeg4_fast.bytes));
     decode_cells(t, c.mpeg4_decode);
     decode_cells(t, c.mpeg4_fast_decode);
