@@ -28,6 +28,8 @@ if(BAPBENCH_SANITIZE)
   endif()
 endif()
 
+include(GNUInstallDirs)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -46,10 +48,29 @@ set(BAPBENCH_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 set(BAPBENCH_CXX_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
 
+# The commit the binaries are built from, refreshed on every build (cmake/stamp_commit.cmake).
+set(BAPBENCH_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(bapbench_commit_stamp
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${BAPBENCH_ROOT} -DOUTPUT=${BAPBENCH_GENERATED_DIR}/bapbench_commit.h
+          -P ${BAPBENCH_ROOT}/cmake/stamp_commit.cmake
+  BYPRODUCTS ${BAPBENCH_GENERATED_DIR}/bapbench_commit.h
+  COMMENT "stamping the git commit")
+
 add_subdirectory(codecs)
 add_subdirectory(energy)
 add_subdirectory(reports)
 add_subdirectory(bench)
+
+# cmake --install: the binaries to bin/, scripts, energy profiles, the default data and the decode
+# baseline to share/bapbench/ (found relative to the binary, or through BAPBENCH_HOME).
+install(TARGETS bapbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET bapbench_profile)
+  install(TARGETS bapbench_profile RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(PROGRAMS scripts/plot scripts/ci-profile DESTINATION ${CMAKE_INSTALL_DATADIR}/bapbench/scripts)
+install(DIRECTORY energy/profiles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/bapbench/energy/profiles)
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/bapbench/data)
+install(FILES bench/baseline/decode-profile.csv DESTINATION ${CMAKE_INSTALL_DATADIR}/bapbench/bench/baseline)
 
 if(BAPBENCH_FUZZ)
   add_subdirectory(tests/fuzz)

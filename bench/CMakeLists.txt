@@ -16,6 +16,8 @@ target_link_libraries(bapbench PRIVATE bap_runner CLI11::CLI11 OpenMP::OpenMP_CX
 # The CLI is glue (the measured code lives in the libraries): -O1 halves the time spent compiling
 # header-only CLI11 in every subcommand.
 target_compile_options(bapbench PRIVATE -O1)
+add_dependencies(bapbench bapbench_commit_stamp)
+target_include_directories(bapbench PRIVATE ${BAPBENCH_GENERATED_DIR})
 target_compile_definitions(bapbench PRIVATE
   BAPBENCH_VERSION="${PROJECT_VERSION}"
   BAPBENCH_CXX_FLAGS="${BAPBENCH_CXX_FLAGS}"

@@ -10,6 +10,10 @@ endfunction()
 
 bap_library(bap_common common)
 target_link_libraries(bap_common PUBLIC fmt::fmt PRIVATE PkgConfig::XXHASH)
+# Run-time files (codecs/common/resources.h): an install's share/bapbench relative to its bin/, else the source tree.
+file(RELATIVE_PATH _datadir_from_bin "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_DATADIR}/bapbench")
+target_compile_definitions(bap_common PRIVATE BAPBENCH_DATADIR_FROM_BIN="${_datadir_from_bin}"
+                                              BAPBENCH_SOURCE_DIR="${BAPBENCH_ROOT}")
 
 bap_library(bap_motion motion)
 target_link_libraries(bap_motion PUBLIC bap_common Eigen3::Eigen)

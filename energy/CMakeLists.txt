@@ -3,5 +3,4 @@ add_library(bap_energy STATIC ${_src})
 target_include_directories(bap_energy PUBLIC ${BAPBENCH_ROOT} PRIVATE ${PFM_INCLUDE_DIR})
 # energy/ knows nothing of motion: it depends on bap_common only.
 target_link_libraries(bap_energy PUBLIC bap_common nlohmann_json::nlohmann_json PRIVATE ${PFM_LIBRARY} Threads::Threads)
-# Model parameter files (energy/profiles/<kind>/<name>.json) are read from the source tree.
-target_compile_definitions(bap_energy PRIVATE BAPBENCH_ENERGY_PROFILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles")
+# Model parameter files (energy/profiles/<kind>/<name>.json) are found through codecs/common/resources.h.

@@ -4,12 +4,13 @@
 #include <cstdlib>
 
 #include "codecs/common/error.h"
+#include "codecs/common/resources.h"
 
 namespace bap {
 
 std::filesystem::path energy_profile_dir() {
   if (const char* env = std::getenv("BAPBENCH_ENERGY_PROFILES"); env && *env) return env;
-  return BAPBENCH_ENERGY_PROFILE_DIR;
+  return resource_path("energy/profiles");
 }
 
 std::vector<std::string> list_energy_profiles(std::string_view kind) {
