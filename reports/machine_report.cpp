@@ -1,32 +1,19 @@
 #include "reports/machine_report.h"
 
-#include <cstdio>
 #include <ctime>
 #include <fstream>
 
 #include "codecs/common/atomic_file.h"
+#include "codecs/common/spawn.h"
 #include "energy/clock.h"
 #include "energy/machine.h"
 
 namespace bap::report {
-namespace {
-std::string run_capture(const std::string& cmd) {
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[256];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  ::pclose(p);
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
-}
-}  // namespace
 
 std::string git_commit(const std::string& source_dir) {
-  const std::string q = "'" + source_dir + "'";
-  std::string head = run_capture("git -C " + q + " rev-parse HEAD 2>/dev/null");
+  std::string head = capture_output({"git", "-C", source_dir, "rev-parse", "HEAD"});
   if (head.empty()) return "unknown";
-  std::string dirty = run_capture("git -C " + q + " status --porcelain --untracked-files=no 2>/dev/null");
+  std::string dirty = capture_output({"git", "-C", source_dir, "status", "--porcelain", "--untracked-files=no"});
   return dirty.empty() ? head : head + "-dirty";
 }
 
@@ -49,7 +36,7 @@ nlohmann::json machine_json(const BuildInfo& build) {
     j["tsc"] = {{"hz", nullptr}, {"source", "unavailable: no TSC on this CPU"}};
   }
   j["build"] = {{"bapbench_version", build.version}, {"compiler", build.compiler}, {"cxx_flags", build.cxx_flags}};
-  j["git_commit"] = git_commit(build.source_dir);
+  j["git_commit"] = build.commit.empty() ? git_commit(build.source_dir) : build.commit;
   j["date"] = utc_now_iso8601();
   return j;
 }

@@ -11,6 +11,7 @@ namespace bap::report {
 
 struct BuildInfo {
   std::string version, compiler, cxx_flags, source_dir;
+  std::string commit = {};  // stamped at build time; empty: ask git in source_dir
 };
 
 // `git rev-parse HEAD` of the source tree (with "-dirty" when it has uncommitted changes), or "unknown".

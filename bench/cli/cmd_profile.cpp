@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -13,6 +12,8 @@
 #include "bench/cli/command.h"
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/error.h"
+#include "codecs/common/resources.h"
+#include "codecs/common/spawn.h"
 #include "reports/csv.h"
 
 namespace bap::cli {
@@ -36,23 +37,6 @@ struct Dump {
     return std::nan("");
   }
 };
-
-std::string quote(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
-}
-
-std::string capture(const std::string& cmd) {
-  std::string out;
-  if (FILE* p = ::popen(cmd.c_str(), "r")) {
-    char buf[256];
-    while (std::fgets(buf, sizeof buf, p)) out += buf;
-    ::pclose(p);
-  }
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
-}
 
 // Parses every callgrind dump in `dir`: "desc: Trigger: Client Request: NAME", "events:", "summary:".
 std::map<std::string, Dump> read_dumps(const fs::path& dir) {
@@ -89,28 +73,32 @@ fs::path driver_path(const ProfileArgs& a) {
   throw UsageError("cannot find bapbench_profile beside bapbench; pass --driver");
 }
 
-std::string driver_args(const ProfileArgs& a, const fs::path& manifest) {
-  std::string s = fmt::format(" --reps {} --manifest {}", a.reps, quote(manifest.string()));
-  if (!a.clips.empty()) s += " --clips " + quote(a.clips);
-  if (!a.codecs.empty()) s += " --codecs " + quote(a.codecs);
-  return s;
+std::vector<std::string> driver_args(const ProfileArgs& a, const fs::path& manifest) {
+  std::vector<std::string> v = {"--reps", std::to_string(a.reps), "--manifest", manifest.string()};
+  if (!a.clips.empty()) v.insert(v.end(), {"--clips", a.clips});
+  if (!a.codecs.empty()) v.insert(v.end(), {"--codecs", a.codecs});
+  return v;
 }
 
 std::map<std::string, Dump> callgrind_run(const ProfileArgs& a, const fs::path& driver, const fs::path& dir) {
   fs::create_directories(dir);
-  const std::string cmd =
-      fmt::format("{} --tool=callgrind --collect-atstart=no --dump-instr=no {} --callgrind-out-file={} {}{} 2>{}",
-                  quote(a.valgrind), a.cache_sim ? "--cache-sim=yes" : "--cache-sim=no",
-                  quote((dir / "cg.out").string()), quote(driver.string()), driver_args(a, dir / "manifest.csv"),
-                  quote((dir / "valgrind.log").string()));
-  if (std::system(cmd.c_str()) != 0)
-    throw IoError(dir.string(), "valgrind run failed; see " + (dir / "valgrind.log").string() + " (command: " + cmd + ")");
+  std::vector<std::string> argv = {a.valgrind, "--tool=callgrind", "--collect-atstart=no", "--dump-instr=no",
+                                   a.cache_sim ? "--cache-sim=yes" : "--cache-sim=no",
+                                   "--callgrind-out-file=" + (dir / "cg.out").string(), driver.string()};
+  for (auto& x : driver_args(a, dir / "manifest.csv")) argv.push_back(std::move(x));
+  SpawnOptions o;
+  o.err_file = dir / "valgrind.log";
+  const SpawnResult r = spawn(argv, o);
+  if (!r.ok())
+    throw IoError(dir.string(), fmt::format("valgrind run failed ({}); see {} (command: {})",
+                                            r.error.empty() ? fmt::format("exit status {}", r.exit_code) : r.error,
+                                            (dir / "valgrind.log").string(), fmt::join(argv, " ")));
   return read_dumps(dir);
 }
 
 void run_profile(const ProfileArgs& a) {
   const fs::path driver = driver_path(a);
-  const std::string vg_version = capture(quote(a.valgrind) + " --version 2>/dev/null");
+  const std::string vg_version = capture_output({a.valgrind, "--version"});
   if (vg_version.empty()) throw UsageError("valgrind not found (scripts/setup installs it); --valgrind PATH");
   const fs::path work = a.work.empty() ? fs::temp_directory_path() / fmt::format("bapbench-profile.{}", ::getpid())
                                        : fs::path(a.work);
@@ -130,10 +118,14 @@ void run_profile(const ProfileArgs& a) {
   std::optional<CsvTable> native;
   if (a.perf) {
     const fs::path nm = work / "native-manifest.csv";
-    if (std::system((quote(driver.string()) + driver_args(a, nm) + " >/dev/null").c_str()) == 0) native = report::read_csv(nm);
+    std::vector<std::string> argv = {driver.string()};
+    for (auto& x : driver_args(a, nm)) argv.push_back(std::move(x));
+    SpawnOptions o;
+    o.out = SpawnOptions::Stream::null;
+    if (spawn(argv, o).ok()) native = report::read_csv(nm);
   }
   std::map<std::string, double> base;
-  const fs::path baseline = a.baseline.empty() ? fs::path(BAPBENCH_SOURCE_DIR) / "bench/baseline/decode-profile.csv"
+  const fs::path baseline = a.baseline.empty() ? resource_path("bench/baseline/decode-profile.csv")
                                                : fs::path(a.baseline);
   if (!a.update_baseline && fs::exists(baseline)) {
     CsvTable b = report::read_csv(baseline);

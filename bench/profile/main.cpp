@@ -7,13 +7,16 @@
 #include <fmt/format.h>
 #include <valgrind/callgrind.h>
 
+#include <charconv>
 #include <cstring>
+#include <optional>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "codecs/codec.h"
 #include "codecs/common/atomic_file.h"
+#include "codecs/common/resources.h"
 #include "codecs/motion/io.h"
 #include "energy/counters.h"
 
@@ -21,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Args {
-  fs::path data = fs::path(BAPBENCH_SOURCE_DIR) / "data";
+  fs::path data = bap::resource_path("data");
   fs::path manifest = "profile-manifest.csv";
   int reps = 3;
   std::vector<std::string> clips = {"02_03", "02_01", "16_01", "16_05", "05_02"};
@@ -37,6 +40,14 @@ std::vector<std::string> split(const std::string& s) {
     if (j > i) v.push_back(s.substr(i, j - i));
     i = j + 1;
   }
+  return v;
+}
+
+// A whole positive integer, or empty ("abc", "3x", "0" and "-1" are not).
+std::optional<int> positive_int(const std::string& s) {
+  int v = 0;
+  auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || end != s.data() + s.size() || v < 1) return std::nullopt;
   return v;
 }
 
@@ -56,7 +67,14 @@ int main(int argc, char** argv) {
     if (i + 1 >= argc) return usage();
     std::string v = argv[++i];
     if (k == "--data") a.data = v;
-    else if (k == "--reps") a.reps = std::max(1, std::stoi(v));
+    else if (k == "--reps") {
+      auto r = positive_int(v);
+      if (!r) {
+        fmt::print(stderr, "bapbench_profile: --reps: '{}' is not a positive integer\n", v);
+        return 2;
+      }
+      a.reps = *r;
+    }
     else if (k == "--clips") a.clips = split(v);
     else if (k == "--codecs") a.codecs = split(v);
     else if (k == "--manifest") a.manifest = v;
