@@ -67,6 +67,7 @@ void CsvTable::write(const std::filesystem::path& path) const { write_file_atomi
 std::size_t CsvTable::column(const std::string& name) const {
   for (std::size_t i = 0; i < header_.size(); ++i)
     if (header_[i] == name) return i;
+  if (!source_.empty()) throw InputError::at_line(source_, 1, "no column '" + name + "' in the header");
   throw std::out_of_range("no CSV column '" + name + "'");
 }
 
@@ -118,6 +119,7 @@ CsvTable parse_csv(const std::string& text, const std::string& file) {
   }
   if (rows.empty()) throw InputError::whole_file(file, "empty CSV (no header row)");
   CsvTable t(rows.front());
+  t.set_source(file);
   for (std::size_t r = 1; r < rows.size(); ++r) {
     if (rows[r].size() != t.header().size())
       throw InputError::at_line(file, r + 1,

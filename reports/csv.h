@@ -18,20 +18,27 @@ class CsvTable {
   CsvTable& cell_int(long long v);
   CsvTable& cell_bool(bool v) { return cell(std::string(v ? "true" : "false")); }
   void end_row();
+  // Rewrites one cell of a finished row (e.g. a provenance text into its code).
+  void set(std::size_t row, std::size_t col, std::string v) { rows_.at(row).at(col) = std::move(v); }
 
   const std::vector<std::string>& header() const { return header_; }
   const std::vector<std::vector<std::string>>& rows() const { return rows_; }
   std::string to_string() const;
   void write(const std::filesystem::path& path) const;  // atomic
 
-  // Column index by name; throws std::out_of_range.
+  // Column index by name. A table read from a file throws InputError (file:1: no column 'x'),
+  // one built in memory std::out_of_range (a bug, not bad input).
   std::size_t column(const std::string& name) const;
+  // The file a parsed table came from (empty for tables built in memory).
+  const std::string& source() const { return source_; }
+  void set_source(std::string file) { source_ = std::move(file); }
   const std::string& at(std::size_t row, const std::string& col) const { return rows_.at(row).at(column(col)); }
 
  private:
   std::vector<std::string> header_;
   std::vector<std::vector<std::string>> rows_;
   std::vector<std::string> pending_;
+  std::string source_;
 };
 
 std::string format_number(double v, int precision = 6);

@@ -1,6 +1,7 @@
 #pragma once
 // Every bench/cli/cmd_*.cpp registers one `bapbench` subcommand with a static Registration.
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <functional>
 #include <string>
 
@@ -13,6 +14,31 @@ using CommandSetup = std::function<void(CLI::App& sub)>;
 struct Registration {
   Registration(std::string name, std::string help, CommandSetup setup, int order = 100);
 };
+
+// Option checks with one-line messages ("--fps: -3 is negative"), instead of CLI::NonNegativeNumber's
+// range text.
+inline CLI::Validator non_negative() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        char* end = nullptr;
+        const double d = std::strtod(v.c_str(), &end);
+        if (v.empty() || *end != '\0' || d != d) return "'" + v + "' is not a number";
+        if (d < 0) return v + " is negative (must be 0 or more)";
+        return {};
+      },
+      "");
+}
+inline CLI::Validator positive() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        char* end = nullptr;
+        const double d = std::strtod(v.c_str(), &end);
+        if (v.empty() || *end != '\0' || d != d) return "'" + v + "' is not a number";
+        if (!(d > 0)) return v + " is not positive (must be more than 0)";
+        return {};
+      },
+      "");
+}
 
 // The command line as typed ("bapbench tables --out x"), for reports.
 const std::string& command_line();

@@ -3,9 +3,12 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <vector>
 
+#include "bench/cli/build_info.h"
 #include "bench/cli/command.h"
+#include "codecs/common/resources.h"
 #include "codecs/common/error.h"
 
 namespace bap::cli {
@@ -39,7 +42,8 @@ int main(int argc, char** argv) {
   CLI::App app{"bapbench " BAPBENCH_VERSION
                ": power-measurement benchmark harness for motion-capture codecs (BAP-Indexing vs MPEG-4-style)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(BAPBENCH_VERSION));
+  app.set_version_flag("--version", std::string("bapbench " BAPBENCH_VERSION) + ", commit " + cli::build_commit() +
+                                        "\nresources: " + resource_root().string());
   app.footer(
       "Exit codes: 0 success; 1 a check failed (e.g. a profile regression); 2 usage error;\n"
       "            3 bad input (bapbench: <file>:<line or byte offset>: <reason>); 4 I/O failure.");
@@ -58,7 +62,19 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // One line in the house style instead of CLI11's text and "Run with --help".
+    std::string where;
+    for (const CLI::App* sub = &app; sub;) {
+      auto parsed = sub->get_subcommands();
+      if (parsed.empty()) break;
+      sub = parsed.front();
+      where += sub->get_name() + " ";
+    }
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    while (!what.empty() && what.back() == ' ') what.pop_back();
+    fmt::print(stderr, "bapbench: {}{} (see bapbench {}--help)\n", where.empty() ? "" : where.substr(0, where.size() - 1) + ": ",
+               what, where);
     return kExitUsage;
   } catch (const InputError& e) {
     fmt::print(stderr, "bapbench: {}\n", e.what());
@@ -68,6 +84,11 @@ int main(int argc, char** argv) {
     return kExitUsage;
   } catch (const IoError& e) {
     fmt::print(stderr, "bapbench: {}\n", e.what());
+    return kExitIo;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // The file system refused (a folder that is a file, no permission): an I/O failure, exit 4.
+    std::string path = e.path1().empty() ? std::string() : e.path1().string() + ": ";
+    fmt::print(stderr, "bapbench: {}{}\n", path, e.code().message());
     return kExitIo;
   } catch (const std::exception& e) {
     fmt::print(stderr, "bapbench: internal error: {}\n", e.what());

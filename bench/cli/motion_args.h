@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "bench/cli/command.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/resample.h"
 
@@ -20,10 +21,15 @@ struct MotionArgs {
   void add(CLI::App& app, bool positional = true) {
     if (positional) app.add_option("file", path, "motion file (.amc or .bvh)")->required()->check(CLI::ExistingFile);
     app.add_option("--asf", asf, "ASF skeleton (default: SS.asf beside SS_TT.amc)")->check(CLI::ExistingFile);
-    app.add_option("--source-fps", source_fps, "capture rate of an AMC (it stores none; CMU: 120)");
-    app.add_option("--fps", fps, "drop frames down to this rate (the paper used 33)");
-    app.add_option("--frames", frames, "keep frames A:B (1-based, inclusive; after --fps)");
-    app.add_option("--levels", levels, "hierarchy depth → skeleton level: depth | clamp:K | scale:K");
+    app.add_option("--source-fps", source_fps, "capture rate of an AMC (it stores none; CMU: 120)")
+        ->check(positive())
+        ->capture_default_str();
+    app.add_option("--fps", fps, "drop frames down to this rate (the paper used 33; 0 keeps the clip's rate)")
+        ->check(non_negative());
+    app.add_option("--frames", frames, "keep frames A:B (1-based, inclusive; after --fps)")->type_name("A:B");
+    app.add_option("--levels", levels, "hierarchy depth → skeleton level: depth | clamp:K | scale:K")
+        ->type_name("MODE")
+        ->capture_default_str();
   }
 
   Motion load() const {
