@@ -1,11 +1,14 @@
 // bapbench search: the QCP search of sec. 4.3 (eq. 6 and 9) over FDF × nd × b, with the grid as CSV.
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <chrono>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "bench/cli/command.h"
 #include "bench/cli/motion_args.h"
+#include "bench/cli/progress.h"
 #include "codecs/bapindex/qcp_search.h"
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/error.h"
@@ -22,6 +25,9 @@ struct SearchArgs {
   std::string lut = "selective";
   double alpha = 1.0, rqt = 10000.0;
   std::string grid;
+  std::string progress = "auto";
+  int threads = 0;
+  bool json = false;
 };
 
 std::vector<int> parse_bits(const std::string& spec) {
@@ -70,10 +76,43 @@ void run_search(const SearchArgs& a) {
   o.base.closed_loop = a.closed_loop;
   o.base.unwrap = a.unwrap;
   Motion m = a.motion.load();
+  if (a.threads > 0) omp_set_num_threads(a.threads);
+  Progress progress(0, a.progress);
+  std::size_t last_percent = 0;
+  if (progress.enabled())
+    o.on_progress = [&](std::size_t done, std::size_t total) {
+      // at most one line per 5 % of the (b, nd) tasks
+      const std::size_t percent = done * 100 / std::max<std::size_t>(total, 1);
+      if (done != total && percent < last_percent + 5) return;
+      last_percent = percent;
+      progress.set_total(total);
+      progress.set_done(done);
+      progress.step(m.source, fmt::format("QCP search, {} of {} (b, nd) tasks", done, total));
+    };
   const auto t0 = std::chrono::steady_clock::now();
   const bapindex::SearchResult r = bapindex::qcp_search(m, o);
   const auto t1 = std::chrono::steady_clock::now();
+  progress.finish();
   if (!a.grid.empty()) write_file_atomic(a.grid, bapindex::grid_csv(r));
+  if (a.json) {
+    auto point = [&](const bapindex::GridPoint& p) {
+      return nlohmann::json{{"fdf", p.fdf}, {"nd", p.nd}, {"bits", p.bits}, {"packed", p.packed},
+                            {"size_bytes", p.size_bytes}, {"file_bytes", p.size_bytes + bapindex::kFileOverheadBytes},
+                            {"def_units", p.def}, {"def_cm", p.def * r.metres_per_unit * 100},
+                            {"max_error_cm", p.max_error * r.metres_per_unit * 100}, {"merit", p.merit},
+                            {"feasible", p.feasible}};
+    };
+    nlohmann::json j = {{"file", m.source}, {"n", r.n}, {"m", r.m}, {"f", r.f}, {"gamma", r.gamma}, {"delta", r.delta},
+                        {"budget_bytes", r.budget_bytes}, {"raw_bytes", bapindex::raw_bytes(r.n, r.m)},
+                        {"grid_points", r.grid.size()}, {"feasible", r.feasible},
+                        {r.feasible ? "best" : "nearest", point(r.best)},
+                        {"search_s", std::chrono::duration<double>(t1 - t0).count()},
+                        {"search_s_source", "measured:steady_clock"}, {"threads", omp_get_max_threads()},
+                        {"grid_file", a.grid.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.grid)}};
+    fmt::print("{}\n", j.dump(2));
+    if (!r.feasible) set_exit_code(kExitFailure);
+    return;
+  }
   fmt::print("{}: n = {}, m = {}; {} grid points in {:.3f} s (steady_clock, one run)\n", m.source, r.n, r.m,
              r.grid.size(), std::chrono::duration<double>(t1 - t0).count());
   fmt::print("budget T ≤ f·4mn = {}·{} = {} bytes (eq. 6); minimising M = T^{}·DEF^{} (eq. 9)\n", r.f,
@@ -97,7 +136,7 @@ const Registration reg(
       sub.add_option("--f", a->f, "size budget as a fraction of the raw 4mn bytes (eq. 6)")->capture_default_str();
       sub.add_option("--gamma", a->gamma, "exponent of T in M (eq. 9)")->capture_default_str();
       sub.add_option("--delta", a->delta, "exponent of DEF in M (eq. 9)")->capture_default_str();
-      sub.add_option("--bits", a->bits, "index bits to try, e.g. 8 or 4,6,8")->capture_default_str();
+      sub.add_option("--bits", a->bits, "index bits to try, e.g. 8 or 4,6,8")->type_name("INT[,INT...]")->capture_default_str();
       sub.add_option("--nd-min", a->nd_min, "smallest segment length")->capture_default_str();
       sub.add_option("--nd-max", a->nd_max, "largest segment length (default n − 1: one segment)");
       sub.add_option("--nd-step", a->nd_step, "segment length step")->capture_default_str();
@@ -107,10 +146,14 @@ const Registration reg(
       sub.add_flag("--both-layouts", a->both_layouts, "enumerate byte and bit-packed indices");
       sub.add_flag("--closed-loop", a->closed_loop, "index against the reconstructed previous row");
       sub.add_flag("--unwrap", a->unwrap, "unwrap Euler angles across ±180° before differencing");
-      sub.add_option("--lut", a->lut, "table mode selective | mean | weighted")->capture_default_str();
+      sub.add_option("--lut", a->lut, "table mode selective | mean | weighted")->type_name("MODE")->capture_default_str();
       sub.add_option("--alpha", a->alpha, "eq. 1 exponent for --lut weighted")->capture_default_str();
       sub.add_option("--rqt", a->rqt, "resolution term M")->capture_default_str();
-      sub.add_option("--grid", a->grid, "write every grid point as CSV (fdf,nd,bits,packed,size_bytes,...)");
+      sub.add_option("-o,--out,--grid", a->grid, "write every grid point as CSV (fdf,nd,bits,packed,size_bytes,...)")
+          ->type_name("FILE");
+      sub.add_flag("--json", a->json, "print the result as JSON on stdout instead of text");
+      sub.add_option("--threads", a->threads, "OpenMP threads (0: every core)")->check(non_negative())->capture_default_str();
+      add_progress_option(sub, a->progress);
       sub.callback([a] { run_search(*a); });
     },
     40);

@@ -175,6 +175,7 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
   const std::vector<float> x(motion.X.data(), motion.X.data() + n * m);
   const std::size_t rows_total = n - 1;
   const long tasks = static_cast<long>(R.bits.size() * ND);
+  std::size_t tasks_done = 0;
 
 #pragma omp parallel
   {
@@ -252,6 +253,10 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
           g.def = def;
           g.max_error = max_error;
         }
+      }
+      if (o.on_progress) {
+#pragma omp critical(bap_qcp_progress)
+        o.on_progress(++tasks_done, static_cast<std::size_t>(tasks));
       }
     }
   }

@@ -1,6 +1,7 @@
 #pragma once
 // QCP search (sec. 4.3): every (FDF, nd, b) on a grid, its size T (eq. 2–4) and distortion DEF
 // (eq. 7–8); the best point minimises M = T^γ · DEF^δ (eq. 9) subject to T ≤ f · 4mn (eq. 6).
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,8 @@ struct SearchOptions {
   int nd_step = 1;
   // The codec settings shared by every point (fdf, bits, nd and pack of `base` are ignored).
   Params base{};
+  // Called after each (b, nd) task with (tasks done, tasks in all), from one thread at a time.
+  std::function<void(std::size_t done, std::size_t total)> on_progress = {};
 };
 
 struct GridPoint {
