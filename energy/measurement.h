@@ -19,8 +19,14 @@ struct Provenance {
   static Provenance unavailable(std::string why) { return {Kind::unavailable, std::move(why)}; }
   // "measured by perf:cycles" / "modeled by ..." / "unavailable: ..."; the text of every *_source column.
   std::string label() const;
+  // The short code a CSV cell holds: kind and the meter or model's first word ("measured:perf:cycles",
+  // "measured:tsc", "modeled:wnic:eq10", "unavailable:perf:cycles"); the legend file holds label().
+  std::string code() const;
   bool available() const { return kind != Kind::unavailable; }
 };
+
+// The short code of a full "<kind>:<detail>" label (as Provenance::code() does for a Provenance).
+std::string provenance_code(const std::string& label);
 
 struct Measurement {
   std::string name;             // "cycles", "instructions", "energy_package"

@@ -87,6 +87,7 @@ struct ClipStudy {
   int nd_step = 1;
   std::vector<GridCell> grid8;     // Fig. 4 (DEF) and Fig. 6 (T) over FDF × nd, b = 8
   std::vector<CurveCell> curve;    // Fig. 5: DEF against T, sweeping f
+  std::vector<CurveCell> curve_closed;  // the same for closed-loop BAP-Indexing (empty: --no-closed-loop)
 };
 
 }  // namespace bap::report

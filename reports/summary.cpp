@@ -70,13 +70,15 @@ void table3(std::string& o, const std::vector<ClipStudy>& clips) {
 }  // namespace
 
 std::string summary_markdown(const std::vector<SummaryRun>& runs, const std::vector<std::string>& meters,
-                             const std::string& command, const std::string& machine_line, double elapsed_s) {
+                             const std::string& command, const std::string& machine_line, double elapsed_s,
+                             const std::string& plots_note) {
   std::string o = "# bapbench tables\n\n";
   o += fmt::format("Produced by `{}` on {} in {:.1f} s. The CSV files beside this page hold every column with its "
                    "source; this page shows a selection.\n\n",
                    command, machine_line, elapsed_s);
   o += "## Meters\n\n";
   for (const auto& m : meters) o += "- " + m + "\n";
+  if (!plots_note.empty()) o += "\n## Figures\n\n" + plots_note + "\n";
   o += "\nDEF is eq. 8 (sum over joints of the mean joint distance), shown in cm (CMU: 1 unit = 0.0254/0.45 m). "
        "WNIC energies are modeled by eq. 10; decode cycles say which meter gave them.\n";
   for (const auto& r : runs) {

@@ -14,8 +14,10 @@ struct SummaryRun {
   std::vector<std::string> pictures;  // relative paths of the PNGs written
 };
 
-// `meters` is one line per meter: available or not, and why.
+// `meters` is one line per meter: available or not, and why. `plots_note`, when not empty, is a
+// paragraph under "Figures" (e.g. why the pictures are missing).
 std::string summary_markdown(const std::vector<SummaryRun>& runs, const std::vector<std::string>& meters,
-                             const std::string& command, const std::string& machine_line, double elapsed_s);
+                             const std::string& command, const std::string& machine_line, double elapsed_s,
+                             const std::string& plots_note = {});
 
 }  // namespace bap::report

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "reports/legend.h"
+
 namespace bap::report {
 namespace {
 
@@ -201,24 +203,38 @@ CsvTable build_fig6(const ClipStudy& c) {
 }
 
 CsvTable build_fig5(const ClipStudy& c) {
-  CsvTable t({"f", "budget_bytes", "feasible", "fdf", "nd", "file_bytes", "def", "def_cm"});
-  for (const auto& p : c.curve) {
-    t.cell(p.f, 4).cell_int(static_cast<long long>(p.f * static_cast<double>(c.raw_bytes))).cell_bool(p.feasible);
-    if (p.feasible) {
-      t.cell_int(p.fdf).cell_int(p.nd).cell_int(static_cast<long long>(p.file_bytes)).cell(p.def);
-      t.cell(p.def * c.metres_per_unit * 100, 4);
-    } else {
-      t.cell("").cell("").cell("").cell("").cell("");
+  // series: bai-open (the paper's curve), bai-closed (closed-loop indexing), mpeg4 (the reference point)
+  CsvTable t({"series", "f", "budget_bytes", "feasible", "fdf", "nd", "file_bytes", "def", "def_cm"});
+  auto curve = [&](const char* series, const std::vector<CurveCell>& cells) {
+    for (const auto& p : cells) {
+      t.cell(std::string(series)).cell(p.f, 4).cell_int(static_cast<long long>(p.f * static_cast<double>(c.raw_bytes)));
+      t.cell_bool(p.feasible);
+      if (p.feasible) {
+        t.cell_int(p.fdf).cell_int(p.nd).cell_int(static_cast<long long>(p.file_bytes)).cell(p.def);
+        t.cell(p.def * c.metres_per_unit * 100, 4);
+      } else {
+        t.cell("").cell("").cell("").cell("").cell("");
+      }
+      t.end_row();
     }
-    t.end_row();
-  }
+  };
+  curve("bai-open", c.curve);
+  curve("bai-closed", c.curve_closed);
+  t.cell(std::string("mpeg4")).cell(c.f, 4).cell_int(static_cast<long long>(c.mpeg4.bytes)).cell_bool(true);
+  t.cell("").cell("").cell_int(static_cast<long long>(c.mpeg4.bytes)).cell(c.mpeg4.def).cell(c.mpeg4.def_cm, 4);
+  t.end_row();
   return t;
 }
 
 void write_tables(const std::filesystem::path& dir, const std::vector<ClipStudy>& clips) {
-  build_table1(clips).write(dir / "table1.csv");
-  build_table2(clips).write(dir / "table2.csv");
-  build_table3(clips).write(dir / "table3.csv");
+  // *_source cells hold short codes; provenance.csv holds their full text.
+  ProvenanceLegend legend;
+  for (auto [t, name] : {std::pair{build_table1(clips), "table1.csv"}, std::pair{build_table2(clips), "table2.csv"},
+                         std::pair{build_table3(clips), "table3.csv"}}) {
+    legend.shorten(t);
+    t.write(dir / name);
+  }
+  legend.table().write(dir / "provenance.csv");
   for (const auto& c : clips) {
     build_fig4(c).write(dir / ("fig4_" + c.motion + ".csv"));
     build_fig5(c).write(dir / ("fig5_" + c.motion + ".csv"));

@@ -49,7 +49,7 @@ const Registration reg(
       sub.add_option("--events", a->events, "comma-separated counter events to probe (default: cycles, instructions, "
                                             "ref-cycles, cache-misses, branch-misses, perf::TASK-CLOCK)");
       sub.add_option("--rapl", a->force_rapl, "probe only this RAPL source: powercap, perf or msr");
-      sub.add_option("-o,--output", a->output, "write to this file (atomically) instead of stdout");
+      sub.add_option("-o,--out,--output", a->output, "write to this file (atomically) instead of stdout")->type_name("FILE");
       sub.callback([a] { run_meters(*a); });
     },
     80);

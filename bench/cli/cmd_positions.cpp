@@ -37,7 +37,7 @@ const Registration reg("positions", "write FK joint positions: frame,<joint>.x,<
                        [](CLI::App& sub) {
                          auto a = std::make_shared<PositionsArgs>();
                          a->motion.add(sub);
-                         sub.add_option("-o,--output", a->out, "CSV to write")->required();
+                         sub.add_option("-o,--out,--output", a->out, "CSV to write")->type_name("FILE")->required();
                          sub.callback([a] { run_positions(*a); });
                        }, 20);
 

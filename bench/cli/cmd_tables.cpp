@@ -1,18 +1,22 @@
 // bapbench tables: Tables 1–3 and the Fig. 4–6 data, at the paper's 33 fps and the native rate.
 #include <fmt/format.h>
-#include <unistd.h>
+#include <omp.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <fstream>
 #include <set>
 
+#include "bench/cli/build_info.h"
 #include "bench/cli/command.h"
+#include "bench/cli/progress.h"
 #include "bench/runner/study.h"
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/checksum.h"
 #include "codecs/common/error.h"
+#include "codecs/common/resources.h"
+#include "codecs/common/spawn.h"
 #include "energy/clock.h"
+#include "energy/counters.h"
 #include "energy/profiles.h"
 #include "reports/machine_report.h"
 #include "reports/summary.h"
@@ -32,14 +36,13 @@ struct TablesArgs {
   double min_time = 0.05;
   int min_reps = 5;
   bool closed_loop = true, plots = false, force = false;
-  std::string clips;
+  std::string clips, codecs;
+  std::string progress = "auto";
+  int threads = 0;  // 0: OpenMP's default (every core)
   std::string wnic = "paper-eq10", cpu = "amd-epyc-9654-tdp", bus = "horowitz-2014-dram";
 };
 
-fs::path default_data_dir() {
-  if (fs::exists("data/clips.csv")) return "data";
-  return fs::path(BAPBENCH_SOURCE_DIR) / "data";
-}
+fs::path default_data_dir() { return resource_path("data"); }
 
 std::vector<std::string> split_list(const std::string& s) {
   std::vector<std::string> out;
@@ -53,28 +56,6 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
-// Progress on stderr, only when it is a terminal.
-class Progress {
- public:
-  Progress(std::size_t total) : total_(total), tty_(::isatty(2)), t0_(std::chrono::steady_clock::now()) {}
-  void clip_done() { ++done_; }
-  void stage(const std::string& run, const std::string& clip, const std::string& stage) const {
-    if (!tty_) return;
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    std::string eta = done_ ? fmt::format("ETA {:.0f} s", el / static_cast<double>(done_) * static_cast<double>(total_ - done_))
-                            : "ETA ?";
-    fmt::print(stderr, "\r\033[K[{}/{}] {} {}: {} ({:.0f} s, {})", done_ + 1, total_, run, clip, stage, el, eta);
-  }
-  void finish() const {
-    if (tty_) fmt::print(stderr, "\r\033[K");
-  }
-
- private:
-  std::size_t total_, done_ = 0;
-  bool tty_;
-  std::chrono::steady_clock::time_point t0_;
-};
-
 std::string hash_file(const fs::path& p) {
   auto bytes = read_binary_file(p, kDefaultMaxFileBytes);
   return fmt::format("{:016x}", hash64(bytes));
@@ -84,6 +65,11 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   const auto t_start = std::chrono::steady_clock::now();
   const fs::path data = a.data.empty() ? default_data_dir() : fs::path(a.data);
   const fs::path out = a.out;
+  std::error_code ec;
+  if (!fs::is_directory(data, ec)) throw IoError(data.string(), "no such folder (--data)");
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw IoError(out.string(), "exists and is not a folder (--out)");
+  if (a.min_reps == 0 && a.min_time == 0)
+    throw UsageError("--min-reps 0 with --min-time 0 times nothing; give one of them a positive value");
   std::vector<bench::ClipSpec> specs = bench::read_clip_manifest(data);
   if (!a.clips.empty()) {
     auto wanted = split_list(a.clips);
@@ -91,7 +77,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
     std::erase_if(specs, [&](const auto& s) { return !w.count(s.clip) && !w.count(s.motion); });
     if (specs.empty()) throw UsageError("--clips " + a.clips + " matches no clip in " + data.string());
   }
-  const std::string commit = report::git_commit(BAPBENCH_SOURCE_DIR);
+  const std::string commit = build_commit();
   const std::string previous = report::results_commit(out);
   if (!previous.empty() && previous != commit && !a.force)
     throw UsageError(fmt::format("{} holds results of commit {}, this is {}; use another --out or pass --force",
@@ -110,6 +96,13 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   ro.rapl = meters.count("rapl") > 0;
   ro.min_seconds = a.min_time;
   ro.min_reps = a.min_reps;
+  if (ro.counters && !a.events.empty()) {
+    // A name libpfm4 does not know is a typo, not a machine without that counter.
+    CounterGroup probe(ro.events);
+    for (const auto& e : probe.events())
+      if (e.drop == CounterDrop::unknown_name) throw UsageError("--events: unknown event '" + e.name + "': " + e.reason);
+  }
+  if (a.threads > 0) omp_set_num_threads(a.threads);
   bench::Runner runner(ro);
 
   bench::StudyOptions so;
@@ -118,6 +111,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   so.max_nd_values = a.max_nd_values;
   so.search_reps = a.search_reps;
   so.closed_loop = a.closed_loop;
+  so.codecs = split_list(a.codecs);
   so.wnic = a.wnic == "paper-eq10" ? paper_wnic_profile() : load_wnic_profile(find_energy_profile("wnic", a.wnic));
   so.cpu = load_cpu_profile(find_energy_profile("cpu", a.cpu));
   so.bus = load_bus_profile(find_energy_profile("bus", a.bus));
@@ -129,7 +123,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   if (a.native) runs.push_back({"native", "native rate (120 fps CMU capture)", 0});
   if (runs.empty()) throw UsageError("nothing to run: --fps 0 with --no-native");
 
-  Progress progress(runs.size() * specs.size());
+  Progress progress(runs.size() * specs.size(), a.progress);
   std::vector<report::SummaryRun> summary;
   for (const auto& r : runs) {
     report::SummaryRun sr;
@@ -138,9 +132,9 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
     so.fps = r.fps;
     for (const auto& spec : specs) {
       sr.clips.push_back(bench::study_clip(spec, so, runner, [&](const std::string& clip, const std::string& st) {
-        progress.stage(r.folder, clip, st);
+        progress.step(r.folder + " " + clip, st);
       }));
-      progress.clip_done();
+      progress.unit_done();
     }
     fs::create_directories(out / r.folder);
     remove_stale_temporaries(out / r.folder);
@@ -150,7 +144,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   progress.finish();
 
   // machine.json
-  report::BuildInfo build{BAPBENCH_VERSION, BAPBENCH_COMPILER, BAPBENCH_CXX_FLAGS, BAPBENCH_SOURCE_DIR};
+  report::BuildInfo build{BAPBENCH_VERSION, BAPBENCH_COMPILER, BAPBENCH_CXX_FLAGS, BAPBENCH_SOURCE_DIR, commit};
   nlohmann::json mj = report::machine_json(build);
   std::vector<std::string> meter_lines;
   nlohmann::json counters = nlohmann::json::array();
@@ -177,57 +171,93 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
                   {"source_fps", s.source_fps}});
   mj["data"] = dj;
   mj["options"] = {{"fps", a.fps}, {"native", a.native}, {"nd_min", a.nd_min}, {"nd_step", a.nd_step},
-                   {"max_nd_values", a.max_nd_values}, {"closed_loop", a.closed_loop}, {"meters", a.meters}};
+                   {"max_nd_values", a.max_nd_values}, {"closed_loop", a.closed_loop}, {"meters", a.meters},
+                   {"threads", omp_get_max_threads()}, {"codecs", a.codecs.empty() ? "all" : a.codecs}};
   mj["folders"] = nlohmann::json::array();
   for (const auto& r : runs) mj["folders"].push_back(r.folder);
   mj["command"] = command_line;
 
-  // Pictures
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  mj["elapsed_s"] = elapsed;
+  const auto& machine = mj["machine"]["cpu"];
+  std::string machine_line = fmt::format("{} ({} logical CPUs), commit {}", machine.value("model_name", std::string("?")),
+                                         machine.value("logical_cpus", 0), commit.substr(0, 12));
+  auto write_summary = [&](const std::string& plots_note) {
+    write_file_atomic(out / "summary.md", report::summary_markdown(summary, meter_lines, command_line, machine_line,
+                                                                   elapsed, plots_note));
+  };
+  // summary.md and machine.json first: a plotting failure never costs the results.
+  write_summary(a.plots ? "The pictures are being drawn (scripts/plot); if this line stays, plotting was interrupted." : "");
+  write_file_atomic(out / "machine.json", mj.dump(2) + "\n");  // marks the folder complete
+
+  std::string plot_failure;
   if (a.plots) {
-    const std::string plot = (fs::path(BAPBENCH_SOURCE_DIR) / "scripts" / "plot").string();
+    const std::string plot = resource_path("scripts/plot").string();
     for (auto& sr : summary) {
-      const std::string cmd = fmt::format("'{}' '{}' >&2", plot, (out / sr.folder).string());
-      if (std::system(cmd.c_str()) != 0) throw IoError((out / sr.folder).string(), "scripts/plot failed");
+      std::string clip_map;
+      for (const auto& c : sr.clips) clip_map += (clip_map.empty() ? "" : ",") + c.motion + "=" + c.clip;
+      SpawnOptions so_plot;
+      so_plot.out = SpawnOptions::Stream::to_stderr;
+      const SpawnResult pr = spawn({plot, (out / sr.folder).string(), "--commit", commit.substr(0, 12), "--rate", sr.title,
+                                    "--clips", clip_map},
+                                   so_plot);
+      if (!pr.ok()) {
+        plot_failure = !pr.error.empty() ? pr.error
+                                         : fmt::format("{} exited with status {} on {}/", plot, pr.exit_code, sr.folder);
+        break;
+      }
       for (const auto& c : sr.clips)
         for (const char* fig : {"fig4", "fig6", "fig5"}) {
           std::string rel = sr.folder + "/" + fig + "_" + c.motion + ".png";
           if (fs::exists(out / rel)) sr.pictures.push_back(rel);
         }
     }
+    if (!plot_failure.empty()) {
+      for (auto& sr : summary) sr.pictures.clear();
+      write_summary("The pictures are missing: " + plot_failure +
+                    " (scripts/plot needs gnuplot; scripts/setup installs gnuplot-nox). Every table and CSV is complete.");
+    } else {
+      write_summary("");
+    }
   }
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  mj["elapsed_s"] = elapsed;
-  const auto& machine = mj["machine"]["cpu"];
-  std::string machine_line = fmt::format("{} ({} logical CPUs), commit {}", machine.value("model_name", std::string("?")),
-                                         machine.value("logical_cpus", 0), commit.substr(0, 12));
-  write_file_atomic(out / "summary.md", report::summary_markdown(summary, meter_lines, command_line, machine_line, elapsed));
-  write_file_atomic(out / "machine.json", mj.dump(2) + "\n");  // last: marks the folder complete
   fmt::print("wrote {} (", out.string());
   for (std::size_t i = 0; i < runs.size(); ++i) fmt::print("{}{}/", i ? ", " : "", runs[i].folder);
   fmt::print(", summary.md, machine.json) for {} clips in {:.1f} s\n", specs.size(), elapsed);
   for (const auto& l : meter_lines) fmt::print("  {}\n", l);
+  if (!plot_failure.empty())
+    throw IoError(out.string(), "plots missing: " + plot_failure + "; summary.md, machine.json and the CSVs are written");
 }
 
 const Registration reg(
     "tables", "reproduce Tables 1–3 and the Fig. 4–6 data on the default clips (33 fps and native)",
     [](CLI::App& sub) {
       auto a = std::make_shared<TablesArgs>();
-      sub.add_option("--data", a->data, "folder with clips.csv (default: data/)");
-      sub.add_option("--out", a->out, "results folder")->capture_default_str();
-      sub.add_option("--fps", a->fps, "the paper's reduced rate; 0 skips it")->capture_default_str();
+      sub.add_option("--data", a->data, "folder with clips.csv (default: the installed or source data/)")->type_name("DIR");
+      sub.add_option("-o,--out", a->out, "results folder")->type_name("DIR")->capture_default_str();
+      sub.add_option("--fps", a->fps, "the paper's reduced rate; 0 skips it")->check(non_negative())->capture_default_str();
       sub.add_flag("!--no-native", a->native, "skip the native-rate run");
-      sub.add_option("--meters", a->meters, "perf,rapl | perf | rapl | none")->capture_default_str();
-      sub.add_option("--events", a->events, "perf events (default: cycles,instructions,cache-misses,branch-misses,...)");
-      sub.add_option("--nd-min", a->nd_min, "smallest nd searched")->capture_default_str();
-      sub.add_option("--nd-step", a->nd_step, "nd step of the grid; 0 = auto (≤ --max-nd-values values)")->capture_default_str();
-      sub.add_option("--max-nd-values", a->max_nd_values, "auto nd step: at most this many nd values")->capture_default_str();
-      sub.add_option("--search-reps", a->search_reps, "repetitions of the timed QCP search")->capture_default_str();
-      sub.add_option("--min-time", a->min_time, "seconds of timed decode repetitions per measurement")->capture_default_str();
-      sub.add_option("--min-reps", a->min_reps, "minimum timed repetitions")->capture_default_str();
+      sub.add_option("--meters", a->meters, "perf,rapl | perf | rapl | none")->type_name("LIST")->capture_default_str();
+      sub.add_option("--events", a->events, "perf events (default: cycles,instructions,cache-misses,branch-misses,...); "
+                                            "an unknown name is a usage error")->type_name("LIST");
+      sub.add_option("--nd-min", a->nd_min, "smallest nd searched")->check(positive())->capture_default_str();
+      sub.add_option("--nd-step", a->nd_step, "nd step of the grid; 0 = auto (≤ --max-nd-values values)")
+          ->check(non_negative())->capture_default_str();
+      sub.add_option("--max-nd-values", a->max_nd_values, "auto nd step: at most this many nd values")
+          ->check(positive())->capture_default_str();
+      sub.add_option("--search-reps", a->search_reps, "repetitions of the timed QCP search")->check(positive())->capture_default_str();
+      sub.add_option("--min-time", a->min_time, "seconds of timed decode repetitions per measurement")
+          ->check(non_negative())->capture_default_str();
+      sub.add_option("--min-reps", a->min_reps, "minimum timed repetitions (with --min-time, not both 0)")
+          ->check(non_negative())->capture_default_str();
       sub.add_flag("!--no-closed-loop", a->closed_loop, "skip the closed-loop columns of Table 2");
       sub.add_flag("--plots", a->plots, "render PNG/SVG with scripts/plot (gnuplot)");
       sub.add_flag("--force", a->force, "write into a folder that holds another commit's results");
-      sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)");
+      sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)")->type_name("LIST");
+      sub.add_option("--codecs", a->codecs, "time the decode of only these codecs or streams (bapindex, mpeg4, bai8, "
+                                            "bai_packed, bai_closed; comma-separated; default all)")->type_name("LIST");
+      sub.add_option("--threads", a->threads, "OpenMP threads of the QCP searches (0: every core); in machine.json")
+          ->check(non_negative())->capture_default_str();
+      add_progress_option(sub, a->progress);
       sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->capture_default_str();
       sub.add_option("--cpu-profile", a->cpu, "CPU energy profile used when RAPL is missing")->capture_default_str();
       sub.add_option("--bus-profile", a->bus, "bus energy profile")->capture_default_str();

@@ -307,14 +307,28 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
     scl = encode_with("bapindex", bai_options(rc.best.fdf, 8, rc.best.nd, false, true), m);
     c.bai_closed_stream = figures_of(*scl, m, fk, original, opt);
     c.bai_closed = choice_of(rc, c.bai_closed_stream);
+    for (const auto& p : bapindex::def_t_curve(rc, fs))  // Fig. 5's closed-loop curve
+      c.curve_closed.push_back({p.f, p.feasible, p.point.fdf, p.point.nd,
+                                p.point.size_bytes + bapindex::kFileOverheadBytes, p.point.def});
   }
 
   stage("decode cost");
-  c.mpeg4_decode = decode_cost(runner, spec.clip + " mpeg4", mp, m, opt);
-  c.bai8_decode = decode_cost(runner, spec.clip + " bapindex b=8", s8, m, opt);
-  c.bai_packed_decode = decode_cost(runner, spec.clip + " bapindex packed", spk, m, opt);
+  // --codecs: streams left out are not timed; their cost cells say so.
+  auto cost = [&](const std::string& stream, const std::string& codec, const std::string& label, const Stream& st) {
+    if (opt.measures(stream, codec)) return decode_cost(runner, label, st, m, opt);
+    report::DecodeCost d;
+    const std::string why = "not selected (--codecs)";
+    d.cycles_per_frame = Measurement::unavailable("cycles_per_frame", "cycles", why);
+    d.instructions_per_frame = Measurement::unavailable("instructions_per_frame", "instructions", why);
+    d.energy_per_frame_J = Measurement::unavailable("energy_per_frame", "J", why);
+    d.ns_per_frame = Measurement::unavailable("wall_ns_per_frame", "ns", why);
+    return d;
+  };
+  c.mpeg4_decode = cost("mpeg4", "mpeg4", spec.clip + " mpeg4", mp);
+  c.bai8_decode = cost("bai8", "bapindex", spec.clip + " bapindex b=8", s8);
+  c.bai_packed_decode = cost("bai_packed", "bapindex", spec.clip + " bapindex packed", spk);
   if (scl) {
-    c.bai_closed_decode = decode_cost(runner, spec.clip + " bapindex closed-loop", *scl, m, opt);
+    c.bai_closed_decode = cost("bai_closed", "bapindex", spec.clip + " bapindex closed-loop", *scl);
   } else {
     const std::string why = "closed-loop search not run (--no-closed-loop)";
     c.bai_closed_decode.cycles_per_frame = Measurement::unavailable("cycles_per_frame", "cycles", why);

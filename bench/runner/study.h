@@ -36,6 +36,15 @@ struct StudyOptions {
   WnicProfile wnic;
   CpuProfile cpu;
   BusProfile bus;
+  // `tables --codecs`: the streams (mpeg4, bai8, ...) or codecs (bapindex, mpeg4) whose decode is
+  // timed; empty: all.
+  std::vector<std::string> codecs;
+  bool measures(const std::string& stream, const std::string& codec) const {
+    if (codecs.empty()) return true;
+    for (const auto& c : codecs)
+      if (c == stream || c == codec) return true;
+    return false;
+  }
 };
 
 // Called at each stage (clip, stage) for progress reporting.
