@@ -18,7 +18,10 @@ struct Result {
 };
 
 Result run(const std::string& args) {
-  const std::string cmd = std::string(BAPBENCH_BINARY_DIR) + "/bench/bapbench " + args + " 2>&1";
+  std::string cmd = BAPBENCH_BINARY_DIR;  // += not +: GCC 12 -Warray-bounds misfires on literal + string at -O1
+  cmd += "/bench/bapbench ";
+  cmd += args;
+  cmd += " 2>&1";
   Result r;
   FILE* p = ::popen(cmd.c_str(), "r");
   REQUIRE(p);
