@@ -33,8 +33,8 @@ struct TablesArgs {
   std::string meters = "perf,rapl";
   std::string events;
   int nd_step = 0, max_nd_values = 24, nd_min = 30, search_reps = 1;
-  double min_time = 0.05;
-  int min_reps = 5;
+  double min_time = 0.05, max_time = 0.5, target_ci = 1.0;
+  int min_reps = 6, pin_cpu = -1;
   bool closed_loop = true, plots = false, force = false;
   std::string clips, codecs;
   std::string progress = "auto";
@@ -103,6 +103,9 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
       if (e.drop == CounterDrop::unknown_name) throw UsageError("--events: unknown event '" + e.name + "': " + e.reason);
   }
   if (a.threads > 0) omp_set_num_threads(a.threads);
+  ro.max_seconds = std::max(a.max_time, a.min_time);
+  ro.target_ci = a.target_ci / 100.0;
+  ro.pin_cpu = a.pin_cpu;
   bench::Runner runner(ro);
 
   bench::StudyOptions so;
@@ -157,6 +160,9 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   meter_lines.push_back("RAPL energy: " + runner.rapl_status());
   meter_lines.push_back(tsc_supported() ? tsc_calibration().label() : "TSC: unavailable");
   meter_lines.push_back("steady_clock: available (wall time)");
+  meter_lines.push_back(fmt::format("decode CPU time: {} (decode cost in ns where perf cycles are unavailable)",
+                                    runner.cpu_time_meter() == "task-clock" ? "perf task-clock"
+                                                                            : "CLOCK_THREAD_CPUTIME_ID"));
   mj["meters"] = {{"counters", counters},
                   {"rapl", runner.rapl_status()},
                   {"rapl_available", runner.rapl_available()},
@@ -172,6 +178,8 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
   mj["data"] = dj;
   mj["options"] = {{"fps", a.fps}, {"native", a.native}, {"nd_min", a.nd_min}, {"nd_step", a.nd_step},
                    {"max_nd_values", a.max_nd_values}, {"closed_loop", a.closed_loop}, {"meters", a.meters},
+                   {"min_time_s", a.min_time}, {"min_reps", a.min_reps}, {"max_time_s", ro.max_seconds},
+                   {"target_ci_pct", a.target_ci}, {"pin_cpu", a.pin_cpu}, {"decode_cpu_time_meter", runner.cpu_time_meter()},
                    {"threads", omp_get_max_threads()}, {"codecs", a.codecs.empty() ? "all" : a.codecs}};
   mj["folders"] = nlohmann::json::array();
   for (const auto& r : runs) mj["folders"].push_back(r.folder);
@@ -249,6 +257,14 @@ const Registration reg(
           ->check(non_negative())->capture_default_str();
       sub.add_option("--min-reps", a->min_reps, "minimum timed repetitions (with --min-time, not both 0)")
           ->check(non_negative())->capture_default_str();
+      sub.add_option("--max-time", a->max_time,
+                     "per-measurement cap (seconds of timed repetitions) when the median's CI stays wider than --target-ci")
+          ->capture_default_str();
+      sub.add_option("--target-ci", a->target_ci,
+                     "stop repeating once the median's 95 % confidence half-width is within this % of the median")
+          ->capture_default_str();
+      sub.add_option("--pin-cpu", a->pin_cpu, "CPU the timed thread runs on (-1: the one it is on, -2: do not pin)")
+          ->capture_default_str();
       sub.add_flag("!--no-closed-loop", a->closed_loop, "skip the closed-loop columns of Table 2");
       sub.add_flag("--plots", a->plots, "render PNG/SVG with scripts/plot (gnuplot)");
       sub.add_flag("--force", a->force, "write into a folder that holds another commit's results");
