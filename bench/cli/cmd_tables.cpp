@@ -35,7 +35,7 @@ struct TablesArgs {
   int nd_step = 0, max_nd_values = 24, nd_min = 30, search_reps = 1;
   double min_time = 0.05, max_time = 0.5, target_ci = 1.0;
   int min_reps = 6, pin_cpu = -1;
-  bool closed_loop = true, plots = false, force = false;
+  bool closed_loop = true, plots = false, force = false, json = false;
   std::string clips, codecs;
   std::string progress = "auto";
   int threads = 0;  // 0: OpenMP's default (every core)
@@ -228,10 +228,19 @@ void run_tables(const TablesArgs& a, const std::string& command_line) {
       write_summary("");
     }
   }
+  if (a.json) {
+    nlohmann::json j = {{"out", out.string()}, {"folders", mj["folders"]}, {"clips", specs.size()},
+                        {"elapsed_s", elapsed}, {"git_commit", commit}, {"meters", meter_lines},
+                        {"plots", !a.plots ? nlohmann::json("not requested")
+                                           : plot_failure.empty() ? nlohmann::json("drawn")
+                                                                  : nlohmann::json("missing: " + plot_failure)}};
+    fmt::print("{}\n", j.dump(2));
+  } else {
   fmt::print("wrote {} (", out.string());
   for (std::size_t i = 0; i < runs.size(); ++i) fmt::print("{}{}/", i ? ", " : "", runs[i].folder);
   fmt::print(", summary.md, machine.json) for {} clips in {:.1f} s\n", specs.size(), elapsed);
   for (const auto& l : meter_lines) fmt::print("  {}\n", l);
+  }
   if (!plot_failure.empty())
     throw IoError(out.string(), "plots missing: " + plot_failure + "; summary.md, machine.json and the CSVs are written");
 }
@@ -274,6 +283,7 @@ const Registration reg(
       sub.add_option("--threads", a->threads, "OpenMP threads of the QCP searches (0: every core); in machine.json")
           ->check(non_negative())->capture_default_str();
       add_progress_option(sub, a->progress);
+      sub.add_flag("--json", a->json, "print what was written (folders, clips, meters, plots) as JSON on stdout");
       sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->capture_default_str();
       sub.add_option("--cpu-profile", a->cpu, "CPU energy profile used when RAPL is missing")->capture_default_str();
       sub.add_option("--bus-profile", a->bus, "bus energy profile")->capture_default_str();

@@ -182,9 +182,12 @@ TEST_CASE("progress: --progress always prints one line per step with elapsed tim
   CHECK(a.err.find("elapsed") != std::string::npos);
   CHECK(a.err.find("ETA") != std::string::npos);
   CHECK(lines(a.err) >= 3);
-  Result n = sh(base + " --progress never --threads 1 --out " + q((dir / "n").string()), dir);
+  Result n = sh(base + " --progress never --threads 1 --json --out " + q((dir / "n").string()), dir);
   REQUIRE(n.code == 0);
   CHECK(n.err.empty());
+  auto nj = nlohmann::json::parse(n.out);
+  CHECK(nj["clips"] == 1);
+  CHECK(nj["plots"] == "not requested");
   auto mj = nlohmann::json::parse(read_text_file(dir / "n" / "machine.json", 1 << 24));
   CHECK(mj["options"]["threads"] == 1);
   Result s = sh(bapbench() + " search " + data("02_03.amc") + " --fps 33 --f 0.6 --nd-step 8 --progress always --json", dir);
