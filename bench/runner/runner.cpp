@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "energy/clock.h"
+#include "energy/rapl_package.h"
 #include "reports/stats.h"
 
 namespace bap::bench {
@@ -360,15 +361,9 @@ Measurement OpMeasurement::rapl_energy_per_frame_J() const {
   if (!energy) return Measurement::unavailable("energy_per_frame", "J", energy_unavailable);
   std::string warned;
   for (const auto& w : energy->warnings) warned += "; warning: " + w;
-  for (const auto& d : energy->domains) {
-    if (d.domain.rfind("package", 0) != 0) continue;
-    if (d.net_per_frame_J)
-      return {"energy_per_frame", *d.net_per_frame_J, "J", Provenance::measured(d.source + " net of idle" + warned), 1.0};
-    if (d.gross_per_frame_J)
-      return {"energy_per_frame", *d.gross_per_frame_J, "J", Provenance::measured(d.source + " gross" + warned), 1.0};
-    return Measurement::unavailable("energy_per_frame", "J", d.why_unavailable + warned);
-  }
-  return Measurement::unavailable("energy_per_frame", "J", "RAPL reader has no package domain" + warned);
+  Measurement m = package_energy(*energy).per_frame;  // every package domain summed (multi-socket)
+  m.provenance.detail += warned;
+  return m;
 }
 
 std::vector<Samples> OpMeasurement::all_samples() const {
