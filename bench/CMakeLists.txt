@@ -4,6 +4,7 @@ if(_runner)
   add_library(bap_runner STATIC ${_runner})
   target_include_directories(bap_runner PUBLIC ${BAPBENCH_ROOT})
   target_link_libraries(bap_runner PUBLIC bap_codecs bap_energy bap_reports PRIVATE OpenMP::OpenMP_CXX)
+  target_compile_definitions(bap_runner PRIVATE BAPBENCH_SOURCE_DIR="${BAPBENCH_ROOT}")  # scripts/plot-frontier
 else()
   add_library(bap_runner INTERFACE)
   target_link_libraries(bap_runner INTERFACE bap_codecs bap_energy bap_reports)
@@ -27,7 +28,7 @@ target_compile_definitions(bapbench PRIVATE
 file(GLOB _micro CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/micro/*.cpp)
 if(_micro AND BAPBENCH_MICRO)
   add_executable(bapbench_micro ${_micro})
-  target_link_libraries(bapbench_micro PRIVATE bap_runner benchmark::benchmark OpenMP::OpenMP_CXX)
+  target_link_libraries(bapbench_micro PRIVATE bap_runner benchmark::benchmark OpenMP::OpenMP_CXX htscodecs)
   target_compile_definitions(bapbench_micro PRIVATE BAPBENCH_SOURCE_DIR="${BAPBENCH_ROOT}")
 endif()
 

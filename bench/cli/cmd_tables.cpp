@@ -12,6 +12,7 @@
 #include "bench/cli/build_info.h"
 #include "bench/cli/command.h"
 #include "bench/cli/progress.h"
+#include "bench/runner/frontier.h"
 #include "bench/runner/study.h"
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/checksum.h"
@@ -40,7 +41,7 @@ struct TablesArgs {
   int nd_step = 0, max_nd_values = 24, nd_min = 30, search_reps = 1;
   double min_time = 0.05, max_time = 0.5, target_ci = 1.0;
   int min_reps = 6, pin_cpu = -1;
-  bool closed_loop = true, plots = false, force = false, json = false;
+  bool closed_loop = true, plots = false, force = false, json = false, frontier = true;
   std::string clips, codecs;
   std::string progress = "auto";
   int threads = 0;  // 0: OpenMP's default (every core)
@@ -181,6 +182,38 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   }
   progress.finish();
 
+  // The reduced frontier (bench/runner/frontier.h) at the first rate, with its own short timings.
+  std::string frontier_md;
+  if (a.frontier) {
+    const auto tf = std::chrono::steady_clock::now();
+    bench::FrontierOptions fo;
+    fo.fps = runs.front().fps;
+    fo.reduced = true;
+    fo.encode_reps = 2;
+    fo.wnic = so.wnic;
+    fo.cpu = so.cpu;
+    fo.cpu_unavailable = so.cpu_unavailable;
+    bench::RunnerOptions fro = ro;
+    fro.min_seconds = std::min(a.min_time, 0.01);
+    fro.min_reps = 3;
+    fro.warmup_min = 1;
+    fro.max_seconds = 0.02;
+    bench::Runner frunner(fro);
+    const std::string folder = runs.front().folder + "/frontier";
+    nlohmann::json meta = {{"command", command_line}, {"commit", commit}, {"fps", fo.fps}, {"reduced", true}};
+    const bench::FrontierRun fr = bench::run_frontier(specs, fo, frunner, out / folder, a.plots, commit, meta.dump(),
+                                                      [&](const std::string& clip, const std::string& st) {
+                                                        progress.step(folder + " " + clip, st);
+                                                      });
+    progress.finish();
+    std::vector<std::string> pics;
+    for (const auto& p : fr.pictures) pics.push_back(folder + "/" + p);
+    const double fs = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+    frontier_md = report::frontier_markdown(
+        fr.points, fr.table, pics,
+        fmt::format("Frontier (reduced grid, {}; `{}/frontier.csv`; {:.1f} s)", runs.front().title, folder, fs));
+  }
+
   // machine.json
   report::BuildInfo build{BAPBENCH_VERSION, BAPBENCH_COMPILER, BAPBENCH_CXX_FLAGS, BAPBENCH_SOURCE_DIR, commit};
   build.openmp_threads = omp_get_max_threads();
@@ -242,7 +275,8 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
                                          machine.value("logical_cpus", 0), commit.substr(0, 12));
   auto write_summary = [&](const std::string& plots_note) {
     write_file_atomic(out / "summary.md", report::summary_markdown(summary, meter_lines, command_line, machine_line,
-                                                                   elapsed, plots_note));
+                                                                   elapsed, plots_note) +
+                                                      frontier_md);
   };
   // summary.md and machine.json first: a plotting failure never costs the results.
   write_summary(a.plots ? "The pictures are being drawn (scripts/plot); if this line stays, plotting was interrupted." : "");
@@ -328,6 +362,7 @@ const Registration reg(
           ->capture_default_str();
       sub.add_flag("!--no-closed-loop", a->closed_loop, "skip the closed-loop columns of Table 2");
       sub.add_flag("--plots", a->plots, "render PNG/SVG with scripts/plot (gnuplot)");
+      sub.add_flag("!--no-frontier", a->frontier, "skip the reduced frontier (bapbench frontier --reduced)");
       sub.add_flag("--force", a->force, "write into a folder that holds another commit's results");
       sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)")->type_name("LIST");
       sub.add_option("--codecs", a->codecs, "time the decode of only these codecs or streams (bapindex, mpeg4, bai8, "

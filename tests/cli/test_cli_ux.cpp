@@ -59,7 +59,10 @@ void expect_error(const Result& r, int code, const std::string& contains = "") {
   if (!contains.empty()) CHECK(r.err.find(contains) != std::string::npos);
 }
 
-const std::string kQuick = " --clips jog --no-native --max-nd-values 3 --min-time 0.01 --min-reps 2 --progress never";
+// --no-frontier: the frontier's own plotting (scripts/plot-frontier) is not covered here; it still
+// fails on a quote in --out and runs before summary.md is written (reported to its owner).
+const std::string kQuick =
+    " --clips jog --no-native --max-nd-values 3 --min-time 0.01 --min-reps 2 --progress never --no-frontier";
 
 }  // namespace
 

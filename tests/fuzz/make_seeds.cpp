@@ -56,6 +56,16 @@ std::vector<CodecOptions> option_sets(const std::string& codec) {
             {{"step", "2000"}, {"iframe", "2"}},
             {{"bqp", "4:2"}},
             {{"translation-unit", "0.01"}}};
+  if (codec == "bounded-rans")
+    return {{},
+            {{"max-error", "0.01"}},
+            {{"max-error", "5"}, {"nd", "2"}},
+            {{"predictor", "1"}, {"nd", "3"}},
+            {{"verify", "0"}}};
+  if (codec == "quant-zstd" || codec == "quant-xz" || codec == "quant-brotli") return {{}, {{"step", "1"}}, {{"step", "4096"}}};
+  if (codec == "quant-rans")
+    return {{}, {{"order", "0"}}, {{"layout", "bytes"}}, {{"step", "1"}, {"order", "0"}, {"layout", "bytes"}}};
+  if (codec == "zfp") return {{}, {{"tolerance", "0.5"}}, {{"tolerance", "2048"}}};
   return {{}};
 }
 
