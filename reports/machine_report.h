@@ -12,6 +12,7 @@ namespace bap::report {
 
 struct BuildInfo {
   std::string version, compiler, cxx_flags, source_dir;
+  std::string commit = {};  // stamped at build time; empty: ask git in source_dir
   int openmp_threads = 0;  // omp_get_max_threads() of the caller; 0 when not an OpenMP build
 };
 

@@ -166,7 +166,8 @@ void fdf_order_sentence(std::string& o, const std::vector<ClipStudy>& clips) {
 }
 
 std::string summary_markdown(const std::vector<SummaryRun>& runs, const std::vector<std::string>& meters,
-                             const std::string& command, const std::string& machine_line, double elapsed_s) {
+                             const std::string& command, const std::string& machine_line, double elapsed_s,
+                             const std::string& plots_note) {
   std::string o = "# bapbench tables\n\n";
   o += fmt::format("Produced by `{}` on {} in {:.1f} s. The CSV files beside this page hold every column with its "
                    "source; this page shows a selection.\n\n",
@@ -174,6 +175,7 @@ std::string summary_markdown(const std::vector<SummaryRun>& runs, const std::vec
   o += busy_warning(runs);
   o += "## Meters\n\n";
   for (const auto& m : meters) o += "- " + m + "\n";
+  if (!plots_note.empty()) o += "\n## Figures\n\n" + plots_note + "\n";
   o += "\nDecode cost method: per clip all decoders are measured together, their repetitions interleaved "
        "(A B C A B C ...) on one pinned CPU, each after a warm-up that runs until the median of its last 3 samples "
        "moves by less than 2 %; repetitions continue until the median's 95 % confidence half-width (order-statistic "

@@ -5,6 +5,7 @@
 #include <iterator>
 
 #include "reports/stats.h"
+#include "reports/legend.h"
 
 namespace bap::report {
 namespace {
@@ -315,26 +316,40 @@ CsvTable build_fig6(const ClipStudy& c) {
 }
 
 CsvTable build_fig5(const ClipStudy& c) {
-  // budget_bytes is what a whole BAP-Indexing file may take; the mpeg4_point row is MPEG-4's exact size.
-  CsvTable t({"f", "budget_bytes", "feasible", "fdf", "nd", "file_bytes", "def", "def_cm", "mpeg4_point"});
-  for (const auto& p : c.curve) {
-    t.cell(p.f, 6).cell_int(static_cast<long long>(p.budget_bytes)).cell_bool(p.feasible);
-    if (p.feasible) {
-      t.cell_int(p.fdf).cell_int(p.nd).cell_int(static_cast<long long>(p.file_bytes)).cell(p.def);
-      t.cell(p.def * c.metres_per_unit * 100, 4);
-    } else {
-      t.cell("").cell("").cell("").cell("").cell("");
+  // series: bai-open (the paper's curve), bai-closed (closed-loop indexing), mpeg4 (MPEG-4's own file).
+  // budget_bytes is what a whole BAP-Indexing file may take; the mpeg4_point rows are at MPEG-4's exact size.
+  CsvTable t({"series", "f", "budget_bytes", "feasible", "fdf", "nd", "file_bytes", "def", "def_cm", "mpeg4_point"});
+  auto curve = [&](const char* series, const std::vector<CurveCell>& cells) {
+    for (const auto& p : cells) {
+      t.cell(std::string(series)).cell(p.f, 6).cell_int(static_cast<long long>(p.budget_bytes)).cell_bool(p.feasible);
+      if (p.feasible) {
+        t.cell_int(p.fdf).cell_int(p.nd).cell_int(static_cast<long long>(p.file_bytes)).cell(p.def);
+        t.cell(p.def * c.metres_per_unit * 100, 4);
+      } else {
+        t.cell("").cell("").cell("").cell("").cell("");
+      }
+      t.cell_bool(p.mpeg4_point);
+      t.end_row();
     }
-    t.cell_bool(p.mpeg4_point);
-    t.end_row();
-  }
+  };
+  curve("bai-open", c.curve);
+  curve("bai-closed", c.curve_closed);
+  t.cell(std::string("mpeg4")).cell(c.f, 6).cell_int(static_cast<long long>(c.mpeg4.bytes)).cell_bool(true);
+  t.cell("").cell("").cell_int(static_cast<long long>(c.mpeg4.bytes)).cell(c.mpeg4.def).cell(c.mpeg4.def_cm, 4);
+  t.cell_bool(true);
+  t.end_row();
   return t;
 }
 
 void write_tables(const std::filesystem::path& dir, const std::vector<ClipStudy>& clips) {
-  build_table1(clips).write(dir / "table1.csv");
-  build_table2(clips).write(dir / "table2.csv");
-  build_table3(clips).write(dir / "table3.csv");
+  // *_source cells hold short codes; provenance.csv holds their full text.
+  ProvenanceLegend legend;
+  for (auto [t, name] : {std::pair{build_table1(clips), "table1.csv"}, std::pair{build_table2(clips), "table2.csv"},
+                         std::pair{build_table3(clips), "table3.csv"}}) {
+    legend.shorten(t);
+    t.write(dir / name);
+  }
+  legend.table().write(dir / "provenance.csv");
   build_samples(clips).write(dir / "samples.csv");
   for (const auto& c : clips) {
     build_fig4(c).write(dir / ("fig4_" + c.motion + ".csv"));

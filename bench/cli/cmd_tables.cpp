@@ -10,14 +10,19 @@
 #include <map>
 #include <set>
 
+#include "bench/cli/build_info.h"
 #include "bench/cli/command.h"
+#include "bench/cli/progress.h"
 #include "bench/runner/frontier.h"
 #include "bench/runner/corpus.h"
 #include "bench/runner/study.h"
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/checksum.h"
 #include "codecs/common/error.h"
+#include "codecs/common/resources.h"
+#include "codecs/common/spawn.h"
 #include "energy/clock.h"
+#include "energy/counters.h"
 #include "energy/cpu_model.h"
 #include "energy/machine.h"
 #include "energy/profiles.h"
@@ -38,15 +43,14 @@ struct TablesArgs {
   int nd_step = 0, max_nd_values = 24, nd_min = 30, search_reps = 1;
   double min_time = 0.05, max_time = 0.5, target_ci = 1.0;
   int min_reps = 6, pin_cpu = -1;
-  bool closed_loop = true, plots = false, force = false, frontier = true, keep_going = false;
-  std::string clips, shard = "1/1";
+  bool closed_loop = true, plots = false, force = false, json = false, frontier = true, keep_going = false;
+  std::string clips, codecs, shard = "1/1";
+  std::string progress = "auto";
+  int threads = 0;  // 0: OpenMP's default (every core)
   std::string wnic = "paper-eq10", cpu = "auto", bus = "horowitz-2014-dram";
 };
 
-fs::path default_data_dir() {
-  if (fs::exists("data/clips.csv")) return "data";
-  return fs::path(BAPBENCH_SOURCE_DIR) / "data";
-}
+fs::path default_data_dir() { return resource_path("data"); }
 
 std::vector<std::string> split_list(const std::string& s) {
   std::vector<std::string> out;
@@ -60,27 +64,10 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
-// Progress on stderr, only when it is a terminal.
-class Progress {
- public:
-  Progress(std::size_t total) : total_(total), tty_(::isatty(2)), t0_(std::chrono::steady_clock::now()) {}
-  void clip_done() { ++done_; }
-  void stage(const std::string& run, const std::string& clip, const std::string& stage) const {
-    if (!tty_) return;
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    std::string eta = done_ ? fmt::format("ETA {:.0f} s", el / static_cast<double>(done_) * static_cast<double>(total_ - done_))
-                            : "ETA ?";
-    fmt::print(stderr, "\r\033[K[{}/{}] {} {}: {} ({:.0f} s, {})", done_ + 1, total_, run, clip, stage, el, eta);
-  }
-  void finish() const {
-    if (tty_) fmt::print(stderr, "\r\033[K");
-  }
-
- private:
-  std::size_t total_, done_ = 0;
-  bool tty_;
-  std::chrono::steady_clock::time_point t0_;
-};
+std::string hash_file(const fs::path& p) {
+  auto bytes = read_binary_file(p, kDefaultMaxFileBytes);
+  return fmt::format("{:016x}", hash64(bytes));
+}
 
 // Every option of the command as parsed: the value given, or the default (so options added later are recorded too).
 report::RunOptions options_of(const CLI::App& app) {
@@ -113,6 +100,11 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   const auto t_start = std::chrono::steady_clock::now();
   const fs::path data = a.data.empty() ? default_data_dir() : fs::path(a.data);
   const fs::path out = a.out;
+  std::error_code ec;
+  if (!fs::is_directory(data, ec)) throw IoError(data.string(), "no such folder (--data)");
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw IoError(out.string(), "exists and is not a folder (--out)");
+  if (a.min_reps == 0 && a.min_time == 0)
+    throw UsageError("--min-reps 0 with --min-time 0 times nothing; give one of them a positive value");
   const bench::Shard shard = bench::parse_shard(a.shard);
   bench::Corpus corpus = bench::discover_corpus(data, a.keep_going);
   for (const auto& s : corpus.skipped) fmt::print(stderr, "bapbench: {} (skipped: --keep-going)\n", s.error);
@@ -127,7 +119,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   std::vector<bench::ClipSpec> specs = bench::select_shard(corpus.clips, shard.k, shard.n);
   std::vector<bench::SkippedFile> skipped = corpus.skipped;
   std::set<std::string> failed;  // clips that failed to parse (--keep-going), skipped at every rate
-  const std::string commit = report::git_commit(BAPBENCH_SOURCE_DIR);
+  const std::string commit = build_commit();
   const std::string previous = report::results_commit(out);
   if (!previous.empty() && previous != commit && !a.force)
     throw UsageError(fmt::format("{} holds results of commit {}, this is {}; use another --out or pass --force",
@@ -146,6 +138,13 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   ro.rapl = meters.count("rapl") > 0;
   ro.min_seconds = a.min_time;
   ro.min_reps = a.min_reps;
+  if (ro.counters && !a.events.empty()) {
+    // A name libpfm4 does not know is a typo, not a machine without that counter.
+    CounterGroup probe(ro.events);
+    for (const auto& e : probe.events())
+      if (e.drop == CounterDrop::unknown_name) throw UsageError("--events: unknown event '" + e.name + "': " + e.reason);
+  }
+  if (a.threads > 0) omp_set_num_threads(a.threads);
   ro.max_seconds = std::max(a.max_time, a.min_time);
   ro.target_ci = a.target_ci / 100.0;
   ro.pin_cpu = a.pin_cpu;
@@ -157,6 +156,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   so.max_nd_values = a.max_nd_values;
   so.search_reps = a.search_reps;
   so.closed_loop = a.closed_loop;
+  so.codecs = split_list(a.codecs);
   so.wnic = a.wnic == "paper-eq10" ? paper_wnic_profile() : load_wnic_profile(find_energy_profile("wnic", a.wnic));
   const MachineInfo host = probe_machine();
   CpuProfileChoice cpu_choice = choose_cpu_profile(host.model_name, a.cpu, energy_profile_dir() / "cpu");
@@ -171,7 +171,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   if (a.native) runs.push_back({"native", "native rate (120 fps CMU capture)", 0});
   if (runs.empty()) throw UsageError("nothing to run: --fps 0 with --no-native");
 
-  Progress progress(runs.size() * specs.size());
+  Progress progress(runs.size() * specs.size(), a.progress);
   std::vector<report::SummaryRun> summary;
   for (const auto& r : runs) {
     report::SummaryRun sr;
@@ -182,7 +182,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
       if (failed.count(spec.clip)) continue;
       try {
         sr.clips.push_back(bench::study_clip(spec, so, runner, [&](const std::string& clip, const std::string& st) {
-          progress.stage(r.folder, clip, st);
+          progress.step(r.folder + " " + clip, st);
         }));
       } catch (const InputError& e) {
         if (!a.keep_going) throw;
@@ -191,7 +191,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
         skipped.push_back({spec.path, e.what()});
         failed.insert(spec.clip);
       }
-      progress.clip_done();
+      progress.unit_done();
     }
     fs::create_directories(out / r.folder);
     remove_stale_temporaries(out / r.folder);
@@ -219,9 +219,12 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
     bench::Runner frunner(fro);
     const std::string folder = runs.front().folder + "/frontier";
     nlohmann::json meta = {{"command", command_line}, {"commit", commit}, {"fps", fo.fps}, {"reduced", true}};
-    const bench::FrontierRun fr = bench::run_frontier(specs, fo, frunner, out / folder, a.plots, commit, meta.dump(),
+    std::vector<bench::ClipSpec> fspecs;  // the clips that read (--keep-going skips the others)
+    for (const auto& sp : specs)
+      if (!failed.count(sp.clip)) fspecs.push_back(sp);
+    const bench::FrontierRun fr = bench::run_frontier(fspecs, fo, frunner, out / folder, a.plots, commit, meta.dump(),
                                                       [&](const std::string& clip, const std::string& st) {
-                                                        progress.stage(folder, clip, st);
+                                                        progress.step(folder + " " + clip, st);
                                                       });
     progress.finish();
     std::vector<std::string> pics;
@@ -233,7 +236,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   }
 
   // machine.json
-  report::BuildInfo build{BAPBENCH_VERSION, BAPBENCH_COMPILER, BAPBENCH_CXX_FLAGS, BAPBENCH_SOURCE_DIR};
+  report::BuildInfo build{BAPBENCH_VERSION, BAPBENCH_COMPILER, BAPBENCH_CXX_FLAGS, BAPBENCH_SOURCE_DIR, commit};
   build.openmp_threads = omp_get_max_threads();
   nlohmann::json mj = report::machine_json(build, run_options);
   std::vector<std::string> meter_lines;
@@ -285,7 +288,8 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   mj["options"].update(nlohmann::json{{"fps", a.fps}, {"native", a.native}, {"nd_min", a.nd_min}, {"nd_step", a.nd_step},
                    {"max_nd_values", a.max_nd_values}, {"closed_loop", a.closed_loop}, {"meters", a.meters},
                    {"min_time_s", a.min_time}, {"min_reps", a.min_reps}, {"max_time_s", ro.max_seconds},
-                   {"target_ci_pct", a.target_ci}, {"pin_cpu", a.pin_cpu}, {"decode_cpu_time_meter", runner.cpu_time_meter()}});
+                   {"target_ci_pct", a.target_ci}, {"pin_cpu", a.pin_cpu}, {"decode_cpu_time_meter", runner.cpu_time_meter()},
+                   {"threads", omp_get_max_threads()}, {"codecs", a.codecs.empty() ? "all" : a.codecs}});
   // What a merge checks besides the options: the corpus the shards were cut from.
   mj["keep_going"] = a.keep_going;
   mj["corpus"] = {{"source", corpus.source}, {"clips", corpus.clips.size()},
@@ -299,12 +303,42 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   for (const auto& r : runs) mj["folders"].push_back(r.folder);
   mj["command"] = command_line;
 
-  // Pictures
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  mj["elapsed_s"] = elapsed;
+  const auto& machine = mj["machine"]["cpu"];
+  std::string machine_line = fmt::format("{} ({} logical CPUs), commit {}", machine.value("model_name", std::string("?")),
+                                         machine.value("logical_cpus", 0), commit.substr(0, 12));
+  auto write_summary = [&](const std::string& plots_note) {
+    std::string md = report::summary_markdown(summary, meter_lines, command_line, machine_line, elapsed, plots_note);
+    if (shard.n > 1)
+      md += fmt::format("\n## Shard\n\nShard {} of the {} clips of {} ({} here); `bapbench merge` joins the shards.\n",
+                        shard.label(), corpus.clips.size(), data.string(), specs.size() - failed.size());
+    if (!skipped.empty()) {
+      md += "\n## Skipped files (--keep-going)\n\n";
+      for (const auto& sk : skipped) md += "- `" + sk.error + "`\n";
+    }
+    write_file_atomic(out / "summary.md", md + frontier_md);
+  };
+  // summary.md and machine.json first: a plotting failure never costs the results.
+  write_summary(a.plots ? "The pictures are being drawn (scripts/plot); if this line stays, plotting was interrupted." : "");
+  write_file_atomic(out / "machine.json", mj.dump(2) + "\n");  // marks the folder complete
+
+  std::string plot_failure;
   if (a.plots) {
-    const std::string plot = (fs::path(BAPBENCH_SOURCE_DIR) / "scripts" / "plot").string();
+    const std::string plot = resource_path("scripts/plot").string();
     for (auto& sr : summary) {
-      const std::string cmd = fmt::format("'{}' '{}' >&2", plot, (out / sr.folder).string());
-      if (std::system(cmd.c_str()) != 0) throw IoError((out / sr.folder).string(), "scripts/plot failed");
+      std::string clip_map;
+      for (const auto& c : sr.clips) clip_map += (clip_map.empty() ? "" : ",") + c.motion + "=" + c.clip;
+      SpawnOptions so_plot;
+      so_plot.out = SpawnOptions::Stream::to_stderr;
+      const SpawnResult pr = spawn({plot, (out / sr.folder).string(), "--commit", commit.substr(0, 12), "--rate", sr.title,
+                                    "--clips", clip_map},
+                                   so_plot);
+      if (!pr.ok()) {
+        plot_failure = !pr.error.empty() ? pr.error
+                                         : fmt::format("{} exited with status {} on {}/", plot, pr.exit_code, sr.folder);
+        break;
+      }
       for (const auto& c : sr.clips)
         for (const char* fig : {"fig4", "fig4_level", "fig6", "fig5"}) {
           const std::string f = fig;
@@ -313,22 +347,22 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
           if (fs::exists(out / rel)) sr.pictures.push_back(rel);
         }
     }
+    if (!plot_failure.empty()) {
+      for (auto& sr : summary) sr.pictures.clear();
+      write_summary("The pictures are missing: " + plot_failure +
+                    " (scripts/plot needs gnuplot; scripts/setup installs gnuplot-nox). Every table and CSV is complete.");
+    } else {
+      write_summary("");
+    }
   }
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  mj["elapsed_s"] = elapsed;
-  const auto& machine = mj["machine"]["cpu"];
-  std::string machine_line = fmt::format("{} ({} logical CPUs), commit {}", machine.value("model_name", std::string("?")),
-                                         machine.value("logical_cpus", 0), commit.substr(0, 12));
-  std::string md = report::summary_markdown(summary, meter_lines, command_line, machine_line, elapsed);
-  if (shard.n > 1)
-    md += fmt::format("\n## Shard\n\nShard {} of the {} clips of {} ({} here); `bapbench merge` joins the shards.\n",
-                      shard.label(), corpus.clips.size(), data.string(), specs.size() - failed.size());
-  if (!skipped.empty()) {
-    md += "\n## Skipped files (--keep-going)\n\n";
-    for (const auto& s : skipped) md += "- `" + s.error + "`\n";
-  }
-  write_file_atomic(out / "summary.md", md + frontier_md);
-  write_file_atomic(out / "machine.json", mj.dump(2) + "\n");  // last: marks the folder complete
+  if (a.json) {
+    nlohmann::json j = {{"out", out.string()}, {"folders", mj["folders"]}, {"clips", specs.size()},
+                        {"elapsed_s", elapsed}, {"git_commit", commit}, {"meters", meter_lines},
+                        {"plots", !a.plots ? nlohmann::json("not requested")
+                                           : plot_failure.empty() ? nlohmann::json("drawn")
+                                                                  : nlohmann::json("missing: " + plot_failure)}};
+    fmt::print("{}\n", j.dump(2));
+  } else {
   fmt::print("wrote {} (", out.string());
   for (std::size_t i = 0; i < runs.size(); ++i) fmt::print("{}{}/", i ? ", " : "", runs[i].folder);
   fmt::print(", summary.md, machine.json) for {} clips{} in {:.1f} s\n", specs.size() - failed.size(),
@@ -337,6 +371,9 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
     fmt::print("  skipped {} files that failed to read (--keep-going; listed in summary.md and machine.json)\n",
                skipped.size());
   for (const auto& l : meter_lines) fmt::print("  {}\n", l);
+  }
+  if (!plot_failure.empty())
+    throw IoError(out.string(), "plots missing: " + plot_failure + "; summary.md, machine.json and the CSVs are written");
 }
 
 const Registration reg(
@@ -344,21 +381,27 @@ const Registration reg(
     [](CLI::App& sub) {
       auto a = std::make_shared<TablesArgs>();
       sub.add_option("--data", a->data,
-                     "folder with clips.csv, or with .amc (SS.asf beside) and .bvh files below it (default: data/)");
+                     "folder with clips.csv, or with .amc (SS.asf beside) and .bvh files below it (default: the installed or source data/)")
+          ->type_name("DIR");
       sub.add_option("--shard", a->shard, "measure shard K of N (K/N, 1-based) of the clips, for `bapbench merge`")
           ->capture_default_str();
       sub.add_flag("--keep-going", a->keep_going, "skip a file that fails to read (reported) instead of stopping");
-      sub.add_option("--out", a->out, "results folder")->capture_default_str();
-      sub.add_option("--fps", a->fps, "the paper's reduced rate; 0 skips it")->capture_default_str();
+      sub.add_option("-o,--out", a->out, "results folder")->type_name("DIR")->capture_default_str();
+      sub.add_option("--fps", a->fps, "the paper's reduced rate; 0 skips it")->check(non_negative())->capture_default_str();
       sub.add_flag("!--no-native", a->native, "skip the native-rate run");
-      sub.add_option("--meters", a->meters, "perf,rapl | perf | rapl | none")->capture_default_str();
-      sub.add_option("--events", a->events, "perf events (default: cycles,instructions,cache-misses,branch-misses,...)");
-      sub.add_option("--nd-min", a->nd_min, "smallest nd searched")->capture_default_str();
-      sub.add_option("--nd-step", a->nd_step, "nd step of the grid; 0 = auto (≤ --max-nd-values values)")->capture_default_str();
-      sub.add_option("--max-nd-values", a->max_nd_values, "auto nd step: at most this many nd values")->capture_default_str();
-      sub.add_option("--search-reps", a->search_reps, "repetitions of the timed QCP search")->capture_default_str();
-      sub.add_option("--min-time", a->min_time, "seconds of timed decode repetitions per measurement, at least")->capture_default_str();
-      sub.add_option("--min-reps", a->min_reps, "minimum timed repetitions")->capture_default_str();
+      sub.add_option("--meters", a->meters, "perf,rapl | perf | rapl | none")->type_name("LIST")->capture_default_str();
+      sub.add_option("--events", a->events, "perf events (default: cycles,instructions,cache-misses,branch-misses,...); "
+                                            "an unknown name is a usage error")->type_name("LIST");
+      sub.add_option("--nd-min", a->nd_min, "smallest nd searched")->check(positive())->capture_default_str();
+      sub.add_option("--nd-step", a->nd_step, "nd step of the grid; 0 = auto (≤ --max-nd-values values)")
+          ->check(non_negative())->capture_default_str();
+      sub.add_option("--max-nd-values", a->max_nd_values, "auto nd step: at most this many nd values")
+          ->check(positive())->capture_default_str();
+      sub.add_option("--search-reps", a->search_reps, "repetitions of the timed QCP search")->check(positive())->capture_default_str();
+      sub.add_option("--min-time", a->min_time, "seconds of timed decode repetitions per measurement")
+          ->check(non_negative())->capture_default_str();
+      sub.add_option("--min-reps", a->min_reps, "minimum timed repetitions (with --min-time, not both 0)")
+          ->check(non_negative())->capture_default_str();
       sub.add_option("--max-time", a->max_time,
                      "per-measurement cap (seconds of timed repetitions) when the median's CI stays wider than --target-ci")
           ->capture_default_str();
@@ -371,7 +414,13 @@ const Registration reg(
       sub.add_flag("--plots", a->plots, "render PNG/SVG with scripts/plot (gnuplot)");
       sub.add_flag("!--no-frontier", a->frontier, "skip the reduced frontier (bapbench frontier --reduced)");
       sub.add_flag("--force", a->force, "write into a folder that holds another commit's results");
-      sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)");
+      sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)")->type_name("LIST");
+      sub.add_option("--codecs", a->codecs, "time the decode of only these codecs or streams (bapindex, mpeg4, bai8, "
+                                            "bai_packed, bai_closed; comma-separated; default all)")->type_name("LIST");
+      sub.add_option("--threads", a->threads, "OpenMP threads of the QCP searches (0: every core); in machine.json")
+          ->check(non_negative())->capture_default_str();
+      add_progress_option(sub, a->progress);
+      sub.add_flag("--json", a->json, "print what was written (folders, clips, meters, plots) as JSON on stdout");
       sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->capture_default_str();
       sub.add_option("--cpu-profile", a->cpu,
                      "CPU energy profile NAME|FILE used when RAPL is missing; auto: the profile whose \"match\" fits "

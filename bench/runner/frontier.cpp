@@ -1,5 +1,7 @@
 #include "bench/runner/frontier.h"
 
+#include "bench/runner/corpus.h"
+
 #include <fmt/format.h>
 
 #include <spawn.h>
@@ -92,9 +94,7 @@ void fill_decode_cost(report::FrontierPoint& p, Runner& runner, const std::strin
 
 std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const FrontierOptions& opt, Runner& runner,
                                                  const ProgressFn& progress) {
-  ReadOptions ro;
-  ro.fps = spec.source_fps;
-  Motion m = read_amc(spec.file, read_asf(spec.asf, ro), ro);
+  Motion m = read_clip(spec);  // AMC with its ASF, or BVH
   if (opt.fps > 0 && opt.fps < m.fps) m = resample(m, opt.fps);
   ForwardKinematics fk(m.skeleton);
   const JointPositions original = fk.positions(m.X);

@@ -395,6 +395,19 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
     scl = encode_with("bapindex", bai_options(rc.best.fdf, 8, rc.best.nd, false, true), mc);
     c.bai_closed_stream = figures_of(*scl, m, fk, original, opt);
     c.bai_closed = choice_of(rc, c.bai_closed_stream, c.budget_bytes);
+    const auto closed = bapindex::def_t_curve(rc, model_fs);  // Fig. 5's closed-loop curve, same budgets
+    for (std::size_t k = 0; k < closed.size(); ++k) {
+      report::CurveCell cc;
+      cc.f = fs[k];
+      cc.budget_bytes = budgets[k];
+      cc.mpeg4_point = k + 1 == closed.size();
+      cc.fdf = closed[k].point.fdf;
+      cc.nd = closed[k].point.nd;
+      cc.file_bytes = closed[k].point.size_bytes + bapindex::kFileOverheadBytes;
+      cc.feasible = closed[k].feasible && cc.file_bytes <= cc.budget_bytes;
+      cc.def = closed[k].point.def;
+      c.curve_closed.push_back(cc);
+    }
   }
 
   stage("decode cost");
@@ -410,6 +423,14 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
                                 {"bai_packed", &spk, &c.bai_packed_decode}};
   if (scl) entries.push_back({"bai_closed", &*scl, &c.bai_closed_decode});
   else c.bai_closed_decode = not_decoded("bai_closed", "closed-loop search not run (--no-closed-loop)");
+  // --codecs: streams left out are not timed; their cost cells say so.
+  std::erase_if(entries, [&](const Entry& e) {
+    const std::string label = e.label;
+    const std::string codec = label.rfind("bai", 0) == 0 ? "bapindex" : label;
+    if (opt.measures(label, codec)) return false;
+    *e.cost = not_decoded(label, "not selected (--codecs)");
+    return true;
+  });
   std::vector<MotionMatrix> outs;
   outs.reserve(entries.size());
   std::vector<DecodeJob> jobs;
