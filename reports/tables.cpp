@@ -84,16 +84,16 @@ void decode_header(std::vector<std::string>& h, const std::string& p) {
 }
 
 void decode_cells(CsvTable& t, const DecodeCost& d) {
-  measurement_cells(t, d.cost_per_frame, 1.0, 1);
+  measurement_cells(t, d.cost_per_frame, 1.0, 3);
   t.cell(d.cost_per_frame.value ? d.cost_unit : std::string()).cell(d.cost_per_frame.value ? d.cost_meter : std::string());
   stat_cells(t, samples_of(d, d.cost_measure), true, 2);
   t.cell(d.stop);
   measurement_cells(t, d.cycles_per_frame, 1.0, 1);
   t.cell(d.cycles_per_frame.value ? std::optional<double>(d.cycles_running_min) : std::nullopt, 4);
   measurement_cells(t, d.instructions_per_frame, 1.0, 1);
-  measurement_cells(t, d.cpu_ns_per_frame, 1.0, 1);
+  measurement_cells(t, d.cpu_ns_per_frame, 1.0, 3);
   stat_cells(t, samples_of(d, "decode_cpu_ns_per_frame"), false, 2);
-  measurement_cells(t, d.ns_per_frame, 1.0, 1);
+  measurement_cells(t, d.ns_per_frame, 1.0, 3);
   stat_cells(t, samples_of(d, "decode_wall_ns_per_frame"), false, 2);
   measurement_cells(t, d.tsc_per_frame, 1.0, 1);
   measurement_cells(t, d.energy_per_frame_J, 1e6, 4);

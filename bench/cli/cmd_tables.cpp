@@ -64,11 +64,6 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
-std::string hash_file(const fs::path& p) {
-  auto bytes = read_binary_file(p, kDefaultMaxFileBytes);
-  return fmt::format("{:016x}", hash64(bytes));
-}
-
 // Every option of the command as parsed: the value given, or the default (so options added later are recorded too).
 report::RunOptions options_of(const CLI::App& app) {
   report::RunOptions o;
