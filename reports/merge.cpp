@@ -321,6 +321,36 @@ void merge_group(const fs::path& out, std::vector<ShardRun> group, const MergeOp
         else if (name == "table2.csv") mf.table2 = std::move(t);
         continue;
       }
+      if (name == "provenance.csv" && csv && has_column(*first, "code") && has_column(*first, "text")) {
+        // Each shard's legend numbers its own codes: the union, and a code two shards spell differently
+        // keeps both texts, each naming its shard, so no cell's source is lost.
+        std::map<std::string, std::vector<std::pair<std::string, std::string>>> by_code;  // code -> (kind, text)
+        std::vector<std::string> order;
+        for (const auto& [shard, path] : parts) {
+          CsvTable lt = read_csv(path);
+          for (std::size_t r = 0; r < lt.rows().size(); ++r) {
+            const std::string code = lt.at(r, "code"), text = lt.at(r, "text");
+            const std::string kind = has_column(lt, "kind") ? lt.at(r, "kind") : std::string();
+            auto& v = by_code[code];
+            if (v.empty()) order.push_back(code);
+            bool seen = false;
+            for (const auto& kt : v) seen = seen || kt.second == text;
+            if (!seen) v.push_back({kind, text});
+            (void)shard;
+          }
+        }
+        CsvTable legend({"code", "kind", "text"});
+        for (const auto& code : order) {
+          const auto& v = by_code[code];
+          for (std::size_t i = 0; i < v.size(); ++i) {
+            legend.cell(code).cell(v[i].first);
+            legend.cell(v.size() == 1 ? v[i].second : fmt::format("(one of {} shard texts) {}", v.size(), v[i].second));
+            legend.end_row();
+          }
+        }
+        legend.write(od / name);
+        continue;
+      }
       const auto bytes = read_binary_file(parts.front().second, kDefaultMaxFileBytes);
       for (std::size_t i = 1; i < parts.size(); ++i)
         if (read_binary_file(parts[i].second, kDefaultMaxFileBytes) != bytes)

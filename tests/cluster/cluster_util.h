@@ -65,6 +65,8 @@ inline nlohmann::json read_json(const std::filesystem::path& p) {
 inline bool timing_column(const std::string& table, const std::string& col) {
   if (table == "table3.csv")
     return !(col == "motion" || col == "clip" || col == "frames" || col == "fps" || col == "qcp_search_grid_points");
+  // Source cells are legend codes (provenance.csv), numbered per run: compared through the legend, not here.
+  if (col.size() >= 7 && col.compare(col.size() - 7, 7, "_source") == 0) return true;
   return col.find("decode") != std::string::npos || col == "load_before" || col == "load_after" || col == "online_cpus";
 }
 
@@ -85,9 +87,9 @@ inline std::size_t check_same_deterministic(const std::filesystem::path& one, co
     const fs::path a = one / f.get<std::string>(), b = merged / f.get<std::string>();
     std::set<std::string> fa, fb;
     for (const auto& e : fs::directory_iterator(a))
-      if (e.path().extension() == ".csv" && e.path().filename() != "samples.csv") fa.insert(e.path().filename().string());
+      if (e.path().extension() == ".csv" && e.path().filename() != "samples.csv" && e.path().filename() != "provenance.csv") fa.insert(e.path().filename().string());
     for (const auto& e : fs::directory_iterator(b))
-      if (e.path().extension() == ".csv" && e.path().filename() != "samples.csv") fb.insert(e.path().filename().string());
+      if (e.path().extension() == ".csv" && e.path().filename() != "samples.csv" && e.path().filename() != "provenance.csv") fb.insert(e.path().filename().string());
     CHECK(fa == fb);
     for (const auto& name : fa) {
       if (!fb.count(name)) continue;
