@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "energy/measurement.h"
 
 namespace bap::report {
@@ -54,6 +56,7 @@ struct DecodeCost {
   Measurement cpu_ns_per_frame, ns_per_frame, tsc_per_frame;  // CPU time, wall time, TSC ticks (an extra)
   Measurement energy_per_frame_J;
   std::vector<std::string> warnings;  // RAPL interval warnings, also in energy_per_frame_J's provenance
+  nlohmann::json energy_domains = nlohmann::json::array();  // RAPL per package domain (energy.json); empty without RAPL
   std::vector<SampleSeries> samples;  // every meter's per-repetition samples
   std::vector<Measurement> bus;  // modeled bus energies (mJ per decode of the clip): mw, cm, mg, total
   DecodeTrafficFigures traffic;

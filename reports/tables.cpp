@@ -4,6 +4,7 @@
 
 #include <iterator>
 
+#include "codecs/common/atomic_file.h"
 #include "reports/stats.h"
 #include "reports/legend.h"
 
@@ -341,6 +342,20 @@ CsvTable build_fig5(const ClipStudy& c) {
   return t;
 }
 
+nlohmann::json energy_json(const std::vector<ClipStudy>& clips) {
+  nlohmann::json cells = nlohmann::json::array();
+  for (const auto& c : clips)
+    for (const DecodeCost* d : {&c.mpeg4_decode, &c.mpeg4_fast_decode, &c.bai8_decode, &c.bai_packed_decode,
+                                &c.bai_closed_decode}) {
+      const Measurement& e = d->energy_per_frame_J;
+      cells.push_back({{"clip", c.clip}, {"codec", d->codec},
+                       {"energy_per_frame_J", e.value ? nlohmann::json(*e.value) : nlohmann::json(nullptr)},
+                       {"source", e.provenance.label()}, {"warnings", d->warnings}, {"domains", d->energy_domains}});
+    }
+  return {{"what", "decode energy per frame and, where RAPL measured it, each package domain's figures"},
+          {"cells", cells}};
+}
+
 void write_tables(const std::filesystem::path& dir, const std::vector<ClipStudy>& clips) {
   // *_source cells hold short codes; provenance.csv holds their full text.
   ProvenanceLegend legend;
@@ -351,6 +366,7 @@ void write_tables(const std::filesystem::path& dir, const std::vector<ClipStudy>
   }
   legend.table().write(dir / "provenance.csv");
   build_samples(clips).write(dir / "samples.csv");
+  write_file_atomic(dir / "energy.json", energy_json(clips).dump(2) + "\n");
   for (const auto& c : clips) {
     build_fig4(c).write(dir / ("fig4_" + c.motion + ".csv"));
     if (!c.grid8_level.empty()) {  // Fig. 4 again with fdf-order=level

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "reports/csv.h"
 #include "reports/study.h"
 
@@ -14,6 +16,8 @@ CsvTable build_table3(const std::vector<ClipStudy>& clips);  // compression time
 // One row per timed repetition: clip,codec,measure,unit,meter,rep,value (decode values per frame,
 // encode and search times per call).
 CsvTable build_samples(const std::vector<ClipStudy>& clips);
+// energy.json: per decode, the energy figure, its source, RAPL warnings and per-package-domain values.
+nlohmann::json energy_json(const std::vector<ClipStudy>& clips);
 CsvTable build_fig4(const ClipStudy& c);  // DEF over FDF × nd
 CsvTable build_fig6(const ClipStudy& c);  // T over FDF × nd
 CsvTable build_fig5(const ClipStudy& c);  // DEF against T, sweeping f

@@ -80,6 +80,15 @@ std::vector<std::string> driver_args(const ProfileArgs& a, const fs::path& manif
   return v;
 }
 
+// The log's last non-empty line, quoted, so a CI log shows why valgrind stopped ("" when there is none).
+std::string last_log_line(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  return last.empty() ? std::string() : fmt::format(": \"{}\"", last.substr(0, 300));
+}
+
 std::map<std::string, Dump> callgrind_run(const ProfileArgs& a, const fs::path& driver, const fs::path& dir) {
   fs::create_directories(dir);
   std::vector<std::string> argv = {a.valgrind, "--tool=callgrind", "--collect-atstart=no", "--dump-instr=no",
@@ -90,9 +99,10 @@ std::map<std::string, Dump> callgrind_run(const ProfileArgs& a, const fs::path& 
   o.err_file = dir / "valgrind.log";
   const SpawnResult r = spawn(argv, o);
   if (!r.ok())
-    throw IoError(dir.string(), fmt::format("valgrind run failed ({}); see {} (command: {})",
+    throw IoError(dir.string(), fmt::format("valgrind run failed ({}){}; see {} (command: {})",
                                             r.error.empty() ? fmt::format("exit status {}", r.exit_code) : r.error,
-                                            (dir / "valgrind.log").string(), fmt::join(argv, " ")));
+                                            last_log_line(dir / "valgrind.log"), (dir / "valgrind.log").string(),
+                                            fmt::join(argv, " ")));
   return read_dumps(dir);
 }
 

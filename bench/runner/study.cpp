@@ -19,6 +19,7 @@
 #include "codecs/motion/metrics.h"
 #include "codecs/motion/resample.h"
 #include "bench/runner/traffic.h"
+#include "energy/rapl_package.h"
 #include "energy/clock.h"
 #include "reports/csv.h"
 #include "reports/stats.h"
@@ -168,7 +169,7 @@ report::DecodeCost decode_cost(const OpMeasurement& op, const std::string& codec
   c.ns_per_frame = op.wall_ns_per_frame();
   c.tsc_per_frame = op.tsc_ticks_per_frame();
   for (const Samples& x : op.all_samples()) c.samples.push_back(series_of(x));
-  if (op.energy) c.warnings = op.energy->warnings;
+  if (op.energy) c.warnings = op.energy->warnings, c.energy_domains = package_energy(*op.energy).domains;
   Measurement rapl = op.rapl_energy_per_frame_J();
   if (rapl.value) {
     c.energy_per_frame_J = rapl;

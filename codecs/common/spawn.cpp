@@ -18,7 +18,8 @@ namespace {
 void route(posix_spawn_file_actions_t& fa, int fd, SpawnOptions::Stream s, const std::optional<std::filesystem::path>& file,
            int pipe_write) {
   if (file) {
-    posix_spawn_file_actions_addopen(&fa, fd, file->c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    // No O_CLOEXEC: glibc may open the file straight onto fd, and the flag would then close it at exec.
+    posix_spawn_file_actions_addopen(&fa, fd, file->c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     return;
   }
   switch (s) {

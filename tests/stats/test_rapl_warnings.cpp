@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "bench/runner/runner.h"
+#include "energy/rapl_package.h"
 #include "reports/summary.h"
 #include "reports/tables.h"
 #include "tests/test_data.h"
@@ -83,4 +84,64 @@ TEST_CASE("RAPL interval warnings reach the decode cells' provenance, table2 and
   const std::string md = report::summary_markdown({run}, {}, "test", "fixture", 0);
   CHECK(md.find("RAPL warnings") != std::string::npos);
   for (const auto& w : op.energy->warnings) CHECK(md.find("jog mpeg4 decode energy: " + w) != std::string::npos);
+}
+
+TEST_CASE("energy.json keeps each RAPL package domain of every decode cell", "[rapl][provenance]") {
+  // Two sockets: the runner's decode draws 3000 µJ on one and 1000 µJ on the other per call of 100 frames.
+  auto root = test::scratch_dir("rapl-domains-json");
+  std::filesystem::copy(test::source_dir() / "tests" / "fixtures" / "energy" / "powercap-2pkg", root,
+                        std::filesystem::copy_options::recursive);
+  const auto zone = [&](const char* z) { return root / "sys" / "class" / "powercap" / z / "energy_uj"; };
+  std::uint64_t p0 = 1000000000, p1 = 2000000000;
+  set_uj(zone("intel-rapl:0"), p0);
+  set_uj(zone("intel-rapl:1"), p1);
+  bench::RunnerOptions o;
+  o.counters = false;
+  o.rapl_force = RaplSource::powercap;
+  o.rapl_root = root;
+  o.rapl_min_seconds = 0.01;
+  o.rapl_idle = false;
+  o.rep_seconds = 1e-12;
+  o.warmup_max_reps = 2;
+  o.min_reps = 3;
+  o.min_seconds = 0;
+  o.max_seconds = 0;
+  bench::Runner runner(o);
+  REQUIRE(runner.rapl_available());
+  bench::OpMeasurement op = runner.run("fixture", [&] {
+    set_uj(zone("intel-rapl:0"), p0 += 3000);
+    set_uj(zone("intel-rapl:1"), p1 += 1000);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }, 100, 100);
+  REQUIRE(op.energy);
+
+  report::ClipStudy c;
+  c.motion = "jog";
+  c.clip = "02_03";
+  c.bai8_decode.codec = "bai8";
+  c.bai8_decode.energy_per_frame_J = op.rapl_energy_per_frame_J();
+  c.bai8_decode.energy_domains = package_energy(*op.energy).domains;
+  const auto dir = test::scratch_dir("rapl-domains-json-out");
+  report::write_tables(dir, {c});
+  std::ifstream in(dir / "energy.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json* cell = nullptr;
+  for (const auto& x : j["cells"])
+    if (x["codec"] == "bai8") cell = &x;
+  REQUIRE(cell);
+  CHECK((*cell)["clip"] == "02_03");
+  REQUIRE((*cell)["domains"].size() == 2);
+  CHECK((*cell)["domains"][0]["domain"] == "package-0");
+  CHECK((*cell)["domains"][1]["domain"] == "package-1");
+  const double d0 = (*cell)["domains"][0]["gross_per_frame_J"].get<double>();
+  const double d1 = (*cell)["domains"][1]["gross_per_frame_J"].get<double>();
+  CHECK(d0 == Approx(30e-6));
+  CHECK(d1 == Approx(10e-6));
+  CHECK((*cell)["energy_per_frame_J"].get<double>() == Approx(d0 + d1));  // the headline is their sum
+  // A cell without RAPL says why instead of carrying a number.
+  for (const auto& x : j["cells"])
+    if (x["codec"] != "bai8") {
+      CHECK(x["energy_per_frame_J"].is_null());
+      CHECK(x["domains"].empty());
+    }
 }
