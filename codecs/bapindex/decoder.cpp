@@ -17,22 +17,6 @@ namespace bap::bapindex {
 
 namespace {
 
-inline float load_f32(const std::byte* p) {
-  float v;
-  std::memcpy(&v, p, 4);
-  return v;
-}
-inline std::uint32_t load_u32(const std::byte* p) {
-  std::uint32_t v;
-  std::memcpy(&v, p, 4);
-  return v;
-}
-inline std::uint16_t load_u16(const std::byte* p) {
-  std::uint16_t v;
-  std::memcpy(&v, p, 2);
-  return v;
-}
-
 using impl::Layout;
 
 struct SegmentView {
@@ -55,20 +39,12 @@ std::uint32_t decode_d_segment(const SegmentView& v, std::size_t m, std::size_t 
     const std::byte* f = v.floats + r * fdf * 4;
     // d̂ = X̂[i] − X̂[i−1] for the float columns, the table entry for the others.
     const std::byte* pf = r == 0 ? prev_floats_row : f - fdf * 4;
-    for (std::size_t c = 0; c < fdf; ++c) x[c] = load_f32(f + 4 * c) - load_f32(pf + 4 * c);
+    for (std::size_t c = 0; c < fdf; ++c) x[c] = load_le<float>(f + 4 * c) - load_le<float>(pf + 4 * c);
     for (std::size_t c = 0; c < w; ++c) {
       const std::size_t j = r * w + c;
-      std::uint32_t k;
-      if constexpr (L == Layout::u8) {
-        k = static_cast<std::uint32_t>(v.indices[j]);
-      } else if constexpr (L == Layout::u16) {
-        k = load_u16(v.indices + 2 * j);
-      } else {
-        const std::size_t bit = j * static_cast<std::size_t>(bits);
-        k = (load_u32(v.indices + (bit >> 3)) >> (bit & 7)) & mask;
-      }
+      const std::uint32_t k = impl::index_at<L>(v.indices, j, bits, mask);
       acc |= k;
-      x[fdf + c] = load_f32(v.table + 4 * (k & mask));
+      x[fdf + c] = load_le<float>(v.table + 4 * (k & mask));
     }
   }
   return acc;
@@ -77,7 +53,7 @@ std::uint32_t decode_d_segment(const SegmentView& v, std::size_t m, std::size_t 
 [[noreturn]] void bad_index(const SegmentView& v, std::size_t w, int bits, bool two_bytes, const std::string& file) {
   const std::uint32_t limit = 1u << bits;
   for (std::size_t j = 0; j < v.rows * w; ++j) {
-    const std::uint32_t k = two_bytes ? load_u16(v.indices + 2 * j) : static_cast<std::uint32_t>(v.indices[j]);
+    const std::uint32_t k = two_bytes ? load_le<std::uint16_t>(v.indices + 2 * j) : static_cast<std::uint32_t>(v.indices[j]);
     if (k >= limit)
       throw InputError::at_byte(file, v.index_offset + (two_bytes ? 2 : 1) * j,
                                 fmt::format("index {} is outside the table's range 0..{} (b = {})", k, limit - 1, bits));
@@ -89,10 +65,10 @@ std::uint32_t decode_d_segment(const SegmentView& v, std::size_t m, std::size_t 
 void check_table(const std::byte* table, int bits, std::size_t offset, const std::string& file) {
   const std::size_t K = std::size_t{1} << bits;
   std::uint32_t non_finite = 0;
-  for (std::size_t t = 0; t < K; ++t) non_finite |= (load_u32(table + 4 * t) & 0x7f800000u) == 0x7f800000u;
+  for (std::size_t t = 0; t < K; ++t) non_finite |= (load_le<std::uint32_t>(table + 4 * t) & 0x7f800000u) == 0x7f800000u;
   if (!non_finite) return;
   for (std::size_t t = 0; t < K; ++t)
-    if (!std::isfinite(load_f32(table + 4 * t)))
+    if (!std::isfinite(load_le<float>(table + 4 * t)))
       throw InputError::at_byte(file, offset + 4 * t, fmt::format("table entry {} is not a finite number", t));
 }
 
@@ -103,7 +79,7 @@ void apply_order(const std::byte* order, std::size_t rows, std::size_t m, float*
   for (std::size_t i = 0; i < rows; ++i) {
     float* x = X + i * m;
     std::memcpy(row, x, m * 4);
-    for (std::size_t j = 0; j < m; ++j) x[load_u16(order + 2 * j)] = row[j];
+    for (std::size_t j = 0; j < m; ++j) x[load_le<std::uint16_t>(order + 2 * j)] = row[j];
   }
 }
 
@@ -130,7 +106,7 @@ void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std:
   const std::byte* file_end = base + bytes.size();
   for (std::size_t k = 0; k < segs; ++k) {
     const std::size_t row0 = k * nd, rows = k + 1 < segs ? nd : rows_total - row0;
-    const std::uint32_t word = load_u32(base + off);
+    const std::uint32_t word = load_le<std::uint32_t>(base + off);
     if (word != impl::segment_word(static_cast<std::uint32_t>(rows), h.bits))
       throw InputError::at_byte(file, off,
                                 fmt::format("segment {} word 0x{:08x}: expected {} rows and b = {}", k, word, rows, h.bits));
@@ -214,7 +190,7 @@ Header read_header(std::span<const std::byte> bytes, const std::string& file, bo
     h.order_offset = kHeaderFixedBytes + 4 * std::size_t{h.m};
     std::uint64_t seen[kMaxDofs / 64] = {};
     for (std::size_t j = 0; j < h.m; ++j) {
-      const std::uint16_t c = load_u16(bytes.data() + h.order_offset + 2 * j);
+      const std::uint16_t c = load_le<std::uint16_t>(bytes.data() + h.order_offset + 2 * j);
       if (c >= h.m || (seen[c / 64] >> (c % 64) & 1))
         r.fail_at(h.order_offset + 2 * j,
                   fmt::format("column order entry {} is {}: not a permutation of 0..{}", j, c, h.m - 1));

@@ -15,6 +15,15 @@ namespace bap {
 
 static_assert(std::endian::native == std::endian::little, "containers are little-endian; add byte swaps for BE hosts");
 
+// An unchecked little-endian load for decoder hot loops whose bounds were checked up front.
+template <class T>
+  requires std::is_arithmetic_v<T>
+inline T load_le(const std::byte* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return v;
+}
+
 class ByteWriter {
  public:
   template <class T>

@@ -1,7 +1,7 @@
 #pragma once
 // The MPEG-4 decoders' counting variant: decodes like mpeg4::decode (bit-exact output) and counts,
-// per symbol, the adaptive-model entries the search compares and the update touches. A separate
-// copy of the decode loop, so the timed decoder carries no counters.
+// per symbol, the adaptive-model entries the search compares and the update touches. It runs the
+// decoder's own loop (impl/decode_loop.h) with counting policies; the timed decoder's are empty.
 #include <span>
 #include <string>
 

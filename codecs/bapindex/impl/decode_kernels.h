@@ -6,10 +6,28 @@
 #include <cstdint>
 
 #include "codecs/bapindex/bapindex.h"
+#include "codecs/common/bytes.h"
 
 namespace bap::bapindex::impl {
 
 enum class Layout { u8, u16, packed };
+
+// The j-th index of a segment (unmasked for u8/u16, masked by construction when packed).
+template <Layout L>
+inline std::uint32_t index_at(const std::byte* base, std::size_t j, int bits, std::uint32_t mask) {
+  if constexpr (L == Layout::u8) {
+    (void)bits, (void)mask;
+    return static_cast<std::uint32_t>(base[j]);
+  } else if constexpr (L == Layout::u16) {
+    (void)bits, (void)mask;
+    return load_le<std::uint16_t>(base + 2 * j);
+  } else {
+    // LSB-first bit stream: shift and mask. At least 3 bytes (the trailer) follow any index byte,
+    // so the 4-byte load stays inside the file.
+    const std::size_t bit = j * static_cast<std::size_t>(bits);
+    return (load_le<std::uint32_t>(base + (bit >> 3)) >> (bit & 7)) & mask;
+  }
+}
 
 struct SegmentArgs {
   const std::byte* table;     // 2^b float32, unaligned

@@ -2,42 +2,11 @@
 #include <cstring>
 
 #include "codecs/bapindex/impl/decode_kernels.h"
+#include "codecs/common/bytes.h"
 
 namespace bap::bapindex::impl {
 
 namespace {
-
-inline float load_f32(const std::byte* p) {
-  float v;
-  std::memcpy(&v, p, 4);
-  return v;
-}
-inline std::uint32_t load_u32(const std::byte* p) {
-  std::uint32_t v;
-  std::memcpy(&v, p, 4);
-  return v;
-}
-inline std::uint16_t load_u16(const std::byte* p) {
-  std::uint16_t v;
-  std::memcpy(&v, p, 2);
-  return v;
-}
-
-template <Layout L>
-inline std::uint32_t index_at(const std::byte* base, std::size_t j, int bits, std::uint32_t mask) {
-  if constexpr (L == Layout::u8) {
-    (void)bits, (void)mask;
-    return static_cast<std::uint32_t>(base[j]);
-  } else if constexpr (L == Layout::u16) {
-    (void)bits, (void)mask;
-    return load_u16(base + 2 * j);
-  } else {
-    // LSB-first bit stream: shift and mask. At least 3 bytes (the trailer) follow any index byte,
-    // so the 4-byte load stays inside the file.
-    const std::size_t bit = j * static_cast<std::size_t>(bits);
-    return (load_u32(base + (bit >> 3)) >> (bit & 7)) & mask;
-  }
-}
 
 template <Layout L>
 std::uint32_t segment(const SegmentArgs& a) {
@@ -51,7 +20,7 @@ std::uint32_t segment(const SegmentArgs& a) {
     for (std::size_t c = 0; c < w; ++c) {
       const std::uint32_t k = index_at<L>(a.indices, r * w + c, a.bits, mask);
       acc |= k;
-      x[fdf + c] = p[fdf + c] + load_f32(a.table + 4 * (k & mask));
+      x[fdf + c] = p[fdf + c] + load_le<float>(a.table + 4 * (k & mask));
     }
   }
   return acc;
