@@ -6,6 +6,7 @@
 
 #include "codecs/bapindex/bapindex.h"
 #include "codecs/common/error.h"
+#include "codecs/common/option_value.h"
 
 namespace bap::bapindex {
 
@@ -67,47 +68,24 @@ void validate(const Params& p, std::size_t m) {
     throw UsageError(fmt::format("bapindex: alpha must be in [0, {}], got {}", kMaxAlpha, p.alpha));
 }
 
-namespace {
-long long parse_int(const std::string& key, const std::string& v) {
-  long long x = 0;
-  auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-  if (ec != std::errc() || ptr != v.data() + v.size())
-    throw UsageError(fmt::format("bapindex: --{} expects an integer, got '{}'", key, v));
-  if (x < -(1LL << 31) || x > (1LL << 31)) throw UsageError(fmt::format("bapindex: --{} {} is out of range", key, v));
-  return x;
-}
-double parse_double(const std::string& key, const std::string& v) {
-  double x = 0;
-  auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-  if (ec != std::errc() || ptr != v.data() + v.size() || v.empty())
-    throw UsageError(fmt::format("bapindex: --{} expects a number, got '{}'", key, v));
-  return x;
-}
-bool parse_flag(const std::string& key, const std::string& v) {
-  if (v == "1" || v == "true" || v.empty()) return true;
-  if (v == "0" || v == "false") return false;
-  throw UsageError(fmt::format("bapindex: --{} is a flag (1 or 0), got '{}'", key, v));
-}
-}  // namespace
-
 Params parse_options(const CodecOptions& opt) {
   Params p;
   bool alpha_given = false;
   for (const auto& [k, v] : opt) {
-    if (k == "fdf") p.fdf = static_cast<int>(parse_int(k, v));
-    else if (k == "bits") p.bits = static_cast<int>(parse_int(k, v));
+    if (k == "fdf") p.fdf = static_cast<int>(parse_int_option("bapindex", k, v));
+    else if (k == "bits") p.bits = static_cast<int>(parse_int_option("bapindex", k, v));
     else if (k == "nd") {
-      p.nd = static_cast<int>(parse_int(k, v));
+      p.nd = static_cast<int>(parse_int_option("bapindex", k, v));
       if (p.nd < 1) throw UsageError(fmt::format("bapindex: impossible QCP: nd={} (nd must be ≥ 1)", v));
     } else if (k == "lut") p.lut = parse_table_mode(v);
-    else if (k == "alpha") p.alpha = parse_double(k, v), alpha_given = true;
-    else if (k == "rqt") p.rqt = parse_double(k, v);
-    else if (k == "closed-loop") p.closed_loop = parse_flag(k, v);
-    else if (k == "unwrap") p.unwrap = parse_flag(k, v);
-    else if (k == "pack") p.pack = parse_flag(k, v);
+    else if (k == "alpha") p.alpha = parse_double_option("bapindex", k, v), alpha_given = true;
+    else if (k == "rqt") p.rqt = parse_double_option("bapindex", k, v);
+    else if (k == "closed-loop") p.closed_loop = parse_flag_option("bapindex", k, v);
+    else if (k == "unwrap") p.unwrap = parse_flag_option("bapindex", k, v);
+    else if (k == "pack") p.pack = parse_flag_option("bapindex", k, v);
     else if (k == "fdf-order") p.fdf_order = parse_fdf_order(v);
     else if (k == "decoder") p.decode.path = parse_decoder_path(v);
-    else if (k == "verify") p.decode.verify = parse_flag(k, v);
+    else if (k == "verify") p.decode.verify = parse_flag_option("bapindex", k, v);
     else
       throw UsageError(fmt::format("bapindex: unknown option '{}' (known: fdf, bits, nd, lut, alpha, rqt, closed-loop, "
                                    "unwrap, pack, fdf-order, decoder, verify)",

@@ -7,45 +7,25 @@
 #include "codecs/bounded/bounded.h"
 #include "codecs/codec.h"
 #include "codecs/common/error.h"
+#include "codecs/common/option_value.h"
 
 namespace bap {
 namespace {
-
-double parse_double(const std::string& key, const std::string& text) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || !std::isfinite(v))
-    throw UsageError(fmt::format("bounded-rans: option {}: '{}' is not a number", key, text));
-  return v;
-}
-
-int parse_int(const std::string& key, const std::string& text) {
-  int v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc{} || end != text.data() + text.size() || text.empty())
-    throw UsageError(fmt::format("bounded-rans: option {}: '{}' is not an integer", key, text));
-  return v;
-}
 
 bounded::Params parse_options(const CodecOptions& opt) {
   bounded::Params p;
   for (const auto& [key, value] : opt) {
     if (key == "max-error") {
-      p.max_error_cm = parse_double(key, value);
+      p.max_error_cm = parse_double_option("bounded-rans", key, value);
     } else if (key == "nd") {
-      p.nd = parse_int(key, value);
+      p.nd = parse_int_option("bounded-rans", key, value);
     } else if (key == "predictor") {
       if (value == "auto") p.predictor = bounded::Predictor::automatic;
       else if (value == "1") p.predictor = bounded::Predictor::order1;
       else if (value == "2") p.predictor = bounded::Predictor::order2;
       else throw UsageError(fmt::format("bounded-rans: predictor '{}' is not auto, 1 or 2", value));
     } else if (key == "verify") {
-      const int v = parse_int(key, value);
+      const int v = parse_int_option("bounded-rans", key, value);
       if (v != 0 && v != 1) throw UsageError("bounded-rans: verify is 0 or 1");
       p.verify = v == 1;
     } else {

@@ -6,43 +6,23 @@
 
 #include "codecs/codec.h"
 #include "codecs/common/error.h"
+#include "codecs/common/option_value.h"
 #include "codecs/mpeg4/mpeg4.h"
 
 namespace bap {
 namespace {
 
-int parse_int(const std::string& key, const std::string& text) {
-  int v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc{} || end != text.data() + text.size() || text.empty())
-    throw UsageError(fmt::format("mpeg4: option {}: '{}' is not an integer", key, text));
-  return v;
-}
-
-double parse_double(const std::string& key, const std::string& text) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || !std::isfinite(v))
-    throw UsageError(fmt::format("mpeg4: option {}: '{}' is not a number", key, text));
-  return v;
-}
-
 // "B", "B:I" (one bap_pred_scale index for every column) or "B:I0,I1,…" (one per column).
 void parse_bqp(const std::string& text, mpeg4::Params& p) {
   const auto colon = text.find(':');
-  p.bqp = parse_int("bqp", text.substr(0, colon));
+  p.bqp = parse_int_option("mpeg4", "bqp", text.substr(0, colon));
   p.scale_index.clear();
   if (colon == std::string::npos) return;
   const std::string rest = text.substr(colon + 1);
   std::size_t start = 0;
   while (true) {
     const auto comma = rest.find(',', start);
-    p.scale_index.push_back(parse_int("bqp", rest.substr(start, comma - start)));
+    p.scale_index.push_back(parse_int_option("mpeg4", "bqp", rest.substr(start, comma - start)));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -53,13 +33,13 @@ mpeg4::Params parse_options(const CodecOptions& opt, mpeg4::Backend backend) {
   p.backend = backend;
   for (const auto& [key, value] : opt) {
     if (key == "step")
-      p.step = parse_int(key, value);
+      p.step = parse_int_option("mpeg4", key, value);
     else if (key == "iframe")
-      p.iframe_interval = parse_int(key, value);
+      p.iframe_interval = parse_int_option("mpeg4", key, value);
     else if (key == "bqp")
       parse_bqp(value, p);
     else if (key == "translation-unit")
-      p.translation_unit = parse_double(key, value);
+      p.translation_unit = parse_double_option("mpeg4", key, value);
     else
       throw UsageError(fmt::format("mpeg4: unknown option '{}' (known: step, iframe, bqp, translation-unit)", key));
   }

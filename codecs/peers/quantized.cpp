@@ -113,30 +113,6 @@ void QuantCodec::decode(std::span<const std::byte> bytes, MotionMatrix& out, con
   reconstruct(h, raw, out);
 }
 
-int parse_int_option(const std::string& codec, const std::string& key, const std::string& text, int lo, int hi) {
-  int v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || ec != std::errc{} || end != text.data() + text.size())
-    throw UsageError(fmt::format("{}: option {}: '{}' is not an integer", codec, key, text));
-  if (v < lo || v > hi) throw UsageError(fmt::format("{}: option {}: {} is outside {}..{}", codec, key, v, lo, hi));
-  return v;
-}
-
-double parse_double_option(const std::string& codec, const std::string& key, const std::string& text, double lo,
-                           double hi) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (text.empty() || used != text.size() || !std::isfinite(v))
-    throw UsageError(fmt::format("{}: option {}: '{}' is not a number", codec, key, text));
-  if (v < lo || v > hi) throw UsageError(fmt::format("{}: option {}: {} is outside {}..{}", codec, key, v, lo, hi));
-  return v;
-}
-
 // Up to 16384 (beyond mpeg4's 4096) so the peers reach the 5 cm level of the equal-error table.
 constexpr int kMaxGridStep = 16384;
 

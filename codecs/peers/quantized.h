@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "codecs/codec.h"
+#include "codecs/common/option_value.h"
 #include "codecs/peers/container.h"
 
 namespace bap::peers {
@@ -49,9 +50,6 @@ class QuantCodec : public Codec {
 };
 
 // Option parsing shared by the peers: throws UsageError naming the codec and the option.
-int parse_int_option(const std::string& codec, const std::string& key, const std::string& text, int lo, int hi);
-double parse_double_option(const std::string& codec, const std::string& key, const std::string& text, double lo,
-                           double hi);
 // The step grid every quantised peer sweeps: 1..16384 doubling (reduced: 4, 16, ..., 16384).
 std::vector<CodecOptions> step_grid(bool reduced, const CodecOptions& extra = {});
 

@@ -7,7 +7,9 @@
 // GCC 12's AVX-512 intrinsics start from _mm512_undefined_*(), which -Wuninitialized flags
 // (GCC bug 105593); the values are fully overwritten.
 #pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC only; clang has no such group
+#endif
 #include <immintrin.h>
 
 #include <algorithm>
