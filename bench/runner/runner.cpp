@@ -164,10 +164,18 @@ GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops) {
     s.ev.resize(nev);
     s.running_min.assign(nev, 1.0);
     s.ev_complete.assign(nev, true);
-    // Calibration: one call, timed, sets the calls per repetition.
-    const std::uint64_t t0 = steady_now_ns();
+    // Calibration sets the calls per repetition. A first, cold call can be ten times slower than a warm
+    // one, and too few calls per repetition let the meters' own start/stop cost into every sample: so
+    // after it, batches of 1, 2, 4, ... warm calls until one lasts an eighth of a repetition.
     ops[i].op();
-    const double call_s = std::max(1e-9, static_cast<double>(steady_now_ns() - t0) * 1e-9);
+    double call_s = 0;
+    for (std::size_t batch = 1;; batch *= 2) {
+      const std::uint64_t t0 = steady_now_ns();
+      for (std::size_t k = 0; k < batch; ++k) ops[i].op();
+      const double batch_s = static_cast<double>(steady_now_ns() - t0) * 1e-9;
+      call_s = std::max(1e-9, batch_s / static_cast<double>(batch));
+      if (batch_s >= options_.rep_seconds / 8 || batch >= 65536) break;
+    }
     s.calls = static_cast<std::size_t>(std::clamp(std::ceil(options_.rep_seconds / call_s), 1.0, 65536.0));
   }
 

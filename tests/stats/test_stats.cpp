@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 #include <set>
+#include <thread>
 
 #include "bench/runner/runner.h"
 #include "reports/stats.h"
@@ -111,9 +112,11 @@ TEST_CASE("the runner interleaves the operations' repetitions and pins the threa
   bench::GroupMeasurement g = runner.run_interleaved(
       {{"A", [&] { work(0); }, 10, 100}, {"B", [&] { work(1); }, 20, 200}, {"C", [&] { work(2); }, 5, 50}});
   REQUIRE(g.ops.size() == 3);
-  // calibration (1) + warm-up (2) + timed (6) calls each, strictly A B C A B C ...
-  REQUIRE(order.size() == 27);
-  for (std::size_t k = 0; k < order.size(); ++k) CHECK(order[k] == static_cast<int>(k % 3));
+  // calibration: a cold call, then one batch of 1 (it already lasts rep_seconds / 8), op by op: A A B B C C;
+  // then warm-up (2) and timed (6) calls each, strictly interleaved A B C A B C ...
+  REQUIRE(order.size() == 30);
+  for (std::size_t k = 0; k < 6; ++k) CHECK(order[k] == static_cast<int>(k / 2));
+  for (std::size_t k = 6; k < order.size(); ++k) CHECK(order[k] == static_cast<int>(k % 3));
   for (const auto& op : g.ops) {
     CHECK(op.reps == 6);
     CHECK(op.cpu.per_frame.size() == 6);
@@ -125,7 +128,7 @@ TEST_CASE("the runner interleaves the operations' repetitions and pins the threa
   if (g.cpu >= 0) {
     CHECK(g.pinning == "pinned to CPU " + std::to_string(g.cpu));
     // every timed call ran on the pinned CPU
-    for (std::size_t k = 9; k < cpus.size(); ++k) CHECK(cpus[k] == g.cpu);
+    for (std::size_t k = 12; k < cpus.size(); ++k) CHECK(cpus[k] == g.cpu);
   } else {
     CHECK(g.pinning.rfind("not pinned", 0) == 0);
   }
@@ -162,4 +165,27 @@ TEST_CASE("table2 and table3 never repeat a column name", "[stats][tables]") {
   CHECK(t3.at(0, "bai_encode_ms_n") == "3");
   CHECK(t3.at(0, "bai_encode_ms_mad") == "1");
   CHECK(t3.at(0, "bai_encode_ms_median") == "2");
+}
+
+TEST_CASE("calibration ignores a slow first call: repetitions get the calls a warm operation needs", "[stats][runner]") {
+  bench::RunnerOptions o;
+  o.counters = false;
+  o.rapl = false;
+  o.rep_seconds = 0.0005;
+  o.warmup_max_reps = 2;
+  o.min_reps = 3;
+  o.min_seconds = 0;
+  o.max_seconds = 0;
+  bench::Runner runner(o);
+  bool first = true;
+  volatile double sink = 0;
+  // Cold: 20 ms (a page-faulting first decode); warm: about a microsecond of arithmetic.
+  auto op = [&] {
+    if (first) std::this_thread::sleep_for(std::chrono::milliseconds(20)), first = false;
+    for (int k = 0; k < 200; ++k) sink = sink + std::sqrt(static_cast<double>(k));
+  };
+  const bench::OpMeasurement m = runner.run("cold-first", op, 1, 1);
+  // One cold call alone would give ceil(0.5 ms / 20 ms) = 1 call per repetition, and every sample
+  // would carry the meters' start/stop cost; warm calls of ≤ 10 µs give at least 50.
+  CHECK(m.calls_per_rep >= 50);
 }
