@@ -28,7 +28,8 @@ void table1(std::string& o, const std::vector<ClipStudy>& clips) {
 // "12345 ±0.4%": the median and its 95 % half-width relative to it.
 std::string cost_cell(const DecodeCost& d) {
   if (!d.cost_per_frame.value) return "n/a";
-  std::string out = num(*d.cost_per_frame.value, 0);
+  const double v = *d.cost_per_frame.value;  // three significant digits at least: BAI costs are single-digit ns
+  std::string out = num(v, v >= 100 ? 0 : v >= 10 ? 1 : 2);
   if (const SampleSeries* s = d.series(d.cost_measure)) {
     const auto rel = stats::summarize(s->values).median_ci95_relative();
     out += rel ? fmt::format(" ±{}%", num(*rel * 100, 1)) : " (n<6)";
