@@ -50,13 +50,14 @@ void per_symbol(benchmark::State& state, std::size_t symbols, std::size_t bytes)
   state.counters["symbols"] = static_cast<double>(symbols);
 }
 
-void BM_BoundedRans_Decode(benchmark::State& state, const Case* k, bool scalar) {
+void BM_BoundedRans_Decode(benchmark::State& state, const Case* k, bap::bounded::DecodePath path) {
+  if (!bap::bounded::decode_path_supported(path)) {
+    state.SkipWithError("this CPU lacks the instruction set");
+    return;
+  }
   bap::MotionMatrix out(k->motion.frames(), k->motion.dofs());
   for (auto _ : state) {
-    if (scalar)
-      bap::bounded::decode_scalar(k->stream, out, k->name);
-    else
-      bap::bounded::decode(k->stream, out, k->name);
+    bap::bounded::decode(k->stream, out, k->name, path);
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
@@ -85,8 +86,11 @@ void BM_HtsRans4x16_Decode(benchmark::State& state, const Case* k, int order, in
 
 const bool registered = [] {
   for (const auto& k : cases()) {
-    benchmark::RegisterBenchmark(("BM_BoundedRans_Decode/dispatch/" + k.name).c_str(), BM_BoundedRans_Decode, &k, false);
-    benchmark::RegisterBenchmark(("BM_BoundedRans_Decode/scalar/" + k.name).c_str(), BM_BoundedRans_Decode, &k, true);
+    using bap::bounded::DecodePath;
+    for (DecodePath p : {DecodePath::automatic, DecodePath::scalar, DecodePath::avx2, DecodePath::avx512})
+      benchmark::RegisterBenchmark(
+          (std::string("BM_BoundedRans_Decode/") + bap::bounded::decode_path_name(p) + "/" + k.name).c_str(),
+          BM_BoundedRans_Decode, &k, p);
     for (int order : {0, 1}) {
       benchmark::RegisterBenchmark(("BM_HtsRans4x16_Decode/o" + std::to_string(order) + "/scalar/" + k.name).c_str(),
                                    BM_HtsRans4x16_Decode, &k, order, 0);

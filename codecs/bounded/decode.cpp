@@ -50,8 +50,8 @@ struct Words {
 // Pass 1: every zigzagged residual of a segment into z, in decode order; lanes unrolled so the
 // states live in registers.
 void decode_symbols(const std::byte* rans, std::size_t rans_bytes, std::size_t count, const std::vector<Col>& col,
-                    const LaneColumns* simd, std::uint32_t* z, Raw& raw, const std::string& file, std::size_t rans_at,
-                    std::uint32_t s) {
+                    DecodePath path, const LaneColumns& lanes, std::uint32_t* z, Raw& raw, const std::string& file,
+                    std::size_t rans_at, std::uint32_t s) {
   std::uint32_t x[kLanes];
   std::memcpy(x, rans, kStateBytes);
   for (std::uint32_t l = 0; l < kLanes; ++l)
@@ -60,7 +60,8 @@ void decode_symbols(const std::byte* rans, std::size_t rans_bytes, std::size_t c
   const auto m = static_cast<std::uint32_t>(col.size());
   std::uint32_t c = 0;
   std::size_t i = 0;
-  if (simd) i = decode_groups_avx2(x, words.w, words.end, 0, count, c, m, *simd, z, raw);
+  if (path == DecodePath::avx512) i = decode_groups_avx512(x, words.w, words.end, 0, count, c, m, lanes, z, raw);
+  else if (path == DecodePath::avx2) i = decode_groups_avx2(x, words.w, words.end, 0, count, c, m, lanes, z, raw);
   // Groups of kLanes values, one a lane: every high part (table walk), then every low part (uniform).
   for (; i < count; i += kLanes) {
     const int n_g = static_cast<int>(std::min<std::size_t>(kLanes, count - i));
@@ -119,7 +120,7 @@ __attribute__((target_clones("avx2", "default"))) void reconstruct_rows(std::uin
 
 void decode_segment(const Header& h, std::span<const std::byte> bytes, std::uint32_t s, std::vector<Col>& col,
                     std::uint32_t* z, std::vector<std::uint32_t>& hist, const std::vector<double>& steps,
-                    bool simd, LaneColumns& lanes, MotionMatrix& out, const std::string& file) {
+                    DecodePath path, LaneColumns& lanes, MotionMatrix& out, const std::string& file) {
   const std::uint32_t m = h.dofs;
   const std::byte* at = bytes.data() + h.segment_at[s];
   const auto& all = models();
@@ -134,7 +135,7 @@ void decode_segment(const Header& h, std::span<const std::byte> bytes, std::uint
     col[c].shift = static_cast<std::uint32_t>(kProbBits) - b;
     col[c].order2 = v >> 15;
   }
-  if (simd) {
+  if (path == DecodePath::avx2 || path == DecodePath::avx512) {
     const auto table0 = reinterpret_cast<std::uintptr_t>(all[0].table.data());
     for (std::uint32_t j = 0; j < m + kLanes; ++j) {
       const Col& cc = col[j % m];
@@ -157,7 +158,7 @@ void decode_segment(const Header& h, std::span<const std::byte> bytes, std::uint
   const std::size_t rans_at = h.segment_at[s] + 2 * m + h.raw_bytes[s];
   if (end - first > 1) {
     const std::size_t count = std::size_t{end - first - 1} * m;
-    decode_symbols(rans, h.rans_bytes[s], count, col, simd ? &lanes : nullptr, z, raw, file, rans_at, s);
+    decode_symbols(rans, h.rans_bytes[s], count, col, path, lanes, z, raw, file, rans_at, s);
     // Pass 2: prediction and floats, row by row, on column arrays (vectorised across columns).
     reconstruct_rows(hist.data(), steps.data(), z, row + m, m, end - first - 1);
   }
@@ -165,7 +166,8 @@ void decode_segment(const Header& h, std::span<const std::byte> bytes, std::uint
     throw InputError::at_byte(file, raw.base, fmt::format("segment {}: raw stream has bytes left over", s));
 }
 
-void decode_all(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file, bool simd) {
+void decode_all(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file, DecodePath path) {
+  const bool simd = path == DecodePath::avx2 || path == DecodePath::avx512;
   const Header h = parse_header(bytes, file);
   if (out.rows() != static_cast<Eigen::Index>(h.frames) || out.cols() != static_cast<Eigen::Index>(h.dofs))
     throw UsageError(fmt::format("bounded-rans: output is {}×{} but {} holds {}×{}", out.rows(), out.cols(), file,
@@ -182,7 +184,7 @@ void decode_all(std::span<const std::byte> bytes, MotionMatrix& out, const std::
     lanes.shift.resize(h.dofs + kLanes);
     lanes.escape.resize(h.dofs + kLanes);
   }
-  for (std::uint32_t s = 0; s < h.segments; ++s) decode_segment(h, bytes, s, col, z.get(), hist, steps, simd, lanes, out, file);
+  for (std::uint32_t s = 0; s < h.segments; ++s) decode_segment(h, bytes, s, col, z.get(), hist, steps, path, lanes, out, file);
 }
 
 }  // namespace
@@ -198,11 +200,37 @@ StreamInfo probe(std::span<const std::byte> bytes, const std::string& file) {
   return info;
 }
 
-void decode(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file) {
-  decode_all(bytes, out, file, have_avx2());
+DecodePath best_decode_path() {
+  return have_avx512() ? DecodePath::avx512 : have_avx2() ? DecodePath::avx2 : DecodePath::scalar;
+}
+
+bool decode_path_supported(DecodePath p) {
+  switch (p) {
+    case DecodePath::automatic:
+    case DecodePath::scalar: return true;
+    case DecodePath::avx2: return have_avx2();
+    case DecodePath::avx512: return have_avx512();
+  }
+  return false;
+}
+
+const char* decode_path_name(DecodePath p) {
+  switch (p) {
+    case DecodePath::automatic: return "auto";
+    case DecodePath::scalar: return "scalar";
+    case DecodePath::avx2: return "avx2";
+    case DecodePath::avx512: return "avx512";
+  }
+  return "?";
+}
+
+void decode(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file, DecodePath path) {
+  if (!decode_path_supported(path))
+    throw UsageError(fmt::format("bounded-rans: decoder={} needs an instruction set this CPU lacks", decode_path_name(path)));
+  decode_all(bytes, out, file, path == DecodePath::automatic ? best_decode_path() : path);
 }
 void decode_scalar(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file) {
-  decode_all(bytes, out, file, false);
+  decode_all(bytes, out, file, DecodePath::scalar);
 }
 
 std::size_t decode_working_bytes(std::span<const std::byte> bytes, const std::string& file) {

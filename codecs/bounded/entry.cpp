@@ -28,8 +28,17 @@ bounded::Params parse_options(const CodecOptions& opt) {
       const int v = parse_int_option("bounded-rans", key, value);
       if (v != 0 && v != 1) throw UsageError("bounded-rans: verify is 0 or 1");
       p.verify = v == 1;
+    } else if (key == "decoder") {
+      if (value == "auto") p.decoder = bounded::DecodePath::automatic;
+      else if (value == "scalar") p.decoder = bounded::DecodePath::scalar;
+      else if (value == "avx2") p.decoder = bounded::DecodePath::avx2;
+      else if (value == "avx512") p.decoder = bounded::DecodePath::avx512;
+      else throw UsageError(fmt::format("bounded-rans: decoder '{}' is not auto, scalar, avx2 or avx512", value));
+      if (!bounded::decode_path_supported(p.decoder))
+        throw UsageError(fmt::format("bounded-rans: decoder={} needs an instruction set this CPU lacks", value));
     } else {
-      throw UsageError(fmt::format("bounded-rans: unknown option '{}' (known: max-error, nd, predictor, verify)", key));
+      throw UsageError(
+          fmt::format("bounded-rans: unknown option '{}' (known: max-error, nd, predictor, verify, decoder)", key));
     }
   }
   if (!(p.max_error_cm >= 1e-4 && p.max_error_cm <= 1000))
@@ -46,8 +55,11 @@ class BoundedCodec final : public Codec {
     const char* pred = p_.predictor == bounded::Predictor::automatic ? "auto"
                        : p_.predictor == bounded::Predictor::order1  ? "1"
                                                                      : "2";
-    return fmt::format("max-error={:g}cm nd={} predictor={} verify={} coder=rans11x16", p_.max_error_cm, p_.nd, pred,
-                       p_.verify ? 1 : 0);
+    return fmt::format("max-error={:g}cm nd={} predictor={} verify={} coder=rans11x16{}", p_.max_error_cm, p_.nd, pred,
+                       p_.verify ? 1 : 0,
+                       p_.decoder == bounded::DecodePath::automatic
+                           ? ""
+                           : fmt::format(" decoder={}", bounded::decode_path_name(p_.decoder)));
   }
   Encoded encode(const Motion& m) const override { return bounded::encode(m, p_); }
   std::vector<std::string> encode_report(const Motion& m) const override {
@@ -66,7 +78,7 @@ class BoundedCodec final : public Codec {
     return bounded::probe(bytes, file);
   }
   void decode(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file) const override {
-    bounded::decode(bytes, out, file);
+    bounded::decode(bytes, out, file, p_.decoder);
   }
   std::size_t decode_working_bytes(std::span<const std::byte> bytes) const override {
     return bounded::decode_working_bytes(bytes, "<stream>");
@@ -87,7 +99,9 @@ CodecEntry bounded_rans_codec_entry() {
   e.options = {{"max-error", "CM", "0.5", "guaranteed bound on every joint's distance to the original, in cm"},
                {"nd", "INT", "512", "frames per segment (each has its own models: random access unit)"},
                {"predictor", "auto|1|2", "auto", "per column and segment: previous value (1) or linear extrapolation (2)"},
-               {"verify", "0|1", "1", "1: scale steps until the measured FK error meets the bound; 0: analytic bound only"}};
+               {"verify", "0|1", "1", "1: scale steps until the measured FK error meets the bound; 0: analytic bound only"},
+               {"decoder", "auto|scalar|avx2|avx512", "auto",
+                "symbol decoder's instruction set (same output on every path; auto: the best this CPU has)"}};
   e.frontier_grid = [](bool reduced) {
     // 0.01..5 cm on a log grid (three points a decade; the reduced grid one).
     const std::vector<const char*> full = {"0.01", "0.02", "0.05", "0.1", "0.2", "0.5", "1", "2", "5"};

@@ -79,7 +79,7 @@ TEST_CASE("the registry lists bounded-rans with its options and a frontier grid"
   for (const auto& o : grid) CHECK_NOTHROW(e.create(o));
   std::set<std::string> names;
   for (const auto& o : e.options) names.insert(o.name);
-  CHECK(names == std::set<std::string>{"max-error", "nd", "predictor", "verify"});
+  CHECK(names == std::set<std::string>{"max-error", "nd", "predictor", "verify", "decoder"});
   CHECK_NOTHROW(e.create({{"max-error", "0.3"}, {"nd", "100"}, {"predictor", "2"}, {"verify", "0"}}));
   CHECK_THROWS_AS(e.create({{"max-error", "0"}}), UsageError);
   CHECK_THROWS_AS(e.create({{"max-error", "abc"}}), UsageError);
@@ -93,4 +93,45 @@ TEST_CASE("the registry lists bounded-rans with its options and a frontier grid"
   const Motion back = decode_motion(enc.bytes, "x.bra", m.skeleton);
   CHECK(back.frames() == m.frames());
   CHECK(codec->decode_working_bytes(enc.bytes) > 0);
+}
+
+TEST_CASE("every decoder path gives the scalar reference's bits; a path the CPU lacks is a usage error",
+          "[bounded][stream][simd]") {
+  const bounded::DecodePath paths[] = {bounded::DecodePath::scalar, bounded::DecodePath::avx2,
+                                       bounded::DecodePath::avx512};
+  int compared = 0;
+  for (const char* name : {"02_01", "02_03", "05_02", "16_01", "16_05"}) {
+    const Motion& m = bounded_clip(name);
+    // Fine bounds escape often (raw varints inside the SIMD loop), coarse ones rarely; short
+    // segments leave tails for the scalar loop to finish.
+    for (double bound : {0.01, 0.3, 5.0})
+      for (int nd : {512, 9}) {
+        bounded::Params p;
+        p.max_error_cm = bound;
+        p.nd = nd;
+        const Encoded e = bounded::encode(m, p);
+        MotionMatrix ref(m.frames(), m.dofs());
+        bounded::decode_scalar(e.bytes, ref, "test.bra");
+        for (bounded::DecodePath path : paths) {
+          MotionMatrix out(m.frames(), m.dofs());
+          if (!bounded::decode_path_supported(path)) {
+            CHECK_THROWS_AS(bounded::decode(e.bytes, out, "test.bra", path), UsageError);
+            continue;
+          }
+          bounded::decode(e.bytes, out, "test.bra", path);
+          INFO(name << " bound " << bound << " nd " << nd << " path " << bounded::decode_path_name(path));
+          CHECK(same_bits(out, ref));
+          ++compared;
+        }
+      }
+  }
+  CHECK(compared >= 30);  // the scalar path at least, on every case
+  // The codec entry takes the path as an option, and refuses one it cannot run.
+  const CodecEntry& entry = find_codec("bounded-rans");
+  for (bounded::DecodePath path : paths) {
+    const std::string v = bounded::decode_path_name(path);
+    if (bounded::decode_path_supported(path)) CHECK_NOTHROW(entry.create({{"decoder", v}}));
+    else CHECK_THROWS_AS(entry.create({{"decoder", v}}), UsageError);
+  }
+  CHECK_THROWS_AS(entry.create({{"decoder", "sse9"}}), UsageError);
 }

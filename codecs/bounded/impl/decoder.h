@@ -36,11 +36,16 @@ struct LaneColumns {
 };
 
 bool have_avx2();
+bool have_avx512();  // AVX-512 F, BW and VL
 // Decodes whole groups of kLanes symbols from symbol i (a multiple of kLanes; c = i mod m) while 64
 // bytes of words remain; returns the symbol it stopped at, with x, w and c advanced. Output identical to the
 // scalar loop's.
 std::size_t decode_groups_avx2(std::uint32_t* x, const std::byte*& w, const std::byte* end, std::size_t i,
                                std::size_t count, std::uint32_t& c, std::uint32_t m, const LaneColumns& lc,
                                std::uint32_t* z, Raw& raw);
+// The same, 16 lanes in one zmm register; identical output again.
+std::size_t decode_groups_avx512(std::uint32_t* x, const std::byte*& w, const std::byte* end, std::size_t i,
+                                 std::size_t count, std::uint32_t& c, std::uint32_t m, const LaneColumns& lc,
+                                 std::uint32_t* z, Raw& raw);
 
 }  // namespace bap::bounded::impl
