@@ -23,6 +23,9 @@ target_link_libraries(bap_entropy PUBLIC bap_common)
 
 bap_library(bap_bapindex bapindex)
 target_link_libraries(bap_bapindex PUBLIC bap_motion PRIVATE OpenMP::OpenMP_CXX PkgConfig::XXHASH)
+# The block FK's baseline, AVX2 and AVX-512 builds must round alike: no FMA contraction; sqrt
+# without errno so it vectorises.
+set_source_files_properties(bapindex/impl/block_fk.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
 
 bap_library(bap_mpeg4 mpeg4)
 target_link_libraries(bap_mpeg4 PUBLIC bap_motion bap_entropy PRIVATE PkgConfig::XXHASH)

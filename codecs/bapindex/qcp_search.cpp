@@ -1,6 +1,7 @@
-// QCP search (sec. 4.3). One task per (b, nd): the segments are sorted once, then every FDF is
-// bucketed by a linear pass over the sorted values, reconstructed exactly as the decoder would,
-// and compared by FK against the original positions, which are computed once per clip.
+// QCP search (sec. 4.3). d is sorted once per clip; one task per (b, nd) splits it into its
+// segments, then every FDF drops the newly float column and buckets the rest in a linear pass, reconstructed exactly as the decoder would,
+// and compared by FK against the original positions, which are computed once per clip (ASF
+// skeletons: the block FK of impl/block_fk.h, only the joints below a non-float column).
 #include "codecs/bapindex/qcp_search.h"
 
 #include <fmt/format.h>
@@ -69,59 +70,6 @@ void compare(const JointPositions& a, const JointPositions& b, const std::vector
   max_error = mx;
 }
 
-constexpr double kDeg = M_PI / 180.0;
-
-// sin, cos (radians) of X̂'s rotation columns ≥ fdf over one segment, by angle addition instead of
-// one sincos per value: X̂[i] = fl(X̂[i−1] + t) = X̂[i−1] + t + ε with ε the float rounding (exact in
-// double), and sin/cos(t + ε) = (sin t, cos t)·(1 − ε²/2) ± (cos t, sin t)·ε (ε < 1e-6 rad). The row
-// before the segment is computed exactly, so drift stays within one segment (≈ 1e-14).
-struct AngleTracker {
-  std::vector<double> table_sc;  // 2^b × 2
-  // xhat, idx in stream column order; sc written at motion column dst[c] of stream column c.
-  void segment(const float* xhat, const std::uint16_t* idx, const float* table, int bits, std::size_t x_row0,
-               std::size_t rows, std::size_t m, std::size_t fdf, const std::vector<int>& rot_cols,
-               const std::uint16_t* dst, double* sc) {
-    const std::size_t K = std::size_t{1} << bits;
-    table_sc.resize(2 * K);
-    for (std::size_t k = 0; k < K; ++k) {
-      const double a = static_cast<double>(table[k]) * kDeg;
-      table_sc[2 * k] = std::sin(a);
-      table_sc[2 * k + 1] = std::cos(a);
-    }
-    const std::size_t first = static_cast<std::size_t>(
-        std::lower_bound(rot_cols.begin(), rot_cols.end(), static_cast<int>(fdf)) - rot_cols.begin());
-    {
-      const float* x = xhat + x_row0 * m;
-      double* o = sc + x_row0 * m * 2;
-      for (std::size_t q = first; q < rot_cols.size(); ++q) {
-        const std::size_t c = static_cast<std::size_t>(rot_cols[q]);
-        const double a = static_cast<double>(x[c]) * kDeg;
-        o[2 * dst[c]] = std::sin(a);
-        o[2 * dst[c] + 1] = std::cos(a);
-      }
-    }
-    for (std::size_t r = 0; r < rows; ++r) {
-      const std::size_t i = x_row0 + 1 + r;
-      const float* x = xhat + i * m;
-      const float* xp = x - m;
-      const double* p = sc + (i - 1) * m * 2;
-      double* o = sc + i * m * 2;
-      const std::uint16_t* k = idx + r * m;
-      for (std::size_t q = first; q < rot_cols.size(); ++q) {
-        const std::size_t c = static_cast<std::size_t>(rot_cols[q]);
-        const double t = static_cast<double>(table[k[c]]);
-        const double eps = ((static_cast<double>(x[c]) - static_cast<double>(xp[c])) - t) * kDeg;
-        const double st = table_sc[2 * k[c]], ct = table_sc[2 * k[c] + 1];
-        const double h = 1.0 - 0.5 * eps * eps;
-        const double sd = st * h + ct * eps, cd = ct * h - st * eps;
-        const std::size_t u = dst[c];
-        o[2 * u] = p[2 * u] * cd + p[2 * u + 1] * sd;
-        o[2 * u + 1] = p[2 * u + 1] * cd - p[2 * u] * sd;
-      }
-    }
-  }
-};
-
 }  // namespace
 
 SearchResult select_best(SearchResult r, double f) {
@@ -168,10 +116,9 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
   std::optional<impl::CachedFk> cfk;
   if (cached) cfk.emplace(motion.skeleton, motion.X, ordered ? &order : nullptr);
   const JointPositions original = cached ? cfk->original() : ForwardKinematics(motion.skeleton).positions(motion.X);
-  const int J = static_cast<int>(original.cols() / 3);
-  std::vector<int> rot_cols;
-  for (std::size_t c = 0; c < m; ++c)
-    if (is_rotation(sm.columns[c].dof)) rot_cols.push_back(static_cast<int>(c));
+  std::vector<int> all_joints(static_cast<std::size_t>(original.cols() / 3));
+  for (std::size_t j = 0; j < all_joints.size(); ++j) all_joints[j] = static_cast<int>(j);
+  const DecoderPath fk_path = impl::resolve_fk_path(o.fk_path);
 
   const std::size_t F = R.fdf.size(), P = R.packs.size(), ND = R.nd.size();
   SearchResult res;
@@ -183,75 +130,58 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
   res.grid.resize(R.bits.size() * ND * F * P);
   const std::vector<float> x(sm.X.data(), sm.X.data() + n * m);
   const std::size_t rows_total = n - 1;
+  // All of d sorted once; each nd splits it into its segments.
+  std::vector<impl::Entry> sorted;
+  impl::sorted_entries(pr.key.data(), 0, rows_total, m, sorted);
+  std::vector<std::uint32_t> row_of(sorted.size());
+  for (std::size_t i = 0; i < sorted.size(); ++i) row_of[i] = static_cast<std::uint32_t>(sorted[i].pos / m);
   const long tasks = static_cast<long>(R.bits.size() * ND);
   std::size_t tasks_done = 0;
 
 #pragma omp parallel
   {
     ForwardKinematics fk(motion.skeleton);  // not thread-safe: one per thread
-    JointPositions pos(static_cast<Eigen::Index>(n), original.cols());
+    JointPositions pos(cached ? 0 : static_cast<Eigen::Index>(n), original.cols());
     MotionMatrix xhat(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(m));  // stream order
-    MotionMatrix xhat_motion(ordered ? static_cast<Eigen::Index>(n) : 0, static_cast<Eigen::Index>(m));
+    MotionMatrix xhat_motion(ordered && !cached ? static_cast<Eigen::Index>(n) : 0, static_cast<Eigen::Index>(m));
     std::copy(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(m), xhat.data());
-    std::vector<impl::Entry> sorted;
-    std::vector<impl::Entry> seg_entries;
-    std::vector<std::size_t> seg_begin;
-    std::vector<std::uint32_t> seg_groups, groups_tmp;
+    impl::SegmentLists lists;
     std::vector<std::uint16_t> idx(rows_total * m);
     std::vector<float> table;
-    std::vector<double> fk_scratch;
-    std::vector<double> sc_hat(cached ? n * m * 2 : 0);
-    AngleTracker tracker;
-    std::vector<int> joints;
+    impl::FkScratch fk_scratch;
 
 #pragma omp for schedule(dynamic, 1)
     for (long t = 0; t < tasks; ++t) {
       const std::size_t bi = static_cast<std::size_t>(t) / ND, ni = static_cast<std::size_t>(t) % ND;
       const int bits = R.bits[bi];
       const std::size_t nd = std::min<std::size_t>(static_cast<std::size_t>(R.nd[ni]), rows_total);
-      const std::size_t segs = (rows_total + nd - 1) / nd;
       table.resize(std::size_t{1} << bits);
-      // Angle addition pays when the tables' sincos are fewer than the values': 2^b per segment.
-      const bool track = cached && (segs << bits) * 4 <= rows_total * rot_cols.size();
-      // Sorted values of every segment, once per (b, nd): each FDF filters them in a linear pass.
-      sorted.resize(rows_total * m);
-      seg_begin.assign(segs + 1, 0);
-      seg_groups.resize(segs * (m + 1));
-      for (std::size_t k = 0; k < segs; ++k) {
-        const std::size_t row0 = k * nd, rows = std::min(nd, rows_total - row0);
-        impl::sorted_entries(pr.key.data(), row0, rows, m, seg_entries);
-        std::copy(seg_entries.begin(), seg_entries.end(), sorted.begin() + static_cast<std::ptrdiff_t>(row0 * m));
-        seg_begin[k + 1] = (row0 + rows) * m;
-        impl::distinct_keys_by_fdf(seg_entries, m, groups_tmp);
-        std::copy(groups_tmp.begin(), groups_tmp.end(), seg_groups.begin() + static_cast<std::ptrdiff_t>(k * (m + 1)));
-      }
+      // Every segment's sorted values, once per (b, nd); each FDF drops a column and buckets the rest.
+      lists.split(sorted, row_of.data(), pr.d.data(), pr.level.data(), rows_total, m, nd);
       for (std::size_t fi = 0; fi < F; ++fi) {
         const std::size_t fdf = static_cast<std::size_t>(R.fdf[fi]);
-        for (std::size_t k = 0; k < segs; ++k) {
+        lists.drop_columns_below(fdf);
+        for (std::size_t k = 0; k < lists.segments(); ++k) {
           const std::size_t row0 = k * nd, rows = std::min(nd, rows_total - row0);
-          impl::SegmentInput in{std::span<const impl::Entry>(sorted.data() + seg_begin[k], seg_begin[k + 1] - seg_begin[k]),
-                                fdf, bits, base.lut, pr.d.data() + row0 * m, pr.level.data(), pr.weight.data(),
-                                true, rows * (m - fdf), seg_groups[k * (m + 1) + fdf]};
           std::uint16_t* seg_idx = idx.data() + row0 * m;
-          impl::build_table(in, table.data(), seg_idx);
+          impl::build_table_active(lists.entries(k), lists.size(k), lists.groups(k, fdf), bits, base.lut,
+                                   pr.weight.data(), table.data(), seg_idx);
           impl::SegmentRows sr{table.data(), bits, m, fdf, rows, row0 + 1, x.data(), pr.xu.data()};
           if (base.closed_loop) impl::reconstruct_closed(sr, seg_idx, xhat.data());
           else impl::reconstruct_open(sr, seg_idx, xhat.data());
-          if (track)
-            tracker.segment(xhat.data(), seg_idx, table.data(), bits, row0, rows, m, fdf, rot_cols, order.data(),
-                            sc_hat.data());
         }
-        if (ordered)
-          for (std::size_t i = 0; i < n; ++i)
-            for (std::size_t j = 0; j < m; ++j) xhat_motion.data()[i * m + order[j]] = xhat.data()[i * m + j];
-        const MotionMatrix& xm = ordered ? xhat_motion : xhat;
-        joints.clear();
-        for (int j = 0; j < J; ++j)
-          if (!cached || !cfk->joint_exact(j, fdf)) joints.push_back(j);
-        if (cached) cfk->positions(xm.data(), fdf, pos, fk_scratch, track ? sc_hat.data() : nullptr);
-        else fk.positions(xm, pos);
         double def = 0, max_error = 0;
-        compare(original, pos, joints, def, max_error);
+        if (cached) {
+          const impl::FkError e = cfk->error(xhat.data(), fdf, fk_path, fk_scratch);
+          def = e.sum / static_cast<double>(n);  // eq. 8
+          max_error = e.max;
+        } else {
+          if (ordered)
+            for (std::size_t i = 0; i < n; ++i)
+              for (std::size_t j = 0; j < m; ++j) xhat_motion.data()[i * m + order[j]] = xhat.data()[i * m + j];
+          fk.positions(ordered ? xhat_motion : xhat, pos);
+          compare(original, pos, all_joints, def, max_error);
+        }
         for (std::size_t pi = 0; pi < P; ++pi) {
           Shape s;
           s.n = n;

@@ -20,6 +20,8 @@ struct SearchOptions {
   int nd_step = 1;
   // The codec settings shared by every point (fdf, bits, nd and pack of `base` are ignored).
   Params base{};
+  // The FK loop of the DEF evaluation (ASF skeletons; every path gives the same DEF bit for bit).
+  DecoderPath fk_path = DecoderPath::automatic;
   // Called after each (b, nd) task with (tasks done, tasks in all), from one thread at a time.
   std::function<void(std::size_t done, std::size_t total)> on_progress = {};
 };

@@ -1,5 +1,6 @@
 #include "codecs/bapindex/impl/cached_fk.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -112,6 +113,56 @@ CachedFk::CachedFk(const Skeleton& s, const MotionMatrix& X, const std::vector<s
   for (std::size_t i = 0; i < n_; ++i)
     pose(X.data() + i * m_, sc_.data() + i * m_ * 2, nullptr, 0, i, Q_.data() + i * J * 9,
          pos_.row(static_cast<Eigen::Index>(i)).data());
+  build_block_model();
+}
+
+void CachedFk::build_block_model() {
+  const std::size_t J = bones_.size(), L = kFkLanes;
+  FkModel& M = model_;
+  M.n = n_;
+  M.m = m_;
+  M.blocks = (n_ + L - 1) / L;
+  for (int r = 0; r < 3; ++r) M.root_position[r] = root_position_[r];
+  std::vector<int> index_of(J);  // bone → its place in order_
+  for (std::size_t k = 0; k < J; ++k) index_of[static_cast<std::size_t>(order_[k])] = static_cast<int>(k);
+  M.bones.resize(J);
+  for (std::size_t k = 0; k < J; ++k) {
+    const BoneInfo& bi = bones_[static_cast<std::size_t>(order_[k])];
+    FkBone& fb = M.bones[k];
+    fb.parent = bi.parent < 0 ? -1 : index_of[static_cast<std::size_t>(bi.parent)];
+    fb.rotations = bi.rotations;
+    for (int q = 0; q < bi.rotations; ++q) {
+      fb.rot_axis[q] = bi.rot_axis[q];
+      fb.rot_col[q] = static_cast<std::uint32_t>(bi.rot_col[q]);
+      fb.rot_stream[q] = static_cast<std::uint32_t>(rank_[static_cast<std::size_t>(bi.rot_col[q])]);
+    }
+    fb.translations = bi.translations;
+    for (int q = 0; q < bi.translations; ++q) {
+      fb.tr_axis[q] = bi.tr_axis[q];
+      fb.tr_stream[q] = static_cast<std::uint32_t>(rank_[static_cast<std::size_t>(bi.tr_col[q])]);
+    }
+    std::memcpy(fb.D, bi.D, sizeof fb.D);
+    std::memcpy(fb.o, bi.o, sizeof fb.o);
+    fb.needs_cols = bi.needs_cols;
+  }
+  M.original.resize(M.blocks * J * 12 * L);
+  M.original_sc.resize(M.blocks * m_ * 2 * L);
+  for (std::size_t blk = 0; blk < M.blocks; ++blk)
+    for (std::size_t l = 0; l < L; ++l) {
+      const std::size_t i = std::min(blk * L + l, n_ - 1);
+      for (std::size_t k = 0; k < J; ++k) {
+        const std::size_t b = static_cast<std::size_t>(order_[k]);
+        double* out = M.original.data() + (blk * J + k) * 12 * L + l;
+        for (std::size_t q = 0; q < 9; ++q) out[q * L] = Q_[(i * J + b) * 9 + q];
+        for (std::size_t r = 0; r < 3; ++r)
+          out[(9 + r) * L] = pos_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(3 * b + r));
+      }
+      for (std::size_t c = 0; c < m_; ++c) {
+        double* out = M.original_sc.data() + (blk * m_ + c) * 2 * L + l;
+        out[0] = sc_[(i * m_ + c) * 2];
+        out[L] = sc_[(i * m_ + c) * 2 + 1];
+      }
+    }
 }
 
 void CachedFk::pose(const float* row, const double* sc_row, const double* sc_hat_row, std::size_t fdf,

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "codecs/bapindex/impl/block_fk.h"
 #include "codecs/motion/kinematics.h"
 
 namespace bap::bapindex::impl {
@@ -30,6 +31,11 @@ class CachedFk {
                  const double* sc_hat = nullptr) const;
   // sin, cos of the original's angles (n × m × 2).
   const double* original_sincos() const { return sc_.data(); }
+  // Σ ‖p − p̂‖ over frames and joints and the largest term (eq. 8), by the block kernel: xhat in
+  // stream column order (n × m, row-major), its first fdf stream columns the original's.
+  FkError error(const float* xhat_stream, std::size_t fdf, DecoderPath path, FkScratch& scratch) const {
+    return block_fk_error(model_, xhat_stream, fdf, path, scratch);
+  }
   // Joints whose position is exactly the original's for this FDF (they contribute 0 to DEF).
   bool joint_exact(int j, std::size_t fdf) const { return bones_[static_cast<std::size_t>(j)].needs_cols <= fdf; }
 
@@ -45,6 +51,7 @@ class CachedFk {
     double o[3];   // C⁻¹ · length · direction
     std::size_t needs_cols = 0;  // 1 + the last stream column of the bone and its ancestors
   };
+  void build_block_model();
   void pose(const float* row, const double* sc_row, const double* sc_hat_row, std::size_t fdf, std::size_t frame,
             double* Q, double* p) const;
 
@@ -56,6 +63,7 @@ class CachedFk {
   std::vector<double> sc_;     // n × m × 2: sin, cos of the original angles
   std::vector<double> Q_;      // n × J × 9: the original's Q = R·C
   JointPositions pos_;         // the original's positions
+  FkModel model_;              // the same, in blocks of frames for block_fk_error
 };
 
 }  // namespace bap::bapindex::impl
