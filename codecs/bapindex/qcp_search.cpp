@@ -1,7 +1,8 @@
 // QCP search (sec. 4.3). d is sorted once per clip; one task per (b, nd) splits it into its
-// segments, then every FDF drops the newly float column and buckets the rest in a linear pass, reconstructed exactly as the decoder would,
-// and compared by FK against the original positions, which are computed once per clip (ASF
-// skeletons: the block FK of impl/block_fk.h, only the joints below a non-float column).
+// segments (impl/segment_lists.h), then every FDF buckets the values of the columns ≥ FDF in one
+// pass that also drops the next FDF's column, reconstructs X̂ exactly as the decoder would, and
+// compares it by FK against the original positions, computed once per clip (ASF skeletons: the
+// block FK of impl/block_fk.h, only the joints below a non-float column).
 #include "codecs/bapindex/qcp_search.h"
 
 #include <fmt/format.h>
@@ -16,6 +17,7 @@
 #include "codecs/bapindex/impl/cached_fk.h"
 #include "codecs/bapindex/impl/prepare.h"
 #include "codecs/bapindex/impl/reconstruct.h"
+#include "codecs/bapindex/impl/segment_lists.h"
 #include "codecs/common/error.h"
 #include "codecs/motion/kinematics.h"
 
@@ -135,6 +137,12 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
   impl::sorted_entries(pr.key.data(), 0, rows_total, m, sorted);
   std::vector<std::uint32_t> row_of(sorted.size());
   for (std::size_t i = 0; i < sorted.size(); ++i) row_of[i] = static_cast<std::uint32_t>(sorted[i].pos / m);
+  std::vector<int> levels(pr.level);  // the selective table compares levels only by order
+  std::sort(levels.begin(), levels.end());
+  levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+  std::vector<std::uint32_t> level_rank(m);
+  for (std::size_t c = 0; c < m; ++c)
+    level_rank[c] = static_cast<std::uint32_t>(std::lower_bound(levels.begin(), levels.end(), pr.level[c]) - levels.begin());
   const long tasks = static_cast<long>(R.bits.size() * ND);
   std::size_t tasks_done = 0;
 
@@ -156,20 +164,22 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
       const int bits = R.bits[bi];
       const std::size_t nd = std::min<std::size_t>(static_cast<std::size_t>(R.nd[ni]), rows_total);
       table.resize(std::size_t{1} << bits);
+      const impl::SegmentLists::Table table_setup{bits, base.lut, pr.weight.data()};
       // Every segment's sorted values, once per (b, nd); each FDF drops a column and buckets the rest.
-      lists.split(sorted, row_of.data(), pr.d.data(), pr.level.data(), rows_total, m, nd);
+      lists.split(sorted, row_of.data(), pr.d.data(), level_rank.data(), rows_total, m, nd);
       for (std::size_t fi = 0; fi < F; ++fi) {
         const std::size_t fdf = static_cast<std::size_t>(R.fdf[fi]);
+        const std::size_t next_fdf = fi + 1 < F ? static_cast<std::size_t>(R.fdf[fi + 1]) : fdf;
         lists.drop_columns_below(fdf);
         for (std::size_t k = 0; k < lists.segments(); ++k) {
           const std::size_t row0 = k * nd, rows = std::min(nd, rows_total - row0);
           std::uint16_t* seg_idx = idx.data() + row0 * m;
-          impl::build_table_active(lists.entries(k), lists.size(k), lists.groups(k, fdf), bits, base.lut,
-                                   pr.weight.data(), table.data(), seg_idx);
+          lists.build(k, next_fdf, table_setup, table.data(), seg_idx);
           impl::SegmentRows sr{table.data(), bits, m, fdf, rows, row0 + 1, x.data(), pr.xu.data()};
           if (base.closed_loop) impl::reconstruct_closed(sr, seg_idx, xhat.data());
           else impl::reconstruct_open(sr, seg_idx, xhat.data());
         }
+        lists.advance(next_fdf);
         double def = 0, max_error = 0;
         if (cached) {
           const impl::FkError e = cfk->error(xhat.data(), fdf, fk_path, fk_scratch);

@@ -2,10 +2,12 @@
 // at run time. Plain loops over kFkLanes frames, which the compiler vectorises per target.
 #include "codecs/bapindex/impl/block_fk.h"
 
+// The vector helpers below are always inlined, so the ABI of passing vectors never applies.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstring>
 
@@ -19,12 +21,57 @@ namespace {
 constexpr std::size_t L = kFkLanes;
 constexpr double kDeg = M_PI / 180.0;
 
+// W frames of one quantity, W the register width of the target (2 SSE2, 4 AVX2, 8 AVX-512):
+// element by element the same IEEE operations whatever W is.
+// (Spelled out: GCC drops vector_size on a type that depends on a template parameter.)
+using V2 = double __attribute__((vector_size(16)));
+using V4 = double __attribute__((vector_size(32)));
+using V8 = double __attribute__((vector_size(64)));
+using U2 = std::uint64_t __attribute__((vector_size(16)));
+using U4 = std::uint64_t __attribute__((vector_size(32)));
+using U8 = std::uint64_t __attribute__((vector_size(64)));
+template <std::size_t W>
+struct Lanes;
+template <>
+struct Lanes<2> {
+  using V = V2;
+  using U = U2;
+};
+template <>
+struct Lanes<4> {
+  using V = V4;
+  using U = U4;
+};
+template <>
+struct Lanes<8> {
+  using V = V8;
+  using U = U8;
+};
+
 #define BAP_INLINE [[gnu::always_inline]] inline
+
+template <class V>
+BAP_INLINE V load(const double* p) {
+  V v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class V>
+BAP_INLINE void store(double* p, V v) {
+  std::memcpy(p, &v, sizeof v);
+}
+template <class V>
+BAP_INLINE V gather(const float* col, const std::uint32_t* row) {
+  double x[sizeof(V) / sizeof(double)];
+  for (std::size_t l = 0; l < sizeof(V) / sizeof(double); ++l) x[l] = static_cast<double>(col[row[l]]);
+  return load<V>(x);
+}
 
 // sin, cos of x degrees: x = 90q + r exactly (x is a float, so r = x − 90q is representable),
 // then r in radians through fdlibm's __kernel_sin / __kernel_cos (|r| ≤ π/4), and the quadrant q
 // mod 4 swaps and negates them.
-BAP_INLINE void sincos_lanes(const double* x, double* s, double* c) {
+template <class V, class U = typename Lanes<sizeof(V) / sizeof(double)>::U>
+BAP_INLINE void sincos_lanes(V x, V& s, V& c) {
   constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
                    S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
                    S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
@@ -32,43 +79,43 @@ BAP_INLINE void sincos_lanes(const double* x, double* s, double* c) {
                    C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
                    C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
   constexpr double kRound = 0x1.8p52;  // adding it rounds to an integer held in the low mantissa bits
-  for (std::size_t l = 0; l < L; ++l) {
-    const double big = x[l] * (1.0 / 90.0) + kRound;
-    const std::uint64_t q = std::bit_cast<std::uint64_t>(big);
-    const double r = (x[l] - 90.0 * (big - kRound)) * kDeg;
-    const double z = r * r, w = z * z;
-    const double rs = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
-    const double sr = r + z * r * (S1 + z * rs);
-    const double rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
-    const double hz = 0.5 * z, one_minus = 1.0 - hz;
-    const double cr = one_minus + (((1.0 - one_minus) - hz) + z * rc);
-    // q mod 4: odd swaps sin and cos; sin is negated for 2, 3 and cos for 1, 2.
-    const std::uint64_t swap = 0 - (q & 1);
-    const std::uint64_t sb = std::bit_cast<std::uint64_t>(sr), cb = std::bit_cast<std::uint64_t>(cr);
-    const std::uint64_t so = (sb & ~swap) | (cb & swap), co = (cb & ~swap) | (sb & swap);
-    s[l] = std::bit_cast<double>(so ^ ((q & 2) << 62));
-    c[l] = std::bit_cast<double>(co ^ (((q + 1) & 2) << 62));
-  }
+  const V big = x * (1.0 / 90.0) + kRound;
+  const U q = (U)big;
+  const V r = (x - 90.0 * (big - kRound)) * kDeg;
+  const V z = r * r, w = z * z;
+  const V rs = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+  const V sr = r + z * r * (S1 + z * rs);
+  const V rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+  const V hz = 0.5 * z, one_minus = 1.0 - hz;
+  const V cr = one_minus + (((1.0 - one_minus) - hz) + z * rc);
+  // q mod 4: odd swaps sin and cos; sin is negated for 2, 3 and cos for 1, 2.
+  const U swap = 0 - (q & 1);
+  const U sb = (U)sr, cb = (U)cr;
+  const U so = ((sb & ~swap) | (cb & swap)) ^ ((q & 2) << 62);
+  const U co = ((cb & ~swap) | (sb & swap)) ^ (((q + 1) & 2) << 62);
+  s = (V)so;
+  c = (V)co;
 }
 
-// A = A · R_axis(θ) on every lane (row-major 3×3 per lane, [9][L]): two columns change.
-template <int I, int J>
-BAP_INLINE void rotate_pair(double* A, const double* s, const double* c) {
+// A = A · R_axis(θ) on every lane: two columns change.
+template <int I, int J, class V>
+BAP_INLINE void rotate_pair(V* A, V s, V c) {
   for (int r = 0; r < 3; ++r) {
-    double* ai = A + (3 * r + I) * L;
-    double* aj = A + (3 * r + J) * L;
-    for (std::size_t l = 0; l < L; ++l) {
-      const double x = ai[l], y = aj[l];
-      ai[l] = c[l] * x + s[l] * y;
-      aj[l] = -s[l] * x + c[l] * y;
-    }
+    const V x = A[3 * r + I], y = A[3 * r + J];
+    A[3 * r + I] = c * x + s * y;
+    A[3 * r + J] = -s * x + c * y;
   }
 }
 
+// The frames of a block go W at a time; each lane keeps its own sum and maximum, so the result
+// does not depend on W.
+template <std::size_t W>
 BAP_INLINE FkError run(const FkModel& M, const float* xhat, std::size_t fdf, double* work, const double** node) {
+  using V = typename Lanes<W>::V;
+  constexpr std::size_t H = L / W;
   const std::size_t J = M.bones.size(), m = M.m, n = M.n;
   constexpr std::size_t kBone = 12 * L;
-  double sum[L] = {}, mx[L] = {};
+  V sum[H] = {}, mx[H] = {};
   for (std::size_t blk = 0; blk < M.blocks; ++blk) {
     const double* orig = M.original.data() + blk * J * kBone;
     const double* osc = M.original_sc.data() + blk * m * 2 * L;
@@ -85,82 +132,82 @@ BAP_INLINE FkError run(const FkModel& M, const float* xhat, std::size_t fdf, dou
         node[b] = orig + b * kBone;
         continue;
       }
-      double* A = work + b * kBone;
-      double* p = A + 9 * L;
-      if (bi.parent < 0) {
-        for (std::size_t k = 0; k < 9; ++k)
-          for (std::size_t l = 0; l < L; ++l) A[k * L + l] = bi.D[k];
-      } else {
-        const double* P = node[bi.parent];
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) {
-            const double d0 = bi.D[c], d1 = bi.D[3 + c], d2 = bi.D[6 + c];
-            const double *p0 = P + (3 * r) * L, *p1 = p0 + L, *p2 = p1 + L;
-            double* out = A + (3 * r + c) * L;
-            for (std::size_t l = 0; l < L; ++l) out[l] = p0[l] * d0 + p1[l] * d1 + p2[l] * d2;
-          }
-      }
-      for (int k = 0; k < bi.rotations; ++k) {
-        double s[L], c[L];
-        if (bi.rot_stream[k] < fdf) {
-          const double* sc = osc + bi.rot_col[k] * 2 * L;
-          for (std::size_t l = 0; l < L; ++l) s[l] = sc[l], c[l] = sc[L + l];
+      const double* P = bi.parent < 0 ? nullptr : node[bi.parent];
+      double* out = work + b * kBone;
+      for (std::size_t h = 0; h < H; ++h) {
+        const std::size_t o = h * W;  // first lane
+        V A[9];
+        if (!P) {
+          for (int k = 0; k < 9; ++k) A[k] = V{} + bi.D[k];
         } else {
-          double x[L];
-          const float* col = xhat + bi.rot_stream[k];
-          for (std::size_t l = 0; l < L; ++l) x[l] = static_cast<double>(col[row[l]]);
-          sincos_lanes(x, s, c);
+          V Pr[9];
+          for (int k = 0; k < 9; ++k) Pr[k] = load<V>(P + k * L + o);
+          for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c)
+              A[3 * r + c] = Pr[3 * r] * bi.D[c] + Pr[3 * r + 1] * bi.D[3 + c] + Pr[3 * r + 2] * bi.D[6 + c];
         }
-        switch (bi.rot_axis[k]) {
-          case 0: rotate_pair<1, 2>(A, s, c); break;  // R_x
-          case 1: rotate_pair<2, 0>(A, s, c); break;  // R_y
-          default: rotate_pair<0, 1>(A, s, c); break; // R_z
+        for (int k = 0; k < bi.rotations; ++k) {
+          V s, c;
+          if (bi.rot_stream[k] < fdf) {
+            const double* sc = osc + bi.rot_col[k] * 2 * L + o;
+            s = load<V>(sc);
+            c = load<V>(sc + L);
+          } else {
+            sincos_lanes(gather<V>(xhat + bi.rot_stream[k], row + o), s, c);
+          }
+          switch (bi.rot_axis[k]) {
+            case 0: rotate_pair<1, 2>(A, s, c); break;  // R_x
+            case 1: rotate_pair<2, 0>(A, s, c); break;  // R_y
+            default: rotate_pair<0, 1>(A, s, c); break; // R_z
+          }
         }
+        V p[3];
+        if (!P) {
+          V t[3] = {};
+          for (int k = 0; k < bi.translations; ++k) t[bi.tr_axis[k]] = gather<V>(xhat + bi.tr_stream[k], row + o);
+          for (int r = 0; r < 3; ++r) p[r] = t[r] + M.root_position[r];
+        } else {
+          const double* pp = P + 9 * L + o;
+          for (int r = 0; r < 3; ++r)
+            p[r] = load<V>(pp + r * L) + A[3 * r] * bi.o[0] + A[3 * r + 1] * bi.o[1] + A[3 * r + 2] * bi.o[2];
+        }
+        for (int k = 0; k < 9; ++k) store(out + k * L + o, A[k]);
+        for (int r = 0; r < 3; ++r) store(out + (9 + r) * L + o, p[r]);
+        const double* po = orig + b * kBone + 9 * L + o;  // eq. 8's ‖p − p̂‖
+        const V dx = load<V>(po) - p[0], dy = load<V>(po + L) - p[1], dz = load<V>(po + 2 * L) - p[2];
+        double d2[W];
+        store(d2, dx * dx + dy * dy + dz * dz);
+        for (std::size_t l = 0; l < W; ++l) d2[l] = __builtin_sqrt(d2[l]);
+        const V e = load<V>(d2) * load<V>(valid + o);
+        sum[h] += e;
+        mx[h] = mx[h] < e ? e : mx[h];
       }
-      if (bi.parent < 0) {
-        double t[3][L] = {};
-        for (int k = 0; k < bi.translations; ++k) {
-          const float* col = xhat + bi.tr_stream[k];
-          for (std::size_t l = 0; l < L; ++l) t[bi.tr_axis[k]][l] = static_cast<double>(col[row[l]]);
-        }
-        for (int r = 0; r < 3; ++r)
-          for (std::size_t l = 0; l < L; ++l) p[r * L + l] = t[r][l] + M.root_position[r];
-      } else {
-        const double* pp = node[bi.parent] + 9 * L;
-        for (int r = 0; r < 3; ++r) {
-          const double *a0 = A + (3 * r) * L, *a1 = a0 + L, *a2 = a1 + L;
-          for (std::size_t l = 0; l < L; ++l)
-            p[r * L + l] = pp[r * L + l] + a0[l] * bi.o[0] + a1[l] * bi.o[1] + a2[l] * bi.o[2];
-        }
-      }
-      node[b] = A;
-      const double* po = orig + b * kBone + 9 * L;  // eq. 8's ‖p − p̂‖
-      for (std::size_t l = 0; l < L; ++l) {
-        const double dx = po[l] - p[l], dy = po[L + l] - p[L + l], dz = po[2 * L + l] - p[2 * L + l];
-        const double e = std::sqrt(dx * dx + dy * dy + dz * dz) * valid[l];
-        sum[l] += e;
-        mx[l] = std::max(mx[l], e);
-      }
+      node[b] = out;
     }
+  }
+  double sums[L], maxs[L];
+  for (std::size_t h = 0; h < H; ++h) {
+    store(sums + h * W, sum[h]);
+    store(maxs + h * W, mx[h]);
   }
   FkError out;
   for (std::size_t l = 0; l < L; ++l) {
-    out.sum += sum[l];
-    out.max = std::max(out.max, mx[l]);
+    out.sum += sums[l];
+    out.max = std::max(out.max, maxs[l]);
   }
   return out;
 }
 
 FkError run_baseline(const FkModel& M, const float* x, std::size_t fdf, double* w, const double** node) {
-  return run(M, x, fdf, w, node);
+  return run<2>(M, x, fdf, w, node);
 }
 __attribute__((target("avx2"))) FkError run_avx2(const FkModel& M, const float* x, std::size_t fdf, double* w,
                                                  const double** node) {
-  return run(M, x, fdf, w, node);
+  return run<4>(M, x, fdf, w, node);
 }
 __attribute__((target("avx512f,avx512dq,avx512vl,prefer-vector-width=512"))) FkError run_avx512(
     const FkModel& M, const float* x, std::size_t fdf, double* w, const double** node) {
-  return run(M, x, fdf, w, node);
+  return run<8>(M, x, fdf, w, node);
 }
 
 bool cpu_has_avx512_fk() {
@@ -205,6 +252,12 @@ FkError block_fk_error(const FkModel& model, const float* xhat, std::size_t fdf,
   return run_baseline(model, xhat, fdf, work, node);
 }
 
-void sincos_degrees(const double* deg, double* s, double* c) { sincos_lanes(deg, s, c); }
+void sincos_degrees(const double* deg, double* s, double* c) {
+  using V = Lanes<L>::V;
+  V vs, vc;
+  sincos_lanes(load<V>(deg), vs, vc);
+  store(s, vs);
+  store(c, vc);
+}
 
 }  // namespace bap::bapindex::impl

@@ -34,60 +34,6 @@ void distinct_keys_by_fdf(std::span<const Entry> sorted, std::size_t m, std::vec
   }
 }
 
-void SegmentLists::split(std::span<const Entry> all, const std::uint32_t* row_of, const double* d, const int* level,
-                         std::size_t rows, std::size_t m, std::size_t nd) {
-  m_ = m;
-  nd_ = nd;
-  fdf_ = 0;
-  const std::size_t segs = (rows + nd - 1) / nd;
-  entries_.resize(rows * m);
-  size_.assign(segs, 0);
-  groups_.assign(segs * (m + 1), 0);
-  segment_of_row_.resize(rows);
-  for (std::size_t r = 0; r < rows; ++r) segment_of_row_[r] = static_cast<std::uint32_t>(r / nd);
-  next_group_.assign(segs, 0);
-  group_max_col_.assign(segs, 0);
-  last_key_.assign(segs, 0);
-  // A segment's subsequence of the clip's (key, pos) order is its own (key, pos) order.
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    const Entry& e = all[i];
-    const std::size_t k = segment_of_row_[row_of[i]];
-    if (next_group_[k] == 0 || e.key != last_key_[k]) {  // a new distinct key: close the last one
-      if (next_group_[k] > 0) ++groups_[k * (m + 1) + group_max_col_[k]];
-      last_key_[k] = e.key;
-      ++next_group_[k];
-      group_max_col_[k] = 0;
-    }
-    group_max_col_[k] = std::max(group_max_col_[k], e.col);
-    const std::size_t first = k * nd * m;
-    entries_[first + size_[k]++] = ActiveEntry{d[e.pos], static_cast<std::uint32_t>(e.pos - first), next_group_[k] - 1,
-                                               e.col, level[e.col]};
-  }
-  // A key is present for FDF = f when its largest column is ≥ f: suffix sums.
-  for (std::size_t k = 0; k < segs; ++k) {
-    if (next_group_[k] > 0) ++groups_[k * (m + 1) + group_max_col_[k]];
-    std::uint32_t* g = groups_.data() + k * (m + 1);
-    std::uint32_t acc = 0;
-    for (std::size_t f = m; f-- > 0;) g[f] = acc += g[f];
-    g[m] = 0;
-  }
-}
-
-void SegmentLists::drop_columns_below(std::size_t fdf) {
-  if (fdf <= fdf_) return;
-  fdf_ = fdf;
-  const std::uint32_t f = static_cast<std::uint32_t>(fdf);
-  for (std::size_t k = 0; k < size_.size(); ++k) {
-    ActiveEntry* e = entries_.data() + k * nd_ * m_;
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < size_[k]; ++i) {  // stable, without a branch per value
-      e[kept] = e[i];
-      kept += e[i].col >= f;
-    }
-    size_[k] = kept;
-  }
-}
-
 namespace {
 
 // Accumulates one bucket's table entry for each mode (sec. 3.2).
@@ -108,45 +54,35 @@ struct Accumulator {
         sum = 0;
         norm = 0;
       }
-      // Adding +0.0 leaves the sum (never −0.0) as it is: the same sums as a branch, without one.
-      const bool take = level == min_level;
-      sum += take ? v : 0.0;
-      norm += take ? 1.0 : 0.0;
+      if (level == min_level) {
+        sum += v;
+        norm += 1;
+      }
     }
   }
   float value() const { return static_cast<float>(sum / norm); }
 };
 
-// The two inputs build() reads, in (key, pos) order: the encoder's entries, of which only columns
-// ≥ FDF are indexed, and the search's compacted ones, all indexed.
-struct SortedEntries {
-  const SegmentInput& in;
-  std::size_t size() const { return in.sorted.size(); }
-  bool indexed(std::size_t i) const { return in.sorted[i].col >= in.fdf; }
-  std::int64_t key(std::size_t i) const { return in.sorted[i].key; }
-  std::uint32_t pos(std::size_t i) const { return in.sorted[i].pos; }
-  double d(std::size_t i) const { return in.d[in.sorted[i].pos]; }
-  int level(std::size_t i) const { return in.level[in.sorted[i].col]; }
-  double weight(std::size_t i) const { return in.weight[in.sorted[i].col]; }
-};
-struct CompactedEntries {
-  const ActiveEntry* e;
-  std::size_t n;
-  const double* w;
-  std::size_t size() const { return n; }
-  static bool indexed(std::size_t) { return true; }
-  std::uint32_t key(std::size_t i) const { return e[i].group; }
-  std::uint32_t pos(std::size_t i) const { return e[i].pos; }
-  double d(std::size_t i) const { return e[i].d; }
-  int level(std::size_t i) const { return e[i].level; }
-  double weight(std::size_t i) const { return w[e[i].col]; }
-};
-
-// `total` values in `groups` distinct keys take part.
-template <TableMode Mode, class Source>
-int build(const Source& e, std::size_t total, std::size_t groups, int bits, float* table, std::uint16_t* idx,
-          std::uint32_t* bucket_count) {
-  const int K = 1 << bits;
+template <TableMode Mode>
+int build(const SegmentInput& in, float* table, std::uint16_t* idx, std::uint32_t* bucket_count) {
+  const std::span<const Entry> e = in.sorted;
+  const std::uint32_t fdf = static_cast<std::uint32_t>(in.fdf);
+  const int K = 1 << in.bits;
+  // Pass 1: values and distinct keys that take part.
+  std::size_t total = in.values, groups = in.groups;
+  if (!in.counts_known) {
+    total = 0;
+    groups = 0;
+    bool first = true;
+    std::int64_t prev = 0;
+    for (const Entry& x : e) {
+      if (x.col < fdf) continue;
+      ++total;
+      if (first || x.key != prev) ++groups;
+      first = false;
+      prev = x.key;
+    }
+  }
   if (bucket_count) std::fill(bucket_count, bucket_count + K, 0u);
   if (total == 0) {
     std::fill(table, table + K, 0.0f);
@@ -160,13 +96,13 @@ int build(const Source& e, std::size_t total, std::size_t groups, int bits, floa
   std::size_t i = 0;
   const std::size_t size = e.size();
   while (i < size) {
-    if (!e.indexed(i)) {
+    if (e[i].col < fdf) {
       ++i;
       continue;
     }
-    const auto k = e.key(i);
+    const std::int64_t k = e[i].key;
     std::size_t end = i, c = 0;
-    for (; end < size && e.key(end) == k; ++end) c += e.indexed(end);
+    for (; end < size && e[end].key == k; ++end) c += e[end].col >= fdf;
     if (cur > 0 && left_buckets > 1 &&
         (static_cast<double>(cur) + 0.5 * static_cast<double>(c) > target ||
          left_groups <= static_cast<std::size_t>(left_buckets - 1))) {
@@ -181,9 +117,10 @@ int build(const Source& e, std::size_t total, std::size_t groups, int bits, floa
     }
     const std::uint16_t bucket = static_cast<std::uint16_t>(j);
     for (std::size_t q = i; q < end; ++q) {
-      if (!e.indexed(q)) continue;
-      idx[e.pos(q)] = bucket;
-      acc.add(e.d(q), e.level(q), Mode == TableMode::weighted ? e.weight(q) : 0.0);
+      const Entry& x = e[q];
+      if (x.col < fdf) continue;
+      idx[x.pos] = bucket;
+      acc.add(in.d[x.pos], in.level[x.col], in.weight[x.col]);
     }
     cur += c;
     --left_groups;
@@ -196,27 +133,6 @@ int build(const Source& e, std::size_t total, std::size_t groups, int bits, floa
   return used;
 }
 
-template <TableMode Mode>
-int build(const SegmentInput& in, float* table, std::uint16_t* idx, std::uint32_t* bucket_count) {
-  const SortedEntries e{in};
-  // Pass 1: values and distinct keys that take part.
-  std::size_t total = in.values, groups = in.groups;
-  if (!in.counts_known) {
-    total = 0;
-    groups = 0;
-    bool first = true;
-    std::int64_t prev = 0;
-    for (std::size_t i = 0; i < e.size(); ++i) {
-      if (!e.indexed(i)) continue;
-      ++total;
-      if (first || e.key(i) != prev) ++groups;
-      first = false;
-      prev = e.key(i);
-    }
-  }
-  return build<Mode>(e, total, groups, in.bits, table, idx, bucket_count);
-}
-
 }  // namespace
 
 int build_table(const SegmentInput& in, float* table, std::uint16_t* idx, std::uint32_t* bucket_count) {
@@ -226,17 +142,6 @@ int build_table(const SegmentInput& in, float* table, std::uint16_t* idx, std::u
     case TableMode::selective: break;
   }
   return build<TableMode::selective>(in, table, idx, bucket_count);
-}
-
-int build_table_active(const ActiveEntry* entries, std::size_t size, std::size_t groups, int bits, TableMode lut,
-                       const double* weight, float* table, std::uint16_t* idx) {
-  const CompactedEntries e{entries, size, weight};
-  switch (lut) {
-    case TableMode::mean: return build<TableMode::mean>(e, size, groups, bits, table, idx, nullptr);
-    case TableMode::weighted: return build<TableMode::weighted>(e, size, groups, bits, table, idx, nullptr);
-    case TableMode::selective: break;
-  }
-  return build<TableMode::selective>(e, size, groups, bits, table, idx, nullptr);
 }
 
 std::uint16_t nearest_index(const float* table, int bits, double r) {

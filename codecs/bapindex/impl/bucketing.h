@@ -36,46 +36,6 @@ struct SegmentInput {
 // out[f] = number of distinct keys among the values of columns ≥ f, for f = 0..m.
 void distinct_keys_by_fdf(std::span<const Entry> sorted, std::size_t m, std::vector<std::uint32_t>& out);
 
-// The QCP search's form of a segment's sorted values: the same (key, pos) order, with columns
-// < FDF already removed (stable), so each FDF's pass reads only what it indexes. `group` numbers
-// the distinct keys in increasing order (equal keys ⇔ equal groups).
-struct ActiveEntry {
-  double d;            // the value of d at pos
-  std::uint32_t pos;   // row·m + column within the segment
-  std::uint32_t group;
-  std::uint32_t col;
-  std::int32_t level;
-};
-
-// The QCP search's segments for one nd, split from the whole clip's sorted_entries in one pass
-// (no sort per nd): segment k holds rows [k·nd, (k+1)·nd) of d.
-class SegmentLists {
- public:
-  // `all`: sorted_entries of rows [0, rows); row_of[i]: the row of all[i]; d, level as in SegmentInput.
-  void split(std::span<const Entry> all, const std::uint32_t* row_of, const double* d, const int* level,
-             std::size_t rows, std::size_t m, std::size_t nd);
-  // Removes the values of columns < fdf (fdf never decreases between splits).
-  void drop_columns_below(std::size_t fdf);
-  std::size_t segments() const { return size_.size(); }
-  const ActiveEntry* entries(std::size_t k) const { return entries_.data() + k * nd_ * m_; }
-  std::size_t size(std::size_t k) const { return size_[k]; }
-  // Distinct keys among the values of columns ≥ f, f = 0..m (as distinct_keys_by_fdf).
-  std::uint32_t groups(std::size_t k, std::size_t f) const { return groups_[k * (m_ + 1) + f]; }
-
- private:
-  std::size_t m_ = 0, nd_ = 0, fdf_ = 0;
-  std::vector<ActiveEntry> entries_;
-  std::vector<std::size_t> size_;
-  std::vector<std::uint32_t> groups_;
-  std::vector<std::uint32_t> segment_of_row_, next_group_, group_max_col_;
-  std::vector<std::int64_t> last_key_;
-};
-
-// The same table and indices as build_table for the segment whose indexed values are
-// entries[0, size), of `groups` distinct keys.
-int build_table_active(const ActiveEntry* entries, std::size_t size, std::size_t groups, int bits, TableMode lut,
-                       const double* weight, float* table, std::uint16_t* idx);
-
 // Buckets the segment's indexed values into 2^b equal-frequency buckets and builds the 2^b table.
 // Writes idx[pos] for every indexed value; bucket_count (if given, 2^b entries) gets each bucket's size.
 // Returns the number of non-empty buckets. Rules (FORMAT.md, "Bucketing"):
