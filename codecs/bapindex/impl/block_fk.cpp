@@ -60,11 +60,17 @@ template <class V>
 BAP_INLINE void store(double* p, V v) {
   std::memcpy(p, &v, sizeof v);
 }
+// Built lane by lane in registers: a vector load of scalar stores would stall store forwarding.
 template <class V>
 BAP_INLINE V gather(const float* col, const std::uint32_t* row) {
-  double x[sizeof(V) / sizeof(double)];
-  for (std::size_t l = 0; l < sizeof(V) / sizeof(double); ++l) x[l] = static_cast<double>(col[row[l]]);
-  return load<V>(x);
+  V v;
+  for (std::size_t l = 0; l < sizeof(V) / sizeof(double); ++l) v[l] = static_cast<double>(col[row[l]]);
+  return v;
+}
+template <class V>
+BAP_INLINE V vsqrt(V v) {
+  for (std::size_t l = 0; l < sizeof(V) / sizeof(double); ++l) v[l] = __builtin_sqrt(v[l]);
+  return v;
 }
 
 // sin, cos of x degrees: x = 90q + r exactly (x is a float, so r = x − 90q is representable),
@@ -171,14 +177,13 @@ BAP_INLINE FkError run(const FkModel& M, const float* xhat, std::size_t fdf, dou
           for (int r = 0; r < 3; ++r)
             p[r] = load<V>(pp + r * L) + A[3 * r] * bi.o[0] + A[3 * r + 1] * bi.o[1] + A[3 * r + 2] * bi.o[2];
         }
-        for (int k = 0; k < 9; ++k) store(out + k * L + o, A[k]);
-        for (int r = 0; r < 3; ++r) store(out + (9 + r) * L + o, p[r]);
+        if (bi.has_children) {
+          for (int k = 0; k < 9; ++k) store(out + k * L + o, A[k]);
+          for (int r = 0; r < 3; ++r) store(out + (9 + r) * L + o, p[r]);
+        }
         const double* po = orig + b * kBone + 9 * L + o;  // eq. 8's ‖p − p̂‖
         const V dx = load<V>(po) - p[0], dy = load<V>(po + L) - p[1], dz = load<V>(po + 2 * L) - p[2];
-        double d2[W];
-        store(d2, dx * dx + dy * dy + dz * dz);
-        for (std::size_t l = 0; l < W; ++l) d2[l] = __builtin_sqrt(d2[l]);
-        const V e = load<V>(d2) * load<V>(valid + o);
+        const V e = vsqrt(dx * dx + dy * dy + dz * dz) * load<V>(valid + o);
         sum[h] += e;
         mx[h] = mx[h] < e ? e : mx[h];
       }

@@ -25,6 +25,7 @@ struct FkBone {
   double D[9] = {};  // C⁻¹_parent · C (root: C), row-major
   double o[3] = {};  // C⁻¹ · length · direction
   std::size_t needs_cols = 0;  // exact (the original's pose) when needs_cols ≤ FDF
+  bool has_children = false;   // else its pose is not kept
 };
 
 struct FkModel {

@@ -144,6 +144,7 @@ void CachedFk::build_block_model() {
     std::memcpy(fb.D, bi.D, sizeof fb.D);
     std::memcpy(fb.o, bi.o, sizeof fb.o);
     fb.needs_cols = bi.needs_cols;
+    if (fb.parent >= 0) M.bones[static_cast<std::size_t>(fb.parent)].has_children = true;
   }
   M.original.resize(M.blocks * J * 12 * L);
   M.original_sc.resize(M.blocks * m_ * 2 * L);

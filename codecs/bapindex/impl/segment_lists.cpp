@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <limits>
 
 namespace bap::bapindex::impl {
 
@@ -70,7 +71,8 @@ namespace {
 // per closed bucket):
 //  - a group's size comes from group_size at its first value;
 //  - "cur + c/2 > target" is tested in integers, (2·cur + c)·buckets_left > 2·values_left: the
-//    same test, since unequal sides differ by ≥ 1/(2·buckets_left), far above target's rounding;
+//    same test, since unequal sides differ by ≥ 1/(2·buckets_left), far above target's rounding
+//    (values_left < 2^52);
 template <TableMode Mode>
 int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint32_t* group_size,
                std::uint32_t next_fdf, const SegmentLists::Table& t, float* table, std::uint16_t* idx) {
@@ -86,7 +88,14 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
     norm = 0;
     min_level = ~std::uint32_t{0};
   };
-  std::uint64_t left_values = size, left_groups = groups, left_buckets = static_cast<std::uint64_t>(K), cur = 0;
+  // Bucket j may close while buckets remain after it: (2·cur + c)·buckets_left > 2·values_left,
+  // i.e. 2·cur + c > threshold = ⌊2·values_left / buckets_left⌋, or slack = groups_left −
+  // (buckets_left − 1) ≤ 0. With one bucket left neither can hold.
+  constexpr std::uint64_t kNever = std::numeric_limits<std::uint64_t>::max();
+  std::uint64_t left_values = size, left_buckets = static_cast<std::uint64_t>(K), cur = 0;
+  std::uint64_t threshold = left_buckets > 1 ? 2 * left_values / left_buckets : kNever;
+  std::int64_t slack = left_buckets > 1 ? static_cast<std::int64_t>(groups) - static_cast<std::int64_t>(left_buckets - 1)
+                                        : std::numeric_limits<std::int64_t>::max();
   std::uint16_t j = 0;
   std::uint32_t prev = e[0].group + 1;
   std::size_t kept = 0;
@@ -95,18 +104,18 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
     const bool first = x.group != prev;  // the first value of its key
     prev = x.group;
     const std::uint64_t c = group_size[x.group] & (std::uint64_t{0} - first);
-    const bool close = first & (cur > 0) & (left_buckets > 1) &
-                       (((2 * cur + c) * left_buckets > 2 * left_values) | (left_groups <= left_buckets - 1));
-    if (close) {
+    if (first & (cur > 0) & ((2 * cur + c > threshold) | (slack <= 0))) {
       table[j] = static_cast<float>(sum / norm);
       left_values -= cur;
       --left_buckets;
       ++j;
       cur = 0;
       reset();
+      threshold = left_buckets > 1 ? 2 * left_values / left_buckets : kNever;
+      slack = left_buckets > 1 ? slack + 1 : std::numeric_limits<std::int64_t>::max();
     }
     cur += c;
-    left_groups -= first;
+    slack -= first;
     idx[x.pos] = j;
     if constexpr (Mode == TableMode::mean) {
       sum += x.d;
