@@ -82,7 +82,8 @@ const CodecEntry& find_codec(const std::string& name);  // throws UsageError lis
 const CodecEntry& codec_for_stream(std::span<const std::byte> bytes, const std::string& file);
 
 // Decodes a whole stream into a fresh Motion carrying `skeleton` (hash checked; throws InputError on mismatch).
+// `options` go to the stream's codec (e.g. bapindex's decoder=).
 Motion decode_motion(std::span<const std::byte> bytes, const std::string& file, const Skeleton& skeleton,
-                     const LevelMap& levels = {});
+                     const LevelMap& levels = {}, const CodecOptions& options = {});
 
 }  // namespace bap

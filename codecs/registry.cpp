@@ -42,9 +42,9 @@ const CodecEntry& codec_for_stream(std::span<const std::byte> bytes, const std::
 }
 
 Motion decode_motion(std::span<const std::byte> bytes, const std::string& file, const Skeleton& skeleton,
-                     const LevelMap& levels) {
+                     const LevelMap& levels, const CodecOptions& options) {
   const auto& entry = codec_for_stream(bytes, file);
-  auto codec = entry.create({});
+  auto codec = entry.create(options);
   StreamInfo info = codec->probe(bytes, file);
   if (info.skeleton_hash != skeleton.layout_hash())
     throw InputError::at_byte(file, 0,

@@ -9,6 +9,7 @@
 
 #include "bench/cli/command.h"
 #include "bench/cli/motion_args.h"
+#include "codecs/bapindex/bapindex.h"
 #include "codecs/codec.h"
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/error.h"
@@ -63,6 +64,7 @@ void run_encode(const EncodeArgs& a) {
 
 struct DecodeArgs {
   std::string in, out, asf, levels = "clamp:6";
+  std::string decoder;  // bapindex streams: the decoder loop; empty: auto
 };
 
 bool has_extension(const std::string& path, const char* ext) {
@@ -79,15 +81,27 @@ void run_decode(const DecodeArgs& a) {
   // A BVH file carries its skeleton in its HIERARCHY; its motion is not used.
   const bool bvh = has_extension(a.asf, ".bvh");
   Skeleton s = bvh ? read_bvh(a.asf).skeleton : read_asf(a.asf);
-  Motion m = decode_motion(bytes, a.in, s, LevelMap::parse(a.levels));
+  const CodecEntry& codec = codec_for_stream(bytes, a.in);
+  CodecOptions options;
+  std::string loop;  // what decoded it, for the summary line
+  if (codec.name == "bapindex") {
+    const bapindex::DecoderPath p = bapindex::resolve_decoder_path(bapindex::parse_decoder_path(
+        a.decoder.empty() ? "auto" : a.decoder));  // UsageError when this CPU lacks it
+    options.emplace("decoder", bapindex::decoder_path_name(p));
+    loop = fmt::format(", decoder {}", bapindex::decoder_path_name(p));
+  } else if (!a.decoder.empty()) {
+    throw UsageError(fmt::format("--decoder: {} is a {} stream; only bapindex streams have a decoder choice", a.in,
+                                 codec.name));
+  }
+  Motion m = decode_motion(bytes, a.in, s, LevelMap::parse(a.levels), options);
   if (has_extension(a.out, ".bvh"))
     write_bvh(a.out, m);
   else if (bvh)
     throw UsageError("a BVH skeleton decodes to BVH: give -o OUT.bvh");
   else
     write_amc(a.out, m);
-  fmt::print("{} → {}: {} frames × {} dof at {} fps ({})\n", a.in, a.out, m.frames(), m.dofs(), m.fps,
-             codec_for_stream(bytes, a.in).name);
+  fmt::print("{} → {}: {} frames × {} dof at {} fps ({}{})\n", a.in, a.out, m.frames(), m.dofs(), m.fps, codec.name,
+             loop);
 }
 
 const Registration encode_reg(
@@ -141,6 +155,9 @@ const Registration decode_reg("decode", "decode a .bai / .m4b / .m4f stream back
                                                "(--asf is an alias)")
                                     ->check(CLI::ExistingFile);
                                 sub.add_option("--levels", a->levels, "depth → level map (as for encode)");
+                                sub.add_option("--decoder", a->decoder,
+                                               "bapindex: decoder loop scalar | avx2 | avx512 | auto (default: the "
+                                               "widest this CPU runs; all give the same output)");
                                 sub.callback([a] { run_decode(*a); });
                               },
                               31);

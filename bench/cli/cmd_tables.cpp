@@ -16,6 +16,7 @@
 #include "bench/runner/frontier.h"
 #include "bench/runner/corpus.h"
 #include "bench/runner/study.h"
+#include "codecs/bapindex/bapindex.h"
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/checksum.h"
 #include "codecs/common/error.h"
@@ -45,6 +46,7 @@ struct TablesArgs {
   int min_reps = 6, pin_cpu = -1;
   bool closed_loop = true, plots = false, force = false, json = false, frontier = true, keep_going = false;
   std::string clips, codecs, shard = "1/1";
+  std::string decoder = "auto";  // BAP-Indexing decoder loop of the timed decodes
   std::string progress = "auto";
   int threads = 0;  // 0: OpenMP's default (every core)
   std::string wnic = "paper-eq10", cpu = "auto", bus = "horowitz-2014-dram";
@@ -152,6 +154,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   so.search_reps = a.search_reps;
   so.closed_loop = a.closed_loop;
   so.codecs = split_list(a.codecs);
+  so.bapindex_decoder = bapindex::decoder_path_name(bapindex::resolve_decoder_path(bapindex::parse_decoder_path(a.decoder)));
   so.wnic = a.wnic == "paper-eq10" ? paper_wnic_profile() : load_wnic_profile(find_energy_profile("wnic", a.wnic));
   const MachineInfo host = probe_machine();
   CpuProfileChoice cpu_choice = choose_cpu_profile(host.model_name, a.cpu, energy_profile_dir() / "cpu");
@@ -245,6 +248,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   meter_lines.push_back("RAPL energy: " + runner.rapl_status());
   meter_lines.push_back(tsc_supported() ? tsc_calibration().label() : "TSC: unavailable");
   meter_lines.push_back("steady_clock: available (wall time)");
+  meter_lines.push_back(fmt::format("BAP-Indexing decoder loop: {} (--decoder {})", so.bapindex_decoder, a.decoder));
   meter_lines.push_back(fmt::format("decode CPU time: {} (decode cost in ns where perf cycles are unavailable)",
                                     runner.cpu_time_meter() == "task-clock" ? "perf task-clock"
                                                                             : "CLOCK_THREAD_CPUTIME_ID"));
@@ -284,7 +288,8 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
                    {"max_nd_values", a.max_nd_values}, {"closed_loop", a.closed_loop}, {"meters", a.meters},
                    {"min_time_s", a.min_time}, {"min_reps", a.min_reps}, {"max_time_s", ro.max_seconds},
                    {"target_ci_pct", a.target_ci}, {"pin_cpu", a.pin_cpu}, {"decode_cpu_time_meter", runner.cpu_time_meter()},
-                   {"threads", omp_get_max_threads()}, {"codecs", a.codecs.empty() ? "all" : a.codecs}});
+                   {"threads", omp_get_max_threads()}, {"codecs", a.codecs.empty() ? "all" : a.codecs},
+                   {"bapindex_decoder", so.bapindex_decoder}});
   // What a merge checks besides the options: the corpus the shards were cut from.
   mj["keep_going"] = a.keep_going;
   mj["corpus"] = {{"source", corpus.source}, {"clips", corpus.clips.size()},
@@ -412,6 +417,10 @@ const Registration reg(
       sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)")->type_name("LIST");
       sub.add_option("--codecs", a->codecs, "time the decode of only these codecs or streams (bapindex, mpeg4, bai8, "
                                             "bai_packed, bai_closed; comma-separated; default all)")->type_name("LIST");
+      sub.add_option("--decoder", a->decoder,
+                     "BAP-Indexing decoder loop of the timed decodes: scalar | avx2 | avx512 | auto (the widest this "
+                     "CPU runs); in machine.json and summary.md")
+          ->capture_default_str();
       sub.add_option("--threads", a->threads, "OpenMP threads of the QCP searches (0: every core); in machine.json")
           ->check(non_negative())->capture_default_str();
       add_progress_option(sub, a->progress);

@@ -112,8 +112,9 @@ report::StreamFigures figures_of(const Stream& s, const Motion& m, const Forward
   return f;
 }
 
-CodecOptions bai_options(int fdf, int bits, int nd, bool packed, bool closed_loop) {
-  CodecOptions o{{"fdf", std::to_string(fdf)}, {"bits", std::to_string(bits)}, {"nd", std::to_string(nd)}};
+CodecOptions bai_options(int fdf, int bits, int nd, bool packed, bool closed_loop, const std::string& decoder) {
+  CodecOptions o{{"fdf", std::to_string(fdf)}, {"bits", std::to_string(bits)}, {"nd", std::to_string(nd)},
+                 {"decoder", decoder}};
   // emplace, not operator[] = "1": GCC 12 -O3 raises a false -Wrestrict on the latter here
   if (packed) o.emplace("pack", "1");
   if (closed_loop) o.emplace("closed-loop", "1");
@@ -274,8 +275,8 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
 
   stage("bapindex minimum size");
   const int whole = static_cast<int>(c.frames) - 1;  // nd = n − 1: all of d in one segment
-  Stream b0 = encode_with("bapindex", bai_options(0, 8, whole, false, false), m);
-  Stream b6 = encode_with("bapindex", bai_options(6, 8, whole, false, false), m);
+  Stream b0 = encode_with("bapindex", bai_options(0, 8, whole, false, false, opt.bapindex_decoder), m);
+  Stream b6 = encode_with("bapindex", bai_options(6, 8, whole, false, false, opt.bapindex_decoder), m);
   c.bai_fdf0 = figures_of(b0, m, fk, original, opt);
   c.bai_fdf6 = figures_of(b6, m, fk, original, opt);
 
@@ -370,7 +371,7 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
     cc.def = p.point.def;
     c.curve.push_back(cc);
   }
-  Stream s8 = encode_with("bapindex", bai_options(r8.best.fdf, 8, r8.best.nd, false, false), m);
+  Stream s8 = encode_with("bapindex", bai_options(r8.best.fdf, 8, r8.best.nd, false, false, opt.bapindex_decoder), m);
   c.bai8_stream = figures_of(s8, m, fk, original, opt);
   c.bai8 = choice_of(r8, c.bai8_stream, c.budget_bytes);
   c.bai_encode = time_op([&] { (void)s8.codec->encode(m); }, 3, 0.02);
@@ -380,7 +381,7 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
   sp.bits = opt.packed_bits;
   sp.packs = {true};
   bapindex::SearchResult rp = bapindex::qcp_search(m, sp);
-  Stream spk = encode_with("bapindex", bai_options(rp.best.fdf, rp.best.bits, rp.best.nd, true, false), m);
+  Stream spk = encode_with("bapindex", bai_options(rp.best.fdf, rp.best.bits, rp.best.nd, true, false, opt.bapindex_decoder), m);
   c.bai_packed_stream = figures_of(spk, m, fk, original, opt);
   c.bai_packed = choice_of(rp, c.bai_packed_stream, c.budget_bytes);
 
@@ -392,7 +393,7 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
     // Same poses, continuous Euler triples: no 180° flips for the closed loop to chase.
     const Motion mc = opt.euler_continuity ? euler_continuous(m) : m;
     bapindex::SearchResult rc = bapindex::qcp_search(mc, sc);
-    scl = encode_with("bapindex", bai_options(rc.best.fdf, 8, rc.best.nd, false, true), mc);
+    scl = encode_with("bapindex", bai_options(rc.best.fdf, 8, rc.best.nd, false, true, opt.bapindex_decoder), mc);
     c.bai_closed_stream = figures_of(*scl, m, fk, original, opt);
     c.bai_closed = choice_of(rc, c.bai_closed_stream, c.budget_bytes);
     const auto closed = bapindex::def_t_curve(rc, model_fs);  // Fig. 5's closed-loop curve, same budgets

@@ -30,6 +30,8 @@ struct StudyOptions {
   std::optional<CpuProfile> cpu;  // empty: no profile fits this CPU, modeled CPU energy is unavailable
   std::string cpu_unavailable = "no CPU energy profile chosen";
   BusProfile bus;
+  // `tables --decoder`: the BAP-Indexing decoder loop the bai streams are decoded (and timed) with.
+  std::string bapindex_decoder = "auto";
   // `tables --codecs`: the streams (mpeg4, bai8, ...) or codecs (bapindex, mpeg4) whose decode is
   // timed; empty: all.
   std::vector<std::string> codecs;
