@@ -1,4 +1,6 @@
 // The full QCP grid of sec. 4.3 on the jog clip 02_03: FDF 0..62 × nd 30..n, b = 8, both cores.
+// Its CPU column is the process's (every thread's) CPU time: on a loaded machine, CPU time / threads
+// is the nearer estimate of the idle wall time.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -23,6 +25,6 @@ void BM_QcpSearch(benchmark::State& state) {
   state.counters["frames"] = static_cast<double>(jog.frames());
   state.counters["threads"] = omp_get_max_threads();
 }
-BENCHMARK(BM_QcpSearch)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_QcpSearch)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->MinTime(2.0);
 
 }  // namespace
