@@ -47,7 +47,7 @@ struct Run {
 
 const char* kOldCodecs[] = {"mpeg4", "bai8", "bai_packed", "bai_closed"};
 const char* kQcpColumns[] = {"bai8_fdf", "bai8_nd", "bai_packed_fdf", "bai_packed_nd", "bai_packed_bits",
-                             "bai_closed_fdf", "bai_closed_nd"};
+                             "bai_closed_fdf", "bai_closed_nd", "bounded_rans_max_error_bound_cm"};
 
 std::optional<double> number(const std::string& s) {
   if (s.empty()) return std::nullopt;
@@ -202,7 +202,11 @@ std::string join(const std::vector<std::string>& v, const std::string& sep = ", 
 std::string short_commit(const std::string& c) { return c.size() > 12 && c.find('-') > 12 ? c.substr(0, 12) : c; }
 
 // The codec a QCP column belongs to ("bai_packed_nd" -> "bai_packed").
-std::string qcp_codec(const std::string& column) { return column.substr(0, column.rfind('_')); }
+// The samples.csv codec a QCP column belongs to: bai8_nd -> bai8; bounded-rans' chosen bound -> bounded-rans.
+std::string qcp_codec(const std::string& column) {
+  if (column.rfind("bounded_rans_", 0) == 0) return "bounded-rans";
+  return column.substr(0, column.rfind('_'));
+}
 
 void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Comparison& out) {
   const std::string A = a.dir.string(), B = b.dir.string();

@@ -105,6 +105,15 @@ struct CurveCell {
   double def = 0;
 };
 
+// Table 2's bounded-rans row: its --max-error bisected so that its file is the largest that fits the
+// budget (MPEG-4's file bytes), then encoded, decoded and measured like the others.
+struct BoundChoice {
+  bool feasible = false;  // a bound in the codec's range gives a file ≤ the budget
+  double bound_cm = 0;    // the --max-error chosen (the loosest tried when infeasible)
+  int encodes = 0;        // encodes the bisection took
+  StreamFigures stream;   // bytes, DEF and max error (the study's FK) of that file
+};
+
 struct ClipStudy {
   std::string motion, clip, source, asf;
   std::size_t frames = 0, dofs = 0;
@@ -120,6 +129,8 @@ struct ClipStudy {
   StreamFigures bai8_stream, bai_packed_stream, bai_closed_stream;
   StreamFigures mpeg4_fast;  // the same residuals, range-coded (Table 2's modern decoder column)
   DecodeCost mpeg4_decode, mpeg4_fast_decode, bai8_decode, bai_packed_decode, bai_closed_decode;
+  BoundChoice bounded;        // bounded-rans at the equal-size budget
+  DecodeCost bounded_decode;  // timed in the same interleaved group
   // The interleaved decode measurement of this clip.
   int decode_cpu = -1;           // the CPU the timed thread was pinned to; -1 when not
   std::string decode_pinning;    // "pinned to CPU 1" or why not

@@ -9,7 +9,7 @@ namespace bap::test {
 inline std::filesystem::path source_dir() { return BAPBENCH_SOURCE_DIR; }
 inline std::filesystem::path data_dir() { return source_dir() / "data"; }
 inline std::filesystem::path data_file(const std::string& name) { return data_dir() / name; }
-// ../shared/data/cmu next to the checkout, or empty when absent (tests then SKIP with a message).
+// ../shared/data/cmu next to the checkout, or empty when absent (a test that needs it then fails).
 inline std::filesystem::path shared_cmu_dir() {
   auto p = source_dir().parent_path() / "shared" / "data" / "cmu";
   return std::filesystem::is_directory(p) ? p : std::filesystem::path{};

@@ -63,6 +63,7 @@ void run_encode(const EncodeArgs& a) {
 
 struct DecodeArgs {
   std::string in, out, asf, levels = "clamp:6";
+  LengthUnitArg length_unit;
 };
 
 bool has_extension(const std::string& path, const char* ext) {
@@ -78,7 +79,9 @@ void run_decode(const DecodeArgs& a) {
     throw UsageError("decode needs the skeleton the stream was encoded for: pass --skeleton SKELETON.asf|.bvh");
   // A BVH file carries its skeleton in its HIERARCHY; its motion is not used.
   const bool bvh = has_extension(a.asf, ".bvh");
-  Skeleton s = bvh ? read_bvh(a.asf).skeleton : read_asf(a.asf);
+  ReadOptions ro;
+  a.length_unit.apply(ro, bvh, a.asf);
+  Skeleton s = bvh ? read_bvh(a.asf, ro).skeleton : read_asf(a.asf, ro);
   Motion m = decode_motion(bytes, a.in, s, LevelMap::parse(a.levels));
   if (has_extension(a.out, ".bvh"))
     write_bvh(a.out, m);
@@ -141,6 +144,7 @@ const Registration decode_reg("decode", "decode a .bai / .m4b / .m4f stream back
                                                "(--asf is an alias)")
                                     ->check(CLI::ExistingFile);
                                 sub.add_option("--levels", a->levels, "depth → level map (as for encode)");
+                                a->length_unit.add(sub);
                                 sub.callback([a] { run_decode(*a); });
                               },
                               31);

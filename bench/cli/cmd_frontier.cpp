@@ -7,6 +7,7 @@
 #include <set>
 
 #include "bench/cli/command.h"
+#include "bench/cli/length_unit_arg.h"
 #include "bench/runner/frontier.h"
 #include "codecs/common/error.h"
 #include "energy/cpu_model.h"
@@ -24,6 +25,7 @@ struct FrontierArgs {
   int min_reps = 3;
   bool reduced = false, json = false, plots = true;
   std::string wnic = "paper-eq10", cpu = "auto";
+  LengthUnitArg length_unit;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -50,6 +52,7 @@ void run(const FrontierArgs& a) {
     std::erase_if(specs, [&](const auto& s) { return !want.count(s.clip) && !want.count(s.motion); });
     if (specs.empty()) throw UsageError("--clips " + a.clips + " matches no clip in " + data.string());
   }
+  bench::apply_length_unit(specs, a.length_unit.value());
   bench::FrontierOptions fo;
   fo.fps = a.fps;
   fo.reduced = a.reduced;
@@ -102,6 +105,7 @@ const Registration reg(
       auto a = std::make_shared<FrontierArgs>();
       sub.add_option("--data", a->data, "folder with clips.csv (default: data/)");
       sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)");
+      a->length_unit.add(sub);
       sub.add_option("--codecs", a->codecs, "only these codecs (comma-separated; default: all)");
       sub.add_option("--out", a->out, "results folder")->capture_default_str();
       sub.add_option("--fps", a->fps, "frame rate to resample to; 0 = the clip's own")->capture_default_str();

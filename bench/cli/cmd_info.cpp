@@ -20,7 +20,15 @@ void run_info(const MotionArgs& args) {
   fmt::print("joints    {}\n", s.bones.size());
   fmt::print("depth     {} (hierarchy, root = 1)\n", s.max_depth());
   fmt::print("levels    {}\n", LevelMap::parse(args.levels).describe());
-  fmt::print("units     length {} ({:.6f} m per unit), angle {}\n", s.length_unit, s.metres_per_unit,
+  std::string origin;
+  switch (s.unit_origin) {
+    case Skeleton::UnitOrigin::file: origin = "from the ASF's :units length " + fmt::format("{}", s.length_unit); break;
+    case Skeleton::UnitOrigin::stated: origin = "stated by --length-unit"; break;
+    case Skeleton::UnitOrigin::assumed:
+      origin = "assumed: BVH stores no unit, CMU's conversions keep inches/0.45; --length-unit states it";
+      break;
+  }
+  fmt::print("units     length {} = {:.6f} m ({}), angle {}\n", s.unit_name, s.metres_per_unit, origin,
              s.angle_in_degrees ? "deg" : "rad");
   fmt::print("raw size  {} bytes (4·m·n)\n", 4 * m.dofs() * m.frames());
   fmt::print("\n{:>4}  {:<14} {:<12} {:>4} {:>5} {:>5}\n", "col", "column", "bone", "dof", "depth", "level");

@@ -19,6 +19,7 @@ namespace {
 struct SearchArgs {
   MotionArgs motion;
   double f = 0.35, gamma = 1, delta = 1;
+  std::size_t budget_bytes = 0;  // 0: ⌊f·4mn⌋
   std::string bits = "8";
   int nd_min = 30, nd_max = -1, nd_step = 1, fdf_min = 0, fdf_max = -1;
   bool pack = false, both_layouts = false, closed_loop = false, unwrap = false;
@@ -54,13 +55,13 @@ void print_point(const char* label, const bapindex::GridPoint& p, const bapindex
   fmt::print("{} FDF={} nd={} b={}{}: T = {} bytes ({:.4f} of raw {}; file {} bytes), DEF = {:.6f} units ({:.4f} cm), "
              "max error {:.6f} units ({:.4f} cm), M = {:.6g}\n",
              label, p.fdf, p.nd, p.bits, p.packed ? " packed" : "", p.size_bytes,
-             static_cast<double>(p.size_bytes) / raw, static_cast<std::size_t>(raw),
-             p.size_bytes + bapindex::kFileOverheadBytes, p.def, p.def * cm, p.max_error, p.max_error * cm, p.merit);
+             static_cast<double>(p.size_bytes) / raw, static_cast<std::size_t>(raw), p.file_bytes, p.def, p.def * cm, p.max_error, p.max_error * cm, p.merit);
 }
 
 void run_search(const SearchArgs& a) {
   bapindex::SearchOptions o;
   o.f = a.f;
+  o.budget_bytes = a.budget_bytes;
   o.gamma = a.gamma;
   o.delta = a.delta;
   o.bits = parse_bits(a.bits);
@@ -97,13 +98,16 @@ void run_search(const SearchArgs& a) {
   if (a.json) {
     auto point = [&](const bapindex::GridPoint& p) {
       return nlohmann::json{{"fdf", p.fdf}, {"nd", p.nd}, {"bits", p.bits}, {"packed", p.packed},
-                            {"size_bytes", p.size_bytes}, {"file_bytes", p.size_bytes + bapindex::kFileOverheadBytes},
+                            {"size_bytes", p.size_bytes}, {"file_bytes", p.file_bytes},
                             {"def_units", p.def}, {"def_cm", p.def * r.metres_per_unit * 100},
                             {"max_error_cm", p.max_error * r.metres_per_unit * 100}, {"merit", p.merit},
                             {"feasible", p.feasible}};
     };
     nlohmann::json j = {{"file", m.source}, {"n", r.n}, {"m", r.m}, {"f", r.f}, {"gamma", r.gamma}, {"delta", r.delta},
-                        {"budget_bytes", r.budget_bytes}, {"raw_bytes", bapindex::raw_bytes(r.n, r.m)},
+                        {"budget_bytes", r.budget_bytes},
+                        {"budget_rule", "feasible: file_bytes (T + " + std::to_string(bapindex::kFileOverheadBytes) +
+                                            " bytes of header and trailer) <= budget_bytes"},
+                        {"raw_bytes", bapindex::raw_bytes(r.n, r.m)},
                         {"grid_points", r.grid.size()}, {"feasible", r.feasible},
                         {r.feasible ? "best" : "nearest", point(r.best)},
                         {"search_s", std::chrono::duration<double>(t1 - t0).count()},
@@ -115,12 +119,17 @@ void run_search(const SearchArgs& a) {
   }
   fmt::print("{}: n = {}, m = {}; {} grid points in {:.3f} s (steady_clock, one run)\n", m.source, r.n, r.m,
              r.grid.size(), std::chrono::duration<double>(t1 - t0).count());
-  fmt::print("budget T ≤ f·4mn = {}·{} = {} bytes (eq. 6); minimising M = T^{}·DEF^{} (eq. 9)\n", r.f,
-             bapindex::raw_bytes(r.n, r.m), r.budget_bytes, r.gamma, r.delta);
+  if (a.budget_bytes > 0)
+    fmt::print("budget: the whole file (T + {} bytes) ≤ {} bytes (--budget-bytes; f = {:.6f}, eq. 6)",
+               bapindex::kFileOverheadBytes, r.budget_bytes, r.f);
+  else
+    fmt::print("budget: the whole file (T + {} bytes) ≤ ⌊f·4mn⌋ = ⌊{}·{}⌋ = {} bytes (eq. 6)", bapindex::kFileOverheadBytes,
+               r.f, bapindex::raw_bytes(r.n, r.m), r.budget_bytes);
+  fmt::print("; minimising M = T^{}·DEF^{} (eq. 9)\n", r.gamma, r.delta);
   if (r.feasible) {
     print_point("best", r.best, r);
   } else {
-    fmt::print("no feasible point: every T exceeds {} bytes\n", r.budget_bytes);
+    fmt::print("no feasible point: every file exceeds {} bytes\n", r.budget_bytes);
     print_point("nearest", r.best, r);
     set_exit_code(kExitFailure);
   }
@@ -129,11 +138,17 @@ void run_search(const SearchArgs& a) {
 
 const Registration reg(
     "search",
-    "QCP search (sec. 4.3): minimise T^γ·DEF^δ over FDF × nd × b subject to T ≤ f·4mn; exit 1 when nothing is feasible",
+    "QCP search (sec. 4.3): minimise T^γ·DEF^δ over FDF × nd × b subject to file bytes ≤ ⌊f·4mn⌋ (or --budget-bytes); "
+    "exit 1 when nothing is feasible",
     [](CLI::App& sub) {
       auto a = std::make_shared<SearchArgs>();
       a->motion.add(sub);
-      sub.add_option("--f", a->f, "size budget as a fraction of the raw 4mn bytes (eq. 6)")->capture_default_str();
+      sub.add_option("--f", a->f, "size budget as a fraction of the raw 4mn bytes: the file may take ⌊f·4mn⌋ bytes (eq. 6)")
+          ->capture_default_str();
+      sub.add_option("--budget-bytes", a->budget_bytes,
+                     "size budget in file bytes instead of --f (e.g. an MPEG-4 file's size, as Table 2)")
+          ->check(positive())
+          ->excludes("--f");
       sub.add_option("--gamma", a->gamma, "exponent of T in M (eq. 9)")->capture_default_str();
       sub.add_option("--delta", a->delta, "exponent of DEF in M (eq. 9)")->capture_default_str();
       sub.add_option("--bits", a->bits, "index bits to try, e.g. 8 or 4,6,8")->type_name("INT[,INT...]")->capture_default_str();

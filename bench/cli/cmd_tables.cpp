@@ -12,6 +12,7 @@
 
 #include "bench/cli/build_info.h"
 #include "bench/cli/command.h"
+#include "bench/cli/length_unit_arg.h"
 #include "bench/cli/progress.h"
 #include "bench/runner/frontier.h"
 #include "bench/runner/corpus.h"
@@ -48,6 +49,7 @@ struct TablesArgs {
   std::string progress = "auto";
   int threads = 0;  // 0: OpenMP's default (every core)
   std::string wnic = "paper-eq10", cpu = "auto", bus = "horowitz-2014-dram";
+  LengthUnitArg length_unit;
 };
 
 fs::path default_data_dir() { return resource_path("data"); }
@@ -109,6 +111,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
     std::erase_if(corpus.clips, [&](const auto& s) { return !w.count(s.clip) && !w.count(s.motion); });
     if (corpus.clips.empty()) throw UsageError("--clips " + a.clips + " matches no clip in " + data.string());
   }
+  bench::apply_length_unit(corpus.clips, a.length_unit.value());
   std::map<std::string, std::size_t> corpus_index;  // position in the whole corpus: a merge's row order
   for (std::size_t i = 0; i < corpus.clips.size(); ++i) corpus_index[corpus.clips[i].clip] = i;
   std::vector<bench::ClipSpec> specs = bench::select_shard(corpus.clips, shard.k, shard.n);
@@ -276,6 +279,12 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
                         {"path", s.path}, {"index", corpus_index.at(s.clip)}};
     d["asf"] = s.asf.empty() ? "" : s.asf.filename().string();
     d["asf_xxh64"] = s.asf.empty() ? "" : bench::file_xxh64(s.asf);
+    if (s.bvh())  // BVH stores no unit: say whether it was stated or assumed
+      d["length_unit"] = s.length_unit ? nlohmann::json{{"name", s.length_unit->name},
+                                                         {"metres_per_unit", s.length_unit->metres_per_unit},
+                                                         {"origin", "stated (--length-unit)"}}
+                                       : nlohmann::json{{"name", "inch/0.45"}, {"metres_per_unit", 0.0254 / 0.45},
+                                                        {"origin", "assumed (BVH stores no unit; CMU's conversions)"}};
     dj.push_back(std::move(d));
   }
   mj["data"] = dj;
@@ -378,6 +387,7 @@ const Registration reg(
       sub.add_option("--data", a->data,
                      "folder with clips.csv, or with .amc (SS.asf beside) and .bvh files below it (default: the installed or source data/)")
           ->type_name("DIR");
+      a->length_unit.add(sub);
       sub.add_option("--shard", a->shard, "measure shard K of N (K/N, 1-based) of the clips, for `bapbench merge`")
           ->capture_default_str();
       sub.add_flag("--keep-going", a->keep_going, "skip a file that fails to read (reported) instead of stopping");
@@ -410,8 +420,8 @@ const Registration reg(
       sub.add_flag("!--no-frontier", a->frontier, "skip the reduced frontier (bapbench frontier --reduced)");
       sub.add_flag("--force", a->force, "write into a folder that holds another commit's results");
       sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)")->type_name("LIST");
-      sub.add_option("--codecs", a->codecs, "time the decode of only these codecs or streams (bapindex, mpeg4, bai8, "
-                                            "bai_packed, bai_closed; comma-separated; default all)")->type_name("LIST");
+      sub.add_option("--codecs", a->codecs, "time the decode of only these codecs or streams (bapindex, mpeg4, mpeg4-fast, "
+                                            "bai8, bai_packed, bai_closed, bounded-rans; comma-separated; default all)")->type_name("LIST");
       sub.add_option("--threads", a->threads, "OpenMP threads of the QCP searches (0: every core); in machine.json")
           ->check(non_negative())->capture_default_str();
       add_progress_option(sub, a->progress);

@@ -1,10 +1,12 @@
 #pragma once
-// The options every command that reads a motion shares: --asf, --source-fps, --fps, --frames, --levels.
+// The options every command that reads a motion shares: --asf, --source-fps, --fps, --frames, --levels,
+// --length-unit.
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
 
 #include "bench/cli/command.h"
+#include "bench/cli/length_unit_arg.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/resample.h"
 
@@ -17,6 +19,7 @@ struct MotionArgs {
   double fps = 0;  // 0: keep the clip's rate
   std::string frames;
   std::string levels = "clamp:6";
+  LengthUnitArg length_unit;
 
   void add(CLI::App& app, bool positional = true) {
     if (positional) app.add_option("file", path, "motion file (.amc or .bvh)")->required()->check(CLI::ExistingFile);
@@ -30,12 +33,14 @@ struct MotionArgs {
     app.add_option("--levels", levels, "hierarchy depth → skeleton level: depth | clamp:K | scale:K")
         ->type_name("MODE")
         ->capture_default_str();
+    length_unit.add(app);
   }
 
   Motion load() const {
     ReadOptions opt;
     opt.fps = source_fps;
     opt.levels = LevelMap::parse(levels);
+    length_unit.apply(opt, is_bvh_path(path), path);
     Motion m = read_motion(path, asf.empty() ? std::nullopt : std::optional<std::filesystem::path>(asf), opt);
     if (fps > 0 && fps != m.fps) m = resample(m, fps);
     if (!frames.empty()) {

@@ -144,9 +144,23 @@ std::vector<ClipSpec> read_clip_manifest(const fs::path& dir) { return discover_
 
 Motion read_clip(const ClipSpec& spec) {
   ReadOptions ro;
-  if (spec.bvh()) return read_bvh(spec.file, ro);
+  if (spec.bvh()) {
+    ro.bvh_length_unit = spec.length_unit;
+    return read_bvh(spec.file, ro);
+  }
   ro.fps = spec.source_fps;
   return read_amc(spec.file, read_asf(spec.asf, ro), ro);
+}
+
+void apply_length_unit(std::vector<ClipSpec>& clips, const std::optional<LengthUnit>& unit) {
+  if (!unit) return;
+  bool any = false;
+  for (ClipSpec& c : clips)
+    if (c.bvh()) {
+      c.length_unit = unit;
+      any = true;
+    }
+  if (!any) throw UsageError("--length-unit applies to BVH files, and no clip here is a BVH (an ASF states its unit)");
 }
 
 std::string file_xxh64(const fs::path& p) {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "codecs/motion/motion.h"
+#include "codecs/motion/io.h"
 
 namespace bap::bench {
 
@@ -15,6 +15,7 @@ struct ClipSpec {
   std::string path;              // relative to the data folder, '/'-separated: the shard key
   std::filesystem::path file, asf;  // asf is empty for BVH
   double source_fps = 120;       // AMC stores none (CMU captured at 120); BVH files carry their own
+  std::optional<LengthUnit> length_unit;  // BVH only (--length-unit); empty: assumed
   bool bvh() const;
 };
 
@@ -37,8 +38,11 @@ struct Corpus {
 Corpus discover_corpus(const std::filesystem::path& dir, bool keep_going = false);
 std::vector<ClipSpec> read_clip_manifest(const std::filesystem::path& dir);  // discover_corpus(dir).clips
 
-// The motion of one clip (AMC with its ASF at source_fps, or BVH at its own frame time).
+// The motion of one clip (AMC with its ASF at source_fps, or BVH at its own frame time and length_unit).
 Motion read_clip(const ClipSpec& spec);
+// --length-unit for a corpus: given to every BVH clip (an ASF states its own unit). A unit given to a
+// corpus without BVH clips is a UsageError: it would change nothing.
+void apply_length_unit(std::vector<ClipSpec>& clips, const std::optional<LengthUnit>& unit);
 
 // xxh64 of a file's bytes, 16 hex digits.
 std::string file_xxh64(const std::filesystem::path& p);

@@ -18,6 +18,7 @@
 #include "codecs/motion/io.h"
 #include "codecs/motion/metrics.h"
 #include "codecs/motion/resample.h"
+#include "bench/runner/equal_size.h"
 #include "bench/runner/traffic.h"
 #include "energy/clock.h"
 #include "reports/csv.h"
@@ -120,17 +121,10 @@ CodecOptions bai_options(int fdf, int bits, int nd, bool packed, bool closed_loo
   return o;
 }
 
-// The search compares the size model T against ⌊f·4mn⌋; a file of `budget` bytes holds T ≤ budget −
-// the fixed overhead. Half a byte above that integer keeps ⌊f·4mn⌋ exact in floating point.
-double model_fraction(std::size_t budget, std::size_t raw_bytes) {
-  const double t = budget > bapindex::kFileOverheadBytes ? static_cast<double>(budget - bapindex::kFileOverheadBytes) : 0.0;
-  return (t + 0.5) / static_cast<double>(raw_bytes);
-}
-
 report::QcpChoice choice_of(const bapindex::SearchResult& r, const report::StreamFigures& real, std::size_t budget) {
   report::QcpChoice q;
   q.searched = true;
-  q.feasible = r.feasible && real.bytes <= budget;
+  q.feasible = r.feasible && bapindex::fits(real.bytes, budget);
   q.fdf = r.best.fdf;
   q.nd = r.best.nd;
   q.bits = r.best.bits;
@@ -287,7 +281,7 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
   c.nd_step = opt.nd_step > 0 ? opt.nd_step : auto_nd_step(c.frames, nd_min, opt.max_nd_values);
 
   bapindex::SearchOptions so;
-  so.f = model_fraction(c.budget_bytes, c.raw_bytes);
+  so.budget_bytes = c.budget_bytes;  // the search's own rule (bapindex::fits): the whole file fits
   so.bits = {8};
   so.packs = {false};
   so.nd_min = nd_min;
@@ -312,7 +306,7 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
   c.qcp_search.threads = all_threads;
   c.qcp_search_single = timing_of(search_ms_single);
   c.qcp_search_single.threads = 1;
-  auto cells_of = [&c](const bapindex::SearchResult& r, std::vector<report::GridCell>& out) {
+  auto cells_of = [](const bapindex::SearchResult& r, std::vector<report::GridCell>& out) {
     for (const auto& g : r.grid) {
       report::GridCell cell;
       cell.fdf = g.fdf;
@@ -320,10 +314,10 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
       cell.bits = g.bits;
       cell.packed = g.packed;
       cell.size_bytes = g.size_bytes;
-      cell.file_bytes = g.size_bytes + bapindex::kFileOverheadBytes;
+      cell.file_bytes = g.file_bytes;
       cell.def = g.def;
       cell.max_error = g.max_error;
-      cell.feasible = cell.file_bytes <= c.budget_bytes;
+      cell.feasible = g.feasible;  // against the search's budget, MPEG-4's file bytes
       out.push_back(cell);
     }
   };
@@ -333,30 +327,16 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
     sl.base.fdf_order = bapindex::FdfOrder::level;
     cells_of(bapindex::qcp_search(m, sl), c.grid8_level);
   }
-  for (const auto& g : r8.grid) {
-    report::GridCell cell;
-    cell.fdf = g.fdf;
-    cell.nd = g.nd;
-    cell.bits = g.bits;
-    cell.packed = g.packed;
-    cell.size_bytes = g.size_bytes;
-    cell.file_bytes = g.size_bytes + bapindex::kFileOverheadBytes;
-    cell.def = g.def;
-    cell.max_error = g.max_error;
-    cell.feasible = cell.file_bytes <= c.budget_bytes;
-    c.grid8.push_back(cell);
-  }
+  cells_of(r8, c.grid8);
   std::vector<double> fs = opt.curve_f;
   if (fs.empty())
     for (int k = 2; k <= 60; ++k) fs.push_back(k / 100.0);
   // Fig. 5: each f allows ⌊f·4mn⌋ file bytes; MPEG-4's own point allows its exact file size.
   std::vector<std::size_t> budgets;
-  for (double f : fs) budgets.push_back(static_cast<std::size_t>(std::floor(f * static_cast<double>(c.raw_bytes))));
+  for (double f : fs) budgets.push_back(bapindex::budget_of_fraction(f, c.frames, c.dofs));
   fs.push_back(c.f);
   budgets.push_back(c.budget_bytes);
-  std::vector<double> model_fs;
-  for (std::size_t b : budgets) model_fs.push_back(model_fraction(b, c.raw_bytes));
-  const auto curve = bapindex::def_t_curve(r8, model_fs);
+  const auto curve = bapindex::def_t_curve(r8, budgets);
   for (std::size_t k = 0; k < curve.size(); ++k) {
     const auto& p = curve[k];
     report::CurveCell cc;
@@ -365,8 +345,8 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
     cc.mpeg4_point = k + 1 == curve.size();
     cc.fdf = p.point.fdf;
     cc.nd = p.point.nd;
-    cc.file_bytes = p.point.size_bytes + bapindex::kFileOverheadBytes;
-    cc.feasible = p.feasible && cc.file_bytes <= cc.budget_bytes;
+    cc.file_bytes = p.point.file_bytes;
+    cc.feasible = p.feasible;
     cc.def = p.point.def;
     c.curve.push_back(cc);
   }
@@ -395,7 +375,7 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
     scl = encode_with("bapindex", bai_options(rc.best.fdf, 8, rc.best.nd, false, true), mc);
     c.bai_closed_stream = figures_of(*scl, m, fk, original, opt);
     c.bai_closed = choice_of(rc, c.bai_closed_stream, c.budget_bytes);
-    const auto closed = bapindex::def_t_curve(rc, model_fs);  // Fig. 5's closed-loop curve, same budgets
+    const auto closed = bapindex::def_t_curve(rc, budgets);  // Fig. 5's closed-loop curve, same budgets
     for (std::size_t k = 0; k < closed.size(); ++k) {
       report::CurveCell cc;
       cc.f = fs[k];
@@ -403,12 +383,21 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
       cc.mpeg4_point = k + 1 == closed.size();
       cc.fdf = closed[k].point.fdf;
       cc.nd = closed[k].point.nd;
-      cc.file_bytes = closed[k].point.size_bytes + bapindex::kFileOverheadBytes;
-      cc.feasible = closed[k].feasible && cc.file_bytes <= cc.budget_bytes;
+      cc.file_bytes = closed[k].point.file_bytes;
+      cc.feasible = closed[k].feasible;
       cc.def = closed[k].point.def;
       c.curve_closed.push_back(cc);
     }
   }
+
+  stage("bounded-rans at MPEG-4's size");
+  // Bisection over its bound, started at MPEG-4's own max error (bench/runner/equal_size.h).
+  const EqualSizeBound eq = equal_size_bound(m, c.budget_bytes, c.mpeg4.max_error_cm);
+  Stream sbr = encode_with("bounded-rans", {{"max-error", eq.option}}, m);
+  c.bounded.feasible = eq.feasible;
+  c.bounded.bound_cm = eq.bound_cm;
+  c.bounded.encodes = eq.encodes;
+  c.bounded.stream = figures_of(sbr, m, fk, original, opt);
 
   stage("decode cost");
   // All decodes of the clip measured together, repetitions interleaved.
@@ -420,7 +409,8 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
   std::vector<Entry> entries = {{"mpeg4", &mp, &c.mpeg4_decode},
                                 {"mpeg4-fast", &mf, &c.mpeg4_fast_decode},
                                 {"bai8", &s8, &c.bai8_decode},
-                                {"bai_packed", &spk, &c.bai_packed_decode}};
+                                {"bai_packed", &spk, &c.bai_packed_decode},
+                                {"bounded-rans", &sbr, &c.bounded_decode}};
   if (scl) entries.push_back({"bai_closed", &*scl, &c.bai_closed_decode});
   else c.bai_closed_decode = not_decoded("bai_closed", "closed-loop search not run (--no-closed-loop)");
   // --codecs: streams left out are not timed; their cost cells say so.

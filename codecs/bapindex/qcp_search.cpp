@@ -38,7 +38,8 @@ Ranges ranges_of(const SearchOptions& o, std::size_t n, std::size_t m) {
   if (o.nd_step < 1) throw UsageError(fmt::format("search: nd step {} must be ≥ 1", o.nd_step));
   if (o.nd_min < 1 || o.nd_min > nd_max)
     throw UsageError(fmt::format("search: nd range {}..{} is empty or below 1", o.nd_min, nd_max));
-  if (!(std::isfinite(o.f) && o.f > 0)) throw UsageError(fmt::format("search: f = {} must be positive", o.f));
+  if (o.budget_bytes == 0 && !(std::isfinite(o.f) && o.f > 0))
+    throw UsageError(fmt::format("search: f = {} must be positive", o.f));
   if (o.bits.empty() || o.packs.empty()) throw UsageError("search: no b or layout to enumerate");
   for (int b : o.bits)
     if (b < kMinBits || b > kMaxBits) throw UsageError(fmt::format("search: impossible QCP: b = {} outside 1..16", b));
@@ -124,15 +125,18 @@ struct AngleTracker {
 
 }  // namespace
 
-SearchResult select_best(SearchResult r, double f) {
+std::size_t budget_of_fraction(double f, std::size_t n, std::size_t m) {
   if (!(std::isfinite(f) && f > 0)) throw UsageError(fmt::format("search: f = {} must be positive", f));
-  r.f = f;
-  r.budget_bytes = static_cast<std::size_t>(std::floor(f * static_cast<double>(raw_bytes(r.n, r.m))));  // eq. 6
+  return static_cast<std::size_t>(std::floor(f * static_cast<double>(raw_bytes(n, m))));  // eq. 6
+}
+
+SearchResult select_best(SearchResult r, std::size_t budget_bytes) {
+  r.budget_bytes = budget_bytes;
   r.feasible = false;
   const GridPoint* best = nullptr;
   const GridPoint* nearest = nullptr;
   for (GridPoint& p : r.grid) {
-    p.feasible = p.size_bytes <= r.budget_bytes;
+    p.feasible = fits(p.file_bytes, r.budget_bytes);
     p.merit = std::pow(static_cast<double>(p.size_bytes), r.gamma) * std::pow(p.def, r.delta);  // eq. 9
     if (p.feasible && (!best || p.merit < best->merit || (p.merit == best->merit && p.size_bytes < best->size_bytes)))
       best = &p;
@@ -144,6 +148,12 @@ SearchResult select_best(SearchResult r, double f) {
   if (best) r.best = *best;
   else if (nearest) r.best = *nearest;
   return r;
+}
+
+SearchResult select_best(SearchResult r, double f) {
+  const std::size_t budget = budget_of_fraction(f, r.n, r.m);
+  r.f = f;
+  return select_best(std::move(r), budget);
 }
 
 SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
@@ -267,6 +277,7 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
           g.bits = bits;
           g.packed = s.packed;
           g.size_bytes = size_model(s, kSegmentOverheadBytes);
+          g.file_bytes = g.size_bytes + kFileOverheadBytes;
           g.def = def;
           g.max_error = max_error;
         }
@@ -277,15 +288,17 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
       }
     }
   }
-  return select_best(std::move(res), o.f);
+  if (o.budget_bytes == 0) return select_best(std::move(res), o.f);
+  res.f = static_cast<double>(o.budget_bytes) / static_cast<double>(raw_bytes(n, m));
+  return select_best(std::move(res), o.budget_bytes);
 }
 
-std::vector<CurvePoint> def_t_curve(const SearchResult& grid, const std::vector<double>& fs) {
+std::vector<CurvePoint> def_t_curve(const SearchResult& grid, const std::vector<std::size_t>& budgets) {
   std::vector<CurvePoint> out;
-  out.reserve(fs.size());
-  for (double f : fs) {
-    SearchResult r = select_best(grid, f);
-    out.push_back({f, r.feasible, r.best});
+  out.reserve(budgets.size());
+  for (std::size_t b : budgets) {
+    SearchResult r = select_best(grid, b);
+    out.push_back({b, r.feasible, r.best});
   }
   return out;
 }
@@ -296,7 +309,7 @@ std::string grid_csv(const SearchResult& r) {
   const double cm = r.metres_per_unit * 100;
   for (const GridPoint& p : r.grid)
     s += fmt::format("{},{},{},{},{},{},{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", p.fdf, p.nd, p.bits,
-                     p.packed ? 1 : 0, p.size_bytes, p.size_bytes + kFileOverheadBytes,
+                     p.packed ? 1 : 0, p.size_bytes, p.file_bytes,
                      static_cast<double>(p.size_bytes) / raw, p.def, p.max_error, p.def * cm, p.max_error * cm,
                      p.merit, p.feasible ? 1 : 0);
   return s;

@@ -248,6 +248,8 @@ Skeleton parse_asf(std::string_view text, const std::string& name, const ReadOpt
     if (!seen[b])
       throw InputError::at_line(name, sc.line_no(), "bone '" + s.bones[b].name + "' is not connected to the root in :hierarchy");
   s.metres_per_unit = 0.0254 / s.length_unit;  // Acclaim lengths: inches scaled by `length`
+  s.unit_origin = Skeleton::UnitOrigin::file;
+  s.unit_name = fmt::format("inch/{}", s.length_unit);
   s.convention = Skeleton::Convention::asf;
   return s;
 }

@@ -53,7 +53,15 @@ Motion parse_bvh(std::string_view text, const std::string& name, const ReadOptio
   s.name = "bvh";
   s.convention = Skeleton::Convention::bvh;
   s.angle_in_degrees = true;
-  s.metres_per_unit = 0.0254 / 0.45;  // CMU conversions keep the ASF units; other exporters: see README
+  if (opt.bvh_length_unit) {
+    s.metres_per_unit = opt.bvh_length_unit->metres_per_unit;
+    s.unit_origin = Skeleton::UnitOrigin::stated;
+    s.unit_name = opt.bvh_length_unit->name;
+  } else {
+    s.metres_per_unit = 0.0254 / 0.45;  // CMU conversions keep the ASF units; other exporters: --length-unit
+    s.unit_origin = Skeleton::UnitOrigin::assumed;
+    s.unit_name = "inch/0.45";
+  }
 
   tk.expect("HIERARCHY");
   auto root_kw = tk.next("ROOT");

@@ -73,6 +73,11 @@ struct Skeleton {
   Convention convention = Convention::asf;
   // metres per length unit: CMU ASF 0.0254/0.45 (inches scaled by `length 0.45`); BVH: as given
   double metres_per_unit = 0.0254 / 0.45;
+  // Where metres_per_unit came from: the ASF's :units; a BVH's --length-unit; or, for a BVH without one,
+  // assumed (BVH stores no unit; CMU's conversions keep the ASF's inches/0.45).
+  enum class UnitOrigin { file, stated, assumed };
+  UnitOrigin unit_origin = UnitOrigin::file;
+  std::string unit_name = "inch/0.45";  // "cm", "m", "inch", "0.001 m", or the ASF's "inch/<length>"
   // A hash of the bone names, parents and dof layout (not the lengths, not the End Sites): a decoded
   // file can be matched to a skeleton of the same layout.
   std::uint64_t layout_hash() const;

@@ -125,9 +125,10 @@ TEST_CASE("the best point is the feasible minimum of M; no feasible point is sai
   const SearchResult r = qcp_search(mo, o);
   REQUIRE(r.feasible);
   CHECK(r.budget_bytes == std::size_t(0.35 * 4 * 62 * 173));
-  CHECK(r.best.size_bytes <= r.budget_bytes);
+  CHECK(r.best.file_bytes <= r.budget_bytes);
   for (const auto& g : r.grid) {
-    CHECK(g.feasible == (g.size_bytes <= r.budget_bytes));
+    CHECK(g.file_bytes == g.size_bytes + 64);  // 60 header bytes before I, 4 trailer bytes (FORMAT.md)
+    CHECK(g.feasible == (g.file_bytes <= r.budget_bytes));
     if (g.feasible) CHECK(r.best.merit <= g.merit);
   }
   // f too small for any point: the nearest (smallest T) comes back, marked infeasible.
@@ -135,10 +136,43 @@ TEST_CASE("the best point is the feasible minimum of M; no feasible point is sai
   CHECK_FALSE(none.feasible);
   for (const auto& g : none.grid) CHECK(none.best.size_bytes <= g.size_bytes);
   // The DEF–T curve (Fig. 5): a larger budget never gives a worse M.
-  const auto curve = def_t_curve(r, {0.2, 0.25, 0.3, 0.35, 0.5, 0.8});
+  std::vector<std::size_t> budgets;
+  for (double f : {0.2, 0.25, 0.3, 0.35, 0.5, 0.8}) budgets.push_back(budget_of_fraction(f, 173, 62));
+  const auto curve = def_t_curve(r, budgets);
   for (std::size_t k = 1; k < curve.size(); ++k)
     if (curve[k - 1].feasible) CHECK(curve[k].point.merit <= curve[k - 1].point.merit);
   CHECK(grid_csv(r).find("fdf,nd,bits,packed,size_bytes") == 0);
+}
+
+TEST_CASE("feasible means the real file fits the byte budget, not T alone", "[bapindex][search]") {
+  const Motion& mo = test::clip("02_03");
+  SearchOptions o;
+  o.nd_step = 30;
+  o.fdf_max = 10;
+  const SearchResult all = qcp_search(mo, o);
+  const auto smallest = std::min_element(all.grid.begin(), all.grid.end(), [](const auto& a, const auto& b) {
+    return a.file_bytes < b.file_bytes;
+  });
+  // One byte below the smallest file: T fits by 63 bytes, the file does not.
+  o.budget_bytes = smallest->file_bytes - 1;
+  const SearchResult tight = qcp_search(mo, o);
+  CHECK(tight.budget_bytes == smallest->file_bytes - 1);
+  CHECK(tight.best.size_bytes < tight.budget_bytes);
+  CHECK_FALSE(tight.feasible);
+  // At exactly its size it is the one feasible point, and the real encoder writes a file of that many bytes.
+  o.budget_bytes = smallest->file_bytes;
+  const SearchResult exact = qcp_search(mo, o);
+  REQUIRE(exact.feasible);
+  CHECK(exact.best.file_bytes == o.budget_bytes);
+  CHECK(exact.f == Approx(double(o.budget_bytes) / (4.0 * 62 * 173)));
+  Params p;
+  p.fdf = exact.best.fdf;
+  p.nd = exact.best.nd;
+  p.bits = exact.best.bits;
+  CHECK(encode(mo, p).bytes.size() == o.budget_bytes);
+  // f gives ⌊f·4mn⌋ file bytes: the same budget.
+  CHECK(budget_of_fraction(0.35, 173, 62) == std::size_t(0.35 * 4 * 62 * 173));
+  CHECK_THROWS_AS(budget_of_fraction(0, 173, 62), UsageError);
 }
 
 TEST_CASE("search options out of range are usage errors", "[bapindex][search]") {

@@ -1,5 +1,6 @@
 // The tables' internal consistency on a small real run (jog, 33 fps), and compare on two runs.
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -153,6 +154,38 @@ TEST_CASE("every point marked feasible has file bytes <= MPEG-4 file bytes (jog 
   }
 }
 
+// Issue 14: bounded-rans at the equal-size budget, its bound bisected to the largest file ≤ MPEG-4's bytes.
+TEST_CASE("bounded-rans row: the file fits MPEG-4's bytes, a tighter bound's does not, the bound holds", "[tables]") {
+  const auto& c = jog_study();
+  const Motion m = jog33();
+  const report::BoundChoice& b = c.bounded;
+  REQUIRE(b.feasible);
+  REQUIRE(b.encodes >= 2);
+  auto bytes_at = [&](double bound) {
+    return find_codec("bounded-rans").create({{"max-error", fmt::format("{}", bound)}})->encode(m).bytes.size();
+  };
+  // The row's file is the codec's real file at the chosen bound, and fits.
+  CHECK(b.stream.bytes == bytes_at(b.bound_cm));
+  CHECK(b.stream.bytes <= c.mpeg4.bytes);
+  // Largest that fits: 0.2 % tighter (past the bisection's 0.1 % stop) the file no longer fits.
+  CHECK(bytes_at(b.bound_cm / 1.002) > c.mpeg4.bytes);
+  // The guarantee, by the study's FK: measured max error ≤ the bound.
+  CHECK(b.stream.max_error_cm <= b.bound_cm);
+  CHECK(b.stream.max_error_cm > 0);
+  CsvTable t2 = report::build_table2({c});
+  CHECK(num(t2, "bounded_rans_bytes") == static_cast<double>(b.stream.bytes));
+  CHECK(num(t2, "bounded_rans_max_error_bound_cm") == Approx(b.bound_cm).epsilon(1e-9));
+  CHECK(t2.at(0, "bounded_rans_feasible") == "true");
+  // Timed in the same group as the others, with the same columns.
+  REQUIRE(c.bounded_decode.cost_per_frame.value);
+  CHECK(c.bounded_decode.codec == "bounded-rans");
+  CHECK(c.bounded_decode.cost_meter == c.mpeg4_decode.cost_meter);
+  CHECK(num(t2, "bounded_rans_decode_reps") == static_cast<double>(c.bounded_decode.reps));
+  CHECK(num(t2, "bounded_rans_over_mpeg4_decode_cost") ==
+        Approx(num(t2, "bounded_rans_decode_cost_per_frame") / num(t2, "mpeg4_decode_cost_per_frame")).epsilon(2e-3));
+  CHECK(t2.at(0, "bounded_rans_bus_energy_source").find("no counting decoder") != std::string::npos);
+}
+
 TEST_CASE("ratio columns equal their quotients", "[tables]") {
   const auto& c = jog_study();
   CsvTable t1 = report::build_table1({c});
@@ -233,7 +266,8 @@ TEST_CASE("tables CLI writes every file, refuses another commit's folder, and co
     CHECK(smp.header() == std::vector<std::string>{"clip", "codec", "measure", "unit", "meter", "rep", "value"});
     CsvTable t2a = report::read_csv(dir / "a" / "fps33" / "table2.csv");
     for (const auto& [codec, prefix] : std::vector<std::pair<std::string, std::string>>{
-             {"mpeg4", "mpeg4"}, {"mpeg4-fast", "mpeg4_fast"}, {"bai8", "bai8"}, {"bai_packed", "bai_packed"}}) {
+             {"mpeg4", "mpeg4"}, {"mpeg4-fast", "mpeg4_fast"}, {"bai8", "bai8"}, {"bai_packed", "bai_packed"},
+             {"bounded-rans", "bounded_rans"}}) {
       std::vector<double> v;
       for (std::size_t r = 0; r < smp.rows().size(); ++r)
         if (smp.at(r, "codec") == codec && smp.at(r, "measure") == "decode_cpu_ns_per_frame") v.push_back(std::stod(smp.at(r, "value")));

@@ -135,20 +135,26 @@ TEST_CASE("line endings: CRLF, LF and mixed read the same", "[motion][eol]") {
   CHECK(v1.X == v2.X);
 }
 
-TEST_CASE("every CMU clip reads: data/, and the shared set where it is checked out", "[motion][shared]") {
-  auto read_all = [](const std::filesystem::path& dir) {
-    int files = 0;
-    for (const auto& e : std::filesystem::directory_iterator(dir)) {
-      if (e.path().extension() != ".amc") continue;
-      INFO(e.path().string());
-      Motion m = read_motion(e.path());
-      CHECK(m.dofs() == 62);
-      CHECK(m.frames() > 100);
-      ++files;
-    }
-    return files;
-  };
-  CHECK(read_all(bap::test::data_dir()) == 7);
+namespace {
+int read_all_amc(const std::filesystem::path& dir) {
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".amc") continue;
+    INFO(e.path().string());
+    Motion m = read_motion(e.path());
+    CHECK(m.dofs() == 62);
+    CHECK(m.frames() > 100);
+    ++files;
+  }
+  return files;
+}
+}  // namespace
+
+TEST_CASE("every CMU clip of data/ reads", "[motion]") { CHECK(read_all_amc(bap::test::data_dir()) == 7); }
+
+// The shared corpus is part of the checkout's setup (../shared, as the cluster tests): missing, it fails.
+TEST_CASE("every CMU trial of the shared corpus reads", "[motion][shared]") {
   const auto shared = bap::test::shared_cmu_dir();
-  if (!shared.empty()) CHECK(read_all(shared) == 17);
+  if (shared.empty()) FAIL("../shared/data/cmu is missing beside the checkout (the shared corpus: 17 CMU trials)");
+  CHECK(read_all_amc(shared) == 17);
 }

@@ -1,6 +1,7 @@
 // The peer codecs on the real clips: round trip within the quantisation bound (measured against the
 // original), the same reconstruction as mpeg4's closed loop, the int16/int32 layout, and bad input.
 #include <catch2/catch.hpp>
+#include <htscodecs/rANS_static4x16.h>
 
 #include <cmath>
 #include <cstring>
@@ -109,20 +110,47 @@ TEST_CASE("quant peers store int16 when every difference fits and int32 otherwis
   CHECK(std::memcmp(X.data(), ref.data(), sizeof(float) * static_cast<std::size_t>(X.size())) == 0);
 }
 
-TEST_CASE("quant-rans: order 0, order 1 and both layouts round trip; order 1 differs in size") {
+TEST_CASE("quant-rans: order 0, order 1 and both layouts round trip; each payload is htscodecs' own stream") {
   const Motion& m = clip("05_02");
-  std::map<std::string, std::size_t> sizes;
+  // The integers zig-zagged in the test (FORMAT.md: 2v for v ≥ 0, −2v−1 otherwise), then htscodecs
+  // called directly with the flags FORMAT.md names: the container must hold exactly that stream.
+  const peers::QuantizedColumns q = peers::quantize_columns(m, 16);
+  std::vector<unsigned char> zz(q.raw.size());
+  const std::size_t w = q.header.width;
+  for (std::size_t i = 0; i + w <= q.raw.size(); i += w) {
+    std::int64_t v = 0;
+    if (w == 2) {
+      std::int16_t x;
+      std::memcpy(&x, q.raw.data() + i, 2);
+      v = x;
+    } else {
+      std::int32_t x;
+      std::memcpy(&x, q.raw.data() + i, 4);
+      v = x;
+    }
+    const std::uint64_t z = v >= 0 ? 2 * static_cast<std::uint64_t>(v) : 2 * static_cast<std::uint64_t>(-v) - 1;
+    for (std::size_t k = 0; k < w; ++k) zz[i + k] = static_cast<unsigned char>(z >> (8 * k));
+  }
+  const std::size_t header = 64 + 5 * static_cast<std::size_t>(m.dofs());  // 64 + m kinds + 4m intra row
   MotionMatrix first;
-  for (const std::string order : {"0", "1"})
-    for (const std::string layout : {"planes", "bytes"}) {
-      const auto c = find_codec("quant-rans").create({{"order", order}, {"layout", layout}});
+  for (const int order : {0, 1})
+    for (const bool planes : {true, false}) {
+      INFO("order " << order << (planes ? " planes" : " bytes"));
+      const auto c = find_codec("quant-rans").create({{"order", std::to_string(order)},
+                                                      {"layout", planes ? "planes" : "bytes"}});
       const Encoded e = c->encode(m);
-      sizes[order + layout] = e.bytes.size();
+      int flags = order | RANS_ORDER_X32;
+      if (planes) flags |= RANS_ORDER_STRIPE | static_cast<int>(w << 8);
+      std::vector<unsigned char> ref(rans_compress_bound_4x16(static_cast<unsigned>(zz.size()), flags));
+      unsigned ref_size = static_cast<unsigned>(ref.size());
+      REQUIRE(rans_compress_to_4x16(zz.data(), static_cast<unsigned>(zz.size()), ref.data(), &ref_size, flags));
+      REQUIRE(e.bytes.size() == header + ref_size + 4);
+      CHECK(std::memcmp(e.bytes.data() + header, ref.data(), ref_size) == 0);
+      CHECK(static_cast<std::uint8_t>(e.bytes[7]) == (order | (planes ? 2 : 0)));  // the variant byte
       const MotionMatrix X = decode_fresh(*c, e.bytes);
       if (first.size() == 0) first = X;
       CHECK(std::memcmp(X.data(), first.data(), sizeof(float) * static_cast<std::size_t>(X.size())) == 0);
     }
-  CHECK(sizes["0planes"] != sizes["1planes"]);
 }
 
 TEST_CASE("zfp keeps every value within its tolerance, and a larger tolerance gives fewer bytes") {
