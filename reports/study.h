@@ -110,6 +110,8 @@ struct CurveCell {
 struct BoundChoice {
   bool feasible = false;  // a bound in the codec's range gives a file ≤ the budget
   double bound_cm = 0;    // the --max-error chosen (the loosest tried when infeasible)
+  double tighter_cm = 0;  // the bisection's tighter end, whose file does not fit (0: none)
+  std::size_t tighter_bytes = 0;
   int encodes = 0;        // encodes the bisection took
   StreamFigures stream;   // bytes, DEF and max error (the study's FK) of that file
 };

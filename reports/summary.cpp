@@ -74,19 +74,23 @@ void table2(std::string& o, const std::vector<ClipStudy>& clips) {
 
   // bounded-rans at the same budget: its bound bisected to MPEG-4's file bytes.
   o += "\nbounded-rans (our error-bounded codec) at the same budget: its `--max-error` is chosen by bisection over the "
-       "bound so that its file is the largest that fits MPEG-4's file bytes (`bounded_rans_*` in `table2.csv`; "
-       "max error and DEF by the study's own FK):\n\n"
-       "| motion | fits | --max-error cm | bytes (MPEG-4 B) | max error cm | DEF cm | MPEG-4 max error cm | decode cost/frame "
-       "| M4 ÷ bounded | M4-fast ÷ bounded | bounded ÷ BAI b=8 |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+       "bound so that its file is the largest that fits MPEG-4's file bytes: the chosen bound fits, the bisection's "
+       "tighter end (within 0.1 %) does not. File bytes are not monotone in the bound at the 1 % scale, so this is "
+       "that crossing, not a global optimum (`bounded_rans_*` in `table2.csv`; max error and DEF by the study's own "
+       "FK):\n\n"
+       "| motion | fits | --max-error cm | bytes (MPEG-4 B) | tighter end cm: B | max error cm | DEF cm | MPEG-4 max error cm "
+       "| decode cost/frame | M4 ÷ bounded | M4-fast ÷ bounded | bounded ÷ BAI b=8 |\n"
+       "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : clips) {
     const BoundChoice& b = c.bounded;
     std::string over_bai = "n/a";
     if (b.stream.bytes && c.bounded_decode.cost_per_frame.value && c.bai8_decode.cost_per_frame.value &&
         c.bounded_decode.cost_meter == c.bai8_decode.cost_meter && *c.bai8_decode.cost_per_frame.value > 0)
       over_bai = num(*c.bounded_decode.cost_per_frame.value / *c.bai8_decode.cost_per_frame.value, 1) + "×";
-    o += fmt::format("| {} | {} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} |\n", c.motion,
-                     b.feasible ? "yes" : "no (loosest bound shown)", num(b.bound_cm, 4), b.stream.bytes, c.budget_bytes,
-                     num(b.stream.max_error_cm, 4), num(b.stream.def_cm), num(c.mpeg4.max_error_cm, 4),
+    const std::string tighter = b.tighter_cm > 0 ? fmt::format("{}: {}", num(b.tighter_cm, 6), b.tighter_bytes) : "none";
+    o += fmt::format("| {} | {} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {} |\n", c.motion,
+                     b.feasible ? "yes" : "no (loosest bound shown)", num(b.bound_cm, 6), b.stream.bytes, c.budget_bytes,
+                     tighter, num(b.stream.max_error_cm, 4), num(b.stream.def_cm), num(c.mpeg4.max_error_cm, 4),
                      cost_cell(c.bounded_decode), ratio(c.bounded_decode, c.mpeg4_decode),
                      ratio(c.bounded_decode, c.mpeg4_fast_decode), over_bai);
   }

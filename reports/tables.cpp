@@ -201,8 +201,8 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
   decode_header(h, "bai_closed");
   h.push_back("bai_closed_over_mpeg4_decode_cost");
   // bounded-rans at the equal-size budget: the --max-error bisected to the largest file ≤ MPEG-4's bytes
-  for (const char* c : {"feasible", "max_error_bound_cm", "bisection_encodes", "bytes", "def", "def_cm", "max_error_cm",
-                        "params"})
+  for (const char* c : {"feasible", "max_error_bound_cm", "tighter_bound_cm", "tighter_bound_bytes", "bisection_encodes",
+                        "bytes", "def", "def_cm", "max_error_cm", "params"})
     h.push_back(std::string("bounded_rans_") + c);
   decode_header(h, "bounded_rans");
   h.push_back("bounded_rans_over_mpeg4_decode_cost");
@@ -236,7 +236,10 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
     decode_cells(t, c.bai_closed_decode);
     t.cell(ratio(c.bai_closed_decode, c.mpeg4_decode), 9);
     const BoundChoice& b = c.bounded;
-    t.cell_bool(b.feasible).cell(b.bound_cm, 9).cell_int(b.encodes).cell_int(static_cast<long long>(b.stream.bytes));
+    t.cell_bool(b.feasible).cell(b.bound_cm, 9);
+    if (b.tighter_cm > 0) t.cell(b.tighter_cm, 9).cell_int(static_cast<long long>(b.tighter_bytes));
+    else t.cell("").cell("");  // the smallest bound fits: no tighter end
+    t.cell_int(b.encodes).cell_int(static_cast<long long>(b.stream.bytes));
     t.cell(b.stream.def).cell(b.stream.def_cm, 4).cell(b.stream.max_error_cm).cell(b.stream.params);
     decode_cells(t, c.bounded_decode);
     t.cell(ratio(c.bounded_decode, c.mpeg4_decode), 9).cell(ratio(c.bounded_decode, c.mpeg4_fast_decode), 9);

@@ -16,50 +16,56 @@ double four_digits(double x) { return std::stod(fmt::format("{:.4g}", x)); }
 }  // namespace
 
 EqualSizeBound equal_size_bound(const Motion& m, std::size_t budget_bytes, double start_cm) {
-  EqualSizeBound best;
-  EqualSizeBound largest;  // the loosest bound tried: what an infeasible row reports
   int encodes = 0;
-  auto fits_at = [&](double bound) {
-    const std::string text = fmt::format("{}", bound);
-    const std::size_t bytes = find_codec("bounded-rans").create({{"max-error", text}})->encode(m).bytes.size();
-    ++encodes;
-    const bool fits = bapindex::fits(bytes, budget_bytes);  // Table 2's rule: the whole file fits
-    if (fits && (!best.feasible || bytes > best.bytes || (bytes == best.bytes && bound < best.bound_cm)))
-      best = {true, bound, text, bytes, 0};
-    if (bound > largest.bound_cm) largest = {false, bound, text, bytes, 0};
-    return fits;
+  struct Tried {
+    double bound = 0;
+    std::size_t bytes = 0;
   };
-  double lo = 0, hi = 0;  // lo: does not fit (0: none found yet); hi: fits
-  double e = four_digits(std::clamp(start_cm, kMinBoundCm, kMaxBoundCm));
-  if (fits_at(e)) {
-    hi = e;
-    while (hi > kMinBoundCm) {
-      const double down = four_digits(std::max(kMinBoundCm, hi / 2));
-      if (!fits_at(down)) {
+  auto encode_at = [&](double bound) {
+    ++encodes;
+    return Tried{bound, find_codec("bounded-rans").create({{"max-error", fmt::format("{}", bound)}})->encode(m).bytes.size()};
+  };
+  auto fits = [&](const Tried& t) { return bapindex::fits(t.bytes, budget_bytes); };  // Table 2's rule
+  Tried lo, hi;  // lo: a bound whose file does not fit (bound 0: none tried); hi: one whose file fits
+  bool have_hi = false;
+  Tried t = encode_at(four_digits(std::clamp(start_cm, kMinBoundCm, kMaxBoundCm)));
+  if (fits(t)) {
+    hi = t, have_hi = true;
+    while (hi.bound > kMinBoundCm) {
+      const Tried down = encode_at(four_digits(std::max(kMinBoundCm, hi.bound / 2)));
+      if (!fits(down)) {
         lo = down;
         break;
       }
       hi = down;
     }
   } else {
-    lo = e;
-    while (lo < kMaxBoundCm) {
-      const double up = four_digits(std::min(kMaxBoundCm, lo * 2));
-      if (fits_at(up)) {
-        hi = up;
+    lo = t;
+    while (lo.bound < kMaxBoundCm) {
+      const Tried up = encode_at(four_digits(std::min(kMaxBoundCm, lo.bound * 2)));
+      if (fits(up)) {
+        hi = up, have_hi = true;
         break;
       }
       lo = up;
     }
   }
-  if (lo > 0 && hi > 0) {
-    while (hi / lo > 1.001) {
-      const double mid = four_digits(std::sqrt(lo * hi));
-      if (mid <= lo || mid >= hi) break;  // neighbours at 4 digits
-      (fits_at(mid) ? hi : lo) = mid;
+  if (have_hi && lo.bound > 0) {
+    while (hi.bound / lo.bound > 1.001) {
+      const double mid = four_digits(std::sqrt(lo.bound * hi.bound));
+      if (mid <= lo.bound || mid >= hi.bound) break;  // neighbours at 4 digits
+      const Tried x = encode_at(mid);
+      (fits(x) ? hi : lo) = x;
     }
   }
-  EqualSizeBound out = best.feasible ? best : largest;
+  EqualSizeBound out;
+  out.feasible = have_hi;
+  const Tried& chosen = have_hi ? hi : lo;  // infeasible: the loosest bound tried, 1000 cm
+  out.bound_cm = chosen.bound;
+  out.option = fmt::format("{}", chosen.bound);
+  out.bytes = chosen.bytes;
+  out.tighter_cm = have_hi ? lo.bound : 0;
+  out.tighter_bytes = have_hi ? lo.bytes : 0;
   out.encodes = encodes;
   return out;
 }

@@ -10,18 +10,21 @@ namespace bap::bench {
 
 struct EqualSizeBound {
   bool feasible = false;    // some bound in [kMinBoundCm, kMaxBoundCm] gives a file ≤ the budget
-  double bound_cm = 0;      // the chosen --max-error (4 significant digits); the largest tried when infeasible
+  double bound_cm = 0;      // the chosen --max-error (4 significant digits); the loosest tried when infeasible
   std::string option;       // its text as passed to the codec ("0.2718")
   std::size_t bytes = 0;    // that file's bytes
+  double tighter_cm = 0;    // the bisection's other end: a tighter bound whose file does not fit (0: none, the
+  std::size_t tighter_bytes = 0;  //   smallest bound fits), ≥ bound_cm / 1.001 or its 4-digit neighbour
   int encodes = 0;          // encodes the search took
 };
 
 inline constexpr double kMinBoundCm = 1e-4, kMaxBoundCm = 1000;  // bounded-rans' --max-error range
 
-// File bytes fall as the bound grows, so: bracket the budget from `start_cm` by doubling or halving,
-// then bisect in log(bound) on 4-significant-digit bounds until neighbours meet (or within 0.1 %).
-// Of every bound tried whose file fits, the one with the most bytes (then the smaller bound) is chosen,
-// so a non-monotone step never picks a file above the budget.
+// Bracket the budget from `start_cm` by halving or doubling the bound, then bisect in log(bound) on
+// 4-significant-digit bounds until the ends are within 0.1 % (or neighbours): the chosen bound fits and
+// the tighter end, just below it, does not, so its file is the largest that fits there. File bytes are
+// not monotone in the bound at the 1 % scale (the verified step scale lands on other steps), so a
+// bound far tighter may fit again; the search reports this crossing, not a global optimum.
 EqualSizeBound equal_size_bound(const Motion& m, std::size_t budget_bytes, double start_cm);
 
 }  // namespace bap::bench

@@ -396,6 +396,8 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
   Stream sbr = encode_with("bounded-rans", {{"max-error", eq.option}}, m);
   c.bounded.feasible = eq.feasible;
   c.bounded.bound_cm = eq.bound_cm;
+  c.bounded.tighter_cm = eq.tighter_cm;
+  c.bounded.tighter_bytes = eq.tighter_bytes;
   c.bounded.encodes = eq.encodes;
   c.bounded.stream = figures_of(sbr, m, fk, original, opt);
 

@@ -167,14 +167,23 @@ TEST_CASE("bounded-rans row: the file fits MPEG-4's bytes, a tighter bound's doe
   // The row's file is the codec's real file at the chosen bound, and fits.
   CHECK(b.stream.bytes == bytes_at(b.bound_cm));
   CHECK(b.stream.bytes <= c.mpeg4.bytes);
-  // Largest that fits: 0.2 % tighter (past the bisection's 0.1 % stop) the file no longer fits.
-  CHECK(bytes_at(b.bound_cm / 1.002) > c.mpeg4.bytes);
+  // Largest that fits at the crossing: the bisection's tighter end, within 0.1 % (or the 4-digit
+  // neighbour), gives a file above MPEG-4's bytes. (Bytes are not monotone in the bound at the 1 %
+  // scale, so a much tighter bound may fit again; the row reports this crossing.)
+  REQUIRE(b.tighter_cm > 0);
+  CHECK(b.tighter_cm < b.bound_cm);
+  CHECK((b.bound_cm / b.tighter_cm <= 1.001 + 1e-12 ||
+         std::stod(fmt::format("{:.4g}", std::sqrt(b.bound_cm * b.tighter_cm))) <= b.tighter_cm ||
+         std::stod(fmt::format("{:.4g}", std::sqrt(b.bound_cm * b.tighter_cm))) >= b.bound_cm));
+  CHECK(bytes_at(b.tighter_cm) == b.tighter_bytes);
+  CHECK(b.tighter_bytes > c.mpeg4.bytes);
   // The guarantee, by the study's FK: measured max error ≤ the bound.
   CHECK(b.stream.max_error_cm <= b.bound_cm);
   CHECK(b.stream.max_error_cm > 0);
   CsvTable t2 = report::build_table2({c});
   CHECK(num(t2, "bounded_rans_bytes") == static_cast<double>(b.stream.bytes));
   CHECK(num(t2, "bounded_rans_max_error_bound_cm") == Approx(b.bound_cm).epsilon(1e-9));
+  CHECK(num(t2, "bounded_rans_tighter_bound_bytes") == static_cast<double>(b.tighter_bytes));
   CHECK(t2.at(0, "bounded_rans_feasible") == "true");
   // Timed in the same group as the others, with the same columns.
   REQUIRE(c.bounded_decode.cost_per_frame.value);
