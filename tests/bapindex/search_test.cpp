@@ -203,6 +203,14 @@ TEST_CASE("packed and byte layouts share DEF and differ in T", "[bapindex][searc
   const SearchResult r = qcp_search(mo, o);
   for (std::size_t k = 0; k + 1 < r.grid.size(); k += 2) {
     REQUIRE(r.grid[k].def == r.grid[k + 1].def);
-    if (r.grid[k].fdf < 62) CHECK(r.grid[k + 1].size_bytes < r.grid[k].size_bytes);
+    // b = 4: one byte per index against half a byte, rounded up once per segment (FORMAT.md).
+    const std::size_t rows = 172, nd = static_cast<std::size_t>(r.grid[k].nd), cols = 62 - std::size_t(r.grid[k].fdf);
+    std::size_t saved = 0;
+    for (std::size_t row0 = 0; row0 < rows; row0 += nd) {
+      const std::size_t values = std::min(nd, rows - row0) * cols;
+      saved += values - (values * 4 + 7) / 8;
+    }
+    INFO("FDF " << r.grid[k].fdf << " nd " << nd);
+    CHECK(r.grid[k].size_bytes - r.grid[k + 1].size_bytes == saved);
   }
 }
