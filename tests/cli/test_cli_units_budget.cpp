@@ -50,7 +50,7 @@ nlohmann::json search_json(const std::string& extra) {
 
 }  // namespace
 
-TEST_CASE("--length-unit: metres against cm scales every cm figure by 100, the units unchanged", "[cli][units]") {
+TEST_CASE("BVH length unit: metres against cm scales every cm figure by 100, the units unchanged", "[cli][units]") {
   const nlohmann::json cm = search_json("--length-unit cm");
   const nlohmann::json m = search_json("--length-unit m");
   const nlohmann::json f = search_json("--length-unit 0.01");  // metres per unit: the same as cm
@@ -64,7 +64,7 @@ TEST_CASE("--length-unit: metres against cm scales every cm figure by 100, the u
   CHECK((f.contains("best") ? f["best"] : f["nearest"])["def_cm"].get<double>() == a["def_cm"].get<double>());
 }
 
-TEST_CASE("--length-unit at the library: FK positions in metres scale by 100 between m and cm", "[motion][units]") {
+TEST_CASE("BVH length unit at the library: FK positions in metres scale by 100 between m and cm", "[motion][units]") {
   ReadOptions in_m, in_cm, in_inch;
   in_m.bvh_length_unit = parse_length_unit("m");
   in_cm.bvh_length_unit = parse_length_unit("cm");
@@ -119,7 +119,7 @@ TEST_CASE("bad --length-unit values and a unit for an ASF are usage errors", "[c
   CHECK_THROWS_AS(bench::apply_length_unit(amc_only, parse_length_unit("m")), UsageError);
 }
 
-TEST_CASE("--length-unit reaches the corpus readers (tables, frontier): BVH clips only", "[cli][units]") {
+TEST_CASE("BVH length unit reaches the corpus readers (tables, frontier): BVH clips only", "[cli][units]") {
   // data/clips.csv (AMC only) plus data/131_01.bvh, as discovery would list it.
   std::vector<bench::ClipSpec> specs = bench::read_clip_manifest(test::data_dir());
   bench::ClipSpec bvh_spec;
