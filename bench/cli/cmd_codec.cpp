@@ -64,7 +64,8 @@ void run_encode(const EncodeArgs& a) {
 
 struct DecodeArgs {
   std::string in, out, asf, levels = "clamp:6";
-  std::string decoder;  // bapindex streams: the decoder loop; empty: auto
+  std::string decoder;  // bapindex and bounded-rans streams: the decoder loop; empty: auto
+  LengthUnitArg length_unit;
 };
 
 bool has_extension(const std::string& path, const char* ext) {
@@ -80,7 +81,9 @@ void run_decode(const DecodeArgs& a) {
     throw UsageError("decode needs the skeleton the stream was encoded for: pass --skeleton SKELETON.asf|.bvh");
   // A BVH file carries its skeleton in its HIERARCHY; its motion is not used.
   const bool bvh = has_extension(a.asf, ".bvh");
-  Skeleton s = bvh ? read_bvh(a.asf).skeleton : read_asf(a.asf);
+  ReadOptions ro;
+  a.length_unit.apply(ro, bvh, a.asf);
+  Skeleton s = bvh ? read_bvh(a.asf, ro).skeleton : read_asf(a.asf, ro);
   const CodecEntry& codec = codec_for_stream(bytes, a.in);
   CodecOptions options;
   std::string loop;  // what decoded it, for the summary line
@@ -89,9 +92,12 @@ void run_decode(const DecodeArgs& a) {
         a.decoder.empty() ? "auto" : a.decoder));  // UsageError when this CPU lacks it
     options.emplace("decoder", bapindex::decoder_path_name(p));
     loop = fmt::format(", decoder {}", bapindex::decoder_path_name(p));
+  } else if (codec.name == "bounded-rans" && !a.decoder.empty()) {
+    options.emplace("decoder", a.decoder);  // its entry checks the value and this CPU
+    loop = fmt::format(", decoder {}", a.decoder);
   } else if (!a.decoder.empty()) {
-    throw UsageError(fmt::format("--decoder: {} is a {} stream; only bapindex streams have a decoder choice", a.in,
-                                 codec.name));
+    throw UsageError(fmt::format(
+        "--decoder: {} is a {} stream; only bapindex and bounded-rans streams have a decoder choice", a.in, codec.name));
   }
   Motion m = decode_motion(bytes, a.in, s, LevelMap::parse(a.levels), options);
   if (has_extension(a.out, ".bvh"))
@@ -156,8 +162,9 @@ const Registration decode_reg("decode", "decode a .bai / .m4b / .m4f stream back
                                     ->check(CLI::ExistingFile);
                                 sub.add_option("--levels", a->levels, "depth → level map (as for encode)");
                                 sub.add_option("--decoder", a->decoder,
-                                               "bapindex: decoder loop scalar | avx2 | avx512 | auto (default: the "
-                                               "widest this CPU runs; all give the same output)");
+                                               "bapindex, bounded-rans: decoder loop scalar | avx2 | avx512 | auto "
+                                               "(default: the widest this CPU runs; all give the same output)");
+                                a->length_unit.add(sub);
                                 sub.callback([a] { run_decode(*a); });
                               },
                               31);

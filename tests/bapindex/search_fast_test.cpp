@@ -58,7 +58,7 @@ void check_grid(const Motion& mo, const Params& base, const std::string& what, s
   const ForwardKinematics fk(mo.skeleton);
   const JointPositions original = fk.positions(mo.X);
   REQUIRE(r.grid.size() >= std::size_t(mo.dofs() + 1) * 2);
-  // The reference's choice: the feasible minimum of M, else the smallest T (ties: smaller M).
+  // The reference's choice: the minimum of M over points whose real file fits, else the smallest T (ties: smaller M).
   const GridPoint* best = nullptr;
   const GridPoint* nearest = nullptr;
   double best_merit = 0, nearest_merit = 0;
@@ -80,7 +80,7 @@ void check_grid(const Motion& mo, const Params& base, const std::string& what, s
       CHECK(g.size_bytes + kFileOverheadBytes == ref.file_bytes);
     }
     const double merit = double(g.size_bytes) * ref.def;  // eq. 9, γ = δ = 1
-    if (g.size_bytes <= r.budget_bytes &&
+    if (ref.file_bytes <= r.budget_bytes &&  // feasible: the whole file fits (eq. 6 on real bytes)
         (!best || merit < best_merit || (merit == best_merit && g.size_bytes < best->size_bytes))) {
       best = &g;
       best_merit = merit;

@@ -83,8 +83,19 @@ TEST_CASE("decode --decoder: unknown loops and non-bapindex streams are usage er
   CHECK(!std::filesystem::exists(dir / "u.amc"));
   Result m = run("decode " + m4b + asf + " --decoder scalar -o " + (dir / "m.amc").string());
   CHECK(m.code == 2);
-  CHECK(m.out.find("only bapindex streams") != std::string::npos);
+  CHECK(m.out.find("only bapindex and bounded-rans streams") != std::string::npos);
   CHECK(!std::filesystem::exists(dir / "m.amc"));
+  // bounded-rans streams take the choice too: the scalar loop writes what auto writes.
+  const std::string bra = (dir / "jog.bra").string();
+  REQUIRE(run("encode " + data("02_03.amc") + " --codec bounded-rans -o " + bra).code == 0);
+  Result bs = run("decode " + bra + asf + " --decoder scalar -o " + (dir / "bs.amc").string());
+  CHECK(bs.code == 0);
+  CHECK(bs.out.find("decoder scalar") != std::string::npos);
+  REQUIRE(run("decode " + bra + asf + " -o " + (dir / "ba.amc").string()).code == 0);
+  CHECK(bap::read_text_file(dir / "bs.amc", 1 << 24) == bap::read_text_file(dir / "ba.amc", 1 << 24));
+  Result bu = run("decode " + bra + asf + " --decoder sse9 -o " + (dir / "bu.amc").string());
+  CHECK(bu.code == 2);
+  CHECK(!std::filesystem::exists(dir / "bu.amc"));
   Result t = run("tables --decoder sse9 --out " + (dir / "o").string());
   CHECK(t.code == 2);
   CHECK(t.out.find("unknown decoder 'sse9'") != std::string::npos);
