@@ -4,7 +4,6 @@ if(_runner)
   add_library(bap_runner STATIC ${_runner})
   target_include_directories(bap_runner PUBLIC ${BAPBENCH_ROOT})
   target_link_libraries(bap_runner PUBLIC bap_codecs bap_energy bap_reports PRIVATE OpenMP::OpenMP_CXX)
-  target_compile_definitions(bap_runner PRIVATE BAPBENCH_SOURCE_DIR="${BAPBENCH_ROOT}")  # scripts/plot-frontier
 else()
   add_library(bap_runner INTERFACE)
   target_link_libraries(bap_runner INTERFACE bap_codecs bap_energy bap_reports)

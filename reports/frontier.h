@@ -53,6 +53,19 @@ void write_frontier(const std::filesystem::path& dir, const std::vector<Frontier
                     const std::vector<EqualErrorCell>& table, const std::string& meta_json_text = "{}");
 std::vector<std::string> frontier_csv_header();
 
+// Draws frontier_<clip>_{size,cost,energy}.{png,svg} in `dir` from its frontier.csv with
+// scripts/plot-frontier (gnuplot), run with an argv, no shell; IoError when it fails. Returns the PNGs
+// drawn for `clips`, relative to `dir`.
+std::vector<std::string> plot_frontier(const std::filesystem::path& dir, const std::vector<std::string>& clips,
+                                       const std::string& commit);
+
+// frontier.csv and frontier_equal_error.csv read back, for a merge's summary: the points' deterministic
+// fields (clip, motion, fps, frames, codec, settings, params, bytes, errors, Pareto flags; no timings)
+// and the equal-error cells (bytes as the CSV rounds them). InputError naming the file and line when a
+// cell is malformed.
+std::vector<FrontierPoint> read_frontier_points(const std::filesystem::path& frontier_csv);
+std::vector<EqualErrorCell> read_equal_error_table(const std::filesystem::path& equal_error_csv);
+
 // The summary.md section: the equal-error table per clip and the pictures (paths relative to summary.md).
 std::string frontier_markdown(const std::vector<FrontierPoint>& points, const std::vector<EqualErrorCell>& table,
                               const std::vector<std::string>& pictures, const std::string& heading);

@@ -25,6 +25,7 @@ struct ShardRun {
   fs::path dir;
   json mj;
   int k = 1, n = 1;
+  std::string kind;  // "tables" or "frontier": the command that made it
   std::string cpu_key, cpu_name;
 };
 
@@ -33,9 +34,10 @@ ShardRun load_shard(const fs::path& dir) {
   if (!fs::is_directory(dir, ec)) throw IoError(dir.string(), "not a folder");
   const fs::path mjp = dir / "machine.json";
   if (!fs::exists(mjp))
-    throw InputError::whole_file(mjp.string(), "missing: not a finished `bapbench tables` folder (did the shard fail, or is it still running?)");
+    throw InputError::whole_file(mjp.string(), "missing: not a finished `bapbench tables` or `frontier` folder (did the shard fail, or is it still running?)");
   ShardRun s;
   s.dir = dir;
+  s.kind = fs::exists(dir / "frontier.csv") ? "frontier" : "tables";
   try {
     s.mj = json::parse(read_text_file(mjp, 1 << 26));
   } catch (const json::exception& e) {
@@ -75,12 +77,15 @@ ShardRun load_shard(const fs::path& dir) {
   return s;
 }
 
-std::string where(const ShardRun& s) { return fmt::format("{} (shard {}/{})", s.dir.string(), s.k, s.n); }
+std::string where(const ShardRun& s) { return fmt::format("{} ({} shard {}/{})", s.dir.string(), s.kind, s.k, s.n); }
 
 // Everything that must agree across shards, in the order a user would fix it.
 void check_agree(const std::vector<ShardRun>& shards) {
   const ShardRun& a = shards.front();
   for (const auto& b : shards) {
+    if (b.kind != a.kind)
+      throw UsageError(fmt::format("{} was made by `bapbench {}` and {} by `bapbench {}`; merge the shards of one command",
+                                   where(a), a.kind, where(b), b.kind));
     if (b.mj["git_commit"] != a.mj["git_commit"])
       throw UsageError(fmt::format("commit differs: {} is {}, {} is {}; merge shards of one commit", where(a),
                                    a.mj["git_commit"].get<std::string>(), where(b), b.mj["git_commit"].get<std::string>()));
@@ -89,10 +94,11 @@ void check_agree(const std::vector<ShardRun>& shards) {
     for (auto it = oa.begin(); it != oa.end(); ++it) keys.insert(it.key());
     for (auto it = ob.begin(); it != ob.end(); ++it) keys.insert(it.key());
     for (const auto& key : keys) {
-      // Per shard by design (its slice, its folder), or what the machine offered rather than what was
-      // asked (recorded per shard, and per row in the tables).
-      if (key == "shard" || key == "out" || key == "force" || key == "keep-going" || key == "decode_cpu_time_meter")
-        continue;
+      // Per shard by design (its slice, its folder), what the machine offered rather than what was
+      // asked (recorded per shard, and per row in the tables), or what only shows the results.
+      static const std::set<std::string> per_shard = {"shard", "out", "force", "keep-going", "decode_cpu_time_meter",
+                                                      "plots", "no-plots", "json", "progress"};
+      if (per_shard.count(key)) continue;
       const std::string va = oa.contains(key) ? oa[key].dump() : "(absent)";
       const std::string vb = ob.contains(key) ? ob[key].dump() : "(absent)";
       if (va != vb)
@@ -152,29 +158,35 @@ bool has_column(const CsvTable& t, const std::string& c) {
   return std::find(t.header().begin(), t.header().end(), c) != t.header().end();
 }
 
-// Per-clip tables are concatenated in corpus order; per-motion files come from the one shard that has them.
-CsvTable merge_csv(const std::vector<std::pair<const ShardRun*, fs::path>>& parts, const std::map<std::string, std::size_t>& index) {
+}  // namespace
+
+CsvTable merge_rows_by_clip(const std::vector<fs::path>& parts, const std::map<std::string, std::size_t>& index) {
+  if (parts.empty()) throw UsageError("no CSV files to merge");
   std::vector<CsvTable> tables;
-  for (const auto& [s, p] : parts) tables.push_back(read_csv(p));
-  const CsvTable& first = tables.front();
-  for (std::size_t i = 1; i < tables.size(); ++i)
-    if (tables[i].header() != first.header())
-      throw UsageError(fmt::format("{} and {} have different columns", parts[0].second.string(), parts[i].second.string()));
+  for (const auto& p : parts) tables.push_back(read_csv(p));
+  std::size_t first_i = 0;  // the header: the first part with rows
+  while (first_i + 1 < tables.size() && tables[first_i].rows().empty()) ++first_i;
+  const CsvTable& first = tables[first_i];
+  for (std::size_t i = 0; i < tables.size(); ++i)
+    if (tables[i].header() != first.header() && !tables[i].rows().empty())
+      throw UsageError(fmt::format("{} and {} have different columns", parts[first_i].string(), parts[i].string()));
   struct Row {
     std::size_t index;
     const std::vector<std::string>* cells;
   };
   std::vector<Row> rows;
-  const std::size_t clip_col = first.column("clip");
-  for (std::size_t i = 0; i < tables.size(); ++i)
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    if (tables[i].rows().empty()) continue;
+    const std::size_t clip_col = tables[i].column("clip");
     for (std::size_t r = 0; r < tables[i].rows().size(); ++r) {
       const auto& cells = tables[i].rows()[r];
       auto it = index.find(cells.at(clip_col));
       if (it == index.end())
-        throw InputError::at_line(parts[i].second.string(), r + 2,
+        throw InputError::at_line(parts[i].string(), r + 2,
                                   "clip '" + cells.at(clip_col) + "' is not in the shards' machine.json data");
       rows.push_back({it->second, &cells});
     }
+  }
   std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.index < b.index; });
   CsvTable out(first.header());
   for (const auto& r : rows) {
@@ -183,6 +195,8 @@ CsvTable merge_csv(const std::vector<std::pair<const ShardRun*, fs::path>>& part
   }
   return out;
 }
+
+namespace {
 
 std::string slug(const std::string& s) {
   std::string o;
@@ -200,19 +214,23 @@ std::string g4(const std::string& cell) { return fmt::format("{:.4g}", std::stod
 struct MergedFolder {
   std::string name;
   std::optional<CsvTable> table1, table2;
-  std::set<std::string> not_merged;  // subfolders (e.g. a frontier's): their tables are not per clip
+  std::vector<std::pair<std::string, MergedFrontier>> frontiers;  // subfolders holding a frontier (tables' reduced one)
+  std::set<std::string> not_merged;  // other subfolders: not per-clip tables
 };
 
-std::string summary_md(const std::vector<ShardRun>& group, const json& mj, const std::vector<MergedFolder>& folders,
-                       const CsvTable& dist, const std::vector<std::string>& pictures, const MergeOptions& opt) {
+// What was joined: the shards, their machines and the skipped files.
+std::string shards_md(const std::vector<ShardRun>& group, const json& mj, const MergeOptions& opt) {
   const ShardRun& a = group.front();
-  std::string o = "# bapbench merge\n\n";
-  o += fmt::format("`{}` joined {} shards of commit {} made on {}, cut from a corpus of {} clips ({}, fingerprint {}). "
-                   "Sizes, DEF and the chosen QCPs are those of one run over the whole corpus; each timing comes from "
-                   "the shard that measured its clip, on the machine named below.\n\n",
-                   opt.command.empty() ? std::string("bapbench merge") : opt.command, group.size(),
+  const bool frontier = a.kind == "frontier";
+  std::string o = frontier ? "# bapbench merge: frontier\n\n" : "# bapbench merge\n\n";
+  o += fmt::format("`{}` joined {} `{}` shards of commit {} made on {}, cut from a corpus of {} clips ({}, fingerprint {}). "
+                   "{} are those of one run over the whole corpus; each timing comes from the shard that measured its "
+                   "clip, on the machine named below.\n\n",
+                   opt.command.empty() ? std::string("bapbench merge") : opt.command, group.size(), a.kind,
                    a.mj["git_commit"].get<std::string>().substr(0, 12), a.cpu_name, mj["corpus"]["clips"].get<std::size_t>(),
-                   mj["corpus"].value("source", std::string("?")), mj["corpus"]["fingerprint"].get<std::string>());
+                   mj["corpus"].value("source", std::string("?")), mj["corpus"]["fingerprint"].get<std::string>(),
+                   frontier ? "Bytes, errors, settings, Pareto sets and the equal-error table"
+                            : "Sizes, DEF and the chosen QCPs");
   o += "| shard | folder | CPU | clips | elapsed s | date |\n|---|---|---|---:|---:|---|\n";
   for (const auto& s : group)
     o += fmt::format("| {}/{} | `{}` | {} | {} | {} | {} |\n", s.k, s.n, s.dir.string(), s.cpu_name,
@@ -223,6 +241,12 @@ std::string summary_md(const std::vector<ShardRun>& group, const json& mj, const
     o += "\n## Skipped files (--keep-going)\n\n";
     for (const auto& s : mj["skipped"]) o += "- `" + s.value("error", std::string("?")) + "`\n";
   }
+  return o;
+}
+
+// The distributions and Table 2 of each frame-rate folder, and the frontiers merged in its subfolders.
+std::string tables_md(const std::vector<MergedFolder>& folders, const CsvTable& dist, const std::vector<std::string>& pictures) {
+  std::string o;
   for (const auto& f : folders) {
     o += fmt::format("\n## `{}/`: across motions\n\n", f.name);
     o += "| codec | metric | clips | p10 | median | p90 | source |\n|---|---|---:|---:|---:|---:|---|\n";
@@ -251,46 +275,23 @@ std::string summary_md(const std::vector<ShardRun>& group, const json& mj, const
                          v(r, "raw_bytes"), v(r, "mpeg4_bytes"), v(r, "bai8_feasible"), v(r, "bai8_bytes"),
                          v(r, "bai8_def_cm"), v(r, "bai_packed_bits"), v(r, "bai_packed_bytes"), v(r, "mpeg4_def_cm"));
     }
+    for (const auto& [sub, fr] : f.frontiers) {
+      std::vector<std::string> pics;
+      for (const auto& p : fr.pictures) pics.push_back(fmt::format("{}/{}/{}", f.name, sub, p));
+      o += '\n';
+      o += frontier_markdown(fr.points, fr.table, pics,
+                             fmt::format("`{}/{}/`: the frontier of every clip (`frontier.csv`)", f.name, sub));
+    }
   }
-  o += "\nThe per-clip tables (`table1.csv`, `table2.csv`, `table3.csv`, figures) beside this page are those of one run; "
-       "`distribution.csv` holds the rows above and `distribution_values.csv` the value of every motion behind them. "
-       "Percentiles interpolate linearly between order statistics.\n";
   return o;
 }
 
-// One CPU type: the shards back into one run in `out`.
-void merge_group(const fs::path& out, std::vector<ShardRun> group, const MergeOptions& opt, MergeResult& res,
-                 const std::string& rel) {
-  std::sort(group.begin(), group.end(), [](const auto& a, const auto& b) { return a.k < b.k; });
+// A tables run: each frame-rate folder's per-clip tables, the distributions across motions. Returns
+// the summary's body.
+std::string merge_tables(const fs::path& out, const std::vector<ShardRun>& group, const std::map<std::string, std::size_t>& index,
+                         const json& merged, const MergeOptions& opt, const std::string& commit,
+                         std::vector<std::string>& pictures) {
   const ShardRun& base = group.front();
-  const std::string commit = base.mj["git_commit"].get<std::string>();
-  const std::string previous = results_commit(out);
-  if (!previous.empty() && previous != commit && !opt.force)
-    throw UsageError(fmt::format("{} holds results of commit {}, these shards are {}; use another OUT or pass --force",
-                                 out.string(), previous, commit));
-
-  // Data: every clip once, in corpus order.
-  json data = json::array(), skipped = json::array();
-  std::map<std::string, std::string> owner;
-  std::set<std::string> skipped_paths;
-  for (const auto& s : group) {
-    for (const auto& d : s.mj["data"]) {
-      auto [it, fresh] = owner.emplace(d["clip"].get<std::string>(), s.dir.string());
-      if (!fresh)
-        throw UsageError(fmt::format("clip {} is in two shards: {} and {}", it->first, it->second, s.dir.string()));
-      data.push_back(d);
-    }
-    if (s.mj.contains("skipped"))
-      for (const auto& k : s.mj["skipped"])
-        if (skipped_paths.insert(k.dump()).second) skipped.push_back(k);
-  }
-  std::stable_sort(data.begin(), data.end(),
-                   [](const json& a, const json& b) { return a["index"].get<std::size_t>() < b["index"].get<std::size_t>(); });
-  std::map<std::string, std::size_t> index;
-  for (const auto& d : data) index[d["clip"].get<std::string>()] = d["index"].get<std::size_t>();
-
-  fs::create_directories(out);
-  remove_stale_temporaries(out);
   std::vector<MergedFolder> folders;
   for (const auto& fj : base.mj["folders"]) {
     MergedFolder mf;
@@ -301,11 +302,22 @@ void merge_group(const fs::path& out, std::vector<ShardRun> group, const MergeOp
     std::map<std::string, std::vector<std::pair<const ShardRun*, fs::path>>> files;
     for (const auto& s : group)
       for (const auto& name : files_in(s.dir / mf.name)) files[name].push_back({&s, s.dir / mf.name / name});
+    std::set<std::string> subfolders;
     for (const auto& s : group) {
       std::error_code ec;
       if (fs::is_directory(s.dir / mf.name, ec))
         for (const auto& e : fs::directory_iterator(s.dir / mf.name))
-          if (e.is_directory()) mf.not_merged.insert(e.path().filename().string());
+          if (e.is_directory()) subfolders.insert(e.path().filename().string());
+    }
+    for (const auto& sub : subfolders) {
+      // A frontier (tables' reduced one) in every shard merges like a frontier shard; anything else stays.
+      std::vector<fs::path> parts;
+      for (const auto& s : group)
+        if (fs::exists(s.dir / mf.name / sub / "frontier.csv")) parts.push_back(s.dir / mf.name / sub);
+      if (parts.size() == group.size())
+        mf.frontiers.push_back({sub, merge_frontier(od / sub, parts, index, merged, opt.plots, commit)});
+      else
+        mf.not_merged.insert(sub);
     }
     for (const auto& sub : mf.not_merged)
       fmt::print(stderr, "bapbench merge: {}/{}/ of the shards is not merged (not per-clip tables); it stays in each shard\n",
@@ -315,7 +327,9 @@ void merge_group(const fs::path& out, std::vector<ShardRun> group, const MergeOp
       std::optional<CsvTable> first;
       if (csv) first = read_csv(parts.front().second);
       if (csv && has_column(*first, "clip")) {
-        CsvTable t = merge_csv(parts, index);
+        std::vector<fs::path> paths;
+        for (const auto& part : parts) paths.push_back(part.second);
+        CsvTable t = merge_rows_by_clip(paths, index);
         t.write(od / name);
         if (name == "table1.csv") mf.table1 = std::move(t);
         else if (name == "table2.csv") mf.table2 = std::move(t);
@@ -368,8 +382,68 @@ void merge_group(const fs::path& out, std::vector<ShardRun> group, const MergeOp
   const CsvTable dist = distribution_table(figures);
   dist.write(out / "distribution.csv");
   distribution_values_table(figures).write(out / "distribution_values.csv");
-  std::vector<std::string> pictures;
   if (opt.plots) pictures = plot_distributions(out, figures);
+  for (const auto& f : folders)
+    for (const auto& [sub, fr] : f.frontiers)
+      for (const auto& p : fr.pictures) pictures.push_back(fmt::format("{}/{}/{}", f.name, sub, p));
+
+  return tables_md(folders, dist, pictures) +
+         "\nThe per-clip tables (`table1.csv`, `table2.csv`, `table3.csv`, figures) beside this page are those of one run; "
+         "`distribution.csv` holds the rows above and `distribution_values.csv` the value of every motion behind them. "
+         "Percentiles interpolate linearly between order statistics.\n";
+}
+
+// A frontier run: frontier.csv, frontier.json and frontier_equal_error.csv of every clip. Returns the summary's body.
+std::string merge_frontier_run(const fs::path& out, const std::vector<ShardRun>& group,
+                               const std::map<std::string, std::size_t>& index, const json& merged,
+                               const MergeOptions& opt, const std::string& commit, std::vector<std::string>& pictures) {
+  std::vector<fs::path> parts;
+  for (const auto& s : group) parts.push_back(s.dir);
+  const MergedFrontier fr = merge_frontier(out, parts, index, merged, opt.plots, commit);
+  pictures = fr.pictures;
+  return fmt::format("\n{}", frontier_markdown(fr.points, fr.table, fr.pictures, "The frontier of every clip")) +
+         "`frontier.csv`, `frontier.json` and `frontier_equal_error.csv` beside this page are those of one run, rows in "
+         "corpus order; the Pareto flags and equal-error cells compare the points of one clip only, so each is the one "
+         "its shard computed.\n";
+}
+
+// One CPU type: the shards back into one run in `out`.
+void merge_group(const fs::path& out, std::vector<ShardRun> group, const MergeOptions& opt, MergeResult& res,
+                 const std::string& rel) {
+  std::sort(group.begin(), group.end(), [](const auto& a, const auto& b) { return a.k < b.k; });
+  const ShardRun& base = group.front();
+  const std::string commit = base.mj["git_commit"].get<std::string>();
+  const std::string previous = results_commit(out);
+  if (!previous.empty() && previous != commit && !opt.force)
+    throw UsageError(fmt::format("{} holds results of commit {}, these shards are {}; use another OUT or pass --force",
+                                 out.string(), previous, commit));
+
+  // Data: every clip once, in corpus order.
+  json data = json::array(), skipped = json::array();
+  std::map<std::string, std::string> owner;
+  std::set<std::string> skipped_paths;
+  for (const auto& s : group) {
+    for (const auto& d : s.mj["data"]) {
+      auto [it, fresh] = owner.emplace(d["clip"].get<std::string>(), s.dir.string());
+      if (!fresh)
+        throw UsageError(fmt::format("clip {} is in two shards: {} and {}", it->first, it->second, s.dir.string()));
+      data.push_back(d);
+    }
+    if (s.mj.contains("skipped"))
+      for (const auto& k : s.mj["skipped"])
+        if (skipped_paths.insert(k.dump()).second) skipped.push_back(k);
+  }
+  std::stable_sort(data.begin(), data.end(),
+                   [](const json& a, const json& b) { return a["index"].get<std::size_t>() < b["index"].get<std::size_t>(); });
+  std::map<std::string, std::size_t> index;
+  for (const auto& d : data) index[d["clip"].get<std::string>()] = d["index"].get<std::size_t>();
+
+  fs::create_directories(out);
+  remove_stale_temporaries(out);
+  const json merged = {{"date", utc_now_iso8601()}, {"command", opt.command}, {"shards", group.size()}};
+  std::vector<std::string> pictures;
+  const std::string body = base.kind == "frontier" ? merge_frontier_run(out, group, index, merged, opt, commit, pictures)
+                                                   : merge_tables(out, group, index, merged, opt, commit, pictures);
   for (const auto& p : pictures) res.pictures.push_back(rel.empty() ? p : rel + "/" + p);
 
   // machine.json: the first shard's machine, the whole corpus's data, and where each part was made.
@@ -389,8 +463,8 @@ void merge_group(const fs::path& out, std::vector<ShardRun> group, const MergeOp
   }
   mj["shards"] = parts;
   mj["elapsed_s"] = elapsed;  // the shards' sum: machine time, not the wall time of the job
-  mj["merged"] = {{"date", utc_now_iso8601()}, {"command", opt.command}};
-  write_file_atomic(out / "summary.md", summary_md(group, mj, folders, dist, pictures, opt));
+  mj["merged"] = merged;
+  write_file_atomic(out / "summary.md", shards_md(group, mj, opt) + body);
   write_file_atomic(out / "machine.json", mj.dump(2) + "\n");  // last: marks the folder complete
   res.runs.push_back(out);
   res.clips = data.size();
@@ -420,6 +494,7 @@ MergeResult merge_shards(const fs::path& out, const std::vector<fs::path>& dirs,
 
   MergeResult res;
   res.shards = shards.size();
+  res.kind = shards.front().kind;
   if (keys.size() == 1) {
     merge_group(out, groups[keys[0]], opt, res, "");
     return res;
@@ -431,6 +506,18 @@ MergeResult merge_shards(const fs::path& out, const std::vector<fs::path>& dirs,
     for (int i = 2; used.count(name); ++i) name = slug(groups[k].front().cpu_name) + "-" + std::to_string(i);
     used.insert(name);
     merge_group(out / name, groups[k], opt, res, name);
+  }
+  if (shards.front().kind == "frontier") {
+    // `compare` reads tables runs; the frontiers of each CPU type stand side by side.
+    std::string md = "# bapbench merge: frontiers of several CPU types\n\n";
+    md += fmt::format("`{}` found frontier shards of {} CPU types; each is merged into its own run (decode costs of "
+                      "different CPU types never share a table):\n\n",
+                      opt.command.empty() ? std::string("bapbench merge") : opt.command, keys.size());
+    for (std::size_t i = 0; i < keys.size(); ++i)
+      md += fmt::format("- [{}]({}/summary.md): {}, {} shards\n", res.runs[i].filename().string(),
+                        res.runs[i].filename().string(), groups[keys[i]].front().cpu_name, groups[keys[i]].size());
+    write_file_atomic(out / "summary.md", md);
+    return res;
   }
   const Comparison cmp = compare_runs(res.runs);
   cmp.table().write(out / "compare.csv");

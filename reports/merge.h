@@ -1,10 +1,16 @@
 #pragma once
 // bapbench merge: the shard folders of `tables --shard K/N` back into one run, with distributions
-// across motions. Shards of one CPU type give one run; several CPU types give one run each plus a
-// comparison by the rules of `compare`.
+// across motions, or those of `frontier --shard K/N` into one frontier. Shards of one CPU type give one
+// run; several CPU types give one run each, plus (tables) a comparison by the rules of `compare`.
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "reports/csv.h"
+#include "reports/frontier.h"
 
 namespace bap::report {
 
@@ -17,15 +23,39 @@ struct MergeOptions {
 struct MergeResult {
   std::vector<std::filesystem::path> runs;  // the merged run folders: OUT, or OUT/<cpu> per CPU type
   std::size_t shards = 0, clips = 0;
+  std::string kind;                         // "tables" or "frontier": the command the shards came from
   std::vector<std::string> pictures;        // relative to OUT
   bool compared = false;                    // OUT/compare.csv written
 };
 
-// Checks that the shards share commit, options, corpus and frame-rate folders (UsageError naming the
-// difference), that each CPU type holds every shard 1..N exactly once (UsageError naming the missing
-// or doubled ones), and reads each shard's machine.json and CSVs (InputError when malformed, or when a
-// folder has no machine.json: an unfinished shard). Writes, per CPU type, the tables of one run (rows in
-// corpus order), distribution.csv, distribution_values.csv, pictures, summary.md and machine.json (last).
+// Per-clip CSVs of several shards as one table: every row, sorted by its clip's corpus position
+// (`index`; stable, so one clip's rows keep their order). A part without rows may lack the columns
+// that depend on rows (a frontier's per-bandwidth ones); otherwise the headers must agree (UsageError).
+CsvTable merge_rows_by_clip(const std::vector<std::filesystem::path>& parts, const std::map<std::string, std::size_t>& index);
+
+// frontier.csv, frontier_equal_error.csv and frontier.json of `parts` (folders that each hold the
+// frontier of some clips of one corpus) as one run's, in `out`: rows in corpus order; the Pareto flags
+// and equal-error cells as each part computed them, since both compare the points of one clip only
+// (report::mark_pareto, report::equal_error_table); frontier.json's meta is the first part's plus
+// `merged`. With `plots`, the pictures (report::plot_frontier).
+struct MergedFrontier {
+  std::vector<FrontierPoint> points;  // as read back (report::read_frontier_points), for the summary
+  std::vector<EqualErrorCell> table;
+  std::vector<std::string> clips;     // in corpus order
+  std::vector<std::string> pictures;  // relative to `out`
+};
+MergedFrontier merge_frontier(const std::filesystem::path& out, const std::vector<std::filesystem::path>& parts,
+                              const std::map<std::string, std::size_t>& index, const nlohmann::json& merged,
+                              bool plots, const std::string& commit);
+
+// Checks that the shards come from one command (tables, or frontier: a folder with frontier.csv) and
+// share commit, options, corpus and frame-rate folders (UsageError naming the difference), that each
+// CPU type holds every shard 1..N exactly once (UsageError naming the missing or doubled ones), and
+// reads each shard's machine.json and CSVs (InputError when malformed, or when a folder has no
+// machine.json: an unfinished shard). Writes, per CPU type, the tables of one run (rows in corpus
+// order), distribution.csv, distribution_values.csv, and the frontier of a tables' frame-rate
+// subfolder; or frontier.csv/.json and frontier_equal_error.csv; then pictures, summary.md and
+// machine.json (last).
 MergeResult merge_shards(const std::filesystem::path& out, const std::vector<std::filesystem::path>& shards,
                          const MergeOptions& opt = {});
 

@@ -13,6 +13,7 @@
 #include "bench/cli/build_info.h"
 #include "bench/cli/command.h"
 #include "bench/cli/progress.h"
+#include "bench/cli/run_record.h"
 #include "bench/runner/frontier.h"
 #include "bench/runner/corpus.h"
 #include "bench/runner/study.h"
@@ -52,45 +53,6 @@ struct TablesArgs {
 
 fs::path default_data_dir() { return resource_path("data"); }
 
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t i = 0;
-  while (i <= s.size()) {
-    auto j = s.find(',', i);
-    if (j == std::string::npos) j = s.size();
-    if (j > i) out.push_back(s.substr(i, j - i));
-    i = j + 1;
-  }
-  return out;
-}
-
-// Every option of the command as parsed: the value given, or the default (so options added later are recorded too).
-report::RunOptions options_of(const CLI::App& app) {
-  report::RunOptions o;
-  for (const CLI::Option* opt : app.get_options()) {
-    std::string name = opt->get_single_name();
-    if (name.empty() || name == "help") continue;
-    const bool flag = opt->get_expected_max() == 0;
-    if (flag) {  // passed or not (a "!--no-x" flag's result text is its negation, so the count says it)
-      o[name] = {{"value", opt->count() > 0}, {"given", opt->count() > 0}};
-      continue;
-    }
-    std::vector<std::string> given = opt->results();
-    if (given.empty()) given.push_back(opt->get_default_str());
-    auto typed = [](const std::string& t) -> nlohmann::json {
-      if (t == "true" || t == "false") return t == "true";
-      char* end = nullptr;
-      const double d = std::strtod(t.c_str(), &end);
-      if (!t.empty() && end == t.c_str() + t.size() && std::isfinite(d)) return d;
-      return t;
-    };
-    nlohmann::json v = nlohmann::json::array();
-    for (const auto& g : given) v.push_back(typed(g));
-    o[name] = {{"value", v.size() == 1 ? v[0] : v}, {"given", opt->count() > 0}};
-  }
-  return o;
-}
-
 void run_tables(const TablesArgs& a, const std::string& command_line, const report::RunOptions& run_options) {
   const auto t_start = std::chrono::steady_clock::now();
   const fs::path data = a.data.empty() ? default_data_dir() : fs::path(a.data);
@@ -100,18 +62,10 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw IoError(out.string(), "exists and is not a folder (--out)");
   if (a.min_reps == 0 && a.min_time == 0)
     throw UsageError("--min-reps 0 with --min-time 0 times nothing; give one of them a positive value");
-  const bench::Shard shard = bench::parse_shard(a.shard);
-  bench::Corpus corpus = bench::discover_corpus(data, a.keep_going);
-  for (const auto& s : corpus.skipped) fmt::print(stderr, "bapbench: {} (skipped: --keep-going)\n", s.error);
-  if (!a.clips.empty()) {
-    auto wanted = split_list(a.clips);
-    std::set<std::string> w(wanted.begin(), wanted.end());
-    std::erase_if(corpus.clips, [&](const auto& s) { return !w.count(s.clip) && !w.count(s.motion); });
-    if (corpus.clips.empty()) throw UsageError("--clips " + a.clips + " matches no clip in " + data.string());
-  }
-  std::map<std::string, std::size_t> corpus_index;  // position in the whole corpus: a merge's row order
-  for (std::size_t i = 0; i < corpus.clips.size(); ++i) corpus_index[corpus.clips[i].clip] = i;
-  std::vector<bench::ClipSpec> specs = bench::select_shard(corpus.clips, shard.k, shard.n);
+  const bench::ClipSelection selection = select_run_clips(data, a.clips, a.shard, a.keep_going);
+  const bench::Shard& shard = selection.shard;
+  const bench::Corpus& corpus = selection.corpus;
+  const std::vector<bench::ClipSpec>& specs = selection.clips;
   std::vector<bench::SkippedFile> skipped = corpus.skipped;
   std::set<std::string> failed;  // clips that failed to parse (--keep-going), skipped at every rate
   const std::string commit = build_commit();
@@ -182,7 +136,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
       } catch (const InputError& e) {
         if (!a.keep_going) throw;
         progress.finish();
-        fmt::print(stderr, "bapbench: {} (skipped: --keep-going)\n", e.what());
+        print_skipped(e.what());
         skipped.push_back({spec.path, e.what()});
         failed.insert(spec.clip);
       }
@@ -234,66 +188,22 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   report::BuildInfo build{BAPBENCH_VERSION, BAPBENCH_COMPILER, BAPBENCH_CXX_FLAGS, BAPBENCH_SOURCE_DIR, commit};
   build.openmp_threads = omp_get_max_threads();
   nlohmann::json mj = report::machine_json(build, run_options);
-  std::vector<std::string> meter_lines;
-  nlohmann::json counters = nlohmann::json::array();
-  for (const auto& e : runner.counter_events()) {
-    counters.push_back({{"event", e.name}, {"available", e.opened}, {"unit", e.unit}, {"why", e.reason}});
-    meter_lines.push_back(e.opened ? fmt::format("perf:{}: available ({})", e.name, e.unit)
-                                   : fmt::format("perf:{}: unavailable: {}", e.name, e.reason));
-  }
-  if (!ro.counters) meter_lines.push_back("perf counters: not requested (--meters)");
-  meter_lines.push_back("RAPL energy: " + runner.rapl_status());
-  meter_lines.push_back(tsc_supported() ? tsc_calibration().label() : "TSC: unavailable");
-  meter_lines.push_back("steady_clock: available (wall time)");
-  meter_lines.push_back(fmt::format("decode CPU time: {} (decode cost in ns where perf cycles are unavailable)",
-                                    runner.cpu_time_meter() == "task-clock" ? "perf task-clock"
-                                                                            : "CLOCK_THREAD_CPUTIME_ID"));
-  mj["meters"] = {{"counters", counters},
-                  {"rapl", runner.rapl_status()},
-                  {"rapl_available", runner.rapl_available()},
-                  {"tsc", tsc_supported() ? tsc_calibration().label() : "unavailable"},
-                  {"clock", "steady_clock"}};
-  nlohmann::json cpu_model;
-  if (so.cpu) {
-    cpu_model = report::profile_record(so.cpu->file);
-    cpu_model["name"] = so.cpu->name;
-    cpu_model["nJ_per_cycle"] = so.cpu->nJ_per_cycle;
-    cpu_model["derivation"] = so.cpu->derivation;
-    cpu_model["chosen"] = cpu_choice.rule;
-  } else {
-    cpu_model = {{"name", "unavailable: " + cpu_choice.why_unavailable}};
-  }
+  MeterRecord meters_used = meter_record(runner, ro.counters);
+  const std::vector<std::string>& meter_lines = meters_used.lines;
+  mj["meters"] = meters_used.json;
+  const nlohmann::json cpu_model = cpu_model_record(cpu_choice);
   mj["models"] = {{"wnic", report::profile_record(find_energy_profile("wnic", a.wnic))},
                   {"cpu", cpu_model},
                   {"bus", report::profile_record(find_energy_profile("bus", a.bus))}};
   mj["models"]["wnic"]["name"] = so.wnic.name;
   mj["models"]["bus"]["name"] = so.bus.name;
-  nlohmann::json dj = nlohmann::json::array();
-  for (const auto& s : specs) {
-    if (failed.count(s.clip)) continue;
-    nlohmann::json d = {{"clip", s.clip}, {"motion", s.motion}, {"file", s.file.filename().string()},
-                        {"xxh64", bench::file_xxh64(s.file)}, {"source_fps", s.source_fps},
-                        {"path", s.path}, {"index", corpus_index.at(s.clip)}};
-    d["asf"] = s.asf.empty() ? "" : s.asf.filename().string();
-    d["asf_xxh64"] = s.asf.empty() ? "" : bench::file_xxh64(s.asf);
-    dj.push_back(std::move(d));
-  }
-  mj["data"] = dj;
   // What the run resolved, beside the command line's options that machine_json recorded.
   mj["options"].update(nlohmann::json{{"fps", a.fps}, {"native", a.native}, {"nd_min", a.nd_min}, {"nd_step", a.nd_step},
                    {"max_nd_values", a.max_nd_values}, {"closed_loop", a.closed_loop}, {"meters", a.meters},
                    {"min_time_s", a.min_time}, {"min_reps", a.min_reps}, {"max_time_s", ro.max_seconds},
                    {"target_ci_pct", a.target_ci}, {"pin_cpu", a.pin_cpu}, {"decode_cpu_time_meter", runner.cpu_time_meter()},
                    {"threads", omp_get_max_threads()}, {"codecs", a.codecs.empty() ? "all" : a.codecs}});
-  // What a merge checks besides the options: the corpus the shards were cut from.
-  mj["keep_going"] = a.keep_going;
-  mj["corpus"] = {{"source", corpus.source}, {"clips", corpus.clips.size()},
-                  {"fingerprint", bench::corpus_fingerprint(corpus)}};
-  mj["shard"] = {{"k", shard.k}, {"n", shard.n}, {"clips", specs.size()},
-                 {"assignment", "floor(xxh64(relative path) * n / 2^64) = k - 1"}};
-  nlohmann::json sj = nlohmann::json::array();
-  for (const auto& s : skipped) sj.push_back({{"path", s.path}, {"error", s.error}});
-  mj["skipped"] = sj;
+  mj.update(selection_record(selection, failed, skipped, a.keep_going));
   mj["folders"] = nlohmann::json::array();
   for (const auto& r : runs) mj["folders"].push_back(r.folder);
   mj["command"] = command_line;

@@ -198,4 +198,23 @@ std::vector<ClipSpec> select_shard(const std::vector<ClipSpec>& clips, int k, in
   return out;
 }
 
+ClipSelection select_clips(const fs::path& data, const std::vector<std::string>& only, const Shard& shard,
+                           bool keep_going) {
+  ClipSelection sel;
+  sel.shard = shard;
+  sel.corpus = discover_corpus(data, keep_going);
+  if (!only.empty()) {
+    const std::set<std::string> wanted(only.begin(), only.end());
+    std::erase_if(sel.corpus.clips, [&](const auto& s) { return !wanted.count(s.clip) && !wanted.count(s.motion); });
+    if (sel.corpus.clips.empty()) {
+      std::string list;
+      for (const auto& w : only) list += (list.empty() ? "" : ",") + w;
+      throw UsageError("--clips " + list + " matches no clip in " + data.string());
+    }
+  }
+  for (std::size_t i = 0; i < sel.corpus.clips.size(); ++i) sel.corpus_index[sel.corpus.clips[i].clip] = i;
+  sel.clips = select_shard(sel.corpus.clips, shard.k, shard.n);
+  return sel;
+}
+
 }  // namespace bap::bench

@@ -3,6 +3,7 @@
 // .bvh found below the folder, as in CMU's `subjects/NN/NN_TT.amc` layout. And the shard of them one
 // task of a cluster job measures.
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -54,5 +55,16 @@ struct Shard {
 Shard parse_shard(const std::string& text);  // throws UsageError
 int shard_of(const std::string& path, int n);  // 1..n
 std::vector<ClipSpec> select_shard(const std::vector<ClipSpec>& clips, int k, int n);
+
+// The clips one run of `tables` or `frontier` measures: the corpus below `data`, narrowed to `only`
+// (clip ids or motion labels; none given: every clip; none matching: UsageError), then this shard's.
+struct ClipSelection {
+  Corpus corpus;                                    // after `only`: what every shard of a split is cut from
+  std::vector<ClipSpec> clips;                      // this shard's, in corpus order
+  std::map<std::string, std::size_t> corpus_index;  // clip -> position in corpus.clips: a merge's row order
+  Shard shard;
+};
+ClipSelection select_clips(const std::filesystem::path& data, const std::vector<std::string>& only, const Shard& shard,
+                           bool keep_going);
 
 }  // namespace bap::bench

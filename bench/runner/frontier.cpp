@@ -4,13 +4,8 @@
 
 #include <fmt/format.h>
 
-#include <spawn.h>
-#include <sys/wait.h>
-
-#include <cerrno>
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 
 #include "codecs/codec.h"
 #include "codecs/common/error.h"
@@ -158,46 +153,29 @@ std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const Fro
   return out;
 }
 
-extern "C" char** environ;
-
-void run_program(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ);
-  if (rc != 0) throw IoError(argv[0], std::string("cannot start: ") + std::strerror(rc));
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw IoError(argv[0], std::string("waitpid: ") + std::strerror(errno));
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw IoError(argv[0], WIFEXITED(status) ? fmt::format("exited with status {}", WEXITSTATUS(status))
-                                             : fmt::format("killed by signal {}", WTERMSIG(status)));
-}
-
 FrontierRun run_frontier(const std::vector<ClipSpec>& clips, const FrontierOptions& opt, Runner& runner,
                          const std::filesystem::path& out, bool plots, const std::string& commit,
                          const std::string& meta_json_text, const ProgressFn& progress) {
   FrontierRun r;
+  std::vector<std::string> measured;
   for (const auto& c : clips) {
-    auto pts = frontier_clip(c, opt, runner, progress);
+    std::vector<report::FrontierPoint> pts;
+    try {
+      pts = frontier_clip(c, opt, runner, progress);
+    } catch (const InputError& e) {
+      if (!opt.on_skip) throw;
+      r.skipped.push_back({c.path, e.what()});
+      opt.on_skip(r.skipped.back());
+      continue;
+    }
+    measured.push_back(c.clip);
     r.points.insert(r.points.end(), std::make_move_iterator(pts.begin()), std::make_move_iterator(pts.end()));
   }
   report::mark_pareto(r.points);
   r.table = report::equal_error_table(r.points);
   std::filesystem::create_directories(out);
   report::write_frontier(out, r.points, r.table, meta_json_text);
-  if (plots) {
-    const std::string script = (std::filesystem::path(BAPBENCH_SOURCE_DIR) / "scripts" / "plot-frontier").string();
-    run_program({script, out.string(), "--commit", commit});
-    for (const auto& c : clips)
-      for (const char* kind : {"size", "cost", "energy"}) {
-        std::string safe;
-        for (char ch : c.clip) safe += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '.') ? ch : '_';
-        const std::string rel = fmt::format("frontier_{}_{}.png", safe, kind);
-        if (std::filesystem::exists(out / rel)) r.pictures.push_back(rel);
-      }
-  }
+  if (plots) r.pictures = report::plot_frontier(out, measured, commit);
   return r;
 }
 

@@ -24,6 +24,8 @@ struct FrontierOptions {
   WnicProfile wnic;
   std::optional<CpuProfile> cpu;  // empty: modeled decode energy is unavailable, with cpu_unavailable
   std::string cpu_unavailable = "no CPU energy profile chosen";
+  // --keep-going: a clip that fails to read (InputError) is reported here and left out; unset, it ends the run.
+  std::function<void(const SkippedFile&)> on_skip;
 };
 
 // The grid swept for `codec`: its CodecEntry::frontier_grid, or, while bapindex/mpeg4 define none,
@@ -36,17 +38,15 @@ std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const Fro
                                                  const ProgressFn& progress = {});
 
 // Every clip, then the Pareto sets, the equal-error table, frontier.csv/.json in `out`, and (plots)
-// the pictures from scripts/plot-frontier; `pictures` are relative to `out`.
+// the pictures from scripts/plot-frontier (report::plot_frontier); `pictures` are relative to `out`.
 struct FrontierRun {
   std::vector<report::FrontierPoint> points;
   std::vector<report::EqualErrorCell> table;
   std::vector<std::string> pictures;
+  std::vector<SkippedFile> skipped;  // with opt.on_skip: the clips that failed to read
 };
 FrontierRun run_frontier(const std::vector<ClipSpec>& clips, const FrontierOptions& opt, Runner& runner,
                          const std::filesystem::path& out, bool plots, const std::string& commit,
                          const std::string& meta_json_text, const ProgressFn& progress = {});
-
-// Runs argv[0] (found on PATH when it has no slash) with no shell; throws IoError unless it exits 0.
-void run_program(const std::vector<std::string>& argv);
 
 }  // namespace bap::bench

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The merge after the tables array (scripts/slurm/submit submits both):
+# The merge after the tables or frontier array (scripts/slurm/submit submits both):
 #   sbatch --dependency=afterany:$jid scripts/slurm/merge.sbatch RESULTS N [merge options...]
 # Joins RESULTS/shard-*-of-N into RESULTS/merged. afterany, not afterok: a failed shard leaves no
 # machine.json, and merge names it, rather than the merge silently never running.

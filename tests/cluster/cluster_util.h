@@ -57,6 +57,35 @@ inline std::filesystem::path shared_data_dir() {
   return {};
 }
 
+// A folder in CMU's layout (subjects/SS/SS_TT.amc beside SS.asf) plus a BVH folder.
+inline std::filesystem::path cmu_layout(const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path d = scratch_dir(name);
+  auto put = [&](const std::string& from, const fs::path& to) {
+    fs::create_directories((d / to).parent_path());
+    fs::copy_file(data_file(from), d / to);
+  };
+  put("02.asf", "subjects/02/02.asf");
+  put("02_03.amc", "subjects/02/02_03.amc");
+  put("16.asf", "subjects/16/16.asf");
+  put("16_05.amc", "subjects/16/16_05.amc");
+  put("131.asf", "subjects/131/131.asf");
+  put("131_01.amc", "subjects/131/131_01.amc");
+  put("131_01.bvh", "bvh/131_01.bvh");
+  return d;
+}
+
+// Frame 2's root line of an AMC file loses its numbers: a parse error at a known line.
+inline void break_amc_frame2(const std::filesystem::path& amc) {
+  std::string text = read_text_file(amc, 1 << 24);
+  auto f2 = text.find("\n2\n");
+  if (f2 == std::string::npos) f2 = text.find("\n2\r\n");  // CMU ships CRLF
+  REQUIRE(f2 != std::string::npos);
+  const auto root = text.find("root", f2);
+  text.replace(root, text.find_first_of("\r\n", root) - root, "root x y z");
+  std::ofstream(amc, std::ios::binary) << text;
+}
+
 inline nlohmann::json read_json(const std::filesystem::path& p) {
   return nlohmann::json::parse(read_text_file(p, 1 << 26));
 }

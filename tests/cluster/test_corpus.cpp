@@ -9,26 +9,7 @@
 using namespace bap;
 namespace fs = std::filesystem;
 
-namespace {
-
-// A folder in CMU's layout (subjects/SS/SS_TT.amc beside SS.asf) plus a BVH folder.
-fs::path cmu_layout(const std::string& name) {
-  const fs::path d = test::scratch_dir(name);
-  auto put = [&](const std::string& from, const fs::path& to) {
-    fs::create_directories((d / to).parent_path());
-    fs::copy_file(test::data_file(from), d / to);
-  };
-  put("02.asf", "subjects/02/02.asf");
-  put("02_03.amc", "subjects/02/02_03.amc");
-  put("16.asf", "subjects/16/16.asf");
-  put("16_05.amc", "subjects/16/16_05.amc");
-  put("131.asf", "subjects/131/131.asf");
-  put("131_01.amc", "subjects/131/131_01.amc");
-  put("131_01.bvh", "bvh/131_01.bvh");
-  return d;
-}
-
-}  // namespace
+using test::cmu_layout;
 
 TEST_CASE("discovery: --data finds a CMU-layout folder recursively: AMC with the ASF beside it, and BVH", "[corpus]") {
   const fs::path d = cmu_layout("corpus-cmu");
@@ -94,16 +75,7 @@ TEST_CASE("tables --keep-going skips a file that fails to parse, says so in one 
   const fs::path d = cmu_layout("corpus-bad-file");
   fs::remove(d / "bvh/131_01.bvh");
   fs::remove(d / "subjects/131/131_01.amc");
-  {
-    // Frame 2's root line loses its numbers: a parse error at a known line.
-    std::string text = read_text_file(d / "subjects/16/16_05.amc", 1 << 24);
-    auto f2 = text.find("\n2\n");
-    if (f2 == std::string::npos) f2 = text.find("\n2\r\n");  // CMU ships CRLF
-    REQUIRE(f2 != std::string::npos);
-    const auto root = text.find("root", f2);
-    text.replace(root, text.find_first_of("\r\n", root) - root, "root x y z");
-    std::ofstream(d / "subjects/16/16_05.amc", std::ios::binary) << text;
-  }
+  test::break_amc_frame2(d / "subjects/16/16_05.amc");
   const std::string common = " --data " + test::quote(d.string()) +
                              " --no-native --min-reps 1 --min-time 0 --max-nd-values 4 --meters none --out ";
   const fs::path out = test::scratch_dir("corpus-bad-file-out");
@@ -160,4 +132,29 @@ TEST_CASE("shards (--shard K/N): every clip in exactly one shard, by its path al
   test::Result r = test::run_bapbench("tables --shard 5/4 --out /nonexistent/x");
   CHECK(r.code == 2);
   CHECK(r.out.find("--shard takes K/N") != std::string::npos);
+}
+
+TEST_CASE("select_clips: --clips narrows the corpus the shards are cut from, and indexes it", "[corpus][shard]") {
+  const fs::path d = cmu_layout("corpus-select");
+  // Motion labels and clip ids both select; the index is the position in the narrowed corpus.
+  const bench::ClipSelection all = bench::select_clips(d, {"16_05", "bvh/131_01.bvh", "131_01-bvh"}, {1, 1}, false);
+  REQUIRE(all.corpus.clips.size() == 2);
+  CHECK(all.corpus.clips[0].clip == "131_01-bvh");
+  CHECK(all.corpus.clips[1].clip == "16_05");
+  CHECK(all.corpus_index.at("16_05") == 1);
+  CHECK(all.clips.size() == 2);
+  // Two shards of the narrowed corpus hold each clip once, with the whole corpus's index.
+  std::map<std::string, std::size_t> seen;
+  for (int k = 1; k <= 2; ++k) {
+    const bench::ClipSelection s = bench::select_clips(d, {"16_05", "131_01-bvh"}, {k, 2}, false);
+    CHECK(bench::corpus_fingerprint(s.corpus) == bench::corpus_fingerprint(all.corpus));
+    for (const auto& c : s.clips) CHECK(seen.emplace(c.clip, s.corpus_index.at(c.clip)).second);
+  }
+  CHECK(seen == all.corpus_index);
+  try {
+    (void)bench::select_clips(d, {"nope"}, {1, 1}, false);
+    FAIL("no error");
+  } catch (const UsageError& e) {
+    CHECK(std::string(e.what()) == "--clips nope matches no clip in " + d.string());
+  }
 }

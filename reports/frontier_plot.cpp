@@ -1,0 +1,109 @@
+// The frontier's pictures (scripts/plot-frontier) and its CSVs read back for a merge.
+#include <fmt/format.h>
+
+#include <cctype>
+#include <cmath>
+
+#include "codecs/common/error.h"
+#include "codecs/common/resources.h"
+#include "codecs/common/spawn.h"
+#include "reports/csv.h"
+#include "reports/frontier.h"
+
+namespace bap::report {
+namespace fs = std::filesystem;
+
+std::vector<std::string> plot_frontier(const fs::path& dir, const std::vector<std::string>& clips,
+                                       const std::string& commit) {
+  const std::string script = resource_path("scripts/plot-frontier").string();
+  SpawnOptions so;
+  so.out = SpawnOptions::Stream::to_stderr;
+  const SpawnResult r = spawn({script, dir.string(), "--commit", commit}, so);
+  if (!r.error.empty()) throw IoError(script, "cannot start: " + r.error);
+  if (r.exit_code != 0)
+    throw IoError(script, r.signaled ? fmt::format("killed by signal {}", r.exit_code - 128)
+                                     : fmt::format("exited with status {} on {}", r.exit_code, dir.string()));
+  std::vector<std::string> pictures;
+  for (const auto& clip : clips)
+    for (const char* kind : {"size", "cost", "energy"}) {
+      std::string safe;  // the script's file-name rule
+      for (char ch : clip) safe += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '.') ? ch : '_';
+      const std::string rel = fmt::format("frontier_{}_{}.png", safe, kind);
+      if (fs::exists(dir / rel)) pictures.push_back(rel);
+    }
+  return pictures;
+}
+
+namespace {
+
+struct Reader {
+  const CsvTable& t;
+  const fs::path& file;
+  std::size_t row = 0;
+  const std::string& text(const char* col) const { return t.at(row, col); }  // InputError for a missing column
+  double number(const char* col) const {
+    const std::string s = text(col);
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v))
+      throw InputError::at_line(file.string(), row + 2, fmt::format("{} '{}' is not a number", col, s));
+    return v;
+  }
+  std::size_t count(const char* col) const {
+    const double v = number(col);
+    if (v < 0 || v != std::floor(v))
+      throw InputError::at_line(file.string(), row + 2, fmt::format("{} '{}' is not a count", col, text(col)));
+    return static_cast<std::size_t>(v);
+  }
+  bool flag(const char* col) const {
+    const std::string s = text(col);
+    if (s != "true" && s != "false" && s != "1" && s != "0")
+      throw InputError::at_line(file.string(), row + 2, fmt::format("{} '{}' is not true or false", col, s));
+    return s == "true" || s == "1";
+  }
+};
+
+}  // namespace
+
+std::vector<FrontierPoint> read_frontier_points(const fs::path& frontier_csv) {
+  const CsvTable t = read_csv(frontier_csv);
+  std::vector<FrontierPoint> out;
+  Reader r{t, frontier_csv};
+  for (r.row = 0; r.row < t.rows().size(); ++r.row) {
+    FrontierPoint p;
+    p.clip = r.text("clip");
+    p.motion = r.text("motion");
+    p.fps = r.number("fps");
+    p.frames = r.count("frames");
+    p.codec = r.text("codec");
+    p.settings = r.text("settings");
+    p.params = r.text("params");
+    p.bytes = r.count("bytes");
+    p.max_error_cm = r.number("max_error_cm");
+    p.def_cm = r.number("def_cm");
+    p.p99_cm = r.number("p99_cm");
+    p.rms_cm = r.number("rms_cm");
+    p.pareto_max = r.flag("pareto_max");
+    p.pareto_def = r.flag("pareto_def");
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+std::vector<EqualErrorCell> read_equal_error_table(const fs::path& equal_error_csv) {
+  const CsvTable t = read_csv(equal_error_csv);
+  std::vector<EqualErrorCell> out;
+  Reader r{t, equal_error_csv};
+  for (r.row = 0; r.row < t.rows().size(); ++r.row) {
+    EqualErrorCell c;
+    c.clip = r.text("clip");
+    c.codec = r.text("codec");
+    c.error_cm = r.number("max_error_cm");
+    if (!r.text("bytes").empty()) c.bytes = r.number("bytes");
+    c.note = r.text("note");
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+}  // namespace bap::report

@@ -1,0 +1,151 @@
+// `frontier --shard K/N` and its merge: two shards of the reduced frontier equal one run in every
+// deterministic column; merge refuses shards of other options or of another command; --keep-going.
+#include "cluster_util.h"
+
+using namespace bap;
+namespace fs = std::filesystem;
+using test::quote;
+
+namespace {
+
+// Three default clips, a few codecs, timing cut short: the checked columns don't depend on timing.
+const std::string kOptions =
+    " --reduced --fps 33 --clips jog,jump,forward-jump --codecs bapindex,mpeg4-fast,quant-xz,zfp --min-reps 1 --min-time 0"
+    " --meters none --no-plots";
+
+fs::path frontier(const fs::path& out, const std::string& extra = "") {
+  test::Result r = test::run_bapbench("frontier --out " + quote(out.string()) + kOptions + extra);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  return out;
+}
+
+// Decode and encode timings, and what is computed from them, differ between any two runs.
+bool frontier_timing_column(const std::string& col) {
+  return col.find("decode") != std::string::npos || col.find("encode") != std::string::npos ||
+         col.rfind("client_mW_", 0) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("two frontier shards, merged, equal one run cell for cell in the deterministic columns", "[merge][frontier]") {
+  const fs::path d = test::scratch_dir("frontier-shards");
+  const fs::path one = frontier(d / "one");
+  for (int k = 1; k <= 2; ++k) {
+    const fs::path s = frontier(d / ("s" + std::to_string(k)), " --shard " + std::to_string(k) + "/2");
+    const auto mj = test::read_json(s / "machine.json");
+    CHECK(mj["shard"]["k"] == k);
+    CHECK(mj["shard"]["n"] == 2);
+    CHECK(mj["corpus"]["clips"] == 3);
+    CHECK(!mj["data"].empty());  // both shards hold clips, so the merge really interleaves them
+    CHECK(mj["options"]["reduced"]["value"] == true);
+    CHECK(mj["options"]["clips"]["value"] == "jog,jump,forward-jump");
+    CHECK(mj["git_commit"] == test::read_json(one / "machine.json")["git_commit"]);
+  }
+  test::Result m = test::run_bapbench("merge " + quote((d / "m").string()) + " " + quote((d / "s2").string()) + " " +
+                                      quote((d / "s1").string()));
+  INFO(m.out);
+  REQUIRE(m.code == 0);
+  CHECK(m.out.find("frontier.csv, frontier.json, frontier_equal_error.csv") != std::string::npos);
+
+  std::size_t cells = 0, pareto_true = 0, pareto_false = 0;
+  for (const char* name : {"frontier.csv", "frontier_equal_error.csv"}) {
+    INFO(name);
+    const auto a = report::read_csv(one / name), b = report::read_csv(d / "m" / name);
+    REQUIRE(a.header() == b.header());
+    REQUIRE(a.rows().size() == b.rows().size());
+    REQUIRE(a.rows().size() > 20);
+    for (std::size_t c = 0; c < a.header().size(); ++c) {
+      const std::string& col = a.header()[c];
+      if (frontier_timing_column(col)) continue;
+      for (std::size_t r = 0; r < a.rows().size(); ++r) {
+        INFO("row " << r + 1 << " column " << col);
+        CHECK(a.rows()[r][c] == b.rows()[r][c]);
+        ++cells;
+        if (col == "pareto_max") (a.rows()[r][c] == "true" ? pareto_true : pareto_false)++;
+      }
+    }
+  }
+  CHECK(cells > 1000);
+  CHECK(pareto_true > 3);   // the flags compared are not all one value
+  CHECK(pareto_false > 3);
+  // frontier.json: the same points in the same order, and the merge noted in its meta.
+  const auto ja = test::read_json(one / "frontier.json"), jb = test::read_json(d / "m" / "frontier.json");
+  REQUIRE(ja["points"].size() == jb["points"].size());
+  for (std::size_t i = 0; i < ja["points"].size(); ++i)
+    for (const char* k : {"clip", "codec", "settings", "bytes", "max_error_cm", "def_cm", "pareto_max", "pareto_def"})
+      CHECK(ja["points"][i][k] == jb["points"][i][k]);
+  CHECK(ja["equal_max_error"] == jb["equal_max_error"]);
+  CHECK(jb["meta"]["merged"]["shards"] == 2);
+  // machine.json: the whole corpus's data, in corpus order.
+  const auto ma = test::read_json(one / "machine.json"), mb = test::read_json(d / "m" / "machine.json");
+  REQUIRE(ma["data"].size() == 3);
+  REQUIRE(mb["data"].size() == 3);
+  for (std::size_t i = 0; i < 3; ++i)
+    for (const char* k : {"clip", "path", "xxh64", "asf_xxh64", "index"}) CHECK(ma["data"][i][k] == mb["data"][i][k]);
+  CHECK(mb["shard"]["merged_from"] == 2);
+  const std::string md = read_text_file(d / "m" / "summary.md", 1 << 22);
+  CHECK(md.find("| 1/2 |") != std::string::npos);
+  CHECK(md.find("| 2/2 |") != std::string::npos);
+  for (const auto& e : ma["data"])
+    CHECK(md.find("**" + e["clip"].get<std::string>() + "** (Pareto set on max error:") != std::string::npos);
+
+  SECTION("merge refuses frontier shards of other options, naming the option") {
+    frontier(d / "x2", " --shard 2/2 --codecs bapindex,mpeg4-fast");
+    test::Result r = test::run_bapbench("merge " + quote((d / "mx").string()) + " " + quote((d / "s1").string()) + " " +
+                                        quote((d / "x2").string()));
+    CHECK(r.code == 2);
+    CHECK(r.out.find("options differ: codecs") != std::string::npos);
+    CHECK_FALSE(fs::exists(d / "mx" / "machine.json"));
+  }
+  SECTION("merge refuses a tables shard among frontier shards") {
+    test::Result t = test::run_bapbench("tables --shard 2/2 --out " + quote((d / "t2").string()) +
+                                        " --clips jog,jump,forward-jump --no-native --no-frontier --max-nd-values 4 --min-reps 1"
+                                        " --min-time 0 --meters none");
+    INFO(t.out);
+    REQUIRE(t.code == 0);
+    test::Result r = test::run_bapbench("merge " + quote((d / "mt").string()) + " " + quote((d / "s1").string()) + " " +
+                                        quote((d / "t2").string()));
+    CHECK(r.code == 2);
+    CHECK(r.out.find("by `bapbench frontier` and " + (d / "t2").string()) != std::string::npos);
+    CHECK(r.out.find("by `bapbench tables`; merge the shards of one command") != std::string::npos);
+  }
+}
+
+TEST_CASE("frontier --keep-going skips a file that fails to parse with one line, and records it", "[frontier][corpus]") {
+  const fs::path d = test::cmu_layout("frontier-bad-file");
+  fs::remove(d / "bvh/131_01.bvh");
+  fs::remove(d / "subjects/131/131_01.amc");
+  test::break_amc_frame2(d / "subjects/16/16_05.amc");
+  const fs::path out = test::scratch_dir("frontier-bad-file-out");
+  const std::string common = " --data " + quote(d.string()) +
+                             " --reduced --codecs mpeg4-fast --min-reps 1 --min-time 0 --meters none --no-plots --out ";
+  const std::string line = "bapbench: " + (d / "subjects/16/16_05.amc").string() + ":";
+
+  test::Result stop = test::run_bapbench("frontier" + common + quote((out / "a").string()));
+  INFO(stop.out);
+  CHECK(stop.code == 3);
+  CHECK(stop.out.find(line) != std::string::npos);
+  CHECK_FALSE(fs::exists(out / "a" / "machine.json"));
+
+  test::Result go = test::run_bapbench("frontier" + common + quote((out / "b").string()) + " --keep-going");
+  INFO(go.out);
+  REQUIRE(go.code == 0);
+  // One line names the file and says it was skipped.
+  std::size_t lines = 0;
+  for (std::size_t p = 0; (p = go.out.find(line, p)) != std::string::npos; ++p) {
+    ++lines;
+    const std::string text = go.out.substr(p, go.out.find('\n', p) - p);
+    CHECK(text.find("(skipped: --keep-going)") != std::string::npos);
+  }
+  CHECK(lines == 1);
+  CHECK(go.out.find("skipped 1 files") != std::string::npos);
+  const auto mj = test::read_json(out / "b" / "machine.json");
+  REQUIRE(mj["skipped"].size() == 1);
+  CHECK(mj["skipped"][0]["path"] == "subjects/16/16_05.amc");
+  REQUIRE(mj["data"].size() == 1);
+  CHECK(mj["data"][0]["clip"] == "02_03");
+  const auto t = report::read_csv(out / "b" / "frontier.csv");
+  REQUIRE(!t.rows().empty());
+  for (std::size_t r = 0; r < t.rows().size(); ++r) CHECK(t.at(r, "clip") == "02_03");
+}
