@@ -196,6 +196,65 @@ CsvTable merge_rows_by_clip(const std::vector<fs::path>& parts, const std::map<s
   return out;
 }
 
+json merge_json_by_clip(const std::vector<fs::path>& parts, const std::map<std::string, std::size_t>& index,
+                        const std::set<std::string>& first_wins) {
+  if (parts.empty()) throw UsageError("no JSON files to merge");
+  std::vector<json> docs;
+  for (const auto& f : parts) {
+    try {
+      docs.push_back(json::parse(read_text_file(f, 1 << 28)));
+    } catch (const json::exception& e) {
+      throw InputError::whole_file(f.string(), std::string("not valid JSON: ") + e.what());
+    }
+    if (!docs.back().is_object()) throw InputError::whole_file(f.string(), "is not a JSON object");
+  }
+  auto per_clip = [](const json& v) {
+    if (!v.is_array() || v.empty()) return false;
+    for (const auto& e : v)
+      if (!e.is_object() || !e.contains("clip") || !e["clip"].is_string()) return false;
+    return true;
+  };
+  std::set<std::string> keys;
+  for (const auto& d : docs)
+    for (auto it = d.begin(); it != d.end(); ++it) keys.insert(it.key());
+  json out = json::object();
+  for (const auto& key : keys) {
+    bool clips = false;  // an array of per-clip entries in some part (an empty array elsewhere: a shard without clips)
+    for (const auto& d : docs)
+      if (d.contains(key)) clips = clips || per_clip(d[key]);
+    if (first_wins.count(key)) {
+      if (docs.front().contains(key)) out[key] = docs.front()[key];
+      continue;
+    }
+    if (!clips) {
+      for (std::size_t i = 1; i < docs.size(); ++i)
+        if (docs[i].value(key, json()) != docs.front().value(key, json()))
+          throw UsageError(fmt::format("{} and {} differ in '{}', which is not per clip", parts.front().string(),
+                                       parts[i].string(), key));
+      out[key] = docs.front().value(key, json());
+      continue;
+    }
+    std::vector<std::pair<std::size_t, const json*>> rows;
+    for (std::size_t i = 0; i < docs.size(); ++i) {
+      if (!docs[i].contains(key) || (docs[i][key].is_array() && docs[i][key].empty())) continue;
+      if (!per_clip(docs[i][key]))
+        throw InputError::whole_file(parts[i].string(), "an entry of '" + key + "' has no clip");
+      for (const auto& e : docs[i][key]) {
+        const auto it = index.find(e["clip"].get<std::string>());
+        if (it == index.end())
+          throw InputError::whole_file(parts[i].string(), "clip '" + e["clip"].get<std::string>() +
+                                                              "' is not in the shards' machine.json data");
+        rows.push_back({it->second, &e});
+      }
+    }
+    std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    json merged = json::array();
+    for (const auto& r : rows) merged.push_back(*r.second);
+    out[key] = std::move(merged);
+  }
+  return out;
+}
+
 namespace {
 
 std::string slug(const std::string& s) {
@@ -363,6 +422,12 @@ std::string merge_tables(const fs::path& out, const std::vector<ShardRun>& group
           }
         }
         legend.write(od / name);
+        continue;
+      }
+      if (name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0) {  // energy.json: cells per clip
+        std::vector<fs::path> paths;
+        for (const auto& part : parts) paths.push_back(part.second);
+        write_file_atomic(od / name, merge_json_by_clip(paths, index).dump(2) + "\n");
         continue;
       }
       const auto bytes = read_binary_file(parts.front().second, kDefaultMaxFileBytes);

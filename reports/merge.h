@@ -4,6 +4,7 @@
 // run; several CPU types give one run each, plus (tables) a comparison by the rules of `compare`.
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,14 @@ struct MergeResult {
 // (`index`; stable, so one clip's rows keep their order). A part without rows may lack the columns
 // that depend on rows (a frontier's per-bandwidth ones); otherwise the headers must agree (UsageError).
 CsvTable merge_rows_by_clip(const std::vector<std::filesystem::path>& parts, const std::map<std::string, std::size_t>& index);
+
+// Per-clip JSON documents of several shards (energy.json, frontier.json) as one: each top-level array
+// whose entries all name a "clip" holds every part's entries in corpus order; any other top-level value
+// must be the same in every part (UsageError naming the key), except those in `first_wins`, taken from
+// the first part. InputError when a part is not a JSON object or names a clip outside `index`.
+nlohmann::json merge_json_by_clip(const std::vector<std::filesystem::path>& parts,
+                                  const std::map<std::string, std::size_t>& index,
+                                  const std::set<std::string>& first_wins = {});
 
 // frontier.csv, frontier_equal_error.csv and frontier.json of `parts` (folders that each hold the
 // frontier of some clips of one corpus) as one run's, in `out`: rows in corpus order; the Pareto flags

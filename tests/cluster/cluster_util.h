@@ -139,4 +139,37 @@ inline std::size_t check_same_deterministic(const std::filesystem::path& one, co
   return cells;
 }
 
+// Decode and encode timings of a frontier, and what is computed from them, differ between any two runs.
+inline bool frontier_timing_column(const std::string& col) {
+  return col.find("decode") != std::string::npos || col.find("encode") != std::string::npos ||
+         col.rfind("client_mW_", 0) == 0;
+}
+
+// Asserts that the frontier folder `merged` holds `one`'s frontier.csv and frontier_equal_error.csv
+// cell for cell in the deterministic columns (bytes, errors, settings, Pareto flags, equal-error
+// cells). Returns the number of cells compared and counts the pareto_max flags of each value.
+struct FrontierCheck {
+  std::size_t cells = 0, pareto_true = 0, pareto_false = 0;
+};
+inline FrontierCheck check_same_frontier(const std::filesystem::path& one, const std::filesystem::path& merged) {
+  FrontierCheck f;
+  for (const char* name : {"frontier.csv", "frontier_equal_error.csv"}) {
+    INFO((merged / name).string());
+    const auto a = report::read_csv(one / name), b = report::read_csv(merged / name);
+    REQUIRE(a.header() == b.header());
+    REQUIRE(a.rows().size() == b.rows().size());
+    for (std::size_t c = 0; c < a.header().size(); ++c) {
+      const std::string& col = a.header()[c];
+      if (frontier_timing_column(col)) continue;
+      for (std::size_t r = 0; r < a.rows().size(); ++r) {
+        INFO("row " << r + 1 << " column " << col);
+        CHECK(a.rows()[r][c] == b.rows()[r][c]);
+        ++f.cells;
+        if (col == "pareto_max") ++(a.rows()[r][c] == "true" ? f.pareto_true : f.pareto_false);
+      }
+    }
+  }
+  return f;
+}
+
 }  // namespace bap::test

@@ -13,26 +13,26 @@ const std::string kOptions =
     " --reduced --fps 33 --clips jog,jump,forward-jump --codecs bapindex,mpeg4-fast,quant-xz,zfp --min-reps 1 --min-time 0"
     " --meters none --no-plots";
 
-fs::path frontier(const fs::path& out, const std::string& extra = "") {
-  test::Result r = test::run_bapbench("frontier --out " + quote(out.string()) + kOptions + extra);
+fs::path frontier(const fs::path& out, const std::string& extra = "", std::string options = kOptions) {
+  test::Result r = test::run_bapbench("frontier --out " + quote(out.string()) + options + extra);
   INFO(r.out);
   REQUIRE(r.code == 0);
   return out;
 }
 
-// Decode and encode timings, and what is computed from them, differ between any two runs.
-bool frontier_timing_column(const std::string& col) {
-  return col.find("decode") != std::string::npos || col.find("encode") != std::string::npos ||
-         col.rfind("client_mW_", 0) == 0;
-}
-
 }  // namespace
 
 TEST_CASE("two frontier shards, merged, equal one run cell for cell in the deterministic columns", "[merge][frontier]") {
-  const fs::path d = test::scratch_dir("frontier-shards");
-  const fs::path one = frontier(d / "one");
+  // Made once per process: Catch2 enters the test case again for each SECTION.
+  static const fs::path d = [] {
+    const fs::path dir = test::scratch_dir("frontier-shards");
+    frontier(dir / "one");
+    for (int k = 1; k <= 2; ++k) frontier(dir / ("s" + std::to_string(k)), " --shard " + std::to_string(k) + "/2");
+    return dir;
+  }();
+  const fs::path one = d / "one";
   for (int k = 1; k <= 2; ++k) {
-    const fs::path s = frontier(d / ("s" + std::to_string(k)), " --shard " + std::to_string(k) + "/2");
+    const fs::path s = d / ("s" + std::to_string(k));
     const auto mj = test::read_json(s / "machine.json");
     CHECK(mj["shard"]["k"] == k);
     CHECK(mj["shard"]["n"] == 2);
@@ -48,27 +48,11 @@ TEST_CASE("two frontier shards, merged, equal one run cell for cell in the deter
   REQUIRE(m.code == 0);
   CHECK(m.out.find("frontier.csv, frontier.json, frontier_equal_error.csv") != std::string::npos);
 
-  std::size_t cells = 0, pareto_true = 0, pareto_false = 0;
-  for (const char* name : {"frontier.csv", "frontier_equal_error.csv"}) {
-    INFO(name);
-    const auto a = report::read_csv(one / name), b = report::read_csv(d / "m" / name);
-    REQUIRE(a.header() == b.header());
-    REQUIRE(a.rows().size() == b.rows().size());
-    REQUIRE(a.rows().size() > 20);
-    for (std::size_t c = 0; c < a.header().size(); ++c) {
-      const std::string& col = a.header()[c];
-      if (frontier_timing_column(col)) continue;
-      for (std::size_t r = 0; r < a.rows().size(); ++r) {
-        INFO("row " << r + 1 << " column " << col);
-        CHECK(a.rows()[r][c] == b.rows()[r][c]);
-        ++cells;
-        if (col == "pareto_max") (a.rows()[r][c] == "true" ? pareto_true : pareto_false)++;
-      }
-    }
-  }
-  CHECK(cells > 1000);
-  CHECK(pareto_true > 3);   // the flags compared are not all one value
-  CHECK(pareto_false > 3);
+  const test::FrontierCheck f = test::check_same_frontier(one, d / "m");
+  CHECK(report::read_csv(one / "frontier.csv").rows().size() > 20);
+  CHECK(f.cells > 1000);
+  CHECK(f.pareto_true > 3);  // the flags compared are not all one value
+  CHECK(f.pareto_false > 3);
   // frontier.json: the same points in the same order, and the merge noted in its meta.
   const auto ja = test::read_json(one / "frontier.json"), jb = test::read_json(d / "m" / "frontier.json");
   REQUIRE(ja["points"].size() == jb["points"].size());
@@ -91,7 +75,11 @@ TEST_CASE("two frontier shards, merged, equal one run cell for cell in the deter
     CHECK(md.find("**" + e["clip"].get<std::string>() + "** (Pareto set on max error:") != std::string::npos);
 
   SECTION("merge refuses frontier shards of other options, naming the option") {
-    frontier(d / "x2", " --shard 2/2 --codecs bapindex,mpeg4-fast");
+    std::string fewer = kOptions;
+    const std::string codecs = "--codecs bapindex,mpeg4-fast,quant-xz,zfp";
+    REQUIRE(fewer.find(codecs) != std::string::npos);
+    fewer.replace(fewer.find(codecs), codecs.size(), "--codecs bapindex,mpeg4-fast");
+    frontier(d / "x2", " --shard 2/2", fewer);
     test::Result r = test::run_bapbench("merge " + quote((d / "mx").string()) + " " + quote((d / "s1").string()) + " " +
                                         quote((d / "x2").string()));
     CHECK(r.code == 2);

@@ -65,6 +65,10 @@ TEST_CASE("two shards of the default tables, merged, equal one run in the determ
   REQUIRE(m.code == 0);
   const std::size_t cells = test::check_same_deterministic(d / "one", d / "m");
   CHECK(cells > 1000);
+  // The reduced frontier each shard ran into fps33/frontier/ merges too.
+  const test::FrontierCheck f = test::check_same_frontier(d / "one" / "fps33" / "frontier", d / "m" / "fps33" / "frontier");
+  CHECK(f.cells > 1000);
+  CHECK(f.pareto_true > 0);
 
   // Distributions: one row per codec, metric and rate; the median of b = 8's size ratio recomputed here.
   REQUIRE(fs::exists(d / "m" / "distribution.csv"));
@@ -119,6 +123,13 @@ TEST_CASE("merge refuses shards that do not belong together, naming the differen
     test::Result r = merge(s1 + " " + s2);
     INFO(r.out);
     REQUIRE(r.code == 0);
+    // energy.json: every shard's cells, in corpus order (5 decode streams a clip).
+    const auto e = test::read_json(d / "out" / "fps33" / "energy.json");
+    const auto data = test::read_json(d / "out" / "machine.json")["data"];
+    REQUIRE(data.size() == 3);
+    REQUIRE(e["cells"].size() == 15);
+    for (std::size_t i = 0; i < 15; ++i) CHECK(e["cells"][i]["clip"] == data[i / 5]["clip"]);
+    CHECK(e["what"] == test::read_json(d / "s1" / "fps33" / "energy.json")["what"]);
   }
   SECTION("samples.csv rows of every shard, in corpus order") {
     // The format of OWNERS.md, one row per repetition; written here so the test does not depend on
