@@ -22,6 +22,20 @@ std::string corpus_options() {
 
 std::string script(const std::string& rel) { return quote((test::source_dir() / rel).string()); }
 
+// The frontier's shards: three clips of the shared corpus, a few codecs, the reduced grid.
+std::string frontier_options() {
+  return " --data " + quote(test::shared_data_dir().string()) +
+         " --reduced --fps 33 --clips 02_03,16_05,131_01-bvh --codecs bapindex,mpeg4-fast,zfp --min-reps 1 --min-time 0"
+         " --meters none --no-plots";
+}
+
+fs::path frontier_reference(const fs::path& dir) {
+  test::Result r = test::run_bapbench("frontier --out " + quote(dir.string()) + frontier_options());
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  return dir;
+}
+
 fs::path reference_run(const fs::path& dir) {
   test::Result r = test::run_bapbench("tables --out " + quote(dir.string()) + corpus_options());
   INFO(r.out);
@@ -116,6 +130,26 @@ TEST_CASE("Slurm: the tables array in 4 shards and its dependent merge equal one
   REQUIRE(fs::exists(results / "merged" / "machine.json"));
   CHECK(test::check_same_deterministic(one, results / "merged") > 1000);
   CHECK(fs::exists(results / "merged" / "distribution.csv"));
+
+  // The frontier array (scripts/slurm/frontier.sbatch) and its merge, through the same daemons.
+  const fs::path fone = frontier_reference(d / "frontier-one");
+  const fs::path fresults = d / "frontier-results";
+  test::Result fsub = test::run_shell("BAPBENCH=" + quote(test::bapbench()) + " " + script("scripts/slurm/submit") +
+                                      " --frontier -n 2 " + quote(fresults.string()) + " --" + frontier_options());
+  INFO(fsub.out);
+  REQUIRE(fsub.code == 0);
+  REQUIRE(std::regex_search(fsub.out, m, std::regex("frontier array (\\d+) \\(2 shards\\), merge (\\d+)")));
+  const std::string farray = m[1], fmerge = m[2];
+  for (;;) {
+    test::Result q = test::run_shell("squeue -h -o '%i %T' -j " + farray + "," + fmerge);
+    if (q.code == 0 && q.out.find_first_not_of(" \n") == std::string::npos) break;
+    if (std::chrono::steady_clock::now() - t0 > std::chrono::minutes(12))
+      FAIL("the frontier jobs did not end in time:\n" << q.out << slurm.logs());
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  INFO(tail_of(fresults / "logs" / ("merge-" + fmerge + ".out")));
+  REQUIRE(fs::exists(fresults / "merged" / "machine.json"));
+  CHECK(test::check_same_frontier(fone, fresults / "merged").cells > 300);
 }
 
 TEST_CASE("GNU parallel: 4 shards on local cores and the merge equal one process's run", "[cluster][parallel]") {
@@ -131,6 +165,17 @@ TEST_CASE("GNU parallel: 4 shards on local cores and the merge equal one process
   for (int k = 1; k <= 4; ++k) CHECK(fs::exists(results / ("shard-" + std::to_string(k) + "-of-4") / "machine.json"));
   CHECK(test::check_same_deterministic(one, results / "merged") > 1000);
   CHECK(fs::exists(results / "merged" / "distribution.csv"));
+
+  // --frontier: the same shards of `bapbench frontier`, merged into one frontier.
+  const fs::path fone = frontier_reference(d / "frontier-one");
+  test::Result f = test::run_shell("BAPBENCH=" + quote(test::bapbench()) + " timeout 600 " +
+                                   script("scripts/parallel-tables") + " --frontier -n 2 -j 2 " +
+                                   quote((d / "frontier").string()) + " --" + frontier_options());
+  INFO(f.out);
+  REQUIRE(f.code == 0);
+  for (int k = 1; k <= 2; ++k)
+    CHECK(fs::exists(d / "frontier" / ("shard-" + std::to_string(k) + "-of-2") / "frontier.csv"));
+  CHECK(test::check_same_frontier(fone, d / "frontier" / "merged").cells > 300);
 
   // The same through --sshloginfile, with ':' (this machine) as the only host.
   std::ofstream(d / "hosts") << "2/:\n";
