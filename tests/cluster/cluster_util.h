@@ -57,6 +57,35 @@ inline std::filesystem::path shared_data_dir() {
   return {};
 }
 
+// A folder in CMU's layout (subjects/SS/SS_TT.amc beside SS.asf) plus a BVH folder.
+inline std::filesystem::path cmu_layout(const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path d = scratch_dir(name);
+  auto put = [&](const std::string& from, const fs::path& to) {
+    fs::create_directories((d / to).parent_path());
+    fs::copy_file(data_file(from), d / to);
+  };
+  put("02.asf", "subjects/02/02.asf");
+  put("02_03.amc", "subjects/02/02_03.amc");
+  put("16.asf", "subjects/16/16.asf");
+  put("16_05.amc", "subjects/16/16_05.amc");
+  put("131.asf", "subjects/131/131.asf");
+  put("131_01.amc", "subjects/131/131_01.amc");
+  put("131_01.bvh", "bvh/131_01.bvh");
+  return d;
+}
+
+// Frame 2's root line of an AMC file loses its numbers: a parse error at a known line.
+inline void break_amc_frame2(const std::filesystem::path& amc) {
+  std::string text = read_text_file(amc, 1 << 24);
+  auto f2 = text.find("\n2\n");
+  if (f2 == std::string::npos) f2 = text.find("\n2\r\n");  // CMU ships CRLF
+  REQUIRE(f2 != std::string::npos);
+  const auto root = text.find("root", f2);
+  text.replace(root, text.find_first_of("\r\n", root) - root, "root x y z");
+  std::ofstream(amc, std::ios::binary) << text;
+}
+
 inline nlohmann::json read_json(const std::filesystem::path& p) {
   return nlohmann::json::parse(read_text_file(p, 1 << 26));
 }
@@ -108,6 +137,39 @@ inline std::size_t check_same_deterministic(const std::filesystem::path& one, co
     }
   }
   return cells;
+}
+
+// Decode and encode timings of a frontier, and what is computed from them, differ between any two runs.
+inline bool frontier_timing_column(const std::string& col) {
+  return col.find("decode") != std::string::npos || col.find("encode") != std::string::npos ||
+         col.rfind("client_mW_", 0) == 0;
+}
+
+// Asserts that the frontier folder `merged` holds `one`'s frontier.csv and frontier_equal_error.csv
+// cell for cell in the deterministic columns (bytes, errors, settings, Pareto flags, equal-error
+// cells). Returns the number of cells compared and counts the pareto_max flags of each value.
+struct FrontierCheck {
+  std::size_t cells = 0, pareto_true = 0, pareto_false = 0;
+};
+inline FrontierCheck check_same_frontier(const std::filesystem::path& one, const std::filesystem::path& merged) {
+  FrontierCheck f;
+  for (const char* name : {"frontier.csv", "frontier_equal_error.csv"}) {
+    INFO((merged / name).string());
+    const auto a = report::read_csv(one / name), b = report::read_csv(merged / name);
+    REQUIRE(a.header() == b.header());
+    REQUIRE(a.rows().size() == b.rows().size());
+    for (std::size_t c = 0; c < a.header().size(); ++c) {
+      const std::string& col = a.header()[c];
+      if (frontier_timing_column(col)) continue;
+      for (std::size_t r = 0; r < a.rows().size(); ++r) {
+        INFO("row " << r + 1 << " column " << col);
+        CHECK(a.rows()[r][c] == b.rows()[r][c]);
+        ++f.cells;
+        if (col == "pareto_max") ++(a.rows()[r][c] == "true" ? f.pareto_true : f.pareto_false);
+      }
+    }
+  }
+  return f;
 }
 
 }  // namespace bap::test
