@@ -119,7 +119,7 @@ void decode_cells(CsvTable& t, const DecodeCost& d) {
 }
 
 void choice_header(std::vector<std::string>& h, const std::string& p) {
-  for (const char* c : {"feasible", "fdf", "nd", "bits", "packed", "bytes", "def", "def_cm", "max_error_cm"})
+  for (const char* c : {"feasible", "fdf", "nd", "bits", "packed", "bytes", "def_units", "def_cm", "max_error_cm"})
     h.push_back(p + "_" + c);
 }
 
@@ -138,7 +138,7 @@ CsvTable build_table1(const std::vector<ClipStudy>& clips) {
   std::vector<std::string> h = {"motion", "clip", "frames", "fps", "duration_s", "raw_bytes",
                                 "mpeg4_bytes", "bai_fdf0_bytes", "bai_fdf6_bytes",
                                 "mpeg4_compression_ratio", "bai_fdf0_compression_ratio", "bai_fdf6_compression_ratio",
-                                "mpeg4_def", "bai_fdf0_def", "bai_fdf6_def",
+                                "mpeg4_def_units", "bai_fdf0_def_units", "bai_fdf6_def_units",
                                 "mpeg4_def_cm", "bai_fdf0_def_cm", "bai_fdf6_def_cm"};
   for (const auto& bw : bandwidth_labels()) {
     for (const char* c : {"mpeg4", "bai_fdf0", "bai_fdf6"}) h.push_back(fmt::format("{}_energy_mJ_{}", c, bw));
@@ -185,7 +185,7 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
   std::vector<std::string> h = {"motion", "clip", "frames", "fps", "raw_bytes", "mpeg4_bytes", "f", "budget_bytes"};
   choice_header(h, "bai8");
   choice_header(h, "bai_packed");
-  h.push_back("mpeg4_def");
+  h.push_back("mpeg4_def_units");
   h.push_back("mpeg4_def_cm");
   h.push_back("mpeg4_max_error_cm");
   h.push_back("mpeg4_fast_bytes");
@@ -296,7 +296,7 @@ CsvTable build_samples(const std::vector<ClipStudy>& clips) {
 }
 
 CsvTable build_fig4(const ClipStudy& c) {
-  CsvTable t({"fdf", "nd", "bits", "def", "def_cm", "max_error_cm"});
+  CsvTable t({"fdf", "nd", "bits", "def_units", "def_cm", "max_error_cm"});
   for (const auto& g : c.grid8) {
     t.cell_int(g.fdf).cell_int(g.nd).cell_int(g.bits).cell(g.def).cell(g.def * c.metres_per_unit * 100, 4);
     t.cell(g.max_error * c.metres_per_unit * 100, 4);
@@ -318,7 +318,7 @@ CsvTable build_fig6(const ClipStudy& c) {
 CsvTable build_fig5(const ClipStudy& c) {
   // series: bai-open (the paper's curve), bai-closed (closed-loop indexing), mpeg4 (MPEG-4's own file).
   // budget_bytes is what a whole BAP-Indexing file may take; the mpeg4_point rows are at MPEG-4's exact size.
-  CsvTable t({"series", "f", "budget_bytes", "feasible", "fdf", "nd", "file_bytes", "def", "def_cm", "mpeg4_point"});
+  CsvTable t({"series", "f", "budget_bytes", "feasible", "fdf", "nd", "file_bytes", "def_units", "def_cm", "mpeg4_point"});
   auto curve = [&](const char* series, const std::vector<CurveCell>& cells) {
     for (const auto& p : cells) {
       t.cell(std::string(series)).cell(p.f, 6).cell_int(static_cast<long long>(p.budget_bytes)).cell_bool(p.feasible);

@@ -6,12 +6,16 @@
 #include <fstream>
 #include <set>
 
+#include "bench/cli/build_info.h"
 #include "bench/cli/command.h"
+#include "bench/cli/time_limit.h"
 #include "bench/runner/frontier.h"
 #include "codecs/common/error.h"
+#include "codecs/common/resources.h"
 #include "energy/cpu_model.h"
 #include "energy/machine.h"
 #include "energy/profiles.h"
+#include "reports/csv.h"
 #include "reports/machine_report.h"
 
 namespace bap::cli {
@@ -24,6 +28,7 @@ struct FrontierArgs {
   int min_reps = 3;
   bool reduced = false, json = false, plots = true;
   std::string wnic = "paper-eq10", cpu = "auto";
+  double time_limit = 0;  // seconds; 0: none
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -40,9 +45,8 @@ std::vector<std::string> split(const std::string& s) {
 
 void run(const FrontierArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  const fs::path data = !a.data.empty() ? fs::path(a.data)
-                        : fs::exists("data/clips.csv") ? fs::path("data")
-                                                       : fs::path(BAPBENCH_SOURCE_DIR) / "data";
+  const TimeLimit limit(a.time_limit);
+  const fs::path data = !a.data.empty() ? fs::path(a.data) : resource_path("data");
   std::vector<bench::ClipSpec> specs = bench::read_clip_manifest(data);
   if (!a.clips.empty()) {
     const auto w = split(a.clips);
@@ -59,6 +63,7 @@ void run(const FrontierArgs& a) {
   const CpuProfileChoice cpu = choose_cpu_profile(probe_machine().model_name, a.cpu, energy_profile_dir() / "cpu");
   fo.cpu = cpu.profile;
   fo.cpu_unavailable = cpu.why_unavailable;
+  fo.stop = limit.predicate();
   const auto meters = split(a.meters);
   bench::RunnerOptions ro;
   ro.counters = std::find(meters.begin(), meters.end(), "perf") != meters.end();
@@ -68,19 +73,37 @@ void run(const FrontierArgs& a) {
   ro.warmup_min = 1;
   ro.max_seconds = std::max(ro.min_seconds, 0.05);
   bench::Runner runner(ro);
-  const std::string commit = report::git_commit(BAPBENCH_SOURCE_DIR);
+  const std::string commit = build_commit();
   nlohmann::json meta = {{"command", command_line()}, {"commit", commit}, {"fps", a.fps}, {"reduced", a.reduced},
-                         {"wnic_profile", a.wnic}, {"cpu_profile", fo.cpu ? fo.cpu->name : "none: " + fo.cpu_unavailable}, {"rapl", runner.rapl_status()}};
+                         {"wnic_profile", a.wnic}, {"cpu_profile", fo.cpu ? fo.cpu->name : "none: " + fo.cpu_unavailable}, {"rapl", runner.rapl_status()},
+                         {"time_limit_s", a.time_limit}};
   const bool tty = ::isatty(2);
   auto progress = [&](const std::string& clip, const std::string& stage) {
     if (tty) fmt::print(stderr, "\r\033[K{}: {}", clip, stage);
   };
-  const bench::FrontierRun r = bench::run_frontier(specs, fo, runner, a.out, a.plots, commit, meta.dump(), progress);
+  const bench::FrontierRun r = bench::run_frontier(specs, fo, runner, a.out, meta.dump(), progress);
   if (tty) fmt::print(stderr, "\r\033[K");
+  // The pictures after the CSV/JSON: a failed plot costs only the pictures.
+  bench::FrontierPictures pics;
+  if (a.plots) pics = bench::plot_frontier(a.out, r.points, commit);
+  const std::size_t skipped = r.skipped_clips.size() + r.skipped_points.size();
+  auto finish = [&] {
+    if (!pics.failure.empty())
+      throw IoError(a.out, "pictures missing: " + pics.failure + "; frontier.csv and frontier.json are written");
+    if (skipped) {
+      std::string what;
+      for (const auto& c : r.skipped_clips) what += (what.empty() ? "" : ", ") + c;
+      fmt::print(stderr, "bapbench: {}: cut short by --time-limit {} s: {} clips and {} points skipped{}{}\n", a.out,
+                 report::format_number(a.time_limit, 3), r.skipped_clips.size(), r.skipped_points.size(),
+                 what.empty() ? "" : " (clips: ", what.empty() ? "" : what + ")");
+      set_exit_code(kExitTimeLimit);
+    }
+  };
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (a.json) {
     std::ifstream in(fs::path(a.out) / "frontier.json");
     fmt::print("{}", std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()));
+    finish();
     return;
   }
   std::set<std::string> codecs, front;
@@ -90,10 +113,11 @@ void run(const FrontierArgs& a) {
   }
   fmt::print("wrote {}/frontier.csv, frontier.json, frontier_equal_error.csv ({} points, {} codecs, {} clips{}) in {:.1f} s\n",
              a.out, r.points.size(), codecs.size(), specs.size(),
-             r.pictures.empty() ? "" : fmt::format(", {} pictures", r.pictures.size()), elapsed);
+             pics.pictures.empty() ? "" : fmt::format(", {} pictures", pics.pictures.size()), elapsed);
   std::string f;
   for (const auto& s : front) f += (f.empty() ? "" : ", ") + s;
   fmt::print("  Pareto set (max error): {}\n", f);
+  finish();
 }
 
 const Registration reg(
@@ -113,6 +137,7 @@ const Registration reg(
       sub.add_option("--min-reps", a->min_reps, "minimum timed decode repetitions per point")->capture_default_str();
       sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->capture_default_str();
       sub.add_option("--cpu-profile", a->cpu, "CPU energy profile used when RAPL is missing (auto: matched to this CPU)")->capture_default_str();
+      add_time_limit_option(sub, a->time_limit);
       sub.callback([a] { run(*a); });
     },
     55);

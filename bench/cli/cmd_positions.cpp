@@ -5,6 +5,7 @@
 #include "bench/cli/motion_args.h"
 #include "codecs/common/atomic_file.h"
 #include "codecs/motion/kinematics.h"
+#include "reports/csv.h"
 
 namespace bap::cli {
 namespace {
@@ -18,22 +19,22 @@ void run_positions(const PositionsArgs& a) {
   Motion m = a.motion.load();
   ForwardKinematics fk(m.skeleton);
   JointPositions p = fk.positions(m.X);
-  fmt::memory_buffer b;
-  auto it = std::back_inserter(b);
-  fmt::format_to(it, "frame");
-  for (const auto& bone : m.skeleton.bones) fmt::format_to(it, ",{0}.x,{0}.y,{0}.z", bone.name);
-  b.push_back('\n');
+  // Positions in the skeleton's length units (the _units suffix); the summary line gives metres per unit.
+  std::vector<std::string> header{"frame"};
+  for (const auto& bone : m.skeleton.bones)
+    for (const char* axis : {".x_units", ".y_units", ".z_units"}) header.push_back(bone.name + axis);
+  report::CsvTable t(header);
   for (Eigen::Index i = 0; i < p.rows(); ++i) {
-    fmt::format_to(it, "{}", m.first_frame + i);
-    for (Eigen::Index c = 0; c < p.cols(); ++c) fmt::format_to(it, ",{:.6f}", p(i, c));
-    b.push_back('\n');
+    t.cell_int(m.first_frame + i);
+    for (Eigen::Index c = 0; c < p.cols(); ++c) t.cell(static_cast<double>(p(i, c)), 6);
+    t.end_row();
   }
-  write_file_atomic(a.out, std::string_view(b.data(), b.size()));
+  t.write(a.out);
   fmt::print("{}: {} frames × {} joints → {} (length units of {}; {:.6f} m per unit)\n", m.source, p.rows(),
              fk.joints(), a.out, m.skeleton.source, m.skeleton.metres_per_unit);
 }
 
-const Registration reg("positions", "write FK joint positions: frame,<joint>.x,<joint>.y,<joint>.z,...",
+const Registration reg("positions", "write FK joint positions (skeleton length units): frame,<joint>.x_units,<joint>.y_units,<joint>.z_units,...",
                        [](CLI::App& sub) {
                          auto a = std::make_shared<PositionsArgs>();
                          a->motion.add(sub);

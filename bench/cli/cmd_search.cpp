@@ -12,6 +12,7 @@
 #include "codecs/bapindex/qcp_search.h"
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/error.h"
+#include "reports/csv.h"
 
 namespace bap::cli {
 namespace {
@@ -58,6 +59,22 @@ void print_point(const char* label, const bapindex::GridPoint& p, const bapindex
              p.size_bytes + bapindex::kFileOverheadBytes, p.def, p.def * cm, p.max_error, p.max_error * cm, p.merit);
 }
 
+// Every grid point; DEF and max error in skeleton length units and in cm.
+report::CsvTable grid_table(const bapindex::SearchResult& r) {
+  report::CsvTable t({"fdf", "nd", "bits", "packed", "size_bytes", "file_bytes", "size_over_raw", "def_units",
+                      "max_error_units", "def_cm", "max_error_cm", "merit", "feasible"});
+  const double raw = static_cast<double>(bapindex::raw_bytes(r.n, r.m));
+  const double cm = r.metres_per_unit * 100;
+  for (const bapindex::GridPoint& p : r.grid) {
+    t.cell_int(p.fdf).cell_int(p.nd).cell_int(p.bits).cell_bool(p.packed).cell_int(static_cast<long long>(p.size_bytes));
+    t.cell_int(static_cast<long long>(p.size_bytes + bapindex::kFileOverheadBytes));
+    t.cell(static_cast<double>(p.size_bytes) / raw, 6).cell(p.def, 9).cell(p.max_error, 9);
+    t.cell(p.def * cm, 9).cell(p.max_error * cm, 9).cell(p.merit, 9).cell_bool(p.feasible);
+    t.end_row();
+  }
+  return t;
+}
+
 void run_search(const SearchArgs& a) {
   bapindex::SearchOptions o;
   o.f = a.f;
@@ -93,7 +110,7 @@ void run_search(const SearchArgs& a) {
   const bapindex::SearchResult r = bapindex::qcp_search(m, o);
   const auto t1 = std::chrono::steady_clock::now();
   progress.finish();
-  if (!a.grid.empty()) write_file_atomic(a.grid, bapindex::grid_csv(r));
+  if (!a.grid.empty()) grid_table(r).write(a.grid);
   if (a.json) {
     auto point = [&](const bapindex::GridPoint& p) {
       return nlohmann::json{{"fdf", p.fdf}, {"nd", p.nd}, {"bits", p.bits}, {"packed", p.packed},

@@ -8,11 +8,13 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "bench/cli/build_info.h"
 #include "bench/cli/command.h"
 #include "bench/cli/progress.h"
+#include "bench/cli/time_limit.h"
 #include "bench/runner/frontier.h"
 #include "bench/runner/corpus.h"
 #include "bench/runner/study.h"
@@ -47,6 +49,7 @@ struct TablesArgs {
   std::string clips, codecs, shard = "1/1";
   std::string progress = "auto";
   int threads = 0;  // 0: OpenMP's default (every core)
+  double time_limit = 0;  // seconds; 0: none
   std::string wnic = "paper-eq10", cpu = "auto", bus = "horowitz-2014-dram";
 };
 
@@ -93,6 +96,8 @@ report::RunOptions options_of(const CLI::App& app) {
 
 void run_tables(const TablesArgs& a, const std::string& command_line, const report::RunOptions& run_options) {
   const auto t_start = std::chrono::steady_clock::now();
+  const TimeLimit limit(a.time_limit);
+  std::vector<std::string> cut_short;  // what --time-limit skipped, "fps33 02_03" or "fps33/frontier ..."
   const fs::path data = a.data.empty() ? default_data_dir() : fs::path(a.data);
   const fs::path out = a.out;
   std::error_code ec;
@@ -175,6 +180,11 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
     so.fps = r.fps;
     for (const auto& spec : specs) {
       if (failed.count(spec.clip)) continue;
+      if (limit.passed()) {
+        cut_short.push_back(r.folder + " " + spec.clip);
+        progress.unit_done();
+        continue;
+      }
       try {
         sr.clips.push_back(bench::study_clip(spec, so, runner, [&](const std::string& clip, const std::string& st) {
           progress.step(r.folder + " " + clip, st);
@@ -197,7 +207,12 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
 
   // The reduced frontier (bench/runner/frontier.h) at the first rate, with its own short timings.
   std::string frontier_md;
-  if (a.frontier) {
+  std::optional<bench::FrontierRun> frontier;
+  const std::string frontier_folder = runs.front().folder + "/frontier";
+  double frontier_s = 0;
+  if (a.frontier && limit.passed()) {
+    cut_short.push_back(frontier_folder + " (the whole reduced frontier)");
+  } else if (a.frontier) {
     const auto tf = std::chrono::steady_clock::now();
     bench::FrontierOptions fo;
     fo.fps = runs.front().fps;
@@ -206,29 +221,37 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
     fo.wnic = so.wnic;
     fo.cpu = so.cpu;
     fo.cpu_unavailable = so.cpu_unavailable;
+    fo.stop = limit.predicate();
     bench::RunnerOptions fro = ro;
     fro.min_seconds = std::min(a.min_time, 0.01);
     fro.min_reps = 3;
     fro.warmup_min = 1;
     fro.max_seconds = 0.02;
     bench::Runner frunner(fro);
-    const std::string folder = runs.front().folder + "/frontier";
+    const std::string& folder = frontier_folder;
     nlohmann::json meta = {{"command", command_line}, {"commit", commit}, {"fps", fo.fps}, {"reduced", true}};
     std::vector<bench::ClipSpec> fspecs;  // the clips that read (--keep-going skips the others)
     for (const auto& sp : specs)
       if (!failed.count(sp.clip)) fspecs.push_back(sp);
-    const bench::FrontierRun fr = bench::run_frontier(fspecs, fo, frunner, out / folder, a.plots, commit, meta.dump(),
-                                                      [&](const std::string& clip, const std::string& st) {
-                                                        progress.step(folder + " " + clip, st);
-                                                      });
+    frontier = bench::run_frontier(fspecs, fo, frunner, out / folder, meta.dump(),
+                                   [&](const std::string& clip, const std::string& st) {
+                                     progress.step(folder + " " + clip, st);
+                                   });
     progress.finish();
-    std::vector<std::string> pics;
-    for (const auto& p : fr.pictures) pics.push_back(folder + "/" + p);
-    const double fs = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
-    frontier_md = report::frontier_markdown(
-        fr.points, fr.table, pics,
-        fmt::format("Frontier (reduced grid, {}; `{}/frontier.csv`; {:.1f} s)", runs.front().title, folder, fs));
+    for (const auto& c : frontier->skipped_clips) cut_short.push_back(folder + " " + c + " (every point)");
+    for (const auto& p : frontier->skipped_points) cut_short.push_back(folder + " " + p);
+    frontier_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
   }
+  // The frontier's section of summary.md, with the pictures drawn so far (none before plotting).
+  auto frontier_section = [&](const std::vector<std::string>& pictures) {
+    if (!frontier) return;
+    std::vector<std::string> pics;
+    for (const auto& p : pictures) pics.push_back(frontier_folder + "/" + p);
+    frontier_md = report::frontier_markdown(frontier->points, frontier->table, pics,
+                                            fmt::format("Frontier (reduced grid, {}; `{}/frontier.csv`; {:.1f} s)",
+                                                        runs.front().title, frontier_folder, frontier_s));
+  };
+  frontier_section({});
 
   // machine.json
   report::BuildInfo build{BAPBENCH_VERSION, BAPBENCH_COMPILER, BAPBENCH_CXX_FLAGS, BAPBENCH_SOURCE_DIR, commit};
@@ -297,6 +320,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   mj["folders"] = nlohmann::json::array();
   for (const auto& r : runs) mj["folders"].push_back(r.folder);
   mj["command"] = command_line;
+  mj["time_limit"] = {{"seconds", a.time_limit}, {"cut_short", !cut_short.empty()}, {"skipped", cut_short}};
 
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   mj["elapsed_s"] = elapsed;
@@ -311,6 +335,12 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
     if (!skipped.empty()) {
       md += "\n## Skipped files (--keep-going)\n\n";
       for (const auto& sk : skipped) md += "- `" + sk.error + "`\n";
+    }
+    if (!cut_short.empty()) {
+      md += fmt::format("\n## Cut short (--time-limit {} s)\n\nThe run passed its time limit and started no new work "
+                        "after it; the tables hold the clips measured before. Skipped ({}):\n\n",
+                        report::format_number(a.time_limit, 3), cut_short.size());
+      for (const auto& c : cut_short) md += "- " + c + "\n";
     }
     write_file_atomic(out / "summary.md", md + frontier_md);
   };
@@ -342,8 +372,14 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
           if (fs::exists(out / rel)) sr.pictures.push_back(rel);
         }
     }
+    if (plot_failure.empty() && frontier) {  // the frontier's pictures, after its CSV and summary.md
+      const bench::FrontierPictures fp = bench::plot_frontier(out / frontier_folder, frontier->points, commit);
+      if (!fp.failure.empty()) plot_failure = fp.failure + " on " + frontier_folder + "/";
+      else frontier_section(fp.pictures);
+    }
     if (!plot_failure.empty()) {
       for (auto& sr : summary) sr.pictures.clear();
+      frontier_section({});
       write_summary("The pictures are missing: " + plot_failure +
                     " (scripts/plot needs gnuplot; scripts/setup installs gnuplot-nox). Every table and CSV is complete.");
     } else {
@@ -355,7 +391,8 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
                         {"elapsed_s", elapsed}, {"git_commit", commit}, {"meters", meter_lines},
                         {"plots", !a.plots ? nlohmann::json("not requested")
                                            : plot_failure.empty() ? nlohmann::json("drawn")
-                                                                  : nlohmann::json("missing: " + plot_failure)}};
+                                                                  : nlohmann::json("missing: " + plot_failure)},
+                        {"cut_short", !cut_short.empty()}, {"skipped_by_time_limit", cut_short}};
     fmt::print("{}\n", j.dump(2));
   } else {
   fmt::print("wrote {} (", out.string());
@@ -369,6 +406,11 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   }
   if (!plot_failure.empty())
     throw IoError(out.string(), "plots missing: " + plot_failure + "; summary.md, machine.json and the CSVs are written");
+  if (!cut_short.empty()) {
+    fmt::print(stderr, "bapbench: {}: cut short by --time-limit {} s: {} skipped (listed in summary.md)\n", out.string(),
+               report::format_number(a.time_limit, 3), cut_short.size());
+    set_exit_code(kExitTimeLimit);
+  }
 }
 
 const Registration reg(
@@ -415,6 +457,7 @@ const Registration reg(
       sub.add_option("--threads", a->threads, "OpenMP threads of the QCP searches (0: every core); in machine.json")
           ->check(non_negative())->capture_default_str();
       add_progress_option(sub, a->progress);
+      add_time_limit_option(sub, a->time_limit);
       sub.add_flag("--json", a->json, "print what was written (folders, clips, meters, plots) as JSON on stdout");
       sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->capture_default_str();
       sub.add_option("--cpu-profile", a->cpu,

@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
                                         "\nresources: " + resource_root().string());
   app.footer(
       "Exit codes: 0 success; 1 a check failed (e.g. a profile regression); 2 usage error;\n"
-      "            3 bad input (bapbench: <file>:<line or byte offset>: <reason>); 4 I/O failure.");
+      "            3 bad input (bapbench: <file>:<line or byte offset>: <reason>); 4 I/O failure;\n"
+      "            5 cut short by --time-limit (what was done is written; the rest is listed as skipped).");
   auto& list = cli::entries();
   std::stable_sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.order < b.order; });
   for (auto& e : list) {

@@ -19,6 +19,7 @@
 #include "codecs/common/resources.h"
 #include "codecs/motion/io.h"
 #include "energy/counters.h"
+#include "reports/csv.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -87,8 +88,9 @@ int main(int argc, char** argv) {
   std::unique_ptr<bap::CounterGroup> perf;
   if (!under_valgrind) perf = std::make_unique<bap::CounterGroup>(std::vector<std::string>{"cycles", "instructions"});
 
-  std::string out = "codec,clip,dump,frames,values,compressed_bytes,reps,perf_cycles_per_frame,perf_cycles_source,"
-                    "perf_instructions_per_frame,perf_instructions_source\r\n";
+  bap::report::CsvTable out({"codec", "clip", "dump", "frames", "values", "compressed_bytes", "reps",
+                             "perf_cycles_per_frame", "perf_cycles_source", "perf_instructions_per_frame",
+                             "perf_instructions_source"});
   try {
     for (const auto& clip : a.clips) {
       const fs::path amc = a.data / (clip + ".amc");
@@ -119,16 +121,16 @@ int main(int argc, char** argv) {
           } else {
             src = "unavailable:perf:" + ev.name + ": " + ev.reason;
           }
-          for (auto& ch : src)
-            if (ch == ',' || ch == '"' || ch == '\n') ch = ';';
         };
         fill(0, cyc, cyc_src);
         fill(1, ins, ins_src);
-        out += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\r\n", name, clip, dump, m.frames(), m.X.size(),
-                           enc.bytes.size(), a.reps, cyc, cyc_src, ins, ins_src);
+        out.cell(name).cell(clip).cell(dump).cell_int(m.frames()).cell_int(static_cast<long long>(m.X.size()));
+        out.cell_int(static_cast<long long>(enc.bytes.size())).cell_int(a.reps);
+        out.cell(cyc).cell(cyc_src).cell(ins).cell(ins_src);
+        out.end_row();
       }
     }
-    bap::write_file_atomic(a.manifest, out);
+    out.write(a.manifest);
   } catch (const std::exception& e) {
     fmt::print(stderr, "bapbench_profile: {}\n", e.what());
     return 3;

@@ -3,17 +3,16 @@
 #include "bench/runner/corpus.h"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
-#include <spawn.h>
-#include <sys/wait.h>
-
-#include <cerrno>
 #include <algorithm>
+#include <cctype>
 #include <chrono>
-#include <cstring>
 
 #include "codecs/codec.h"
 #include "codecs/common/error.h"
+#include "codecs/common/resources.h"
+#include "codecs/common/spawn.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/kinematics.h"
 #include "codecs/motion/metrics.h"
@@ -93,7 +92,7 @@ void fill_decode_cost(report::FrontierPoint& p, Runner& runner, const std::strin
 }  // namespace
 
 std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const FrontierOptions& opt, Runner& runner,
-                                                 const ProgressFn& progress) {
+                                                 const ProgressFn& progress, std::vector<std::string>* skipped) {
   Motion m = read_clip(spec);  // AMC with its ASF, or BVH
   if (opt.fps > 0 && opt.fps < m.fps) m = resample(m, opt.fps);
   ForwardKinematics fk(m.skeleton);
@@ -109,6 +108,10 @@ std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const Fro
   for (const CodecEntry* e : entries) {
     const auto grid = frontier_grid_of(*e, opt.reduced);
     for (const auto& o : grid) {
+      if (opt.stop && opt.stop()) {  // --time-limit: no new point; the ones measured stay
+        if (skipped) skipped->push_back(fmt::format("{} {} {}", spec.clip, e->name, settings_label(o)));
+        continue;
+      }
       if (progress) progress(spec.clip, fmt::format("{} {}", e->name, settings_label(o)));
       report::FrontierPoint p;
       p.clip = spec.clip;
@@ -158,47 +161,53 @@ std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const Fro
   return out;
 }
 
-extern "C" char** environ;
-
-void run_program(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ);
-  if (rc != 0) throw IoError(argv[0], std::string("cannot start: ") + std::strerror(rc));
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw IoError(argv[0], std::string("waitpid: ") + std::strerror(errno));
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw IoError(argv[0], WIFEXITED(status) ? fmt::format("exited with status {}", WEXITSTATUS(status))
-                                             : fmt::format("killed by signal {}", WTERMSIG(status)));
-}
-
 FrontierRun run_frontier(const std::vector<ClipSpec>& clips, const FrontierOptions& opt, Runner& runner,
-                         const std::filesystem::path& out, bool plots, const std::string& commit,
-                         const std::string& meta_json_text, const ProgressFn& progress) {
+                         const std::filesystem::path& out, const std::string& meta_json_text,
+                         const ProgressFn& progress) {
   FrontierRun r;
   for (const auto& c : clips) {
-    auto pts = frontier_clip(c, opt, runner, progress);
+    if (opt.stop && opt.stop()) {
+      r.skipped_clips.push_back(c.clip);
+      continue;
+    }
+    auto pts = frontier_clip(c, opt, runner, progress, &r.skipped_points);
     r.points.insert(r.points.end(), std::make_move_iterator(pts.begin()), std::make_move_iterator(pts.end()));
   }
   report::mark_pareto(r.points);
   r.table = report::equal_error_table(r.points);
   std::filesystem::create_directories(out);
-  report::write_frontier(out, r.points, r.table, meta_json_text);
-  if (plots) {
-    const std::string script = (std::filesystem::path(BAPBENCH_SOURCE_DIR) / "scripts" / "plot-frontier").string();
-    run_program({script, out.string(), "--commit", commit});
-    for (const auto& c : clips)
-      for (const char* kind : {"size", "cost", "energy"}) {
-        std::string safe;
-        for (char ch : c.clip) safe += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '.') ? ch : '_';
-        const std::string rel = fmt::format("frontier_{}_{}.png", safe, kind);
-        if (std::filesystem::exists(out / rel)) r.pictures.push_back(rel);
-      }
+  std::string meta = meta_json_text;
+  if (!r.skipped_clips.empty() || !r.skipped_points.empty()) {  // frontier.json says it was cut short
+    nlohmann::json m = nlohmann::json::parse(meta_json_text);
+    m["cut_short"] = {{"skipped_clips", r.skipped_clips}, {"skipped_points", r.skipped_points}};
+    meta = m.dump();
   }
+  report::write_frontier(out, r.points, r.table, meta);
   return r;
+}
+
+FrontierPictures plot_frontier(const std::filesystem::path& out, const std::vector<report::FrontierPoint>& points,
+                               const std::string& commit) {
+  FrontierPictures pics;
+  const std::string script = resource_path("scripts/plot-frontier").string();
+  SpawnOptions so;
+  so.out = SpawnOptions::Stream::to_stderr;
+  const SpawnResult sr = spawn({script, out.string(), "--commit", commit}, so);
+  if (!sr.ok()) {
+    pics.failure = !sr.error.empty() ? sr.error : fmt::format("{} exited with status {}", script, sr.exit_code);
+    return pics;
+  }
+  std::vector<std::string> clips;
+  for (const auto& p : points)
+    if (std::find(clips.begin(), clips.end(), p.clip) == clips.end()) clips.push_back(p.clip);
+  for (const auto& clip : clips)
+    for (const char* kind : {"size", "cost", "energy"}) {
+      std::string safe;  // scripts/plot-frontier's file-name rule
+      for (char ch : clip) safe += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '.') ? ch : '_';
+      const std::string rel = fmt::format("frontier_{}_{}.png", safe, kind);
+      if (std::filesystem::exists(out / rel)) pics.pictures.push_back(rel);
+    }
+  return pics;
 }
 
 }  // namespace bap::bench

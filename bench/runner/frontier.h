@@ -24,6 +24,8 @@ struct FrontierOptions {
   WnicProfile wnic;
   std::optional<CpuProfile> cpu;  // empty: modeled decode energy is unavailable, with cpu_unavailable
   std::string cpu_unavailable = "no CPU energy profile chosen";
+  // Asked before each point (--time-limit): true skips the point, and every point after it.
+  std::function<bool()> stop = {};
 };
 
 // The grid swept for `codec`: its CodecEntry::frontier_grid, or, while bapindex/mpeg4 define none,
@@ -32,21 +34,29 @@ std::vector<CodecOptions> frontier_grid_of(const CodecEntry& codec, bool reduced
 // "bits=8;closed-loop=1;fdf=0"
 std::string settings_label(const CodecOptions& o);
 
+// `skipped` collects "clip codec settings" of the points opt.stop skipped.
 std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const FrontierOptions& opt, Runner& runner,
-                                                 const ProgressFn& progress = {});
+                                                 const ProgressFn& progress = {},
+                                                 std::vector<std::string>* skipped = nullptr);
 
-// Every clip, then the Pareto sets, the equal-error table, frontier.csv/.json in `out`, and (plots)
-// the pictures from scripts/plot-frontier; `pictures` are relative to `out`.
+// Every clip, then the Pareto sets, the equal-error table and frontier.csv/.json in `out`.
 struct FrontierRun {
   std::vector<report::FrontierPoint> points;
   std::vector<report::EqualErrorCell> table;
-  std::vector<std::string> pictures;
+  std::vector<std::string> skipped_clips;   // not started: opt.stop said so before them
+  std::vector<std::string> skipped_points;  // "clip codec settings" inside a clip that was started
 };
 FrontierRun run_frontier(const std::vector<ClipSpec>& clips, const FrontierOptions& opt, Runner& runner,
-                         const std::filesystem::path& out, bool plots, const std::string& commit,
-                         const std::string& meta_json_text, const ProgressFn& progress = {});
+                         const std::filesystem::path& out, const std::string& meta_json_text,
+                         const ProgressFn& progress = {});
 
-// Runs argv[0] (found on PATH when it has no slash) with no shell; throws IoError unless it exits 0.
-void run_program(const std::vector<std::string>& argv);
+// The pictures of a written frontier folder (scripts/plot-frontier, gnuplot), relative to `out`.
+// Never throws for a plot that fails: `failure` says why, and the CSV/JSON stay as written.
+struct FrontierPictures {
+  std::vector<std::string> pictures;
+  std::string failure;  // empty when drawn
+};
+FrontierPictures plot_frontier(const std::filesystem::path& out, const std::vector<report::FrontierPoint>& points,
+                               const std::string& commit);
 
 }  // namespace bap::bench

@@ -185,6 +185,7 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
   const std::size_t rows_total = n - 1;
   const long tasks = static_cast<long>(R.bits.size() * ND);
   std::size_t tasks_done = 0;
+  std::vector<char> skipped(static_cast<std::size_t>(tasks), 0);
 
 #pragma omp parallel
   {
@@ -206,6 +207,10 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
 
 #pragma omp for schedule(dynamic, 1)
     for (long t = 0; t < tasks; ++t) {
+      if (o.stop && o.stop()) {
+        skipped[static_cast<std::size_t>(t)] = 1;
+        continue;
+      }
       const std::size_t bi = static_cast<std::size_t>(t) / ND, ni = static_cast<std::size_t>(t) % ND;
       const int bits = R.bits[bi];
       const std::size_t nd = std::min<std::size_t>(static_cast<std::size_t>(R.nd[ni]), rows_total);
@@ -277,6 +282,21 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
       }
     }
   }
+  res.tasks_total = static_cast<std::size_t>(tasks);
+  if (std::find(skipped.begin(), skipped.end(), 1) != skipped.end()) {
+    // A task's F·P points are contiguous in the grid: keep those of the tasks that ran, in order.
+    std::vector<GridPoint> kept;
+    const std::size_t per_task = F * P;
+    for (std::size_t t = 0; t < skipped.size(); ++t) {
+      if (skipped[t]) {
+        ++res.tasks_skipped;
+        continue;
+      }
+      kept.insert(kept.end(), res.grid.begin() + static_cast<std::ptrdiff_t>(t * per_task),
+                  res.grid.begin() + static_cast<std::ptrdiff_t>((t + 1) * per_task));
+    }
+    res.grid = std::move(kept);
+  }
   return select_best(std::move(res), o.f);
 }
 
@@ -288,18 +308,6 @@ std::vector<CurvePoint> def_t_curve(const SearchResult& grid, const std::vector<
     out.push_back({f, r.feasible, r.best});
   }
   return out;
-}
-
-std::string grid_csv(const SearchResult& r) {
-  std::string s = "fdf,nd,bits,packed,size_bytes,file_bytes,ratio,def,max_error,def_cm,max_error_cm,merit,feasible\n";
-  const double raw = static_cast<double>(raw_bytes(r.n, r.m));
-  const double cm = r.metres_per_unit * 100;
-  for (const GridPoint& p : r.grid)
-    s += fmt::format("{},{},{},{},{},{},{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", p.fdf, p.nd, p.bits,
-                     p.packed ? 1 : 0, p.size_bytes, p.size_bytes + kFileOverheadBytes,
-                     static_cast<double>(p.size_bytes) / raw, p.def, p.max_error, p.def * cm, p.max_error * cm,
-                     p.merit, p.feasible ? 1 : 0);
-  return s;
 }
 
 }  // namespace bap::bapindex

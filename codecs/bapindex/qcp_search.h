@@ -22,6 +22,9 @@ struct SearchOptions {
   Params base{};
   // Called after each (b, nd) task with (tasks done, tasks in all), from one thread at a time.
   std::function<void(std::size_t done, std::size_t total)> on_progress = {};
+  // Asked before each (b, nd) task, from any thread (--time-limit): true skips the task, whose
+  // points are left out of the grid.
+  std::function<bool()> stop = {};
 };
 
 struct GridPoint {
@@ -42,6 +45,8 @@ struct SearchResult {
   std::vector<GridPoint> grid;   // ordered by bits, nd, fdf, packed
   bool feasible = false;         // some point meets eq. 6
   GridPoint best;                // the minimum of M when feasible; else the nearest point (smallest T)
+  std::size_t tasks_total = 0;   // (b, nd) tasks of the grid
+  std::size_t tasks_skipped = 0;  // left out because SearchOptions::stop said so: the grid is partial
 };
 
 // Throws UsageError on bad ranges (empty grid, f ≤ 0, nd_step < 1) or an impossible QCP.
@@ -58,7 +63,5 @@ struct CurvePoint {
 };
 std::vector<CurvePoint> def_t_curve(const SearchResult& grid, const std::vector<double>& fs);
 
-// CSV of the grid: fdf,nd,bits,packed,size_bytes,file_bytes,ratio,def,max_error,def_cm,max_error_cm,merit,feasible
-std::string grid_csv(const SearchResult& r);
 
 }  // namespace bap::bapindex

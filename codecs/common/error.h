@@ -13,6 +13,7 @@ enum ExitCode : int {
   kExitUsage = 2,       // bad command line
   kExitBadInput = 3,    // a file that cannot be parsed or decoded
   kExitIo = 4,          // the file system refused (open, write, rename)
+  kExitTimeLimit = 5,   // --time-limit passed: what was done is written, the rest was skipped (listed)
 };
 
 // Bad input: names the file, the position (a line or a byte offset) and the reason.

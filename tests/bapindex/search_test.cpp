@@ -138,7 +138,6 @@ TEST_CASE("the best point is the feasible minimum of M; no feasible point is sai
   const auto curve = def_t_curve(r, {0.2, 0.25, 0.3, 0.35, 0.5, 0.8});
   for (std::size_t k = 1; k < curve.size(); ++k)
     if (curve[k - 1].feasible) CHECK(curve[k].point.merit <= curve[k - 1].point.merit);
-  CHECK(grid_csv(r).find("fdf,nd,bits,packed,size_bytes") == 0);
 }
 
 TEST_CASE("search options out of range are usage errors", "[bapindex][search]") {

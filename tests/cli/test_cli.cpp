@@ -57,9 +57,10 @@ TEST_CASE("positions writes one row per frame with x,y,z per joint", "[cli]") {
   INFO(r.out);
   REQUIRE(r.code == 0);
   std::string text = read_text_file(out, 1 << 20);
-  CHECK(text.rfind("frame,root.x,root.y,root.z,lhipjoint.x", 0) == 0);
+  CHECK(text.rfind("frame,root.x_units,root.y_units,root.z_units,lhipjoint.x_units", 0) == 0);
   CHECK(std::count(text.begin(), text.end(), '\n') == 11);
-  auto first_line_end = text.find('\n');
+  CHECK(std::count(text.begin(), text.end(), '\r') == 11);  // RFC 4180 CRLF, the one writer's line ending
+  auto first_line_end = text.find('\r');
   std::string header = text.substr(0, first_line_end);
   CHECK(std::count(header.begin(), header.end(), ',') == 3 * 31);
 }

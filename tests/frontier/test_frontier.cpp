@@ -89,7 +89,7 @@ TEST_CASE("a reduced frontier of the jog clip: every codec's grid, consistent Pa
   bench::Runner runner(ro);
   const auto dir = test::scratch_dir("frontier");
   const bool plots = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
-  const auto r = bench::run_frontier(jog, fo, runner, dir, plots, "testcommit", "{}");
+  const auto r = bench::run_frontier(jog, fo, runner, dir, "{}");
   std::size_t expected = 0;
   for (const auto& c : fo.codecs) expected += bench::frontier_grid_of(find_codec(c), true).size();
   REQUIRE(r.points.size() == expected);
@@ -138,7 +138,46 @@ TEST_CASE("a reduced frontier of the jog clip: every codec's grid, consistent Pa
     CHECK(*c.bytes <= static_cast<double>(hi) + 1e-9);
   }
   if (plots) {
-    CHECK(r.pictures.size() == 3);
-    for (const auto& p : r.pictures) CHECK(std::filesystem::file_size(dir / p) > 1000);
+    const auto pics = bench::plot_frontier(dir, r.points, "testcommit");
+    INFO(pics.failure);
+    CHECK(pics.failure.empty());
+    CHECK(pics.pictures.size() == 3);
+    for (const auto& p : pics.pictures) CHECK(std::filesystem::file_size(dir / p) > 1000);
   }
+}
+
+TEST_CASE("a frontier whose stop predicate fires keeps the points measured and lists the ones skipped") {
+  const auto specs = bench::read_clip_manifest(test::data_dir());
+  std::vector<bench::ClipSpec> two;
+  for (const auto& s : specs)
+    if (s.motion == "jog" || s.motion == "walk") two.push_back(s);
+  REQUIRE(two.size() == 2);
+  bench::FrontierOptions fo;
+  fo.reduced = true;
+  fo.encode_reps = 1;
+  fo.codecs = {"mpeg4-fast"};
+  fo.wnic = paper_wnic_profile();
+  int asked = 0;
+  const std::size_t per_clip = bench::frontier_grid_of(find_codec("mpeg4-fast"), true).size();
+  REQUIRE(per_clip >= 3);
+  fo.stop = [&] { return ++asked > 3; };  // 1 clip check + 2 points, then stop
+  bench::RunnerOptions ro;
+  ro.min_seconds = 0.001;
+  ro.min_reps = 2;
+  ro.warmup_min = 1;
+  ro.max_seconds = 0.01;
+  ro.rapl = false;
+  bench::Runner runner(ro);
+  const auto dir = test::scratch_dir("frontier-stop");
+  const auto r = bench::run_frontier(two, fo, runner, dir, R"({"command":"test"})");
+  CHECK(r.points.size() == 2);
+  CHECK(r.skipped_points.size() == per_clip - 2);
+  REQUIRE(r.skipped_clips.size() == 1);
+  CHECK(r.skipped_clips[0] == two[1].clip);
+  CHECK(report::read_csv(dir / "frontier.csv").rows().size() == 2);
+  std::ifstream jf(dir / "frontier.json");
+  const auto j = nlohmann::json::parse(jf);
+  CHECK(j["meta"]["command"] == "test");
+  CHECK(j["meta"]["cut_short"]["skipped_clips"].size() == 1);
+  CHECK(j["meta"]["cut_short"]["skipped_points"].size() == per_clip - 2);
 }
