@@ -202,7 +202,7 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
   h.push_back("bai_closed_over_mpeg4_decode_cost");
   h.push_back("grid_points");
   h.push_back("nd_step");
-  for (const char* c : {"decode_cpu", "decode_pinning", "load_before", "load_after", "online_cpus", "decode_seconds"})
+  for (const char* c : {"decode_cpu", "decode_pinning", "load_before", "load_after", "online_cpus", "decode_s"})
     h.push_back(c);
   CsvTable t(h);
   for (const auto& c : clips) {

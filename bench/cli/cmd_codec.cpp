@@ -97,10 +97,15 @@ const Registration encode_reg(
       a->motion.add(sub);
       std::string names;
       for (const auto& e : codec_registry()) names += (names.empty() ? "" : ", ") + e.name;
-      sub.add_option("--codec", a->codec, "codec: " + names)->capture_default_str();
-      sub.add_option("-o,--output", a->out, "encoded file to write")->required();
+      sub.add_option("--codec", a->codec, "codec: " + names)->type_name("NAME")->capture_default_str();
+      sub.add_option("-o,--out,--output", a->out, "encoded file to write")->type_name("FILE")->required();
+      // The value's type from the codecs' OptionDoc (INT, FLOAT, MODE...); shared names agree.
       auto value = [&](const std::string& key, const std::string& help) {
-        sub.add_option("--" + key, a->values[key], help);
+        std::string type = "VALUE";
+        for (const auto& e : codec_registry())
+          for (const auto& d : e.options)
+            if (d.name == key && !d.type.empty()) type = d.type == "FLAG" ? "0|1" : d.type;
+        sub.add_option("--" + key, a->values[key], help)->type_name(type);
       };
       auto flag = [&](const std::string& key, const std::string& help) { sub.add_flag("--" + key, a->flags[key], help); };
       // bapindex
@@ -134,13 +139,16 @@ const Registration encode_reg(
 const Registration decode_reg("decode", "decode a .bai / .m4b / .m4f stream back to AMC (ASF skeleton) or BVH",
                               [](CLI::App& sub) {
                                 auto a = std::make_shared<DecodeArgs>();
-                                sub.add_option("file", a->in, "encoded stream")->required()->check(CLI::ExistingFile);
-                                sub.add_option("-o,--output", a->out, "AMC or BVH (.bvh) to write")->required();
+                                sub.add_option("file", a->in, "encoded stream")->required()->type_name("FILE")->check(existing_file());
+                                sub.add_option("-o,--out,--output", a->out, "AMC or BVH (.bvh) to write")
+                                    ->type_name("FILE")
+                                    ->required();
                                 sub.add_option("--skeleton,--asf", a->asf,
                                                "the skeleton it was encoded for: an ASF, or a BVH file's HIERARCHY "
                                                "(--asf is an alias)")
-                                    ->check(CLI::ExistingFile);
-                                sub.add_option("--levels", a->levels, "depth → level map (as for encode)");
+                                    ->type_name("FILE")->check(existing_file());
+                                sub.add_option("--levels", a->levels, "depth → level map (as for encode)")
+                                    ->type_name("MODE");
                                 sub.callback([a] { run_decode(*a); });
                               },
                               31);

@@ -23,8 +23,8 @@ const Registration reg(
       sub.add_option("runs", a->runs, "two or more `tables` output folders; each is compared with the first (A)")
           ->required()
           ->expected(2, -1)
-          ->check(CLI::ExistingDirectory);
-      sub.add_option("-o,--output", a->out, "CSV to write")->capture_default_str();
+          ->type_name("DIR")->check(existing_dir());
+      sub.add_option("-o,--out,--output", a->out, "CSV to write")->type_name("FILE")->capture_default_str();
       sub.add_option("--threshold", a->threshold_pct,
                      "noise floor in %: `faster`/`slower` need the ratio beyond it as well as a CI excluding 1")
           ->capture_default_str()

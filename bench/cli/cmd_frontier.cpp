@@ -94,7 +94,7 @@ void run(const FrontierArgs& a) {
       std::string what;
       for (const auto& c : r.skipped_clips) what += (what.empty() ? "" : ", ") + c;
       fmt::print(stderr, "bapbench: {}: cut short by --time-limit {} s: {} clips and {} points skipped{}{}\n", a.out,
-                 report::format_number(a.time_limit, 3), r.skipped_clips.size(), r.skipped_points.size(),
+                 fmt::format("{:g}", a.time_limit), r.skipped_clips.size(), r.skipped_points.size(),
                  what.empty() ? "" : " (clips: ", what.empty() ? "" : what + ")");
       set_exit_code(kExitTimeLimit);
     }
@@ -124,19 +124,27 @@ const Registration reg(
     "frontier", "every codec over its knob grid: bytes, DEF/max/p99/RMS error, decode cost and energies, Pareto sets",
     [](CLI::App& sub) {
       auto a = std::make_shared<FrontierArgs>();
-      sub.add_option("--data", a->data, "folder with clips.csv (default: data/)");
-      sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)");
-      sub.add_option("--codecs", a->codecs, "only these codecs (comma-separated; default: all)");
-      sub.add_option("--out", a->out, "results folder")->capture_default_str();
-      sub.add_option("--fps", a->fps, "frame rate to resample to; 0 = the clip's own")->capture_default_str();
+      sub.add_option("--data", a->data, "folder with clips.csv (default: the installed or source data/)")->type_name("DIR");
+      sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)")->type_name("LIST");
+      sub.add_option("--codecs", a->codecs, "only these codecs (comma-separated; default: all)")->type_name("LIST");
+      sub.add_option("-o,--out", a->out, "results folder")->type_name("DIR")->capture_default_str();
+      sub.add_option("--fps", a->fps, "frame rate to resample to; 0 = the clip's own")
+          ->check(non_negative())
+          ->capture_default_str();
       sub.add_flag("--reduced", a->reduced, "the coarser grid the main job runs");
       sub.add_flag("--json", a->json, "print frontier.json on stdout");
       sub.add_flag("!--no-plots", a->plots, "skip the pictures (scripts/plot-frontier, gnuplot)");
-      sub.add_option("--meters", a->meters, "perf,rapl | perf | rapl | none")->capture_default_str();
-      sub.add_option("--min-time", a->min_time, "seconds of timed decode repetitions per point")->capture_default_str();
-      sub.add_option("--min-reps", a->min_reps, "minimum timed decode repetitions per point")->capture_default_str();
-      sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->capture_default_str();
-      sub.add_option("--cpu-profile", a->cpu, "CPU energy profile used when RAPL is missing (auto: matched to this CPU)")->capture_default_str();
+      sub.add_option("--meters", a->meters, "perf,rapl | perf | rapl | none")->type_name("LIST")->capture_default_str();
+      sub.add_option("--min-time", a->min_time, "seconds of timed decode repetitions per point")
+          ->check(non_negative())
+          ->capture_default_str();
+      sub.add_option("--min-reps", a->min_reps, "minimum timed decode repetitions per point")
+          ->check(positive())
+          ->capture_default_str();
+      sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->type_name("NAME")->capture_default_str();
+      sub.add_option("--cpu-profile", a->cpu, "CPU energy profile used when RAPL is missing (auto: matched to this CPU)")
+          ->type_name("NAME|FILE")
+          ->capture_default_str();
       add_time_limit_option(sub, a->time_limit);
       sub.callback([a] { run(*a); });
     },

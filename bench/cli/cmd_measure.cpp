@@ -132,13 +132,14 @@ const Registration reg(
     [](CLI::App& sub) {
       auto a = std::make_shared<MeasureArgs>();
       sub.add_option("-e,--events", a->events, "comma-separated events (perf generic names, libpfm4 names)")
+          ->type_name("LIST")
           ->capture_default_str();
       sub.add_flag("--kernel", a->kernel, "count kernel mode too (needs perf_event_paranoid <= 1)");
       sub.add_flag("--json", a->json, "print the counts as JSON on stdout");
       sub.add_option("-r,--repeat", a->repeat, "run the command N times; print mean and spread")
           ->check(positive())
           ->capture_default_str();
-      sub.add_option("command", a->command, "the command and its arguments, after --")->required();
+      sub.add_option("command", a->command, "the command and its arguments, after --")->type_name("CMD")->required();
       sub.callback([a] { run_measure(*a); });
     },
     81);

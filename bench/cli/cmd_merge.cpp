@@ -18,8 +18,10 @@ const Registration reg(
     [](CLI::App& sub) {
       auto a = std::make_shared<MergeArgs>();
       sub.add_option("out", a->out, "folder to write (one run; one per CPU type plus compare.csv when shards ran on several)")
+          ->type_name("DIR")
           ->required();
       sub.add_option("shards", a->shards, "shard folders written by `bapbench tables --shard K/N --out DIR`")
+          ->type_name("DIR")
           ->required()
           ->expected(1, -1);
       sub.add_flag("!--no-plots", a->plots, "skip the distribution pictures (gnuplot)");

@@ -45,10 +45,12 @@ const Registration reg(
       auto a = std::make_shared<MetersArgs>();
       sub.add_flag("--json", a->json, "print the same as JSON");
       sub.add_option("--root", a->root, "read sysfs/procfs under this root (fixture trees); counters still probe this machine")
+          ->type_name("DIR")
           ->capture_default_str();
       sub.add_option("--events", a->events, "comma-separated counter events to probe (default: cycles, instructions, "
-                                            "ref-cycles, cache-misses, branch-misses, perf::TASK-CLOCK)");
-      sub.add_option("--rapl", a->force_rapl, "probe only this RAPL source: powercap, perf or msr");
+                                            "ref-cycles, cache-misses, branch-misses, perf::TASK-CLOCK)")
+          ->type_name("LIST");
+      sub.add_option("--rapl", a->force_rapl, "probe only this RAPL source: powercap, perf or msr")->type_name("SOURCE");
       sub.add_option("-o,--out,--output", a->output, "write to this file (atomically) instead of stdout")->type_name("FILE");
       sub.callback([a] { run_meters(*a); });
     },

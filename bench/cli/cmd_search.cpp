@@ -9,6 +9,7 @@
 #include "bench/cli/command.h"
 #include "bench/cli/motion_args.h"
 #include "bench/cli/progress.h"
+#include "bench/cli/time_limit.h"
 #include "codecs/bapindex/qcp_search.h"
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/error.h"
@@ -29,6 +30,7 @@ struct SearchArgs {
   std::string progress = "auto";
   int threads = 0;
   bool json = false;
+  double time_limit = 0;  // seconds; 0: none
 };
 
 std::vector<int> parse_bits(const std::string& spec) {
@@ -76,7 +78,9 @@ report::CsvTable grid_table(const bapindex::SearchResult& r) {
 }
 
 void run_search(const SearchArgs& a) {
+  const TimeLimit limit(a.time_limit);
   bapindex::SearchOptions o;
+  o.stop = limit.predicate();
   o.f = a.f;
   o.gamma = a.gamma;
   o.delta = a.delta;
@@ -111,6 +115,16 @@ void run_search(const SearchArgs& a) {
   const auto t1 = std::chrono::steady_clock::now();
   progress.finish();
   if (!a.grid.empty()) grid_table(r).write(a.grid);
+  // Cut short: the best is of the points searched, so "nothing feasible" (exit 1) is not established.
+  const bool cut_short = r.tasks_skipped > 0;
+  const int exit_code = cut_short ? kExitTimeLimit : r.feasible ? kExitOk : kExitFailure;
+  auto report_cut = [&] {
+    if (cut_short)
+      fmt::print(stderr, "bapbench: {}: cut short by --time-limit {} s: {} of {} (b, nd) tasks searched, {} skipped\n",
+                 m.source, fmt::format("{:g}", a.time_limit), r.tasks_total - r.tasks_skipped, r.tasks_total,
+                 r.tasks_skipped);
+    set_exit_code(exit_code);
+  };
   if (a.json) {
     auto point = [&](const bapindex::GridPoint& p) {
       return nlohmann::json{{"fdf", p.fdf}, {"nd", p.nd}, {"bits", p.bits}, {"packed", p.packed},
@@ -122,26 +136,29 @@ void run_search(const SearchArgs& a) {
     nlohmann::json j = {{"file", m.source}, {"n", r.n}, {"m", r.m}, {"f", r.f}, {"gamma", r.gamma}, {"delta", r.delta},
                         {"budget_bytes", r.budget_bytes}, {"raw_bytes", bapindex::raw_bytes(r.n, r.m)},
                         {"grid_points", r.grid.size()}, {"feasible", r.feasible},
-                        {r.feasible ? "best" : "nearest", point(r.best)},
+                        {"tasks_total", r.tasks_total}, {"tasks_skipped", r.tasks_skipped}, {"cut_short", cut_short},
                         {"search_s", std::chrono::duration<double>(t1 - t0).count()},
                         {"search_s_source", "measured:steady_clock"}, {"threads", omp_get_max_threads()},
                         {"grid_file", a.grid.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.grid)}};
+    if (!r.grid.empty()) j[r.feasible ? "best" : "nearest"] = point(r.best);
     fmt::print("{}\n", j.dump(2));
-    if (!r.feasible) set_exit_code(kExitFailure);
+    report_cut();
     return;
   }
   fmt::print("{}: n = {}, m = {}; {} grid points in {:.3f} s (steady_clock, one run)\n", m.source, r.n, r.m,
              r.grid.size(), std::chrono::duration<double>(t1 - t0).count());
   fmt::print("budget T ≤ f·4mn = {}·{} = {} bytes (eq. 6); minimising M = T^{}·DEF^{} (eq. 9)\n", r.f,
              bapindex::raw_bytes(r.n, r.m), r.budget_bytes, r.gamma, r.delta);
-  if (r.feasible) {
-    print_point("best", r.best, r);
+  if (r.grid.empty()) {
+    fmt::print("no grid point searched before the time limit\n");
+  } else if (r.feasible) {
+    print_point(cut_short ? "best of the points searched" : "best", r.best, r);
   } else {
-    fmt::print("no feasible point: every T exceeds {} bytes\n", r.budget_bytes);
+    fmt::print("no feasible point{}: every T exceeds {} bytes\n", cut_short ? " among those searched" : "", r.budget_bytes);
     print_point("nearest", r.best, r);
-    set_exit_code(kExitFailure);
   }
   if (!a.grid.empty()) fmt::print("grid → {}\n", a.grid);
+  report_cut();
 }
 
 const Registration reg(
@@ -150,14 +167,16 @@ const Registration reg(
     [](CLI::App& sub) {
       auto a = std::make_shared<SearchArgs>();
       a->motion.add(sub);
-      sub.add_option("--f", a->f, "size budget as a fraction of the raw 4mn bytes (eq. 6)")->capture_default_str();
-      sub.add_option("--gamma", a->gamma, "exponent of T in M (eq. 9)")->capture_default_str();
-      sub.add_option("--delta", a->delta, "exponent of DEF in M (eq. 9)")->capture_default_str();
+      sub.add_option("--f", a->f, "size budget as a fraction of the raw 4mn bytes (eq. 6)")
+          ->check(positive())
+          ->capture_default_str();
+      sub.add_option("--gamma", a->gamma, "exponent of T in M (eq. 9)")->check(non_negative())->capture_default_str();
+      sub.add_option("--delta", a->delta, "exponent of DEF in M (eq. 9)")->check(non_negative())->capture_default_str();
       sub.add_option("--bits", a->bits, "index bits to try, e.g. 8 or 4,6,8")->type_name("INT[,INT...]")->capture_default_str();
-      sub.add_option("--nd-min", a->nd_min, "smallest segment length")->capture_default_str();
+      sub.add_option("--nd-min", a->nd_min, "smallest segment length")->check(positive())->capture_default_str();
       sub.add_option("--nd-max", a->nd_max, "largest segment length (default n − 1: one segment)");
-      sub.add_option("--nd-step", a->nd_step, "segment length step")->capture_default_str();
-      sub.add_option("--fdf-min", a->fdf_min, "smallest FDF")->capture_default_str();
+      sub.add_option("--nd-step", a->nd_step, "segment length step")->check(positive())->capture_default_str();
+      sub.add_option("--fdf-min", a->fdf_min, "smallest FDF")->check(non_negative())->capture_default_str();
       sub.add_option("--fdf-max", a->fdf_max, "largest FDF (default m)");
       sub.add_flag("--pack", a->pack, "bit-packed indices (b bits each) instead of ⌈b/8⌉ bytes");
       sub.add_flag("--both-layouts", a->both_layouts, "enumerate byte and bit-packed indices");
@@ -171,6 +190,7 @@ const Registration reg(
       sub.add_flag("--json", a->json, "print the result as JSON on stdout instead of text");
       sub.add_option("--threads", a->threads, "OpenMP threads (0: every core)")->check(non_negative())->capture_default_str();
       add_progress_option(sub, a->progress);
+      add_time_limit_option(sub, a->time_limit);
       sub.callback([a] { run_search(*a); });
     },
     40);

@@ -339,7 +339,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
     if (!cut_short.empty()) {
       md += fmt::format("\n## Cut short (--time-limit {} s)\n\nThe run passed its time limit and started no new work "
                         "after it; the tables hold the clips measured before. Skipped ({}):\n\n",
-                        report::format_number(a.time_limit, 3), cut_short.size());
+                        fmt::format("{:g}", a.time_limit), cut_short.size());
       for (const auto& c : cut_short) md += "- " + c + "\n";
     }
     write_file_atomic(out / "summary.md", md + frontier_md);
@@ -408,7 +408,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
     throw IoError(out.string(), "plots missing: " + plot_failure + "; summary.md, machine.json and the CSVs are written");
   if (!cut_short.empty()) {
     fmt::print(stderr, "bapbench: {}: cut short by --time-limit {} s: {} skipped (listed in summary.md)\n", out.string(),
-               report::format_number(a.time_limit, 3), cut_short.size());
+               fmt::format("{:g}", a.time_limit), cut_short.size());
     set_exit_code(kExitTimeLimit);
   }
 }
@@ -421,6 +421,7 @@ const Registration reg(
                      "folder with clips.csv, or with .amc (SS.asf beside) and .bvh files below it (default: the installed or source data/)")
           ->type_name("DIR");
       sub.add_option("--shard", a->shard, "measure shard K of N (K/N, 1-based) of the clips, for `bapbench merge`")
+          ->type_name("K/N")
           ->capture_default_str();
       sub.add_flag("--keep-going", a->keep_going, "skip a file that fails to read (reported) instead of stopping");
       sub.add_option("-o,--out", a->out, "results folder")->type_name("DIR")->capture_default_str();
@@ -459,12 +460,13 @@ const Registration reg(
       add_progress_option(sub, a->progress);
       add_time_limit_option(sub, a->time_limit);
       sub.add_flag("--json", a->json, "print what was written (folders, clips, meters, plots) as JSON on stdout");
-      sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->capture_default_str();
+      sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->type_name("NAME|FILE")->capture_default_str();
       sub.add_option("--cpu-profile", a->cpu,
                      "CPU energy profile NAME|FILE used when RAPL is missing; auto: the profile whose \"match\" fits "
                      "the CPU model, else modeled CPU energy is unavailable")
+          ->type_name("NAME|FILE")
           ->capture_default_str();
-      sub.add_option("--bus-profile", a->bus, "bus energy profile")->capture_default_str();
+      sub.add_option("--bus-profile", a->bus, "bus energy profile")->type_name("NAME|FILE")->capture_default_str();
       sub.callback([a, &sub] { run_tables(*a, command_line(), options_of(sub)); });
     },
     50);

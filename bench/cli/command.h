@@ -40,6 +40,19 @@ inline CLI::Validator positive() {
       "");
 }
 
+// CLI::ExistingFile / ExistingDirectory without the ":FILE" / ":DIR" they add to --help (the
+// option's type name says it already).
+inline CLI::Validator existing_file() {
+  CLI::Validator v = CLI::ExistingFile;
+  v.description("");
+  return v;
+}
+inline CLI::Validator existing_dir() {
+  CLI::Validator v = CLI::ExistingDirectory;
+  v.description("");
+  return v;
+}
+
 // The command line as typed ("bapbench tables --out x"), for reports.
 const std::string& command_line();
 

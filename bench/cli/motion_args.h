@@ -19,8 +19,8 @@ struct MotionArgs {
   std::string levels = "clamp:6";
 
   void add(CLI::App& app, bool positional = true) {
-    if (positional) app.add_option("file", path, "motion file (.amc or .bvh)")->required()->check(CLI::ExistingFile);
-    app.add_option("--asf", asf, "ASF skeleton (default: SS.asf beside SS_TT.amc)")->check(CLI::ExistingFile);
+    if (positional) app.add_option("file", path, "motion file (.amc or .bvh)")->required()->type_name("FILE")->check(existing_file());
+    app.add_option("--asf", asf, "ASF skeleton (default: SS.asf beside SS_TT.amc)")->type_name("FILE")->check(existing_file());
     app.add_option("--source-fps", source_fps, "capture rate of an AMC (it stores none; CMU: 120)")
         ->check(positive())
         ->capture_default_str();

@@ -2,6 +2,8 @@
 // the real encode → decode → FK path.
 #include <catch2/catch.hpp>
 
+#include <atomic>
+
 #include "bapindex_helpers.h"
 #include "codecs/bapindex/impl/cached_fk.h"
 #include "codecs/bapindex/qcp_search.h"
@@ -170,4 +172,39 @@ TEST_CASE("packed and byte layouts share DEF and differ in T", "[bapindex][searc
     REQUIRE(r.grid[k].def == r.grid[k + 1].def);
     if (r.grid[k].fdf < 62) CHECK(r.grid[k + 1].size_bytes < r.grid[k].size_bytes);
   }
+}
+
+TEST_CASE("a stop predicate leaves the skipped (b, nd) tasks out and keeps the others exactly", "[bapindex][search]") {
+  const Motion& mo = test::clip("02_03");
+  SearchOptions o;
+  o.fdf_max = 6;
+  o.nd_min = 30;
+  o.nd_step = 20;
+  o.bits = {6, 8};
+  const SearchResult full = qcp_search(mo, o);
+  const std::size_t per_task = 7;  // FDF 0..6, one layout
+  REQUIRE(full.tasks_total * per_task == full.grid.size());
+  CHECK(full.tasks_skipped == 0);
+  std::atomic<int> asked{0};
+  o.stop = [&] { return ++asked > 3; };  // three tasks run, on whichever threads
+  const SearchResult part = qcp_search(mo, o);
+  CHECK(part.tasks_total == full.tasks_total);
+  CHECK(part.tasks_skipped == full.tasks_total - 3);
+  REQUIRE(part.grid.size() == 3 * per_task);
+  // Every kept point is the full search's point of the same (b, nd, FDF), with the same DEF.
+  for (const GridPoint& g : part.grid) {
+    bool found = false;
+    for (const GridPoint& f : full.grid)
+      if (f.bits == g.bits && f.nd == g.nd && f.fdf == g.fdf) {
+        found = true;
+        CHECK(f.def == g.def);
+        CHECK(f.size_bytes == g.size_bytes);
+      }
+    CHECK(found);
+  }
+  o.stop = [] { return true; };
+  const SearchResult none = qcp_search(mo, o);
+  CHECK(none.grid.empty());
+  CHECK_FALSE(none.feasible);
+  CHECK(none.tasks_skipped == none.tasks_total);
 }

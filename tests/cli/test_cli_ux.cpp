@@ -4,12 +4,16 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <set>
+#include <sstream>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "codecs/common/atomic_file.h"
+#include "reports/csv.h"
 #include "test_data.h"
 
 namespace fs = std::filesystem;
@@ -59,10 +63,8 @@ void expect_error(const Result& r, int code, const std::string& contains = "") {
   if (!contains.empty()) CHECK(r.err.find(contains) != std::string::npos);
 }
 
-// --no-frontier: the frontier's own plotting (scripts/plot-frontier) is not covered here; it still
-// fails on a quote in --out and runs before summary.md is written (reported to its owner).
-const std::string kQuick =
-    " --clips jog --no-native --max-nd-values 3 --min-time 0.01 --min-reps 2 --progress never --no-frontier";
+// One clip, one rate, short timings; the reduced frontier (and its pictures, with --plots) included.
+const std::string kQuick = " --clips jog --no-native --max-nd-values 3 --min-time 0.01 --min-reps 2 --progress never";
 
 }  // namespace
 
@@ -218,4 +220,213 @@ TEST_CASE("an installed, then moved, bapbench finds its data, profiles and scrip
   INFO(t.err);
   CHECK(t.code == 0);
   CHECK(fs::exists(dir / "run" / "machine.json"));
+}
+
+TEST_CASE("tables --time-limit: cut short, it writes what it has, lists what it skipped and exits 5", "[cli][time-limit]") {
+  auto dir = bap::test::scratch_dir("ux-time-limit");
+  const fs::path out = dir / "o";
+  // A limit that has passed before the first clip: every clip and the frontier are skipped.
+  Result r = sh(bapbench() + " tables --clips jog,walk --max-nd-values 3 --min-time 0.01 --min-reps 2 --progress never"
+                " --time-limit 0.000001 --json --out " + q(out.string()), dir);
+  INFO(r.err);
+  CHECK(r.code == 5);
+  CHECK(r.err.rfind("bapbench: ", 0) == 0);
+  CHECK(r.err.find("cut short by --time-limit") != std::string::npos);
+  REQUIRE(fs::exists(out / "machine.json"));
+  const auto mj = nlohmann::json::parse(read_text_file(out / "machine.json", 1 << 24));
+  CHECK(mj["time_limit"]["cut_short"] == true);
+  std::set<std::string> skipped;
+  for (const auto& s : mj["time_limit"]["skipped"]) skipped.insert(s.get<std::string>());
+  CHECK(skipped.count("fps33 02_03"));
+  CHECK(skipped.count("fps33 02_01"));
+  CHECK(skipped.count("native 02_03"));
+  CHECK(skipped.count("fps33/frontier (the whole reduced frontier)"));
+  const std::string md = read_text_file(out / "summary.md", 1 << 24);
+  CHECK(md.find("## Cut short (--time-limit 1e-06 s)") != std::string::npos);
+  CHECK(md.find("- native 02_01") != std::string::npos);
+  CHECK(report::read_csv(out / "fps33" / "table1.csv").rows().empty());
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["cut_short"] == true);
+  // No limit: no section, exit 0.
+  Result ok = sh(bapbench() + " tables" + kQuick + " --no-frontier --time-limit 600 --out " + q((dir / "ok").string()), dir);
+  CHECK(ok.code == 0);
+  CHECK(read_text_file(dir / "ok" / "summary.md", 1 << 24).find("Cut short") == std::string::npos);
+}
+
+TEST_CASE("search --time-limit: exit 5 with the tasks searched and skipped", "[cli][time-limit]") {
+  auto dir = bap::test::scratch_dir("ux-search-limit");
+  Result r = sh(bapbench() + " search " + data("02_03.amc") + " --fps 33 --nd-step 8 --time-limit 0.000001 --json -o " +
+                    q((dir / "grid.csv").string()),
+                dir);
+  INFO(r.err);
+  CHECK(r.code == 5);
+  CHECK(r.err.find("cut short by --time-limit") != std::string::npos);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["cut_short"] == true);
+  CHECK(j["tasks_skipped"] == j["tasks_total"]);
+  CHECK(j["grid_points"] == 0);
+  CHECK(report::read_csv(dir / "grid.csv").rows().empty());
+}
+
+namespace {
+
+// Numeric CSV columns carry their unit as a `_`-separated token of the name (mpeg4_def_cm,
+// bai_encode_ms_median, wnic_energy_mJ_128kbps), or name a companion `<prefix>_unit` column
+// (mpeg4_decode_cost_per_frame with mpeg4_decode_cost_unit). Count nouns are units too.
+const std::set<std::string> kUnitTokens = {
+    "cm", "units", "bytes", "ns", "ms", "s", "mJ", "uJ", "mW", "fps", "frames", "cycles", "instructions", "ticks",
+    "bits", "pct", "reps", "values", "points", "threads", "cpus", "calls", "steps",
+    "ratio", "over", "cv", "n"};  // dimensionless: a ratio (a_over_b), a coefficient of variation, a count
+// Numeric columns without a unit, each for a reason.
+const std::set<std::string> kDimensionless = {
+    "f",                         // the paper's budget fraction of the raw 4mn bytes (eq. 6)
+    "fdf", "nd", "nd_step",      // the paper's FDF (a count of float columns) and nd (rows per segment)
+    "merit",                     // M = T^gamma * DEF^delta (eq. 9)
+    "frame", "rep",              // an index
+    "decode_cpu",                // a CPU number
+    "load_before", "load_after", // the 1-minute load average
+    "value"};                    // samples.csv: the row's `unit` cell names it
+const std::vector<std::string> kDimensionlessSuffixes = {"_fdf", "_nd"};  // a QCP choice's FDF and nd (table2)
+// Text columns, by name or by the suffix of generated names; the test checks they hold no number.
+const std::vector<std::string> kTextSuffixes = {"_source", "_meter", "_unit", "_stop", "_warnings", "_params",
+                                                "_pinning"};
+const std::set<std::string> kText = {"motion", "clip", "codec", "settings", "params", "series", "note", "code", "kind",
+                                     "text", "measure", "unit", "meter", "decode_pinning", "bai_params",
+                                     "mpeg4_params", "energy_source", "time_source", "wnic_source"};
+
+std::vector<std::string> tokens(const std::string& h) {
+  std::vector<std::string> t;
+  std::string cur;
+  for (char c : h) {
+    if (c == '_' || c == '.') {
+      t.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  t.push_back(cur);
+  return t;
+}
+
+bool is_number(const std::string& v) {
+  if (v.empty()) return false;
+  char* end = nullptr;
+  std::strtod(v.c_str(), &end);
+  return end == v.c_str() + v.size();
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// Every problem of one CSV's header, "file: column: why".
+std::vector<std::string> header_problems(const fs::path& file) {
+  std::vector<std::string> bad;
+  const std::string text = read_text_file(file, 1 << 28);
+  // One line ending: CRLF (RFC 4180), never a bare LF outside a quoted field.
+  bool quoted = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '"') quoted = !quoted;
+    if (!quoted && text[i] == '\n' && (i == 0 || text[i - 1] != '\r'))
+      bad.push_back(file.string() + ": a bare LF at byte " + std::to_string(i));
+  }
+  const report::CsvTable t = report::parse_csv(text, file.string());
+  const auto& h = t.header();
+  const std::set<std::string> names(h.begin(), h.end());
+  for (std::size_t c = 0; c < h.size(); ++c) {
+    const std::string& name = h[c];
+    for (unsigned char ch : name)
+      if (ch < 0x20 || ch > 0x7e) bad.push_back(file.string() + ": " + name + ": not printable ASCII");
+    std::vector<std::string> cells;
+    for (const auto& row : t.rows()) cells.push_back(row.at(c));
+    const bool any_number = std::any_of(cells.begin(), cells.end(), is_number);
+    const auto tk = tokens(name);
+    bool unit = std::any_of(tk.begin(), tk.end(), [](const std::string& x) { return kUnitTokens.count(x) > 0; });
+    std::string prefix;  // a companion <prefix>_unit column
+    for (std::size_t k = 0; k + 1 < tk.size() && !unit; ++k) {
+      prefix += (k ? "_" : "") + tk[k];
+      unit = names.count(prefix + "_unit") > 0;
+    }
+    const bool text_name = kText.count(name) > 0 ||
+                           std::any_of(kTextSuffixes.begin(), kTextSuffixes.end(),
+                                       [&](const std::string& s) { return ends_with(name, s); });
+    const bool boolean = !cells.empty() && std::all_of(cells.begin(), cells.end(), [](const std::string& v) {
+      return v == "true" || v == "false";
+    });
+    const bool flag01 = !cells.empty() && std::all_of(cells.begin(), cells.end(), [](const std::string& v) {
+      return v == "1" || v == "0";
+    });
+    const bool dimensionless = kDimensionless.count(name) > 0 ||
+                               std::any_of(kDimensionlessSuffixes.begin(), kDimensionlessSuffixes.end(),
+                                           [&](const std::string& s) { return ends_with(name, s); });
+    if (text_name && any_number) bad.push_back(file.string() + ": " + name + ": listed as text but holds a number");
+    else if (text_name || unit || dimensionless) continue;
+    else if (boolean) continue;
+    else bad.push_back(file.string() + ": " + name + ": no unit token, no companion _unit column, not listed" +
+                       (flag01 ? " (a 0/1 flag? write true/false)" : ""));
+  }
+  return bad;
+}
+
+}  // namespace
+
+TEST_CASE("every CSV of a default tables run, the search grid and positions: units in numeric headers, ASCII, CRLF",
+          "[cli][csv]") {
+  auto dir = bap::test::scratch_dir("ux-headers");
+  const fs::path out = dir / "run";
+  // The default run's files on one clip (both rates, the frontier): the same files, with fewer rows.
+  Result r = sh(bapbench() + " tables --clips jog --max-nd-values 3 --min-time 0.01 --min-reps 2 --progress never --out " +
+                    q(out.string()),
+                dir);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  REQUIRE(sh(bapbench() + " search " + data("02_03.amc") + " --fps 33 --f 0.6 --nd-step 40 --both-layouts -o " +
+                 q((dir / "grid.csv").string()), dir).code == 0);
+  REQUIRE(sh(bapbench() + " positions " + data("02_03.amc") + " --frames 1:5 -o " + q((dir / "positions.csv").string()),
+             dir).code == 0);
+  std::vector<fs::path> files = {dir / "grid.csv", dir / "positions.csv"};
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    if (e.path().extension() == ".csv") files.push_back(e.path());
+  std::set<std::string> names;
+  for (const auto& f : files) names.insert(fs::relative(f, dir).string());
+  for (const char* f : {"run/fps33/table1.csv", "run/fps33/table2.csv", "run/fps33/table3.csv", "run/fps33/fig4_jog.csv",
+                        "run/fps33/fig5_jog.csv", "run/fps33/fig6_jog.csv", "run/fps33/samples.csv",
+                        "run/fps33/provenance.csv", "run/fps33/frontier/frontier.csv", "run/native/table2.csv"})
+    CHECK(names.count(f));
+  std::vector<std::string> bad;
+  for (const auto& f : files)
+    for (auto& b : header_problems(f)) bad.push_back(std::move(b));
+  std::string all;
+  for (const auto& b : bad) all += b + "\n";
+  INFO(all);
+  CHECK(bad.empty());
+}
+
+TEST_CASE("--help of every subcommand names each value's type (never TEXT) and marks what is required", "[cli][help]") {
+  auto dir = bap::test::scratch_dir("ux-help");
+  Result top = sh(bapbench() + " --help", dir);
+  REQUIRE(top.code == 0);
+  CHECK(top.out.find("5 cut short by --time-limit") != std::string::npos);
+  // The subcommands, as --help lists them (two-space indent, a name, then its help).
+  std::vector<std::string> subs;
+  std::istringstream in(top.out.substr(top.out.find("Subcommands:")));
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("  ", 0) == 0 && line.size() > 2 && line[2] != ' ') subs.push_back(line.substr(2, line.find(' ', 2) - 2));
+  REQUIRE(subs.size() >= 13);
+  for (const auto& s : subs) {
+    Result h = sh(bapbench() + " " + s + " --help", dir);
+    INFO(s << " --help:\n" << h.out);
+    CHECK(h.code == 0);
+    CHECK(h.out.find(" TEXT") == std::string::npos);
+    CHECK(h.out.find(":FILE") == std::string::npos);  // the validator's echo of the type
+  }
+  // Required values say so; typed defaults show.
+  CHECK(sh(bapbench() + " positions --help", dir).out.find("-o,--out,--output FILE REQUIRED") != std::string::npos);
+  CHECK(sh(bapbench() + " encode --help", dir).out.find("--step INT") != std::string::npos);
+  const std::string tables = sh(bapbench() + " tables --help", dir).out;
+  CHECK(tables.find("--min-reps INT") != std::string::npos);
+  CHECK(tables.find("--time-limit SECONDS") != std::string::npos);
+  CHECK(tables.find("--shard K/N") != std::string::npos);
+  CHECK(sh(bapbench() + " frontier --fps -1", dir).code == 2);
 }
