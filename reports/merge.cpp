@@ -84,6 +84,11 @@ void check_agree(const std::vector<ShardRun>& shards) {
     if (b.mj["git_commit"] != a.mj["git_commit"])
       throw UsageError(fmt::format("commit differs: {} is {}, {} is {}; merge shards of one commit", where(a),
                                    a.mj["git_commit"].get<std::string>(), where(b), b.mj["git_commit"].get<std::string>()));
+    // A shard cut short by --time-limit lacks clips: a merge of it would pass for the whole corpus.
+    if (b.mj.contains("time_limit") && b.mj["time_limit"].value("cut_short", false))
+      throw UsageError(fmt::format("{} was cut short by --time-limit ({} units skipped, listed in its summary.md); "
+                                   "run that shard again without the limit", where(b),
+                                   b.mj["time_limit"]["skipped"].size()));
     const json &oa = a.mj["options"], &ob = b.mj["options"];
     std::set<std::string> keys;
     for (auto it = oa.begin(); it != oa.end(); ++it) keys.insert(it.key());
@@ -91,7 +96,8 @@ void check_agree(const std::vector<ShardRun>& shards) {
     for (const auto& key : keys) {
       // Per shard by design (its slice, its folder), or what the machine offered rather than what was
       // asked (recorded per shard, and per row in the tables).
-      if (key == "shard" || key == "out" || key == "force" || key == "keep-going" || key == "decode_cpu_time_meter")
+      if (key == "shard" || key == "out" || key == "force" || key == "keep-going" || key == "decode_cpu_time_meter" ||
+          key == "time-limit" || key == "progress" || key == "json")
         continue;
       const std::string va = oa.contains(key) ? oa[key].dump() : "(absent)";
       const std::string vb = ob.contains(key) ? ob[key].dump() : "(absent)";

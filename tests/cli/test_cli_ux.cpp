@@ -430,3 +430,16 @@ TEST_CASE("--help of every subcommand names each value's type (never TEXT) and m
   CHECK(tables.find("--shard K/N") != std::string::npos);
   CHECK(sh(bapbench() + " frontier --fps -1", dir).code == 2);
 }
+
+TEST_CASE("merge refuses a shard that --time-limit cut short", "[cli][time-limit]") {
+  auto dir = bap::test::scratch_dir("ux-merge-cut");
+  const std::string base = bapbench() + " tables --clips jog,jump --no-native --no-frontier --max-nd-values 3"
+                                        " --min-time 0.01 --min-reps 2 --progress never";
+  // The xxh64 split puts jog (02_03) in shard 1 and jump (16_01) in shard 2.
+  REQUIRE(sh(base + " --shard 1/2 --out " + q((dir / "s1").string()), dir).code == 0);
+  REQUIRE(sh(base + " --shard 2/2 --time-limit 0.000001 --out " + q((dir / "s2").string()), dir).code == 5);
+  expect_error(sh(bapbench() + " merge " + q((dir / "m").string()) + " " + q((dir / "s1").string()) + " " +
+                      q((dir / "s2").string()), dir),
+               2, "cut short by --time-limit");
+  CHECK(!fs::exists(dir / "m" / "machine.json"));
+}
