@@ -1,6 +1,5 @@
 // bapbench frontier: every codec over its whole knob range on the chosen clips (bench/runner/frontier.h).
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <fstream>
@@ -8,6 +7,7 @@
 
 #include "bench/cli/build_info.h"
 #include "bench/cli/command.h"
+#include "bench/cli/progress.h"
 #include "bench/cli/time_limit.h"
 #include "bench/runner/frontier.h"
 #include "codecs/common/error.h"
@@ -29,6 +29,7 @@ struct FrontierArgs {
   bool reduced = false, json = false, plots = true;
   std::string wnic = "paper-eq10", cpu = "auto";
   double time_limit = 0;  // seconds; 0: none
+  std::string progress = "auto";
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -77,12 +78,20 @@ void run(const FrontierArgs& a) {
   nlohmann::json meta = {{"command", command_line()}, {"commit", commit}, {"fps", a.fps}, {"reduced", a.reduced},
                          {"wnic_profile", a.wnic}, {"cpu_profile", fo.cpu ? fo.cpu->name : "none: " + fo.cpu_unavailable}, {"rapl", runner.rapl_status()},
                          {"time_limit_s", a.time_limit}};
-  const bool tty = ::isatty(2);
-  auto progress = [&](const std::string& clip, const std::string& stage) {
-    if (tty) fmt::print(stderr, "\r\033[K{}: {}", clip, stage);
-  };
-  const bench::FrontierRun r = bench::run_frontier(specs, fo, runner, a.out, meta.dump(), progress);
-  if (tty) fmt::print(stderr, "\r\033[K");
+  // One unit per grid point: the ETA follows the points, which cost alike within a clip.
+  std::size_t points = 0;
+  if (fo.codecs.empty())
+    for (const auto& e : codec_registry()) points += bench::frontier_grid_of(e, fo.reduced).size();
+  for (const auto& n : fo.codecs) points += bench::frontier_grid_of(find_codec(n), fo.reduced).size();
+  Progress progress(points * specs.size(), a.progress);
+  bool started = false;
+  const bench::FrontierRun r = bench::run_frontier(specs, fo, runner, a.out, meta.dump(),
+                                                   [&](const std::string& clip, const std::string& stage) {
+                                                     if (started) progress.unit_done();
+                                                     started = true;
+                                                     progress.step(clip, stage);
+                                                   });
+  progress.finish();
   // The pictures after the CSV/JSON: a failed plot costs only the pictures.
   bench::FrontierPictures pics;
   if (a.plots) pics = bench::plot_frontier(a.out, r.points, commit);
@@ -146,6 +155,7 @@ const Registration reg(
           ->type_name("NAME|FILE")
           ->capture_default_str();
       add_time_limit_option(sub, a->time_limit);
+      add_progress_option(sub, a->progress);
       sub.callback([a] { run(*a); });
     },
     55);
