@@ -155,7 +155,14 @@ TEST_CASE("tables --plots writes into a folder whose name has a space and a quot
   CHECK(svg.find("commit " + commit) != std::string::npos);
   CHECK(svg.find("clip 02_03") != std::string::npos);
   CHECK(svg.find("no meter") != std::string::npos);
-  CHECK(read_text_file(out / "summary.md", 1 << 24).find("fps33/fig4_jog.png") != std::string::npos);
+  const std::string md = read_text_file(out / "summary.md", 1 << 24);
+  CHECK(md.find("fps33/fig4_jog.png") != std::string::npos);
+  // The frontier's pictures too (scripts/plot-frontier), drawn after summary.md and machine.json were written.
+  REQUIRE(fs::exists(out / "fps33" / "frontier" / "frontier_02_03_size.svg"));
+  const std::string fsvg = read_text_file(out / "fps33" / "frontier" / "frontier_02_03_size.svg", 1 << 24);
+  CHECK(fsvg.find("commit " + commit) != std::string::npos);
+  CHECK(fsvg.find("meter: ") != std::string::npos);
+  CHECK(md.find("fps33/frontier/frontier_02_03_size.png") != std::string::npos);
 }
 
 TEST_CASE("without gnuplot on PATH summary.md and machine.json still appear, and say why", "[cli][plots]") {
