@@ -102,8 +102,8 @@ void run(const FrontierArgs& a) {
     if (skipped) {
       std::string what;
       for (const auto& c : r.skipped_clips) what += (what.empty() ? "" : ", ") + c;
-      fmt::print(stderr, "bapbench: {}: cut short by --time-limit {} s: {} clips and {} points skipped{}{}\n", a.out,
-                 fmt::format("{:g}", a.time_limit), r.skipped_clips.size(), r.skipped_points.size(),
+      fmt::print(stderr, "bapbench: {}: cut short by --time-limit {:g} s: {} clips and {} points skipped{}{}\n", a.out,
+                 a.time_limit, r.skipped_clips.size(), r.skipped_points.size(),
                  what.empty() ? "" : " (clips: ", what.empty() ? "" : what + ")");
       set_exit_code(kExitTimeLimit);
     }

@@ -120,8 +120,8 @@ void run_search(const SearchArgs& a) {
   const int exit_code = cut_short ? kExitTimeLimit : r.feasible ? kExitOk : kExitFailure;
   auto report_cut = [&] {
     if (cut_short)
-      fmt::print(stderr, "bapbench: {}: cut short by --time-limit {} s: {} of {} (b, nd) tasks searched, {} skipped\n",
-                 m.source, fmt::format("{:g}", a.time_limit), r.tasks_total - r.tasks_skipped, r.tasks_total,
+      fmt::print(stderr, "bapbench: {}: cut short by --time-limit {:g} s: {} of {} (b, nd) tasks searched, {} skipped\n",
+                 m.source, a.time_limit, r.tasks_total - r.tasks_skipped, r.tasks_total,
                  r.tasks_skipped);
     set_exit_code(exit_code);
   };

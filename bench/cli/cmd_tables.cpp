@@ -337,9 +337,9 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
       for (const auto& sk : skipped) md += "- `" + sk.error + "`\n";
     }
     if (!cut_short.empty()) {
-      md += fmt::format("\n## Cut short (--time-limit {} s)\n\nThe run passed its time limit and started no new work "
+      md += fmt::format("\n## Cut short (--time-limit {:g} s)\n\nThe run passed its time limit and started no new work "
                         "after it; the tables hold the clips measured before. Skipped ({}):\n\n",
-                        fmt::format("{:g}", a.time_limit), cut_short.size());
+                        a.time_limit, cut_short.size());
       for (const auto& c : cut_short) md += "- " + c + "\n";
     }
     write_file_atomic(out / "summary.md", md + frontier_md);
@@ -407,8 +407,8 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   if (!plot_failure.empty())
     throw IoError(out.string(), "plots missing: " + plot_failure + "; summary.md, machine.json and the CSVs are written");
   if (!cut_short.empty()) {
-    fmt::print(stderr, "bapbench: {}: cut short by --time-limit {} s: {} skipped (listed in summary.md)\n", out.string(),
-               fmt::format("{:g}", a.time_limit), cut_short.size());
+    fmt::print(stderr, "bapbench: {}: cut short by --time-limit {:g} s: {} skipped (listed in summary.md)\n", out.string(),
+               a.time_limit, cut_short.size());
     set_exit_code(kExitTimeLimit);
   }
 }

@@ -18,7 +18,9 @@ namespace {
 void route(posix_spawn_file_actions_t& fa, int fd, SpawnOptions::Stream s, const std::optional<std::filesystem::path>& file,
            int pipe_write) {
   if (file) {
-    posix_spawn_file_actions_addopen(&fa, fd, file->c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    // Without O_CLOEXEC: the child's fd 1 or 2 must survive its exec (with it, the program ran with
+    // the stream closed, and valgrind exited 127 with an empty log).
+    posix_spawn_file_actions_addopen(&fa, fd, file->c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     return;
   }
   switch (s) {
