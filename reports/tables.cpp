@@ -120,7 +120,7 @@ void decode_cells(CsvTable& t, const DecodeCost& d) {
 }
 
 void choice_header(std::vector<std::string>& h, const std::string& p) {
-  for (const char* c : {"feasible", "fdf", "nd", "bits", "packed", "bytes", "def", "def_cm", "max_error_cm"})
+  for (const char* c : {"feasible", "fdf", "nd", "bits", "packed", "bytes", "def_units", "def_cm", "max_error_cm"})
     h.push_back(p + "_" + c);
 }
 
@@ -139,7 +139,7 @@ CsvTable build_table1(const std::vector<ClipStudy>& clips) {
   std::vector<std::string> h = {"motion", "clip", "frames", "fps", "duration_s", "raw_bytes",
                                 "mpeg4_bytes", "bai_fdf0_bytes", "bai_fdf6_bytes",
                                 "mpeg4_compression_ratio", "bai_fdf0_compression_ratio", "bai_fdf6_compression_ratio",
-                                "mpeg4_def", "bai_fdf0_def", "bai_fdf6_def",
+                                "mpeg4_def_units", "bai_fdf0_def_units", "bai_fdf6_def_units",
                                 "mpeg4_def_cm", "bai_fdf0_def_cm", "bai_fdf6_def_cm"};
   for (const auto& bw : bandwidth_labels()) {
     for (const char* c : {"mpeg4", "bai_fdf0", "bai_fdf6"}) h.push_back(fmt::format("{}_energy_mJ_{}", c, bw));
@@ -186,7 +186,7 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
   std::vector<std::string> h = {"motion", "clip", "frames", "fps", "raw_bytes", "mpeg4_bytes", "f", "budget_bytes"};
   choice_header(h, "bai8");
   choice_header(h, "bai_packed");
-  h.push_back("mpeg4_def");
+  h.push_back("mpeg4_def_units");
   h.push_back("mpeg4_def_cm");
   h.push_back("mpeg4_max_error_cm");
   h.push_back("mpeg4_fast_bytes");
@@ -202,8 +202,8 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
   decode_header(h, "bai_closed");
   h.push_back("bai_closed_over_mpeg4_decode_cost");
   // bounded-rans at the equal-size budget: the --max-error bisected to the largest file ≤ MPEG-4's bytes
-  for (const char* c : {"feasible", "max_error_bound_cm", "tighter_bound_cm", "tighter_bound_bytes", "bisection_encodes",
-                        "bytes", "def", "def_cm", "max_error_cm", "params"})
+  for (const char* c : {"feasible", "max_error_bound_cm", "tighter_bound_cm", "tighter_bound_bytes", "bisection_encode_calls",
+                        "bytes", "def_units", "def_cm", "max_error_cm", "params"})
     h.push_back(std::string("bounded_rans_") + c);
   decode_header(h, "bounded_rans");
   h.push_back("bounded_rans_over_mpeg4_decode_cost");
@@ -211,7 +211,7 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
   h.push_back("bounded_rans_over_bai8_decode_cost");
   h.push_back("grid_points");
   h.push_back("nd_step");
-  for (const char* c : {"decode_cpu", "decode_pinning", "load_before", "load_after", "online_cpus", "decode_seconds"})
+  for (const char* c : {"decode_cpu", "decode_pinning", "load_before", "load_after", "online_cpus", "decode_s"})
     h.push_back(c);
   CsvTable t(h);
   for (const auto& c : clips) {
@@ -314,7 +314,7 @@ CsvTable build_samples(const std::vector<ClipStudy>& clips) {
 }
 
 CsvTable build_fig4(const ClipStudy& c) {
-  CsvTable t({"fdf", "nd", "bits", "def", "def_cm", "max_error_cm"});
+  CsvTable t({"fdf", "nd", "bits", "def_units", "def_cm", "max_error_cm"});
   for (const auto& g : c.grid8) {
     t.cell_int(g.fdf).cell_int(g.nd).cell_int(g.bits).cell(g.def).cell(g.def * c.metres_per_unit * 100, 4);
     t.cell(g.max_error * c.metres_per_unit * 100, 4);
@@ -336,7 +336,7 @@ CsvTable build_fig6(const ClipStudy& c) {
 CsvTable build_fig5(const ClipStudy& c) {
   // series: bai-open (the paper's curve), bai-closed (closed-loop indexing), mpeg4 (MPEG-4's own file).
   // budget_bytes is what a whole BAP-Indexing file may take; the mpeg4_point rows are at MPEG-4's exact size.
-  CsvTable t({"series", "f", "budget_bytes", "feasible", "fdf", "nd", "file_bytes", "def", "def_cm", "mpeg4_point"});
+  CsvTable t({"series", "f", "budget_bytes", "feasible", "fdf", "nd", "file_bytes", "def_units", "def_cm", "mpeg4_point"});
   auto curve = [&](const char* series, const std::vector<CurveCell>& cells) {
     for (const auto& p : cells) {
       t.cell(std::string(series)).cell(p.f, 6).cell_int(static_cast<long long>(p.budget_bytes)).cell_bool(p.feasible);

@@ -1,7 +1,6 @@
 // bapbench frontier: every codec over its whole knob range on the chosen clips (bench/runner/frontier.h).
 #include <fmt/format.h>
 #include <omp.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <fstream>
@@ -11,6 +10,8 @@
 #include "bench/cli/command.h"
 #include "bench/cli/length_unit_arg.h"
 #include "bench/cli/run_record.h"
+#include "bench/cli/progress.h"
+#include "bench/cli/time_limit.h"
 #include "bench/runner/frontier.h"
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/error.h"
@@ -18,6 +19,7 @@
 #include "energy/cpu_model.h"
 #include "energy/machine.h"
 #include "energy/profiles.h"
+#include "reports/csv.h"
 #include "reports/machine_report.h"
 
 namespace bap::cli {
@@ -31,10 +33,13 @@ struct FrontierArgs {
   bool reduced = false, json = false, plots = true, keep_going = false;
   std::string wnic = "paper-eq10", cpu = "auto";
   LengthUnitArg length_unit;
+  double time_limit = 0;  // seconds; 0: none
+  std::string progress = "auto";
 };
 
 void run(const FrontierArgs& a, const report::RunOptions& run_options) {
   const auto t0 = std::chrono::steady_clock::now();
+  const TimeLimit limit(a.time_limit);
   const fs::path data = a.data.empty() ? resource_path("data") : fs::path(a.data);
   const fs::path out = a.out;
   std::error_code ec;
@@ -49,15 +54,12 @@ void run(const FrontierArgs& a, const report::RunOptions& run_options) {
   const CpuProfileChoice cpu = choose_cpu_profile(probe_machine().model_name, a.cpu, energy_profile_dir() / "cpu");
   fo.cpu = cpu.profile;
   fo.cpu_unavailable = cpu.why_unavailable;
-  const bool tty = ::isatty(2);
   if (a.keep_going)
-    fo.on_skip = [&](const bench::SkippedFile& s) {
-      if (tty) fmt::print(stderr, "\r\033[K");
-      print_skipped(s.error);
-    };
+    fo.on_skip = [&](const bench::SkippedFile& s) { print_skipped(s.error); };
   const auto meters = split_list(a.meters);
   for (const auto& m : meters)
     if (m != "perf" && m != "rapl" && m != "none") throw UsageError("--meters takes perf, rapl or none, not '" + m + "'");
+  fo.stop = limit.predicate();
   bench::RunnerOptions ro;
   ro.counters = std::find(meters.begin(), meters.end(), "perf") != meters.end();
   ro.rapl = std::find(meters.begin(), meters.end(), "rapl") != meters.end();
@@ -69,14 +71,24 @@ void run(const FrontierArgs& a, const report::RunOptions& run_options) {
   const std::string commit = build_commit();
   nlohmann::json meta = {{"command", command_line()}, {"commit", commit}, {"fps", a.fps}, {"reduced", a.reduced},
                          {"shard", sel.shard.label()}, {"wnic_profile", a.wnic},
-                         {"cpu_profile", fo.cpu ? fo.cpu->name : "none: " + fo.cpu_unavailable}, {"rapl", runner.rapl_status()}};
-  auto progress = [&](const std::string& clip, const std::string& stage) {
-    if (tty) fmt::print(stderr, "\r\033[K{}: {}", clip, stage);
-  };
+                         {"cpu_profile", fo.cpu ? fo.cpu->name : "none: " + fo.cpu_unavailable}, {"rapl", runner.rapl_status()},
+                         {"time_limit_s", a.time_limit}};
+  // One unit per grid point: the ETA follows the points, which cost alike within a clip.
+  std::size_t points = 0;
+  if (fo.codecs.empty())
+    for (const auto& e : codec_registry()) points += bench::frontier_grid_of(e, fo.reduced).size();
+  for (const auto& n : fo.codecs) points += bench::frontier_grid_of(find_codec(n), fo.reduced).size();
+  Progress progress(points * sel.clips.size(), a.progress);
+  bool started = false;
   fs::create_directories(out);
   remove_stale_temporaries(out);
-  const bench::FrontierRun r = bench::run_frontier(sel.clips, fo, runner, out, false, commit, meta.dump(), progress);
-  if (tty) fmt::print(stderr, "\r\033[K");
+  const bench::FrontierRun r = bench::run_frontier(sel.clips, fo, runner, out, meta.dump(),
+                                                   [&](const std::string& clip, const std::string& stage) {
+                                                     if (started) progress.unit_done();
+                                                     started = true;
+                                                     progress.step(clip, stage);
+                                                   });
+  progress.finish();
 
   // machine.json as `tables` writes it, so `bapbench merge` joins frontier shards the same way.
   report::BuildInfo build{BAPBENCH_VERSION, BAPBENCH_COMPILER, BAPBENCH_CXX_FLAGS, BAPBENCH_SOURCE_DIR, commit};
@@ -90,34 +102,51 @@ void run(const FrontierArgs& a, const report::RunOptions& run_options) {
                                       {"warmup_min", ro.warmup_min}, {"encode_reps", fo.encode_reps},
                                       {"decode_cpu_time_meter", runner.cpu_time_meter()},
                                       {"codecs", a.codecs.empty() ? "all" : a.codecs}});
-  std::vector<bench::SkippedFile> skipped = sel.corpus.skipped;
+  std::vector<bench::SkippedFile> skipped_files = sel.corpus.skipped;
   std::set<std::string> failed, skipped_paths;
   for (const auto& s : r.skipped) {
-    skipped.push_back(s);
+    skipped_files.push_back(s);
     skipped_paths.insert(s.path);
   }
-  std::vector<std::string> measured;  // the clips that read, for the pictures
+  std::vector<std::string> measured;  // the clips that read
   for (const auto& c : sel.clips) {
     if (skipped_paths.count(c.path)) failed.insert(c.clip);
     else measured.push_back(c.clip);
   }
-  mj.update(selection_record(sel, failed, skipped, a.keep_going));
+  mj.update(selection_record(sel, failed, skipped_files, a.keep_going));
+  const std::size_t skipped = r.skipped_clips.size() + r.skipped_points.size();
+  if (skipped)  // merge refuses a shard cut short
+    mj["time_limit"] = {{"seconds", a.time_limit}, {"cut_short", true},
+                        {"skipped", [&] {
+                           nlohmann::json k = r.skipped_clips;
+                           for (const auto& p : r.skipped_points) k.push_back(p);
+                           return k;
+                         }()}};
   mj["folders"] = nlohmann::json::array();  // a frontier folder has no frame-rate subfolders
   mj["command"] = command_line();
   mj["elapsed_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_file_atomic(out / "machine.json", mj.dump(2) + "\n");  // marks the folder complete
 
-  std::vector<std::string> pictures;
-  if (a.plots) try {
-      pictures = report::plot_frontier(out, measured, commit);
-    } catch (const IoError& e) {
-      throw IoError(out.string(), std::string("plots missing: ") + e.what() +
-                                      "; frontier.csv, frontier.json and machine.json are written");
+  // The pictures after the CSV/JSON: a failed plot costs only the pictures.
+  bench::FrontierPictures pics;
+  if (a.plots) pics = bench::plot_frontier(out, r.points, commit);
+  auto finish = [&] {
+    if (!pics.failure.empty())
+      throw IoError(a.out, "pictures missing: " + pics.failure + "; frontier.csv, frontier.json and machine.json are written");
+    if (skipped) {
+      std::string what;
+      for (const auto& c : r.skipped_clips) what += (what.empty() ? "" : ", ") + c;
+      fmt::print(stderr, "bapbench: {}: cut short by --time-limit {:g} s: {} clips and {} points skipped{}{}\n", a.out,
+                 a.time_limit, r.skipped_clips.size(), r.skipped_points.size(),
+                 what.empty() ? "" : " (clips: ", what.empty() ? "" : what + ")");
+      set_exit_code(kExitTimeLimit);
     }
+  };
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (a.json) {
     std::ifstream in(out / "frontier.json");
     fmt::print("{}", std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()));
+    finish();
     return;
   }
   std::set<std::string> codecs, front;
@@ -128,12 +157,13 @@ void run(const FrontierArgs& a, const report::RunOptions& run_options) {
   fmt::print("wrote {}/frontier.csv, frontier.json, frontier_equal_error.csv, machine.json ({} points, {} codecs, {} clips{}{}) in {:.1f} s\n",
              a.out, r.points.size(), codecs.size(), measured.size(),
              sel.shard.n > 1 ? fmt::format(" of {}, shard {}", sel.corpus.clips.size(), sel.shard.label()) : "",
-             pictures.empty() ? "" : fmt::format(", {} pictures", pictures.size()), elapsed);
-  if (!skipped.empty())
-    fmt::print("  skipped {} files that failed to read (--keep-going; listed in machine.json)\n", skipped.size());
+             pics.pictures.empty() ? "" : fmt::format(", {} pictures", pics.pictures.size()), elapsed);
+  if (!skipped_files.empty())
+    fmt::print("  skipped {} files that failed to read (--keep-going; listed in machine.json)\n", skipped_files.size());
   std::string f;
   for (const auto& s : front) f += (f.empty() ? "" : ", ") + s;
   fmt::print("  Pareto set (max error): {}\n", f.empty() ? "(no points)" : f);
+  finish();
 }
 
 const Registration reg(
@@ -144,21 +174,32 @@ const Registration reg(
                      "folder with clips.csv, or with .amc (SS.asf beside) and .bvh files below it (default: the installed or source data/)")
           ->type_name("DIR");
       sub.add_option("--shard", a->shard, "measure shard K of N (K/N, 1-based) of the clips, for `bapbench merge`")
+          ->type_name("K/N")
           ->capture_default_str();
       sub.add_flag("--keep-going", a->keep_going, "skip a file that fails to read (reported) instead of stopping");
-      sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)");
+      sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)")->type_name("LIST");
       a->length_unit.add(sub);
-      sub.add_option("--codecs", a->codecs, "only these codecs (comma-separated; default: all)");
-      sub.add_option("--out", a->out, "results folder")->capture_default_str();
-      sub.add_option("--fps", a->fps, "frame rate to resample to; 0 = the clip's own")->capture_default_str();
+      sub.add_option("--codecs", a->codecs, "only these codecs (comma-separated; default: all)")->type_name("LIST");
+      sub.add_option("-o,--out", a->out, "results folder")->type_name("DIR")->capture_default_str();
+      sub.add_option("--fps", a->fps, "frame rate to resample to; 0 = the clip's own")
+          ->check(non_negative())
+          ->capture_default_str();
       sub.add_flag("--reduced", a->reduced, "the coarser grid the main job runs");
       sub.add_flag("--json", a->json, "print frontier.json on stdout");
       sub.add_flag("!--no-plots", a->plots, "skip the pictures (scripts/plot-frontier, gnuplot)");
-      sub.add_option("--meters", a->meters, "perf,rapl | perf | rapl | none")->capture_default_str();
-      sub.add_option("--min-time", a->min_time, "seconds of timed decode repetitions per point")->capture_default_str();
-      sub.add_option("--min-reps", a->min_reps, "minimum timed decode repetitions per point")->capture_default_str();
-      sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->capture_default_str();
-      sub.add_option("--cpu-profile", a->cpu, "CPU energy profile used when RAPL is missing (auto: matched to this CPU)")->capture_default_str();
+      sub.add_option("--meters", a->meters, "perf,rapl | perf | rapl | none")->type_name("LIST")->capture_default_str();
+      sub.add_option("--min-time", a->min_time, "seconds of timed decode repetitions per point")
+          ->check(non_negative())
+          ->capture_default_str();
+      sub.add_option("--min-reps", a->min_reps, "minimum timed decode repetitions per point")
+          ->check(positive())
+          ->capture_default_str();
+      sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->type_name("NAME")->capture_default_str();
+      sub.add_option("--cpu-profile", a->cpu, "CPU energy profile used when RAPL is missing (auto: matched to this CPU)")
+          ->type_name("NAME|FILE")
+          ->capture_default_str();
+      add_time_limit_option(sub, a->time_limit);
+      add_progress_option(sub, a->progress);
       sub.callback([a, &sub] { run(*a, options_of(sub)); });
     },
     55);

@@ -9,9 +9,11 @@
 #include "bench/cli/command.h"
 #include "bench/cli/motion_args.h"
 #include "bench/cli/progress.h"
+#include "bench/cli/time_limit.h"
 #include "codecs/bapindex/qcp_search.h"
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/error.h"
+#include "reports/csv.h"
 
 namespace bap::cli {
 namespace {
@@ -29,6 +31,7 @@ struct SearchArgs {
   std::string progress = "auto";
   int threads = 0;
   bool json = false;
+  double time_limit = 0;  // seconds; 0: none
 };
 
 std::vector<int> parse_bits(const std::string& spec) {
@@ -58,8 +61,26 @@ void print_point(const char* label, const bapindex::GridPoint& p, const bapindex
              static_cast<double>(p.size_bytes) / raw, static_cast<std::size_t>(raw), p.file_bytes, p.def, p.def * cm, p.max_error, p.max_error * cm, p.merit);
 }
 
+// Every grid point; DEF and max error in skeleton length units and in cm.
+report::CsvTable grid_table(const bapindex::SearchResult& r) {
+  report::CsvTable t({"fdf", "nd", "bits", "packed", "size_bytes", "file_bytes", "size_over_raw", "def_units",
+                      "max_error_units", "def_cm", "max_error_cm", "merit", "feasible"});
+  const double raw = static_cast<double>(bapindex::raw_bytes(r.n, r.m));
+  const double cm = r.metres_per_unit * 100;
+  for (const bapindex::GridPoint& p : r.grid) {
+    t.cell_int(p.fdf).cell_int(p.nd).cell_int(p.bits).cell_bool(p.packed).cell_int(static_cast<long long>(p.size_bytes));
+    t.cell_int(static_cast<long long>(p.file_bytes));
+    t.cell(static_cast<double>(p.size_bytes) / raw, 6).cell(p.def, 9).cell(p.max_error, 9);
+    t.cell(p.def * cm, 9).cell(p.max_error * cm, 9).cell(p.merit, 9).cell_bool(p.feasible);
+    t.end_row();
+  }
+  return t;
+}
+
 void run_search(const SearchArgs& a) {
+  const TimeLimit limit(a.time_limit);
   bapindex::SearchOptions o;
+  o.stop = limit.predicate();
   o.f = a.f;
   o.budget_bytes = a.budget_bytes;
   o.gamma = a.gamma;
@@ -94,7 +115,17 @@ void run_search(const SearchArgs& a) {
   const bapindex::SearchResult r = bapindex::qcp_search(m, o);
   const auto t1 = std::chrono::steady_clock::now();
   progress.finish();
-  if (!a.grid.empty()) write_file_atomic(a.grid, bapindex::grid_csv(r));
+  if (!a.grid.empty()) grid_table(r).write(a.grid);
+  // Cut short: the best is of the points searched, so "nothing feasible" (exit 1) is not established.
+  const bool cut_short = r.tasks_skipped > 0;
+  const int exit_code = cut_short ? kExitTimeLimit : r.feasible ? kExitOk : kExitFailure;
+  auto report_cut = [&] {
+    if (cut_short)
+      fmt::print(stderr, "bapbench: {}: cut short by --time-limit {:g} s: {} of {} (b, nd) tasks searched, {} skipped\n",
+                 m.source, a.time_limit, r.tasks_total - r.tasks_skipped, r.tasks_total,
+                 r.tasks_skipped);
+    set_exit_code(exit_code);
+  };
   if (a.json) {
     auto point = [&](const bapindex::GridPoint& p) {
       return nlohmann::json{{"fdf", p.fdf}, {"nd", p.nd}, {"bits", p.bits}, {"packed", p.packed},
@@ -109,12 +140,13 @@ void run_search(const SearchArgs& a) {
                                             " bytes of header and trailer) <= budget_bytes"},
                         {"raw_bytes", bapindex::raw_bytes(r.n, r.m)},
                         {"grid_points", r.grid.size()}, {"feasible", r.feasible},
-                        {r.feasible ? "best" : "nearest", point(r.best)},
+                        {"tasks_total", r.tasks_total}, {"tasks_skipped", r.tasks_skipped}, {"cut_short", cut_short},
                         {"search_s", std::chrono::duration<double>(t1 - t0).count()},
                         {"search_s_source", "measured:steady_clock"}, {"threads", omp_get_max_threads()},
                         {"grid_file", a.grid.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.grid)}};
+    if (!r.grid.empty()) j[r.feasible ? "best" : "nearest"] = point(r.best);
     fmt::print("{}\n", j.dump(2));
-    if (!r.feasible) set_exit_code(kExitFailure);
+    report_cut();
     return;
   }
   fmt::print("{}: n = {}, m = {}; {} grid points in {:.3f} s (steady_clock, one run)\n", m.source, r.n, r.m,
@@ -126,14 +158,17 @@ void run_search(const SearchArgs& a) {
     fmt::print("budget: the whole file (T + {} bytes) ≤ ⌊f·4mn⌋ = ⌊{}·{}⌋ = {} bytes (eq. 6)", bapindex::kFileOverheadBytes,
                r.f, bapindex::raw_bytes(r.n, r.m), r.budget_bytes);
   fmt::print("; minimising M = T^{}·DEF^{} (eq. 9)\n", r.gamma, r.delta);
-  if (r.feasible) {
-    print_point("best", r.best, r);
+  if (r.grid.empty()) {
+    fmt::print("no grid point searched before the time limit\n");
+  } else if (r.feasible) {
+    print_point(cut_short ? "best of the points searched" : "best", r.best, r);
   } else {
-    fmt::print("no feasible point: every file exceeds {} bytes\n", r.budget_bytes);
+    fmt::print("no feasible point{}: every file exceeds {} bytes\n", cut_short ? " among those searched" : "",
+               r.budget_bytes);
     print_point("nearest", r.best, r);
-    set_exit_code(kExitFailure);
   }
   if (!a.grid.empty()) fmt::print("grid → {}\n", a.grid);
+  report_cut();
 }
 
 const Registration reg(
@@ -144,18 +179,19 @@ const Registration reg(
       auto a = std::make_shared<SearchArgs>();
       a->motion.add(sub);
       sub.add_option("--f", a->f, "size budget as a fraction of the raw 4mn bytes: the file may take ⌊f·4mn⌋ bytes (eq. 6)")
+          ->check(positive())
           ->capture_default_str();
       sub.add_option("--budget-bytes", a->budget_bytes,
                      "size budget in file bytes instead of --f (e.g. an MPEG-4 file's size, as Table 2)")
           ->check(positive())
           ->excludes("--f");
-      sub.add_option("--gamma", a->gamma, "exponent of T in M (eq. 9)")->capture_default_str();
-      sub.add_option("--delta", a->delta, "exponent of DEF in M (eq. 9)")->capture_default_str();
+      sub.add_option("--gamma", a->gamma, "exponent of T in M (eq. 9)")->check(non_negative())->capture_default_str();
+      sub.add_option("--delta", a->delta, "exponent of DEF in M (eq. 9)")->check(non_negative())->capture_default_str();
       sub.add_option("--bits", a->bits, "index bits to try, e.g. 8 or 4,6,8")->type_name("INT[,INT...]")->capture_default_str();
-      sub.add_option("--nd-min", a->nd_min, "smallest segment length")->capture_default_str();
+      sub.add_option("--nd-min", a->nd_min, "smallest segment length")->check(positive())->capture_default_str();
       sub.add_option("--nd-max", a->nd_max, "largest segment length (default n − 1: one segment)");
-      sub.add_option("--nd-step", a->nd_step, "segment length step")->capture_default_str();
-      sub.add_option("--fdf-min", a->fdf_min, "smallest FDF")->capture_default_str();
+      sub.add_option("--nd-step", a->nd_step, "segment length step")->check(positive())->capture_default_str();
+      sub.add_option("--fdf-min", a->fdf_min, "smallest FDF")->check(non_negative())->capture_default_str();
       sub.add_option("--fdf-max", a->fdf_max, "largest FDF (default m)");
       sub.add_flag("--pack", a->pack, "bit-packed indices (b bits each) instead of ⌈b/8⌉ bytes");
       sub.add_flag("--both-layouts", a->both_layouts, "enumerate byte and bit-packed indices");
@@ -169,6 +205,7 @@ const Registration reg(
       sub.add_flag("--json", a->json, "print the result as JSON on stdout instead of text");
       sub.add_option("--threads", a->threads, "OpenMP threads (0: every core)")->check(non_negative())->capture_default_str();
       add_progress_option(sub, a->progress);
+      add_time_limit_option(sub, a->time_limit);
       sub.callback([a] { run_search(*a); });
     },
     40);

@@ -3,12 +3,16 @@
 #include "bench/runner/corpus.h"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 
 #include "codecs/codec.h"
 #include "codecs/common/error.h"
+#include "codecs/common/resources.h"
+#include "codecs/common/spawn.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/kinematics.h"
 #include "codecs/motion/metrics.h"
@@ -88,7 +92,7 @@ void fill_decode_cost(report::FrontierPoint& p, Runner& runner, const std::strin
 }  // namespace
 
 std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const FrontierOptions& opt, Runner& runner,
-                                                 const ProgressFn& progress) {
+                                                 const ProgressFn& progress, std::vector<std::string>* skipped) {
   Motion m = read_clip(spec);  // AMC with its ASF, or BVH
   if (opt.fps > 0 && opt.fps < m.fps) m = resample(m, opt.fps);
   ForwardKinematics fk(m.skeleton);
@@ -104,6 +108,10 @@ std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const Fro
   for (const CodecEntry* e : entries) {
     const auto grid = frontier_grid_of(*e, opt.reduced);
     for (const auto& o : grid) {
+      if (opt.stop && opt.stop()) {  // --time-limit: no new point; the ones measured stay
+        if (skipped) skipped->push_back(fmt::format("{} {} {}", spec.clip, e->name, settings_label(o)));
+        continue;
+      }
       if (progress) progress(spec.clip, fmt::format("{} {}", e->name, settings_label(o)));
       report::FrontierPoint p;
       p.clip = spec.clip;
@@ -154,29 +162,50 @@ std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const Fro
 }
 
 FrontierRun run_frontier(const std::vector<ClipSpec>& clips, const FrontierOptions& opt, Runner& runner,
-                         const std::filesystem::path& out, bool plots, const std::string& commit,
-                         const std::string& meta_json_text, const ProgressFn& progress) {
+                         const std::filesystem::path& out, const std::string& meta_json_text,
+                         const ProgressFn& progress) {
   FrontierRun r;
-  std::vector<std::string> measured;
   for (const auto& c : clips) {
+    if (opt.stop && opt.stop()) {
+      r.skipped_clips.push_back(c.clip);
+      continue;
+    }
     std::vector<report::FrontierPoint> pts;
     try {
-      pts = frontier_clip(c, opt, runner, progress);
+      pts = frontier_clip(c, opt, runner, progress, &r.skipped_points);
     } catch (const InputError& e) {
       if (!opt.on_skip) throw;
       r.skipped.push_back({c.path, e.what()});
       opt.on_skip(r.skipped.back());
       continue;
     }
-    measured.push_back(c.clip);
     r.points.insert(r.points.end(), std::make_move_iterator(pts.begin()), std::make_move_iterator(pts.end()));
   }
   report::mark_pareto(r.points);
   r.table = report::equal_error_table(r.points);
   std::filesystem::create_directories(out);
-  report::write_frontier(out, r.points, r.table, meta_json_text);
-  if (plots) r.pictures = report::plot_frontier(out, measured, commit);
+  std::string meta = meta_json_text;
+  if (!r.skipped_clips.empty() || !r.skipped_points.empty()) {  // frontier.json says it was cut short
+    nlohmann::json m = nlohmann::json::parse(meta_json_text);
+    m["cut_short"] = {{"skipped_clips", r.skipped_clips}, {"skipped_points", r.skipped_points}};
+    meta = m.dump();
+  }
+  report::write_frontier(out, r.points, r.table, meta);
   return r;
+}
+
+FrontierPictures plot_frontier(const std::filesystem::path& out, const std::vector<report::FrontierPoint>& points,
+                               const std::string& commit) {
+  std::vector<std::string> clips;
+  for (const auto& p : points)
+    if (std::find(clips.begin(), clips.end(), p.clip) == clips.end()) clips.push_back(p.clip);
+  FrontierPictures pics;
+  try {
+    pics.pictures = report::plot_frontier(out, clips, commit);
+  } catch (const IoError& e) {
+    pics.failure = e.what();
+  }
+  return pics;
 }
 
 }  // namespace bap::bench

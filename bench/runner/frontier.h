@@ -26,6 +26,8 @@ struct FrontierOptions {
   std::string cpu_unavailable = "no CPU energy profile chosen";
   // --keep-going: a clip that fails to read (InputError) is reported here and left out; unset, it ends the run.
   std::function<void(const SkippedFile&)> on_skip;
+  // Asked before each point (--time-limit): true skips the point, and every point after it.
+  std::function<bool()> stop = {};
 };
 
 // The grid swept for `codec`: its CodecEntry::frontier_grid, or, while bapindex/mpeg4 define none,
@@ -34,19 +36,30 @@ std::vector<CodecOptions> frontier_grid_of(const CodecEntry& codec, bool reduced
 // "bits=8;closed-loop=1;fdf=0"
 std::string settings_label(const CodecOptions& o);
 
+// `skipped` collects "clip codec settings" of the points opt.stop skipped.
 std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const FrontierOptions& opt, Runner& runner,
-                                                 const ProgressFn& progress = {});
+                                                 const ProgressFn& progress = {},
+                                                 std::vector<std::string>* skipped = nullptr);
 
-// Every clip, then the Pareto sets, the equal-error table, frontier.csv/.json in `out`, and (plots)
-// the pictures from scripts/plot-frontier (report::plot_frontier); `pictures` are relative to `out`.
+// Every clip, then the Pareto sets, the equal-error table and frontier.csv/.json in `out`.
 struct FrontierRun {
   std::vector<report::FrontierPoint> points;
   std::vector<report::EqualErrorCell> table;
-  std::vector<std::string> pictures;
-  std::vector<SkippedFile> skipped;  // with opt.on_skip: the clips that failed to read
+  std::vector<SkippedFile> skipped;         // with opt.on_skip: the clips that failed to read
+  std::vector<std::string> skipped_clips;   // not started: opt.stop said so before them
+  std::vector<std::string> skipped_points;  // "clip codec settings" inside a clip that was started
 };
 FrontierRun run_frontier(const std::vector<ClipSpec>& clips, const FrontierOptions& opt, Runner& runner,
-                         const std::filesystem::path& out, bool plots, const std::string& commit,
-                         const std::string& meta_json_text, const ProgressFn& progress = {});
+                         const std::filesystem::path& out, const std::string& meta_json_text,
+                         const ProgressFn& progress = {});
+
+// The pictures of a written frontier folder (scripts/plot-frontier, gnuplot), relative to `out`.
+// Never throws for a plot that fails: `failure` says why, and the CSV/JSON stay as written.
+struct FrontierPictures {
+  std::vector<std::string> pictures;
+  std::string failure;  // empty when drawn
+};
+FrontierPictures plot_frontier(const std::filesystem::path& out, const std::vector<report::FrontierPoint>& points,
+                               const std::string& commit);
 
 }  // namespace bap::bench
