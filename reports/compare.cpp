@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -208,6 +209,36 @@ std::string qcp_codec(const std::string& column) {
   return column.substr(0, column.rfind('_'));
 }
 
+// A shift every codec shares is the machine's (frequency, co-tenants of a VM), not any one codec's: within a
+// run the intervals cannot see it. When at least 4 decode cells of one measure have a verdict and 3 in 4 of
+// them move the same way, say so, with the median ratio, so a reader does not take it for a code change.
+void note_common_shift(Comparison& out, std::size_t first, const std::string& folder, const std::string& run_b,
+                       double threshold) {
+  std::map<std::string, std::vector<const CompareCell*>> by_measure;
+  for (std::size_t i = first; i < out.cells.size(); ++i)
+    if (out.cells[i].measure.rfind("decode_", 0) == 0 && out.cells[i].ratio &&
+        out.cells[i].verdict != Verdict::unknown)
+      by_measure[out.cells[i].measure].push_back(&out.cells[i]);
+  for (const auto& [measure, cells] : by_measure) {
+    if (cells.size() < 4) continue;
+    std::size_t slower = 0, faster = 0;
+    std::vector<double> ratios;
+    for (const CompareCell* c : cells) {
+      slower += c->verdict == Verdict::slower;
+      faster += c->verdict == Verdict::faster;
+      ratios.push_back(*c->ratio);
+    }
+    const std::size_t moved = std::max(slower, faster);
+    std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2), ratios.end());
+    const double median = ratios[ratios.size() / 2];
+    if (4 * moved < 3 * cells.size() || std::fabs(std::log(median)) <= std::log1p(threshold)) continue;
+    out.notes.push_back(fmt::format(
+        "{}/ {} in {}: {} of {} cells are {} (median ratio {:.3f}): a shift common to every codec is the machine's "
+        "(frequency, a VM's co-tenants) more likely than the code's; rerun A and B back to back and compare again",
+        folder, measure, run_b, moved, cells.size(), slower > faster ? "slower" : "faster", median));
+  }
+}
+
 void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Comparison& out) {
   const std::string A = a.dir.string(), B = b.dir.string();
   if (a.commit != b.commit)
@@ -269,6 +300,7 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
     for (const auto& [k, n] : qcp_note) out.notes.push_back(fmt::format("{}/{} {}: {}", name, k.first, k.second, n));
 
     std::vector<std::string> cells_only_a, cells_only_b;
+    const std::size_t first_cell = out.cells.size();
     for (const CellKey& key : fa.order) {
       auto cb_it = fb.cells.find(key);
       if (cb_it == fb.cells.end()) {
@@ -344,6 +376,7 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
     }
     for (const CellKey& key : fb.order)
       if (!fa.cells.count(key) && a.data.count(key.clip)) cells_only_b.push_back(fmt::format("{} {} {}", key.clip, key.codec, key.measure));
+    note_common_shift(out, first_cell, name, B, opt.threshold);
     if (!cells_only_a.empty())
       out.notes.push_back(fmt::format("left out, only in {}: {}/ {}", A, name, join(cells_only_a)));
     if (!cells_only_b.empty())

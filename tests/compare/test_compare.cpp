@@ -380,3 +380,26 @@ TEST_CASE("compare CLI: --json, --markdown, --threshold and compare.csv", "[comp
   capture(bin + "--json --markdown " + runs, rc);
   CHECK(rc == 2);
 }
+
+TEST_CASE("compare runs: a shift every codec shares is named as the machine's, one codec's is not", "[compare][runs]") {
+  const auto dir = bap::test::scratch_dir("compare-common-shift");
+  Rng rng(11);
+  const std::vector<std::string> codecs = {"mpeg4", "mpeg4-fast", "bai8", "bai_packed", "bounded-rans"};
+  const std::vector<double> base = {20000, 7000, 9, 9.5, 150};
+  auto run = [&](const fs::path& d, const std::vector<double>& scale) {
+    std::vector<FakeCell> cells;
+    for (std::size_t k = 0; k < codecs.size(); ++k)
+      cells.push_back(cpu_cell("02_03", codecs[k], costs(rng, 24, base[k] * scale[k], 0.005)));
+    write_run(d, "c1", 2e9, {"02_03"}, {{"fps33", cells}});
+  };
+  run(dir / "a", {1, 1, 1, 1, 1});
+  run(dir / "slow-machine", {1.3, 1.25, 1.28, 1.31, 1.2});  // every codec about 28 % slower
+  run(dir / "one-codec", {1, 1, 1.3, 1, 1});                 // only bai8 changed
+  const Comparison all = compare_runs({dir / "a", dir / "slow-machine"});
+  for (const auto& c : codecs) CHECK(cell_of(all, "02_03", c, "decode_cpu_ns_per_frame").verdict == Verdict::slower);
+  CHECK(any_note(all, "5 of 5 cells are slower"));
+  CHECK(any_note(all, "the machine's"));
+  const Comparison one = compare_runs({dir / "a", dir / "one-codec"});
+  CHECK(cell_of(one, "02_03", "bai8", "decode_cpu_ns_per_frame").verdict == Verdict::slower);
+  CHECK_FALSE(any_note(one, "the machine's"));
+}
