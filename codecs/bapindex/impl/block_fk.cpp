@@ -210,7 +210,13 @@ __attribute__((target("avx2"))) FkError run_avx2(const FkModel& M, const float* 
                                                  const double** node) {
   return run<4>(M, x, fdf, w, node);
 }
-__attribute__((target("avx512f,avx512dq,avx512vl,prefer-vector-width=512"))) FkError run_avx512(
+// 512-bit vectors wanted: GCC spells it prefer-vector-width, clang min_vector_width.
+#if defined(__clang__)
+#define BAP_FK_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl"), min_vector_width(512)))
+#else
+#define BAP_FK_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,prefer-vector-width=512")))
+#endif
+BAP_FK_AVX512 FkError run_avx512(
     const FkModel& M, const float* x, std::size_t fdf, double* w, const double** node) {
   return run<8>(M, x, fdf, w, node);
 }
