@@ -8,30 +8,15 @@
 #include "codecs/bapindex/bapindex.h"
 #include "codecs/common/atomic_file.h"
 #include "test_data.h"
+#include "tests/cli/cli_run.h"
 
 using namespace bap;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
+using Result = bap::test::CliResult;
 
-Result run(const std::string& args) {
-  std::string cmd = BAPBENCH_BINARY_DIR;
-  cmd += "/bench/bapbench ";
-  cmd += args;
-  cmd += " 2>&1";
-  Result r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+Result run(const std::string& args) { return bap::test::run_bapbench(args, bap::test::Stderr::merged); }
 
 std::string data(const std::string& f) { return bap::test::data_file(f).string(); }
 
