@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <algorithm>
+#include <charconv>
 #include <map>
 #include <set>
 
 #include "codecs/common/atomic_file.h"
 #include "codecs/common/error.h"
+#include "reports/study.h"
 
 namespace bap::report {
 namespace fs = std::filesystem;
@@ -16,6 +18,10 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kTscMeasure = "decode_tsc_ticks_per_frame";
+
+bool is_tsc_measure(const std::string& m) { return m == kTscMeasure || m == "probe_tsc_ticks_per_pass"; }
+// Instruction counts do not move with the machine's speed: the probe adjusts time and cycles only.
+bool adjustable(const std::string& m) { return m.rfind("decode_", 0) == 0 && m.find("instructions") == std::string::npos; }
 
 struct CellKey {
   std::string clip, codec, measure;
@@ -26,6 +32,7 @@ struct CellData {
   std::string unit, meter;
   std::vector<double> samples;    // per repetition, per frame; empty for a median-only (old) run
   std::optional<double> median;   // of the samples, or table2.csv's figure
+  std::vector<int> rounds;        // per sample, from samples.csv's `round` column; empty when it has none
 };
 
 struct Folder {
@@ -84,6 +91,7 @@ void read_samples(const fs::path& file, Folder& f) {
   const CsvTable t = read_csv(file);
   for (const char* c : {"clip", "codec", "measure", "unit", "meter", "rep", "value"})
     if (!has_column(t, c)) throw InputError::at_line(file.string(), 1, std::string("no column ") + c);
+  const bool with_rounds = has_column(t, "round");  // runs made before decode rounds have none
   for (std::size_t r = 0; r < t.rows().size(); ++r) {
     const auto line = static_cast<std::uint64_t>(r + 2);
     CellKey key{t.at(r, "clip"), t.at(r, "codec"), t.at(r, "measure")};
@@ -93,13 +101,21 @@ void read_samples(const fs::path& file, Folder& f) {
     if (!v) throw InputError::at_line(file.string(), line, "value '" + t.at(r, "value") + "' is not a finite number");
     if (!f.cells.count(key)) {
       f.order.push_back(key);
-      f.cells[key] = {t.at(r, "unit"), t.at(r, "meter"), {}, std::nullopt};
+      f.cells[key] = {t.at(r, "unit"), t.at(r, "meter"), {}, std::nullopt, {}};
     }
     CellData& d = f.cells[key];
     if (d.unit != t.at(r, "unit"))
       throw InputError::at_line(file.string(), line,
                                 fmt::format("unit '{}' differs from the cell's earlier '{}'", t.at(r, "unit"), d.unit));
     d.samples.push_back(*v);
+    if (with_rounds) {
+      const std::string& cell = t.at(r, "round");
+      int round = 0;
+      const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), round);
+      if (ec != std::errc() || end != cell.data() + cell.size() || round < 1)
+        throw InputError::at_line(file.string(), line, "round '" + cell + "' is not a positive integer");
+      d.rounds.push_back(round);
+    }
   }
   for (auto& [key, d] : f.cells) d.median = median_of(d.samples);
 }
@@ -114,17 +130,17 @@ void read_old_table2(const CsvTable& t, Folder& f) {
         const std::string src = t.at(r, p + "cycles_source");
         const std::string meter = meter_of_source(src);
         if (auto v = number(t.at(r, p + "cycles_per_frame")); v && src.rfind("measured:", 0) == 0) {
-          if (meter == "tsc") add_cell(f, {clip, codec, kTscMeasure}, {"ticks", meter, {}, v});
-          else add_cell(f, {clip, codec, "decode_cycles_per_frame"}, {"cycles", meter, {}, v});
+          if (meter == "tsc") add_cell(f, {clip, codec, kTscMeasure}, {"ticks", meter, {}, v, {}});
+          else add_cell(f, {clip, codec, "decode_cycles_per_frame"}, {"cycles", meter, {}, v, {}});
         }
       }
       if (has_column(t, p + "ns_per_frame"))
         if (auto v = number(t.at(r, p + "ns_per_frame")))
-          add_cell(f, {clip, codec, "decode_wall_ns_per_frame"}, {"ns", "steady_clock", {}, v});
+          add_cell(f, {clip, codec, "decode_wall_ns_per_frame"}, {"ns", "steady_clock", {}, v, {}});
       if (has_column(t, p + "energy_uJ_per_frame") && has_column(t, p + "energy_source"))
         if (auto v = number(t.at(r, p + "energy_uJ_per_frame")))
           add_cell(f, {clip, codec, "decode_energy_uJ_per_frame"},
-                   {"uJ", meter_of_source(t.at(r, p + "energy_source")), {}, v});
+                   {"uJ", meter_of_source(t.at(r, p + "energy_source")), {}, v, {}});
     }
   }
 }
@@ -200,6 +216,8 @@ std::string join(const std::vector<std::string>& v, const std::string& sep = ", 
   return s;
 }
 
+std::string fmt_ci(const std::optional<double>& v) { return v ? fmt::format("{:.3f}", *v) : std::string("n/a"); }
+
 std::string short_commit(const std::string& c) { return c.size() > 12 && c.find('-') > 12 ? c.substr(0, 12) : c; }
 
 // The codec a QCP column belongs to ("bai_packed_nd" -> "bai_packed").
@@ -217,7 +235,7 @@ void note_common_shift(Comparison& out, std::size_t first, const std::string& fo
   std::map<std::string, std::vector<const CompareCell*>> by_measure;
   for (std::size_t i = first; i < out.cells.size(); ++i)
     if (out.cells[i].measure.rfind("decode_", 0) == 0 && out.cells[i].ratio &&
-        out.cells[i].verdict != Verdict::unknown)
+        out.cells[i].verdict != Verdict::unknown && out.cells[i].basis == "raw")
       by_measure[out.cells[i].measure].push_back(&out.cells[i]);
   for (const auto& [measure, cells] : by_measure) {
     if (cells.size() < 4) continue;
@@ -234,7 +252,8 @@ void note_common_shift(Comparison& out, std::size_t first, const std::string& fo
     if (4 * moved < 3 * cells.size() || std::fabs(std::log(median)) <= std::log1p(threshold)) continue;
     out.notes.push_back(fmt::format(
         "{}/ {} in {}: {} of {} cells are {} (median ratio {:.3f}): a shift common to every codec is the machine's "
-        "(frequency, a VM's co-tenants) more likely than the code's; rerun A and B back to back and compare again",
+        "(frequency, a VM's co-tenants) more likely than the code's; rerun A and B back to back and compare again "
+        "(runs that both timed the speed probe on one CPU type are judged on probe-adjusted ratios)",
         folder, measure, run_b, moved, cells.size(), slower > faster ? "slower" : "faster", median));
   }
 }
@@ -299,6 +318,31 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
     }
     for (const auto& [k, n] : qcp_note) out.notes.push_back(fmt::format("{}/{} {}: {}", name, k.first, k.second, n));
 
+    // The speed probe of each clip and measure, both runs' samples (TSC ticks in ns), tested once.
+    const bool want_adjust = opt.adjust == ProbeAdjust::always || (opt.adjust == ProbeAdjust::automatic && a.cpu == b.cpu);
+    std::map<std::pair<std::string, std::string>, std::optional<ShiftTest>> probe_tests;
+    auto probe_test = [&](const std::string& clip, const std::string& measure) -> const std::optional<ShiftTest>& {
+      const std::string pm = speed_probe_measure(measure);
+      auto [it, fresh] = probe_tests.try_emplace({clip, pm});
+      if (!fresh || medians_only) return it->second;
+      auto pa = fa.cells.find({clip, kSpeedProbe, pm}), pb = fb.cells.find({clip, kSpeedProbe, pm});
+      if (pa == fa.cells.end() || pb == fb.cells.end()) return it->second;
+      std::vector<double> sa = pa->second.samples, sb = pb->second.samples;
+      if (is_tsc_measure(pm)) {
+        if (!a.tsc_hz || !b.tsc_hz) return it->second;
+        for (double& v : sa) v = v / *a.tsc_hz * 1e9;
+        for (double& v : sb) v = v / *b.tsc_hz * 1e9;
+      }
+      try {
+        if (!sa.empty() && !sb.empty()) {
+          it->second = shift_test(sa, sb, opt.confidence);
+          widen_by_rounds(*it->second, sa, pa->second.rounds, sb, pb->second.rounds, opt.confidence);
+        }
+      } catch (const std::invalid_argument&) {
+      }
+      return it->second;
+    };
+    std::set<std::string> clips_unadjusted;  // decode cells left raw for want of probe samples
     std::vector<std::string> cells_only_a, cells_only_b;
     const std::size_t first_cell = out.cells.size();
     for (const CellKey& key : fa.order) {
@@ -323,7 +367,7 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
       if (auto q = qcp_note.find({key.clip, key.codec}); q != qcp_note.end()) notes.push_back(q->second);
       if (ca.meter != cb.meter) notes.push_back("different meters");
       bool comparable = true;
-      if (key.measure == kTscMeasure) {
+      if (is_tsc_measure(key.measure)) {
         // Ticks of two TSCs are different units: seconds are not.
         if (!a.tsc_hz || !b.tsc_hz) {
           notes.push_back(fmt::format("no tsc_hz in {}/machine.json: TSC ticks cannot be converted to seconds",
@@ -354,12 +398,29 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
         if (!medians_only && !ca.samples.empty() && !cb.samples.empty()) {
           try {
             ShiftTest t = shift_test(ca.samples, cb.samples, opt.confidence);
+            widen_by_rounds(t, ca.samples, ca.rounds, cb.samples, cb.rounds, opt.confidence);
+            c.rounds_a = t.rounds_a;
+            c.rounds_b = t.rounds_b;
             c.ratio = t.hl_ratio;
             c.median_ratio = t.ratio;
             c.ci_low = t.ci_low;
             c.ci_high = t.ci_high;
             c.p_value = t.p_value;
             c.verdict = verdict_of(t, opt.threshold);
+            c.basis = "raw";
+            if (want_adjust && adjustable(key.measure)) {
+              if (const auto& p = probe_test(key.clip, key.measure)) {
+                const AdjustedRatio adj = adjust_by(t, *p);
+                c.probe_ratio = p->hl_ratio;
+                c.adjusted_ratio = adj.ratio;
+                c.adjusted_ci_low = adj.ci_low;
+                c.adjusted_ci_high = adj.ci_high;
+                c.verdict = verdict_of(adj.ratio, adj.ci_low, adj.ci_high, opt.threshold);
+                c.basis = "adjusted";
+              } else {
+                clips_unadjusted.insert(key.clip);
+              }
+            }
             if (!t.ci_low)
               notes.push_back(fmt::format("{} against {} samples: too few for a {:.0f} % interval", c.n_a, c.n_b,
                                           opt.confidence * 100));
@@ -376,6 +437,25 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
     }
     for (const CellKey& key : fb.order)
       if (!fa.cells.count(key) && a.data.count(key.clip)) cells_only_b.push_back(fmt::format("{} {} {}", key.clip, key.codec, key.measure));
+    if (want_adjust) {
+      std::vector<std::string> moved;
+      for (const auto& [k, t] : probe_tests)
+        if (t && k.second == "probe_cpu_ns_per_pass")
+          moved.push_back(fmt::format("{} {:.3f} [{}, {}]", k.first, t->hl_ratio, fmt_ci(t->ci_low), fmt_ci(t->ci_high)));
+      if (!moved.empty())
+        out.notes.push_back(fmt::format(
+            "{}/ in {}: verdicts judge each ratio divided by the speed probe's of the same clip and meter (the "
+            "machine's own change, which A B C interleaving within one run cannot see); probe CPU-time B/A: {}",
+            name, B, join(moved)));
+      if (!clips_unadjusted.empty())
+        out.notes.push_back(fmt::format("{}/ in {}: no speed-probe samples on both sides for clips {} (a run made before "
+                                        "the probe): their verdicts judge raw ratios",
+                                        name, B, join({clips_unadjusted.begin(), clips_unadjusted.end()})));
+    } else if (opt.adjust == ProbeAdjust::automatic && a.cpu != b.cpu) {
+      out.notes.push_back(fmt::format("{}/ in {}: different CPU types, so verdicts judge raw ratios (the speed probe "
+                                      "would divide away the CPUs' difference; --adjust always to divide anyway)",
+                                      name, B));
+    }
     note_common_shift(out, first_cell, name, B, opt.threshold);
     if (!cells_only_a.empty())
       out.notes.push_back(fmt::format("left out, only in {}: {}/ {}", A, name, join(cells_only_a)));
@@ -405,6 +485,7 @@ Comparison compare_runs(const std::vector<fs::path>& dirs, const CompareOptions&
   out.run_a = runs.front().dir.string();
   out.threshold = options.threshold;
   out.confidence = options.confidence;
+  out.adjust = options.adjust == ProbeAdjust::always ? "always" : options.adjust == ProbeAdjust::never ? "never" : "automatic";
   for (std::size_t i = 1; i < runs.size(); ++i) {
     out.runs_b.push_back(runs[i].dir.string());
     compare_pair(runs.front(), runs[i], options, out);
@@ -414,11 +495,14 @@ Comparison compare_runs(const std::vector<fs::path>& dirs, const CompareOptions&
 
 CsvTable Comparison::table() const {
   CsvTable t({"folder", "clip", "motion", "codec", "measure", "unit", "meter", "n_a", "n_b", "median_a", "median_b",
-              "median_ratio", "ratio", "ratio_ci_low", "ratio_ci_high", "p_value", "verdict", "note", "run_a", "run_b"});
+              "median_ratio", "ratio", "ratio_ci_low", "ratio_ci_high", "p_value", "rounds_a", "rounds_b", "probe_ratio", "adjusted_ratio",
+              "adjusted_ci_low", "adjusted_ci_high", "basis", "verdict", "note", "run_a", "run_b"});
   for (const auto& c : cells) {
     t.cell(c.folder).cell(c.clip).cell(c.motion).cell(c.codec).cell(c.measure).cell(c.unit).cell(c.meter);
     t.cell_int(static_cast<long long>(c.n_a)).cell_int(static_cast<long long>(c.n_b));
     t.cell(c.median_a, 4).cell(c.median_b, 4).cell(c.median_ratio, 6).cell(c.ratio, 6).cell(c.ci_low, 6).cell(c.ci_high, 6).cell(c.p_value, 6);
+    t.cell_int(static_cast<long long>(c.rounds_a)).cell_int(static_cast<long long>(c.rounds_b));
+    t.cell(c.probe_ratio, 6).cell(c.adjusted_ratio, 6).cell(c.adjusted_ci_low, 6).cell(c.adjusted_ci_high, 6).cell(c.basis);
     t.cell(std::string(to_string(c.verdict))).cell(c.note).cell(run_a).cell(c.run_b);
     t.end_row();
   }
@@ -434,13 +518,19 @@ nlohmann::json Comparison::json() const {
                   {"measure", c.measure}, {"unit", c.unit}, {"meter", c.meter}, {"n_a", c.n_a}, {"n_b", c.n_b},
                   {"median_a", opt(c.median_a)}, {"median_b", opt(c.median_b)}, {"median_ratio", opt(c.median_ratio)}, {"ratio", opt(c.ratio)},
                   {"ratio_ci_low", opt(c.ci_low)}, {"ratio_ci_high", opt(c.ci_high)}, {"p_value", opt(c.p_value)},
+                  {"rounds_a", c.rounds_a}, {"rounds_b", c.rounds_b}, {"probe_ratio", opt(c.probe_ratio)}, {"adjusted_ratio", opt(c.adjusted_ratio)},
+                  {"adjusted_ci_low", opt(c.adjusted_ci_low)}, {"adjusted_ci_high", opt(c.adjusted_ci_high)}, {"basis", c.basis},
                   {"verdict", std::string(to_string(c.verdict))}, {"note", c.note}, {"run_b", c.run_b}});
   return {{"run_a", run_a},
           {"runs_b", runs_b},
           {"threshold", threshold},
           {"confidence", confidence},
+          {"adjust", adjust},
           {"method", "Mann-Whitney U test (two-sided) and Hodges-Lehmann/Moses interval on log values; "
-                     "ratio = Hodges-Lehmann B/A (median of all pairwise ratios); median_ratio = median B / median A"},
+                     "ratio = Hodges-Lehmann B/A (median of all pairwise ratios); median_ratio = median B / median A; "
+                     "adjusted_ratio = ratio / the speed probe's ratio (same clip and meter), its interval from both "
+                     "(log half-widths in quadrature); basis says which the verdict judged; where both runs timed decodes in "
+                     "rounds, the intervals add the Student-t half-width of the rounds' log medians in quadrature"},
           {"notes", notes},
           {"cells", cj}};
 }
@@ -448,19 +538,26 @@ nlohmann::json Comparison::json() const {
 std::string Comparison::markdown() const {
   std::string o = fmt::format("# compare: B / A, A = `{}`\n\n", run_a);
   o += fmt::format("Verdict `faster`/`slower` only when the {:.0f} % interval excludes 1 and the ratio is beyond "
-                   "{:.1f} %; ratio = Hodges–Lehmann B/A (the median of all pairwise ratios b/a), whose interval it is.\n\n",
+                   "{:.1f} %; ratio = Hodges–Lehmann B/A (the median of all pairwise ratios b/a), whose interval it is; "
+                   "adjusted = ratio / the speed probe's ratio (same clip and meter), which the verdict judges where "
+                   "given.\n\n",
                    confidence * 100, threshold * 100);
   for (const auto& n : notes) o += "- " + n + "\n";
   if (!notes.empty()) o += "\n";
-  o += "| folder | motion | codec | measure | unit | n A/B | median A | median B | ratio | 95 % CI | p | verdict | note |\n";
-  o += "|---|---|---|---|---|---:|---:|---:|---:|---|---:|---|---|\n";
+  o += "| folder | motion | codec | measure | unit | n A/B | median A | median B | ratio | 95 % CI | p | probe | adjusted "
+       "| adjusted 95 % CI | verdict | note |\n";
+  o += "|---|---|---|---|---|---:|---:|---:|---:|---|---:|---:|---:|---|---|---|\n";
   for (const auto& c : cells)
-    o += fmt::format("| {} | {} | {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} |\n", c.folder,
+    o += fmt::format("| {} | {} | {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", c.folder,
                      c.motion.empty() ? c.clip : c.motion, c.codec, c.measure, c.unit, c.n_a, c.n_b,
                      fmt_cost(c.median_a), fmt_cost(c.median_b), fmt_opt(c.ratio),
                      c.ci_low ? fmt::format("[{}, {}]", fmt_opt(c.ci_low), fmt_opt(c.ci_high)) : std::string("n/a"),
-                     c.p_value ? fmt::format("{:.2g}", *c.p_value) : std::string("n/a"), to_string(c.verdict),
-                     c.note);
+                     c.p_value ? fmt::format("{:.2g}", *c.p_value) : std::string("n/a"),
+                     c.probe_ratio ? fmt_opt(c.probe_ratio) : std::string("–"),
+                     c.adjusted_ratio ? fmt_opt(c.adjusted_ratio) : std::string("–"),
+                     c.adjusted_ci_low ? fmt::format("[{}, {}]", fmt_opt(c.adjusted_ci_low), fmt_opt(c.adjusted_ci_high))
+                                       : std::string("–"),
+                     to_string(c.verdict), c.note);
   return o;
 }
 
@@ -469,14 +566,18 @@ std::string Comparison::text() const {
   o += fmt::format("A = {}\n", run_a);
   for (const auto& b : runs_b) o += fmt::format("B = {}\n", b);
   for (const auto& n : notes) o += "note: " + n + "\n";
-  o += fmt::format("{:<7} {:<13} {:<10} {:<30} {:>11} {:>11} {:>7} {:>17} {:>8}  {}\n", "folder", "motion", "codec",
-                   "measure", "median A", "median B", "ratio", "95% CI", "p", "verdict");
+  auto interval = [](const std::optional<double>& lo, const std::optional<double>& hi) {
+    return lo ? fmt::format("[{}, {}]", fmt_opt(lo, 3), fmt_opt(hi, 3)) : std::string("n/a");
+  };
+  o += fmt::format("{:<7} {:<13} {:<12} {:<30} {:>11} {:>11} {:>7} {:>15} {:>7} {:>15}  {}\n", "folder", "motion",
+                   "codec", "measure", "median A", "median B", "ratio", "95% CI", "adj", "adj 95% CI", "verdict");
   for (const auto& c : cells)
-    o += fmt::format("{:<7} {:<13} {:<10} {:<30} {:>11} {:>11} {:>7} {:>17} {:>8}  {}\n", c.folder,
+    o += fmt::format("{:<7} {:<13} {:<12} {:<30} {:>11} {:>11} {:>7} {:>15} {:>7} {:>15}  {}\n", c.folder,
                      c.motion.empty() ? c.clip : c.motion, c.codec, c.measure, fmt_cost(c.median_a),
-                     fmt_cost(c.median_b), fmt_opt(c.ratio, 3),
-                     c.ci_low ? fmt::format("[{}, {}]", fmt_opt(c.ci_low, 3), fmt_opt(c.ci_high, 3)) : std::string("n/a"),
-                     c.p_value ? fmt::format("{:.2g}", *c.p_value) : std::string("n/a"), to_string(c.verdict));
+                     fmt_cost(c.median_b), fmt_opt(c.ratio, 3), interval(c.ci_low, c.ci_high),
+                     c.adjusted_ratio ? fmt_opt(c.adjusted_ratio, 3) : std::string("-"),
+                     c.adjusted_ratio ? interval(c.adjusted_ci_low, c.adjusted_ci_high) : std::string("-"),
+                     to_string(c.verdict));
   return o;
 }
 

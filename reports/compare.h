@@ -13,9 +13,15 @@
 
 namespace bap::report {
 
+// When a ratio is divided by the machine-speed probe's ratio of the same clip and meter (both runs time
+// `speed-probe` beside the decodes): `automatic` where both runs ran on one CPU type (between CPUs the
+// probe would divide away the very difference asked about), `always`, or `never`.
+enum class ProbeAdjust { automatic, always, never };
+
 struct CompareOptions {
   double threshold = 0.03;   // noise floor: a verdict other than `same` needs |shift| above it
   double confidence = 0.95;
+  ProbeAdjust adjust = ProbeAdjust::automatic;
 };
 
 // One clip × codec × measure of one rate folder, run B against run A.
@@ -27,6 +33,11 @@ struct CompareCell {
   std::optional<double> ratio;            // Hodges–Lehmann B/A with samples; median B / median A without
   std::optional<double> median_ratio;     // median B / median A
   std::optional<double> ci_low, ci_high, p_value;
+  std::size_t rounds_a = 0, rounds_b = 0;  // decode rounds each side pooled, when both have ≥ 2 (widens the CI)
+  // The speed probe's Hodges–Lehmann ratio in the same clip and meter, and this cell's ratio divided by
+  // it, with an interval that combines both (log half-widths in quadrature); empty when not adjusted.
+  std::optional<double> probe_ratio, adjusted_ratio, adjusted_ci_low, adjusted_ci_high;
+  std::string basis;                      // what the verdict judged: "adjusted" or "raw"
   Verdict verdict = Verdict::unknown;
   std::string note;                       // why unknown, converted units, differing QCPs or meters
 };
@@ -35,6 +46,7 @@ struct Comparison {
   std::string run_a;
   std::vector<std::string> runs_b;
   double threshold = 0.03, confidence = 0.95;
+  std::string adjust;                     // "automatic", "always" or "never"
   std::vector<std::string> notes;         // commits, CPUs, what was left out, old formats
   std::vector<CompareCell> cells;
 
@@ -46,7 +58,8 @@ struct Comparison {
 
 // Reads each run folder (machine.json, then <folder>/samples.csv, or <folder>/table2.csv's medians for runs
 // made before samples.csv existed) and compares every later run with the first on the cells both hold.
-// TSC ticks are converted to ns with each run's tsc_hz, never divided across machines.
+// TSC ticks are converted to ns with each run's tsc_hz, never divided across machines. Where the speed
+// probe adjusts (options.adjust), each verdict judges the adjusted ratio and its interval.
 // Throws UsageError when a clip both runs hold has different data (hashes), InputError on malformed files.
 Comparison compare_runs(const std::vector<std::filesystem::path>& runs, const CompareOptions& options = {});
 

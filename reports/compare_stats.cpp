@@ -32,7 +32,69 @@ std::vector<double> logs_of(std::span<const double> v, const char* which) {
   return out;
 }
 
+// P(|T| < x) for Student's t with integer df (Abramowitz & Stegun 26.7.3–4).
+double student_t_central(double x, int df) {
+  const double theta = std::atan(x / std::sqrt(static_cast<double>(df)));
+  const double c = std::cos(theta), sn = std::sin(theta);
+  double sum = 0;
+  if (df % 2 == 1) {
+    if (df > 1) {
+      double term = c;
+      sum = term;
+      for (int k = 3; k <= df - 2; k += 2) sum += (term *= c * c * static_cast<double>(k - 1) / static_cast<double>(k));
+    }
+    return 2 / M_PI * (theta + sn * sum);
+  }
+  double term = 1;
+  sum = 1;
+  for (int k = 2; k <= df - 2; k += 2) sum += (term *= c * c * static_cast<double>(k - 1) / static_cast<double>(k));
+  return sn * sum;
+}
+
 }  // namespace
+
+double student_t_quantile(double confidence, int df) {
+  if (df < 1 || !(confidence > 0 && confidence < 1)) throw std::invalid_argument("student_t_quantile: df ≥ 1, 0 < confidence < 1");
+  double lo = 0, hi = 1e6;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = (lo + hi) / 2;
+    if (student_t_central(mid, df) < confidence) lo = mid;
+    else hi = mid;
+  }
+  return (lo + hi) / 2;
+}
+
+void widen_by_rounds(ShiftTest& t, std::span<const double> a, std::span<const int> rounds_a, std::span<const double> b,
+                     std::span<const int> rounds_b, double confidence) {
+  auto round_medians = [](std::span<const double> v, std::span<const int> r) {
+    std::map<int, std::vector<double>> by;
+    for (std::size_t i = 0; i < v.size() && i < r.size(); ++i) by[r[i]].push_back(v[i]);
+    std::vector<double> logs;
+    for (auto& [round, values] : by) logs.push_back(std::log(median_of(values)));
+    return logs;
+  };
+  if (a.size() != rounds_a.size() || b.size() != rounds_b.size()) return;
+  const std::vector<double> ma = round_medians(a, rounds_a), mb = round_medians(b, rounds_b);
+  if (ma.size() < 2 || mb.size() < 2 || !t.ci_low || !t.ci_high) return;
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return s / static_cast<double>(v.size());
+  };
+  const double mean_a = mean(ma), mean_b = mean(mb);
+  double ss = 0;
+  for (double x : ma) ss += (x - mean_a) * (x - mean_a);
+  for (double x : mb) ss += (x - mean_b) * (x - mean_b);
+  const int df = static_cast<int>(ma.size() + mb.size()) - 2;
+  const double se = std::sqrt(ss / df * (1.0 / static_cast<double>(ma.size()) + 1.0 / static_cast<double>(mb.size())));
+  const double half = student_t_quantile(confidence, df) * se;
+  const double lo = std::log(t.hl_ratio / *t.ci_low), hi = std::log(*t.ci_high / t.hl_ratio);
+  t.ci_low = t.hl_ratio * std::exp(-std::hypot(lo, half));
+  t.ci_high = t.hl_ratio * std::exp(std::hypot(hi, half));
+  t.rounds_half_width = half;
+  t.rounds_a = ma.size();
+  t.rounds_b = mb.size();
+}
 
 double median_of(std::vector<double> v) {
   if (v.empty()) throw std::invalid_argument("median of no values");
@@ -138,11 +200,25 @@ std::string_view to_string(Verdict v) {
   return "unknown";
 }
 
-Verdict verdict_of(const ShiftTest& t, double threshold) {
-  if (!t.ci_low || !t.ci_high) return Verdict::unknown;
-  if (*t.ci_low > 1 && t.hl_ratio > 1 + threshold) return Verdict::slower;
-  if (*t.ci_high < 1 && t.hl_ratio < 1 / (1 + threshold)) return Verdict::faster;
+Verdict verdict_of(const ShiftTest& t, double threshold) { return verdict_of(t.hl_ratio, t.ci_low, t.ci_high, threshold); }
+
+Verdict verdict_of(double ratio, std::optional<double> ci_low, std::optional<double> ci_high, double threshold) {
+  if (!ci_low || !ci_high) return Verdict::unknown;
+  if (*ci_low > 1 && ratio > 1 + threshold) return Verdict::slower;
+  if (*ci_high < 1 && ratio < 1 / (1 + threshold)) return Verdict::faster;
   return Verdict::same;
+}
+
+AdjustedRatio adjust_by(const ShiftTest& cell, const ShiftTest& reference) {
+  AdjustedRatio r;
+  r.ratio = cell.hl_ratio / reference.hl_ratio;
+  if (!cell.ci_low || !cell.ci_high || !reference.ci_low || !reference.ci_high) return r;
+  const double cell_lo = std::log(cell.hl_ratio / *cell.ci_low), cell_hi = std::log(*cell.ci_high / cell.hl_ratio);
+  const double ref_lo = std::log(reference.hl_ratio / *reference.ci_low),
+               ref_hi = std::log(*reference.ci_high / reference.hl_ratio);
+  r.ci_low = r.ratio * std::exp(-std::hypot(cell_lo, ref_hi));
+  r.ci_high = r.ratio * std::exp(std::hypot(cell_hi, ref_lo));
+  return r;
 }
 
 }  // namespace bap::report

@@ -18,6 +18,10 @@ struct ShiftTest {
   // The confidence interval of the B/A ratio (Moses: order statistics of the pairwise log differences).
   // Empty when the samples are too few for the confidence level (e.g. 3 against 3 at 95 %).
   std::optional<double> ci_low, ci_high;
+  // Where both sides were timed in rounds (tables --decode-rounds): the half-width on log ratios that the
+  // spread between the rounds' medians adds, and the rounds counted; the interval above includes it.
+  std::optional<double> rounds_half_width;
+  std::size_t rounds_a = 0, rounds_b = 0;
   double u = 0;                // U of B: #{b_j > a_i} + ½ #{b_j = a_i}
   double p_value = 1;          // two-sided
   bool exact = false;          // p and CI from the exact null distribution (no ties, n ≤ 50); else normal
@@ -25,6 +29,16 @@ struct ShiftTest {
 
 // Both sets must hold positive, finite values (costs per frame); throws std::invalid_argument otherwise.
 ShiftTest shift_test(std::span<const double> a, std::span<const double> b, double confidence = 0.95);
+
+// Rounds as the units: the samples pool moments seconds apart (and data placed anew), and those differ
+// by more than samples of one moment. With ≥ 2 rounds on each side, the difference of the mean log round
+// medians has a standard error from their pooled variance; its Student-t half-width (df = K_a + K_b − 2)
+// is added in quadrature to each side of the interval. Round labels align with the samples.
+void widen_by_rounds(ShiftTest& t, std::span<const double> a, std::span<const int> rounds_a, std::span<const double> b,
+                     std::span<const int> rounds_b, double confidence = 0.95);
+
+// Two-sided Student-t quantile: P(|T| ≤ q) = confidence for `df` degrees of freedom (df ≥ 1).
+double student_t_quantile(double confidence, int df);
 
 enum class Verdict { faster, slower, same, unknown };
 std::string_view to_string(Verdict v);
@@ -34,6 +48,17 @@ std::string_view to_string(Verdict v);
 // ratio of medians, since the interval belongs to it: with two-humped samples the medians' ratio can fall
 // outside the interval.)
 Verdict verdict_of(const ShiftTest& t, double threshold);
+// The same rule on any ratio and interval.
+Verdict verdict_of(double ratio, std::optional<double> ci_low, std::optional<double> ci_high, double threshold);
+
+// A cell's ratio divided by a reference's (the machine-speed probe timed beside it), with the interval
+// of the quotient: on log ratios the lower half-width is √(cell's lower² + reference's upper²) and the
+// upper one alike, as for independent errors. No interval when either side has none.
+struct AdjustedRatio {
+  double ratio = 0;
+  std::optional<double> ci_low, ci_high;
+};
+AdjustedRatio adjust_by(const ShiftTest& cell, const ShiftTest& reference);
 
 // Exact null distribution of U for sample sizes m and n without ties: counts of U = 0..m·n
 // (coefficients of the Gaussian binomial [m+n choose m]_q). m, n ≤ 50.

@@ -33,7 +33,13 @@ struct StreamFigures {
 struct SampleSeries {
   std::string measure, unit, meter;
   std::vector<double> values;
+  std::vector<int> rounds;  // per value: the decode round it was timed in; empty: one round
 };
+
+// The machine-speed probe's samples.csv codec, and its measure beside a decode measure:
+// decode_cpu_ns_per_frame -> probe_cpu_ns_per_pass; "" for a measure that is not decode_*_per_frame.
+inline constexpr const char* kSpeedProbe = "speed-probe";
+std::string speed_probe_measure(const std::string& decode_measure);
 
 // What the counting decoder says one decode reads and writes (the bus model's input).
 struct DecodeTrafficFigures {
@@ -76,6 +82,7 @@ struct Timing {
   std::size_t reps = 0;
   std::string meter = "steady_clock";
   std::vector<double> wall_ms, cpu_ms;  // per call; cpu_ms empty where the work is multi-threaded
+  std::vector<int> rounds;              // per call: the round it was timed in; empty: one round
   int threads = 1;  // OpenMP threads the timed work ran on
 };
 
@@ -136,12 +143,14 @@ struct ClipStudy {
   DecodeCost mpeg4_decode, mpeg4_fast_decode, bai8_decode, bai_packed_decode, bai_closed_decode;
   BoundChoice bounded;        // bounded-rans at the equal-size budget
   DecodeCost bounded_decode;  // timed in the same interleaved group
+  std::optional<DecodeCost> speed_probe;  // timed in the same group; its figures are per pass
   // The interleaved decode measurement of this clip.
   int decode_cpu = -1;           // the CPU the timed thread was pinned to; -1 when not
   std::string decode_pinning;    // "pinned to CPU 1" or why not
   double load_before = -1, load_after = -1;  // 1-minute load average around it; -1 unreadable
   int online_cpus = 0;
   double decode_seconds = 0;
+  int decode_rounds = 1;         // rounds whose samples are pooled (bench::measure_decode_rounds)
 
   Timing bai_encode, qcp_search, mpeg4_encode;  // Table 3; qcp_search on all threads
   Timing qcp_search_single;                     // the same search on one thread

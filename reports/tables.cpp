@@ -9,6 +9,15 @@
 #include "reports/legend.h"
 
 namespace bap::report {
+
+std::string speed_probe_measure(const std::string& decode_measure) {
+  const std::string prefix = "decode_", suffix = "_per_frame";
+  if (!decode_measure.starts_with(prefix) || !decode_measure.ends_with(suffix) ||
+      decode_measure.size() <= prefix.size() + suffix.size())
+    return "";
+  return "probe_" + decode_measure.substr(prefix.size(), decode_measure.size() - prefix.size() - suffix.size()) +
+         "_per_pass";
+}
 namespace {
 
 // The paper's three links.
@@ -290,11 +299,12 @@ CsvTable build_table3(const std::vector<ClipStudy>& clips) {
 }
 
 CsvTable build_samples(const std::vector<ClipStudy>& clips) {
-  CsvTable t({"clip", "codec", "measure", "unit", "meter", "rep", "value"});
+  CsvTable t({"clip", "codec", "measure", "unit", "meter", "rep", "round", "value"});
   auto rows = [&](const std::string& clip, const std::string& codec, const std::string& measure, const std::string& unit,
-                  const std::string& meter, const std::vector<double>& v) {
+                  const std::string& meter, const std::vector<double>& v, const std::vector<int>& rounds = {}) {
     for (std::size_t r = 0; r < v.size(); ++r) {
       t.cell(clip).cell(codec).cell(measure).cell(unit).cell(meter).cell_int(static_cast<long long>(r + 1));
+      t.cell_int(r < rounds.size() ? rounds[r] : 1);
       t.cell(v[r], 4);
       t.end_row();
     }
@@ -302,11 +312,14 @@ CsvTable build_samples(const std::vector<ClipStudy>& clips) {
   for (const auto& c : clips) {
     for (const DecodeCost* d : {&c.mpeg4_decode, &c.mpeg4_fast_decode, &c.bai8_decode, &c.bai_packed_decode,
                                 &c.bai_closed_decode, &c.bounded_decode})
-      for (const auto& s : d->samples) rows(c.clip, d->codec, s.measure, s.unit, s.meter, s.values);
-    rows(c.clip, "mpeg4", "encode_wall_ms", "ms", c.mpeg4_encode.meter, c.mpeg4_encode.wall_ms);
-    rows(c.clip, "mpeg4", "encode_cpu_ms", "ms", "thread-cputime", c.mpeg4_encode.cpu_ms);
-    rows(c.clip, "bai8", "encode_wall_ms", "ms", c.bai_encode.meter, c.bai_encode.wall_ms);
-    rows(c.clip, "bai8", "encode_cpu_ms", "ms", "thread-cputime", c.bai_encode.cpu_ms);
+      for (const auto& s : d->samples) rows(c.clip, d->codec, s.measure, s.unit, s.meter, s.values, s.rounds);
+    if (c.speed_probe)
+      for (const auto& s : c.speed_probe->samples)
+        rows(c.clip, c.speed_probe->codec, s.measure, s.unit, s.meter, s.values, s.rounds);
+    rows(c.clip, "mpeg4", "encode_wall_ms", "ms", c.mpeg4_encode.meter, c.mpeg4_encode.wall_ms, c.mpeg4_encode.rounds);
+    rows(c.clip, "mpeg4", "encode_cpu_ms", "ms", "thread-cputime", c.mpeg4_encode.cpu_ms, c.mpeg4_encode.rounds);
+    rows(c.clip, "bai8", "encode_wall_ms", "ms", c.bai_encode.meter, c.bai_encode.wall_ms, c.bai_encode.rounds);
+    rows(c.clip, "bai8", "encode_cpu_ms", "ms", "thread-cputime", c.bai_encode.cpu_ms, c.bai_encode.rounds);
     rows(c.clip, "bai8", "qcp_search_ms", "ms", c.qcp_search.meter, c.qcp_search.wall_ms);
     rows(c.clip, "bai8", "qcp_search_1t_ms", "ms", c.qcp_search_single.meter, c.qcp_search_single.wall_ms);
   }

@@ -14,6 +14,7 @@ struct CompareArgs {
   std::string out = "compare.csv";
   double threshold_pct = 3;
   bool json = false, markdown = false;
+  std::string adjust = "auto";
 };
 
 const Registration reg(
@@ -29,12 +30,21 @@ const Registration reg(
                      "noise floor in %: `faster`/`slower` need the ratio beyond it as well as a CI excluding 1")
           ->capture_default_str()
           ->check(CLI::Range(0.0, 1000.0));
+      sub.add_option("--adjust", a->adjust,
+                     "divide each ratio by the speed probe's (same clip and meter) before the verdict: auto (when both "
+                     "runs ran on one CPU type), always, never")
+          ->capture_default_str()
+          ->type_name("auto|always|never")
+          ->check(CLI::IsMember({"auto", "always", "never"}));
       auto* j = sub.add_flag("--json", a->json, "print the comparison as JSON instead of the text table");
       sub.add_flag("--markdown", a->markdown, "print the comparison as a Markdown table")->excludes(j);
       sub.callback([a] {
         std::vector<std::filesystem::path> dirs(a->runs.begin(), a->runs.end());
         report::CompareOptions o;
         o.threshold = a->threshold_pct / 100;
+        o.adjust = a->adjust == "always"  ? report::ProbeAdjust::always
+                   : a->adjust == "never" ? report::ProbeAdjust::never
+                                          : report::ProbeAdjust::automatic;
         report::Comparison c = report::compare_runs(dirs, o);
         c.table().write(a->out);
         if (a->json) fmt::print("{}\n", c.json().dump(2));

@@ -47,7 +47,7 @@ struct TablesArgs {
   std::string events;
   int nd_step = 0, max_nd_values = 24, nd_min = 30, search_reps = 1;
   double min_time = 0.05, max_time = 0.5, target_ci = 1.0;
-  int min_reps = 6, pin_cpu = -1;
+  int min_reps = 6, pin_cpu = -1, decode_rounds = 3;
   bool closed_loop = true, plots = false, force = false, json = false, frontier = true, keep_going = false;
   std::string clips, codecs, shard = "1/1";
   std::string decoder = "auto";  // BAP-Indexing decoder loop of the timed decodes
@@ -137,6 +137,15 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
     sr.folder = r.folder;
     sr.title = r.title;
     so.fps = r.fps;
+    // Clips are prepared in batches; each batch's decodes are then timed in rounds across its clips.
+    constexpr std::size_t kBatch = 8;
+    std::vector<bench::PreparedClip> batch;
+    auto step = [&](const std::string& clip, const std::string& st) { progress.step(r.folder + " " + clip, st); };
+    auto time_batch = [&] {
+      bench::measure_decode_rounds(batch, so, runner, a.decode_rounds, step);
+      for (auto& p : batch) sr.clips.push_back(std::move(p.study));
+      batch.clear();
+    };
     for (const auto& spec : specs) {
       if (failed.count(spec.clip)) continue;
       if (limit.passed()) {
@@ -145,9 +154,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
         continue;
       }
       try {
-        sr.clips.push_back(bench::study_clip(spec, so, runner, [&](const std::string& clip, const std::string& st) {
-          progress.step(r.folder + " " + clip, st);
-        }));
+        batch.push_back(bench::prepare_clip(spec, so, step));
       } catch (const InputError& e) {
         if (!a.keep_going) throw;
         progress.finish();
@@ -156,7 +163,9 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
         failed.insert(spec.clip);
       }
       progress.unit_done();
+      if (batch.size() == kBatch) time_batch();
     }
+    if (!batch.empty()) time_batch();
     fs::create_directories(out / r.folder);
     remove_stale_temporaries(out / r.folder);
     report::write_tables(out / r.folder, sr.clips);
@@ -230,6 +239,7 @@ void run_tables(const TablesArgs& a, const std::string& command_line, const repo
   mj["options"].update(nlohmann::json{{"fps", a.fps}, {"native", a.native}, {"nd_min", a.nd_min}, {"nd_step", a.nd_step},
                    {"max_nd_values", a.max_nd_values}, {"closed_loop", a.closed_loop}, {"meters", a.meters},
                    {"min_time_s", a.min_time}, {"min_reps", a.min_reps}, {"max_time_s", ro.max_seconds},
+                   {"decode_rounds", a.decode_rounds},
                    {"target_ci_pct", a.target_ci}, {"pin_cpu", a.pin_cpu}, {"decode_cpu_time_meter", runner.cpu_time_meter()},
                    {"threads", omp_get_max_threads()}, {"codecs", a.codecs.empty() ? "all" : a.codecs},
                    {"bapindex_decoder", so.bapindex_decoder}});
@@ -364,6 +374,10 @@ const Registration reg(
       sub.add_option("--target-ci", a->target_ci,
                      "stop repeating once the median's 95 % confidence half-width is within this % of the median")
           ->capture_default_str();
+      sub.add_option("--decode-rounds", a->decode_rounds,
+                     "time each batch of up to 8 clips' decodes in this many rounds (clip 1, 2, ..., then again), "
+                     "sharing --min-reps, --min-time and --max-time, and pool the samples")
+          ->check(positive())->capture_default_str();
       sub.add_option("--pin-cpu", a->pin_cpu, "CPU the timed thread runs on (-1: the one it is on, -2: do not pin)")
           ->capture_default_str();
       sub.add_flag("!--no-closed-loop", a->closed_loop, "skip the closed-loop columns of Table 2");

@@ -85,6 +85,24 @@ struct OpState {
   }
 };
 
+// Calls of `op` that make a repetition of about `rep_seconds` CPU time: batches of 1, 2, 4, ... calls
+// until one lasts an eighth of it; each batch size is timed twice and the faster kept, so one preemption
+// or page fault does not set the count.
+std::size_t calls_for(const std::function<void()>& op, double rep_seconds) {
+  double call_s = 1e-9;
+  for (std::size_t batch = 1;; batch *= 2) {
+    double batch_s = std::numeric_limits<double>::infinity();
+    for (int twice = 0; twice < 2; ++twice) {
+      const std::uint64_t c0 = thread_cpu_now_ns();
+      for (std::size_t k = 0; k < batch; ++k) op();
+      batch_s = std::min(batch_s, static_cast<double>(thread_cpu_now_ns() - c0) * 1e-9);
+    }
+    call_s = std::max(1e-9, batch_s / static_cast<double>(batch));
+    if (batch_s >= rep_seconds / 8 || batch >= 65536) break;
+  }
+  return static_cast<std::size_t>(std::clamp(std::ceil(rep_seconds / call_s), 1.0, 65536.0));
+}
+
 }  // namespace
 
 std::string stop_rule(std::span<const double> headline, double timed_seconds, const RunnerOptions& o) {
@@ -142,7 +160,11 @@ OpMeasurement Runner::run(const std::string& label, const std::function<void()>&
   return run_interleaved({Candidate{label, op, frames, values}}).ops.front();
 }
 
-GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops) {
+GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops, const RoundOptions& round) {
+  RunnerOptions timing = options_;
+  if (round.min_reps) timing.min_reps = *round.min_reps;
+  if (round.min_seconds) timing.min_seconds = *round.min_seconds;
+  if (round.max_seconds) timing.max_seconds = *round.max_seconds;
   GroupMeasurement g;
   const std::uint64_t g0 = steady_now_ns();
   g.load_before = load_average_1min();
@@ -166,19 +188,12 @@ GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops) {
     s.ev_complete.assign(nev, true);
     // Calibration sets the calls per repetition. A first, cold call can be ten times slower than a warm
     // one, and too few calls per repetition let the meters' own start/stop cost into every sample: so
-    // after it, batches of 1, 2, 4, ... warm calls until one lasts an eighth of a repetition.
+    // after it, batches of 1, 2, 4, ... warm calls until one lasts an eighth of a repetition. Thread CPU
+    // time, not wall time: a batch that another process preempted would otherwise set a few calls per
+    // repetition where hundreds are due (seen on a loaded VM: 4 calls instead of 852, per-frame cost 3.5×).
     ops[i].op();
-    double call_s = 0;
-    for (std::size_t batch = 1;; batch *= 2) {
-      const std::uint64_t t0 = steady_now_ns();
-      for (std::size_t k = 0; k < batch; ++k) ops[i].op();
-      const double batch_s = static_cast<double>(steady_now_ns() - t0) * 1e-9;
-      call_s = std::max(1e-9, batch_s / static_cast<double>(batch));
-      if (batch_s >= options_.rep_seconds / 8 || batch >= 65536) break;
-    }
-    s.calls = static_cast<std::size_t>(std::clamp(std::ceil(options_.rep_seconds / call_s), 1.0, 65536.0));
+    s.calls = calls_for(ops[i].op, options_.rep_seconds);
   }
-
   // Warm-up, interleaved: until each operation's CPU time per call settles.
   for (bool any = true; any;) {
     any = false;
@@ -197,6 +212,17 @@ GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops) {
         s.warm_done = true;
       }
     }
+  }
+
+  // The warm calls' median CPU time is a steadier estimate than calibration's one batch: where the two
+  // disagree by more than 2×, the calls per repetition follow the warm-up.
+  for (OpState& s : st) {
+    const auto k = std::min<std::size_t>(s.warm.size(), static_cast<std::size_t>(std::max(1, options_.warmup_k)));
+    if (k == 0) continue;
+    const double call_ns = std::max(1.0, stats::median(std::span<const double>(s.warm).last(k)));
+    const double want = std::clamp(std::ceil(options_.rep_seconds * 1e9 / call_ns), 1.0, 65536.0);
+    const double have = static_cast<double>(s.calls);
+    if (want > 2 * have || want < have / 2) s.calls = static_cast<std::size_t>(want);
   }
 
   // Timed repetitions, interleaved, until each operation's median is tight enough or capped.
@@ -234,7 +260,7 @@ GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops) {
           cycles_event >= 0 && s.ev_complete[static_cast<std::size_t>(cycles_event)]
               ? s.ev[static_cast<std::size_t>(cycles_event)]
               : (task_clock_ >= 0 && s.task_complete ? s.cpu_task : s.cpu_thread);
-      s.stop = stop_rule(headline, s.timed_s, options_);
+      s.stop = stop_rule(headline, s.timed_s, timing);
       s.done = !s.stop.empty();
     }
   }
@@ -247,6 +273,7 @@ GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops) {
     r.frames_per_call = ops[i].frames;
     r.values_per_call = ops[i].values;
     r.reps = s.wall.size();
+    r.rounds.assign(r.reps, 1);
     r.calls_per_rep = s.calls;
     r.warmup_reps = s.warm.size();
     r.warmed = s.warmed;
@@ -281,7 +308,7 @@ GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops) {
     g.ops.push_back(std::move(r));
   }
 
-  if (rapl_reader_) {
+  if (rapl_reader_ && round.energy) {
     EnergyIntervalOptions eo;
     eo.min_interval = std::chrono::nanoseconds(static_cast<long long>(options_.rapl_min_seconds * 1e9));
     eo.measure_idle = options_.rapl_idle;
@@ -290,11 +317,42 @@ GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops) {
     for (std::size_t i = 0; i < ops.size(); ++i)
       g.ops[i].energy = measure_energy_interval(*rapl_reader_, ops[i].op, ops[i].frames, eo);
   } else {
-    for (auto& r : g.ops) r.energy_unavailable = rapl_why_;
+    for (auto& r : g.ops) r.energy_unavailable = rapl_reader_ ? "RAPL read in another round" : rapl_why_;
   }
   g.load_after = load_average_1min();
   g.seconds = static_cast<double>(steady_now_ns() - g0) * 1e-9;
   return g;
+}
+
+void append_round(OpMeasurement& into, OpMeasurement&& round) {
+  const int next = into.rounds.empty() ? 1 : into.rounds.back() + 1;
+  into.rounds.insert(into.rounds.end(), round.reps, next);
+  auto append = [](std::vector<double>& to, std::vector<double>& from) { to.insert(to.end(), from.begin(), from.end()); };
+  into.reps += round.reps;
+  into.warmup_reps += round.warmup_reps;
+  into.warmed = into.warmed && round.warmed;
+  if (round.stop != into.stop && (", " + into.stop + ",").find(", " + round.stop + ",") == std::string::npos)
+    into.stop += ", " + round.stop;
+  into.timed_seconds += round.timed_seconds;
+  into.calls_per_rep = std::max(into.calls_per_rep, round.calls_per_rep);
+  append(into.wall.per_frame, round.wall.per_frame);
+  // Both CPU-time meters read the thread's CPU time; where a round fell back, the label names both.
+  if (into.cpu.meter != round.cpu.meter && into.cpu.meter.find(round.cpu.meter) == std::string::npos)
+    into.cpu.meter += " and " + round.cpu.meter;
+  append(into.cpu.per_frame, round.cpu.per_frame);
+  if (into.tsc && round.tsc) append(into.tsc->per_frame, round.tsc->per_frame);
+  else into.tsc.reset();
+  for (CounterFigure& f : into.counters) {
+    const CounterFigure* r = round.counter(f.event);
+    if (f.per_frame.empty()) continue;
+    if (!r || r->per_frame.empty()) {
+      f.per_frame.clear();
+      f.provenance = Provenance::unavailable("perf:" + f.event + " not measured in every round");
+      continue;
+    }
+    f.per_frame.insert(f.per_frame.end(), r->per_frame.begin(), r->per_frame.end());
+    f.running_fraction_min = std::min(f.running_fraction_min, r->running_fraction_min);
+  }
 }
 
 const CounterFigure* OpMeasurement::counter(const std::string& event) const {
@@ -382,7 +440,8 @@ std::vector<Samples> OpMeasurement::all_samples() const {
   return out;
 }
 
-GroupMeasurement measure_decodes(Runner& runner, const std::vector<DecodeJob>& jobs) {
+GroupMeasurement measure_decodes(Runner& runner, const std::vector<DecodeJob>& jobs,
+                                 const std::vector<Candidate>& extra, const RoundOptions& round) {
   std::vector<Candidate> ops;
   for (const DecodeJob& j : jobs) {
     if (!j.codec || !j.reference || !j.out) throw std::logic_error("measure_decodes: incomplete job " + j.label);
@@ -392,7 +451,8 @@ GroupMeasurement measure_decodes(Runner& runner, const std::vector<DecodeJob>& j
     ops.push_back({j.label, [&j] { j.codec->decode(j.bytes, *j.out, j.label); },
                    static_cast<std::size_t>(j.reference->rows()), static_cast<std::size_t>(j.reference->size())});
   }
-  GroupMeasurement g = runner.run_interleaved(ops);
+  ops.insert(ops.end(), extra.begin(), extra.end());
+  GroupMeasurement g = runner.run_interleaved(ops, round);
   // bit-for-bit: a NaN left anywhere, or any differing value, fails
   for (const DecodeJob& j : jobs)
     if (std::memcmp(j.out->data(), j.reference->data(), sizeof(float) * static_cast<std::size_t>(j.reference->size())) != 0)

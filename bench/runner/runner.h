@@ -79,6 +79,7 @@ struct OpMeasurement {
   std::optional<EnergyInterval> energy;  // RAPL, when a reader is present
   std::string energy_unavailable;        // why not, otherwise
   int cpu_pinned = -1;
+  std::vector<int> rounds;  // per repetition: the round it was timed in (1, 2, ...; append_round)
 
   const CounterFigure* counter(const std::string& event) const;
   // The headline: perf `cycles` where measured in every repetition, else CPU time in ns.
@@ -114,6 +115,13 @@ struct GroupMeasurement {
   double seconds = 0;               // wall time of the whole group, warm-up and calibration included
 };
 
+// What one call of run_interleaved may override: a round of several takes a share of the repetitions.
+struct RoundOptions {
+  std::optional<int> min_reps;
+  std::optional<double> min_seconds, max_seconds;
+  bool energy = true;  // read RAPL (when a reader is present) after the timed repetitions
+};
+
 class Runner {
  public:
   explicit Runner(RunnerOptions options = {});
@@ -121,7 +129,7 @@ class Runner {
   const RunnerOptions& options() const { return options_; }
 
   // Measures the operations together, repetitions interleaved.
-  GroupMeasurement run_interleaved(const std::vector<Candidate>& ops);
+  GroupMeasurement run_interleaved(const std::vector<Candidate>& ops, const RoundOptions& round = {});
   // One operation alone.
   OpMeasurement run(const std::string& label, const std::function<void()>& op, std::size_t frames,
                     std::size_t values);
@@ -162,7 +170,14 @@ struct DecodeJob {
 
 // Decodes every job under the runner, interleaved, and checks each output equals its reference bit
 // for bit afterwards, so the work can be neither skipped nor wrong. Throws std::runtime_error when it differs.
-GroupMeasurement measure_decodes(Runner& runner, const std::vector<DecodeJob>& jobs);
+// `extra` (the speed probe) joins the group after the decodes: g.ops holds the decodes, then them.
+GroupMeasurement measure_decodes(Runner& runner, const std::vector<DecodeJob>& jobs,
+                                 const std::vector<Candidate>& extra = {}, const RoundOptions& round = {});
+
+// Pools a later round's measurement of the same operation into `into`: samples appended, repetitions
+// and times summed, the smallest running fraction kept; `stop` lists each round's reason when they differ.
+// A meter missing from either round is left out of the pool, with why. Energy stays the first round's.
+void append_round(OpMeasurement& into, OpMeasurement&& round);
 
 // One decode alone (same checks).
 OpMeasurement measure_decode(Runner& runner, const std::string& label, const Codec& codec,

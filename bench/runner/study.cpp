@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "bench/runner/speed_probe.h"
 #include "codecs/bapindex/bapindex.h"
 #include "codecs/bapindex/qcp_search.h"
 #include "codecs/codec.h"
@@ -71,6 +72,17 @@ report::Timing time_op(F&& op, int min_reps, double min_seconds) {
   return timing_of(std::move(ms), std::move(cpu));
 }
 
+// Pools one round's timing into `into` (its samples labelled with the round), and updates the statistics.
+void append_timing(report::Timing& into, report::Timing&& round, int round_number) {
+  into.wall_ms.insert(into.wall_ms.end(), round.wall_ms.begin(), round.wall_ms.end());
+  into.cpu_ms.insert(into.cpu_ms.end(), round.cpu_ms.begin(), round.cpu_ms.end());
+  into.rounds.insert(into.rounds.end(), round.wall_ms.size(), round_number);
+  stats::Summary s = stats::summarize(into.wall_ms);
+  into.median_ms = s.median;
+  into.min_ms = s.min;
+  into.reps = into.wall_ms.size();
+}
+
 std::vector<report::WnicFigure> wnic_figures(const WnicProfile& p, std::size_t bytes, double duration_s) {
   std::vector<report::WnicFigure> out;
   for (const WnicEnergy& w : wnic_energy_all(p, bytes, duration_s)) {
@@ -84,12 +96,6 @@ std::vector<report::WnicFigure> wnic_figures(const WnicProfile& p, std::size_t b
   }
   return out;
 }
-
-struct Stream {
-  std::unique_ptr<Codec> codec;
-  Encoded enc;
-  MotionMatrix decoded;
-};
 
 Stream encode_with(const std::string& codec_name, const CodecOptions& options, const Motion& m) {
   Stream s;
@@ -139,7 +145,11 @@ report::QcpChoice choice_of(const bapindex::SearchResult& r, const report::Strea
   return q;
 }
 
-report::SampleSeries series_of(const Samples& s) { return {s.measure, s.unit, s.meter, s.per_frame}; }
+report::SampleSeries series_of(const Samples& s, const OpMeasurement& op) {
+  report::SampleSeries out{s.measure, s.unit, s.meter, s.per_frame, {}};
+  if (op.rounds.size() == s.per_frame.size()) out.rounds = op.rounds;
+  return out;
+}
 
 report::DecodeCost decode_cost(const OpMeasurement& op, const std::string& codec_label, const Stream& s,
                                const Motion& m, const StudyOptions& opt) {
@@ -163,7 +173,7 @@ report::DecodeCost decode_cost(const OpMeasurement& op, const std::string& codec
   c.cpu_ns_per_frame = op.cpu_ns_per_frame();
   c.ns_per_frame = op.wall_ns_per_frame();
   c.tsc_per_frame = op.tsc_ticks_per_frame();
-  for (const Samples& x : op.all_samples()) c.samples.push_back(series_of(x));
+  for (const Samples& x : op.all_samples()) c.samples.push_back(series_of(x, op));
   if (op.energy) c.warnings = op.energy->warnings, c.energy_domains = package_energy(*op.energy).domains;
   Measurement rapl = op.rapl_energy_per_frame_J();
   if (rapl.value) {
@@ -220,6 +230,27 @@ report::DecodeCost decode_cost(const OpMeasurement& op, const std::string& codec
   return c;
 }
 
+report::DecodeCost probe_cost(const OpMeasurement& op) {
+  report::DecodeCost c;
+  c.codec = op.label;
+  c.reps = op.reps;
+  c.calls_per_rep = op.calls_per_rep;
+  c.warmup_reps = op.warmup_reps;
+  c.warmed = op.warmed;
+  c.stop = op.stop;
+  c.cost_per_frame = op.cost_per_frame();
+  const Samples cost = op.cost();
+  c.cost_unit = cost.unit, c.cost_meter = cost.meter, c.cost_measure = cost.measure;
+  c.cpu_ns_per_frame = op.cpu_ns_per_frame();
+  c.ns_per_frame = op.wall_ns_per_frame();
+  for (const Samples& x : op.all_samples()) {
+    report::SampleSeries series = series_of(x, op);
+    series.measure = report::speed_probe_measure(series.measure);
+    c.samples.push_back(std::move(series));
+  }
+  return c;
+}
+
 report::DecodeCost not_decoded(const std::string& codec, const std::string& why) {
   report::DecodeCost c;
   c.codec = codec;
@@ -236,7 +267,7 @@ report::DecodeCost not_decoded(const std::string& codec, const std::string& why)
 
 }  // namespace
 
-ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runner, const ProgressFn& progress) {
+PreparedClip prepare_clip(const ClipSpec& spec, const StudyOptions& opt, const ProgressFn& progress) {
   auto stage = [&](const std::string& s) {
     if (progress) progress(spec.clip, s);
   };
@@ -264,7 +295,6 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
   stage("mpeg4");
   Stream mp = encode_with("mpeg4", {}, m);
   c.mpeg4 = figures_of(mp, m, fk, original, opt);
-  c.mpeg4_encode = time_op([&] { (void)mp.codec->encode(m); }, 3, 0.02);
   Stream mf = encode_with("mpeg4-fast", {}, m);
   c.mpeg4_fast = figures_of(mf, m, fk, original, opt);
 
@@ -352,10 +382,10 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
     cc.def = p.point.def;
     c.curve.push_back(cc);
   }
-  Stream s8 = encode_with("bapindex", bai_options(r8.best.fdf, 8, r8.best.nd, false, false, opt.bapindex_decoder), m);
+  const CodecOptions bai8_options = bai_options(r8.best.fdf, 8, r8.best.nd, false, false, opt.bapindex_decoder);
+  Stream s8 = encode_with("bapindex", bai8_options, m);
   c.bai8_stream = figures_of(s8, m, fk, original, opt);
   c.bai8 = choice_of(r8, c.bai8_stream, c.budget_bytes);
-  c.bai_encode = time_op([&] { (void)s8.codec->encode(m); }, 3, 0.02);
 
   stage("QCP search packed b=4..8");
   bapindex::SearchOptions sp = so;
@@ -403,45 +433,104 @@ ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runn
   c.bounded.encodes = eq.encodes;
   c.bounded.stream = figures_of(sbr, m, fk, original, opt);
 
-  stage("decode cost");
-  // All decodes of the clip measured together, repetitions interleaved.
-  struct Entry {
-    const char* label;
-    const Stream* stream;
-    report::DecodeCost* cost;
+  // The decodes are timed later, in rounds over a batch of clips (measure_decode_rounds).
+  auto d = std::make_unique<ClipDecodes>();
+  d->clip = spec.clip;
+  // Table 3's encode times are taken in the rounds too: fresh codecs with the timed streams' options.
+  d->mpeg4_encoder = find_codec("mpeg4").create({});
+  d->bai8_encoder = find_codec("bapindex").create(bai8_options);
+  auto add = [&](const char* label, Stream&& stream, report::DecodeCost ClipStudy::*cost) {
+    // --codecs: streams left out are not timed; their cost cells say so.
+    const std::string l = label, codec = l.rfind("bai", 0) == 0 ? "bapindex" : l;
+    if (opt.measures(l, codec)) d->entries.push_back({l, std::move(stream), cost});
+    else c.*cost = not_decoded(l, "not selected (--codecs)");
   };
-  std::vector<Entry> entries = {{"mpeg4", &mp, &c.mpeg4_decode},
-                                {"mpeg4-fast", &mf, &c.mpeg4_fast_decode},
-                                {"bai8", &s8, &c.bai8_decode},
-                                {"bai_packed", &spk, &c.bai_packed_decode},
-                                {"bounded-rans", &sbr, &c.bounded_decode}};
-  if (scl) entries.push_back({"bai_closed", &*scl, &c.bai_closed_decode});
+  add("mpeg4", std::move(mp), &ClipStudy::mpeg4_decode);
+  add("mpeg4-fast", std::move(mf), &ClipStudy::mpeg4_fast_decode);
+  add("bai8", std::move(s8), &ClipStudy::bai8_decode);
+  add("bai_packed", std::move(spk), &ClipStudy::bai_packed_decode);
+  add("bounded-rans", std::move(sbr), &ClipStudy::bounded_decode);
+  if (scl) add("bai_closed", std::move(*scl), &ClipStudy::bai_closed_decode);
   else c.bai_closed_decode = not_decoded("bai_closed", "closed-loop search not run (--no-closed-loop)");
-  // --codecs: streams left out are not timed; their cost cells say so.
-  std::erase_if(entries, [&](const Entry& e) {
-    const std::string label = e.label;
-    const std::string codec = label.rfind("bai", 0) == 0 ? "bapindex" : label;
-    if (opt.measures(label, codec)) return false;
-    *e.cost = not_decoded(label, "not selected (--codecs)");
-    return true;
-  });
-  std::vector<MotionMatrix> outs;
-  outs.reserve(entries.size());
-  std::vector<DecodeJob> jobs;
-  for (const Entry& e : entries) {
-    outs.emplace_back(m.frames(), m.dofs());
-    jobs.push_back({spec.clip + " " + e.label, e.stream->codec.get(), e.stream->enc.bytes, &e.stream->decoded, &outs.back()});
+  d->motion = std::move(m);
+  return {std::move(c), std::move(d)};
+}
+
+void measure_decode_rounds(std::vector<PreparedClip>& clips, const StudyOptions& opt, Runner& runner, int rounds,
+                           const ProgressFn& progress) {
+  rounds = std::max(1, rounds);
+  const RunnerOptions& ro = runner.options();
+  // Each round takes its share of the repetitions and time; RAPL, which needs 0.2 s of repeated work per
+  // decode, is read in the first round only.
+  RoundOptions round;
+  round.min_reps = std::max(2, (ro.min_reps + rounds - 1) / rounds);
+  round.min_seconds = ro.min_seconds / rounds;
+  round.max_seconds = ro.max_seconds / rounds;
+  // Every round decodes from its own copy of each stream, at its own offset from a page boundary, into
+  // its own output: where the data lies (cache sets, 4 KiB aliasing between input and output) moves a
+  // decode's cost by percents from one process to the next, and pooled rounds average over it.
+  struct RoundJobs {
+    std::vector<std::vector<std::byte>> inputs;
+    std::vector<MotionMatrix> outs;
+    std::vector<DecodeJob> jobs;
+  };
+  std::vector<std::vector<OpMeasurement>> acc(clips.size());  // per clip: the decodes, then the speed probe
+  for (int r = 0; r < rounds; ++r) {
+    round.energy = r == 0;
+    for (std::size_t i = 0; i < clips.size(); ++i) {
+      ClipStudy& c = clips[i].study;
+      ClipDecodes& d = *clips[i].decodes;
+      RoundJobs rj;
+      rj.inputs.reserve(d.entries.size());
+      rj.outs.reserve(d.entries.size());
+      const auto offset = static_cast<std::size_t>(r) * 1088 % 4096;  // a multiple of 64, new each round
+      for (const auto& e : d.entries) {
+        const std::span<const std::byte> bytes = e.stream.enc.bytes;
+        rj.inputs.emplace_back(bytes.size() + 4096);
+        std::byte* base = rj.inputs.back().data();
+        std::byte* at = base + ((4096 - reinterpret_cast<std::uintptr_t>(base) % 4096) % 4096 + offset) % 4096;
+        std::copy(bytes.begin(), bytes.end(), at);
+        rj.outs.emplace_back(d.motion.frames(), d.motion.dofs());
+        rj.jobs.push_back({d.clip + " " + e.label, e.stream.codec.get(), std::span<const std::byte>(at, bytes.size()),
+                           &e.stream.decoded, &rj.outs.back()});
+      }
+      if (progress) progress(c.clip, rounds > 1 ? fmt::format("decode cost, round {}/{}", r + 1, rounds) : "decode cost");
+      GroupMeasurement g = measure_decodes(runner, rj.jobs, {speed_probe()}, round);
+      // Table 3: at least 3 encodes and 0.02 s each, shared by the rounds.
+      const int encode_reps = std::max(1, (3 + rounds - 1) / rounds);
+      append_timing(c.mpeg4_encode, time_op([&] { (void)d.mpeg4_encoder->encode(d.motion); }, encode_reps, 0.02 / rounds), r + 1);
+      append_timing(c.bai_encode, time_op([&] { (void)d.bai8_encoder->encode(d.motion); }, encode_reps, 0.02 / rounds), r + 1);
+      if (r == 0) {
+        acc[i] = std::move(g.ops);
+        c.decode_cpu = g.cpu;
+        c.decode_pinning = g.pinning;
+        c.load_before = g.load_before;
+        c.decode_seconds = 0;
+      } else {
+        for (std::size_t k = 0; k < g.ops.size(); ++k) append_round(acc[i][k], std::move(g.ops[k]));
+        if (g.cpu != c.decode_cpu) c.decode_pinning += fmt::format("; round {} pinned to CPU {}", r + 1, g.cpu);
+      }
+      c.load_after = g.load_after;
+      c.decode_seconds += g.seconds;
+    }
   }
-  GroupMeasurement g = measure_decodes(runner, jobs);
-  for (std::size_t i = 0; i < entries.size(); ++i)
-    *entries[i].cost = decode_cost(g.ops[i], entries[i].label, *entries[i].stream, m, opt);
-  c.decode_cpu = g.cpu;
-  c.decode_pinning = g.pinning;
-  c.load_before = g.load_before;
-  c.load_after = g.load_after;
-  c.decode_seconds = g.seconds;
-  c.online_cpus = static_cast<int>(std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN)));
-  return c;
+  for (std::size_t i = 0; i < clips.size(); ++i) {
+    ClipStudy& c = clips[i].study;
+    ClipDecodes& d = *clips[i].decodes;
+    for (std::size_t k = 0; k < d.entries.size(); ++k)
+      c.*d.entries[k].cost = decode_cost(acc[i][k], d.entries[k].label, d.entries[k].stream, d.motion, opt);
+    c.speed_probe = probe_cost(acc[i].back());
+    c.decode_rounds = rounds;
+    c.online_cpus = static_cast<int>(std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN)));
+  }
+}
+
+ClipStudy study_clip(const ClipSpec& spec, const StudyOptions& opt, Runner& runner, const ProgressFn& progress,
+                     int rounds) {
+  std::vector<PreparedClip> one;
+  one.push_back(prepare_clip(spec, opt, progress));
+  measure_decode_rounds(one, opt, runner, rounds, progress);
+  return std::move(one.front().study);
 }
 
 }  // namespace bap::bench

@@ -289,7 +289,7 @@ const std::set<std::string> kDimensionless = {
     "f",                         // the paper's budget fraction of the raw 4mn bytes (eq. 6)
     "fdf", "nd", "nd_step",      // the paper's FDF (a count of float columns) and nd (rows per segment)
     "merit",                     // M = T^gamma * DEF^delta (eq. 9)
-    "frame", "rep",              // an index
+    "frame", "rep", "round",     // an index
     "decode_cpu",                // a CPU number
     "load_before", "load_after", // the 1-minute load average
     "value"};                    // samples.csv: the row's `unit` cell names it

@@ -69,14 +69,16 @@ std::vector<double> brute_force_counts(int m, int n) {
 struct FakeCell {
   std::string clip, codec, measure, unit, meter;
   std::vector<double> values;
+  std::vector<int> rounds = {};  // per value; empty: the file has no round column (a run before rounds)
 };
 
 // A `tables` folder as compare reads it: machine.json and <folder>/samples.csv.
 void write_run(const fs::path& dir, const std::string& commit, std::optional<double> tsc_hz,
-               const std::vector<std::string>& clips, const std::map<std::string, std::vector<FakeCell>>& folders) {
+               const std::vector<std::string>& clips, const std::map<std::string, std::vector<FakeCell>>& folders,
+               const std::string& cpu = "Test CPU") {
   fs::create_directories(dir);
   nlohmann::json j;
-  j["machine"] = {{"cpu", {{"model_name", "Test CPU"}}}};
+  j["machine"] = {{"cpu", {{"model_name", cpu}}}};
   j["git_commit"] = commit;
   if (tsc_hz) j["tsc_hz"] = *tsc_hz;
   j["data"] = nlohmann::json::array();
@@ -86,11 +88,14 @@ void write_run(const fs::path& dir, const std::string& commit, std::optional<dou
     j["folders"].push_back(name);
     fs::create_directories(dir / name);
     std::ofstream s(dir / name / "samples.csv");
-    s << "clip,codec,measure,unit,meter,rep,value\n";
+    const bool rounds = std::any_of(cells.begin(), cells.end(), [](const FakeCell& c) { return !c.rounds.empty(); });
+    s << (rounds ? "clip,codec,measure,unit,meter,rep,round,value\n" : "clip,codec,measure,unit,meter,rep,value\n");
     for (const auto& c : cells)
-      for (std::size_t i = 0; i < c.values.size(); ++i)
-        s << c.clip << "," << c.codec << "," << c.measure << "," << c.unit << "," << c.meter << "," << i << ","
-          << fmt::format("{:.17g}", c.values[i]) << "\n";
+      for (std::size_t i = 0; i < c.values.size(); ++i) {
+        s << c.clip << "," << c.codec << "," << c.measure << "," << c.unit << "," << c.meter << "," << i << ",";
+        if (rounds) s << (i < c.rounds.size() ? c.rounds[i] : 1) << ",";
+        s << fmt::format("{:.17g}", c.values[i]) << "\n";
+      }
   }
   std::ofstream(dir / "machine.json") << j.dump(2);
 }
@@ -402,4 +407,115 @@ TEST_CASE("compare runs: a shift every codec shares is named as the machine's, o
   const Comparison one = compare_runs({dir / "a", dir / "one-codec"});
   CHECK(cell_of(one, "02_03", "bai8", "decode_cpu_ns_per_frame").verdict == Verdict::slower);
   CHECK_FALSE(any_note(one, "the machine's"));
+}
+
+TEST_CASE("Student-t quantiles match the printed tables", "[compare][stats]") {
+  // two-sided 95 % (and one 99 %) values, as statistics tables print them to six places
+  CHECK(report::student_t_quantile(0.95, 1) == Approx(12.706205).epsilon(1e-5));
+  CHECK(report::student_t_quantile(0.95, 2) == Approx(4.302653).epsilon(1e-5));
+  CHECK(report::student_t_quantile(0.95, 4) == Approx(2.776445).epsilon(1e-5));
+  CHECK(report::student_t_quantile(0.95, 5) == Approx(2.570582).epsilon(1e-5));
+  CHECK(report::student_t_quantile(0.95, 10) == Approx(2.228139).epsilon(1e-5));
+  CHECK(report::student_t_quantile(0.95, 30) == Approx(2.042272).epsilon(1e-5));
+  CHECK(report::student_t_quantile(0.99, 4) == Approx(4.604095).epsilon(1e-5));
+  CHECK_THROWS(report::student_t_quantile(0.95, 0));
+}
+
+namespace {
+// Samples of `rounds.size()` rounds, 20 a round, round k at level[k] × median with 0.3 % noise inside.
+FakeCell round_cell(Rng& rng, const std::string& codec, double median, const std::vector<double>& level, bool label = true) {
+  FakeCell c = cpu_cell("02_03", codec, {});
+  for (std::size_t k = 0; k < level.size(); ++k)
+    for (double v : costs(rng, 20, median * level[k], 0.003)) {
+      c.values.push_back(v);
+      if (label) c.rounds.push_back(static_cast<int>(k) + 1);
+    }
+  return c;
+}
+}  // namespace
+
+TEST_CASE("compare: rounds that disagree widen the interval; rounds that agree keep a real shift", "[compare][runs]") {
+  const auto dir = bap::test::scratch_dir("compare-rounds");
+  Rng rng(5);
+  // Moments of one run differ by ±5 %: B is 4 % dearer overall, which those moments cannot tell from noise.
+  const std::vector<double> moments_a = {1.00, 1.05, 0.95}, moments_b = {1.04 * 0.97, 1.04 * 1.03, 1.04 * 1.00};
+  write_run(dir / "a", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 20000, moments_a)}}});
+  write_run(dir / "b", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 20000, moments_b)}}});
+  const CompareCell& c = cell_of(compare_runs({dir / "a", dir / "b"}), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
+  CHECK(c.rounds_a == 3);
+  CHECK(c.rounds_b == 3);
+  CHECK(c.verdict == Verdict::same);
+  REQUIRE(c.ci_low);
+  CHECK(*c.ci_low < 1);
+  // The same samples without round labels: the pooled samples alone call it slower.
+  rng = Rng(5);
+  write_run(dir / "a0", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 20000, moments_a, false)}}});
+  write_run(dir / "b0", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 20000, moments_b, false)}}});
+  const CompareCell& pooled = cell_of(compare_runs({dir / "a0", dir / "b0"}), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
+  CHECK(pooled.rounds_a == 0);
+  CHECK(pooled.verdict == Verdict::slower);
+  // Rounds that agree (±0.5 %) leave a 10 % shift slower.
+  write_run(dir / "c", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 20000, {1.0, 1.005, 0.995})}}});
+  write_run(dir / "d", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 22000, {0.995, 1.0, 1.005})}}});
+  const CompareCell& real = cell_of(compare_runs({dir / "c", dir / "d"}), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
+  CHECK(real.verdict == Verdict::slower);
+  CHECK(*real.ratio == Approx(1.1).epsilon(0.01));
+}
+
+TEST_CASE("compare: the speed probe divides away the machine's change on one CPU type, not between two", "[compare][runs]") {
+  const auto dir = bap::test::scratch_dir("compare-probe");
+  Rng rng(17);
+  const std::vector<std::string> codecs = {"mpeg4", "bai8", "bounded-rans"};
+  const std::vector<double> base = {20000, 9, 150};
+  auto run = [&](const fs::path& d, const std::vector<double>& scale, double probe, const std::string& cpu) {
+    std::vector<FakeCell> cells;
+    for (std::size_t k = 0; k < codecs.size(); ++k)
+      cells.push_back(cpu_cell("02_03", codecs[k], costs(rng, 24, base[k] * scale[k], 0.005)));
+    cells.push_back({"02_03", "speed-probe", "probe_cpu_ns_per_pass", "ns", "thread-cputime", costs(rng, 24, 70000 * probe, 0.005)});
+    write_run(d, "c1", 2e9, {"02_03"}, {{"fps33", cells}}, cpu);
+  };
+  run(dir / "a", {1, 1, 1}, 1, "Test CPU");
+  run(dir / "slow", {1.28, 1.26, 1.30}, 1.28, "Test CPU");        // the machine, 28 % slower: probe too
+  run(dir / "bai8", {1, 1.3, 1}, 1, "Test CPU");                  // the code: bai8 only
+  run(dir / "other-cpu", {1.28, 1.26, 1.30}, 1.28, "Other CPU");  // another CPU type
+  {
+    const Comparison c = compare_runs({dir / "a", dir / "slow"});
+    for (const auto& codec : codecs) {
+      const CompareCell& x = cell_of(c, "02_03", codec, "decode_cpu_ns_per_frame");
+      INFO(codec);
+      CHECK(x.basis == "adjusted");
+      CHECK(*x.probe_ratio == Approx(1.28).epsilon(0.01));
+      CHECK(*x.adjusted_ratio == Approx(1.0).epsilon(0.025));
+      CHECK(*x.adjusted_ci_low < *x.adjusted_ratio);
+      CHECK(*x.adjusted_ci_high > *x.adjusted_ratio);
+      CHECK(x.verdict == Verdict::same);
+      CHECK(*x.ratio > 1.2);  // the raw ratio stays as measured
+    }
+    CHECK(cell_of(c, "02_03", "speed-probe", "probe_cpu_ns_per_pass").verdict == Verdict::slower);  // the machine's
+    CHECK(any_note(c, "speed probe"));
+  }
+  {
+    const Comparison c = compare_runs({dir / "a", dir / "bai8"});
+    CHECK(cell_of(c, "02_03", "bai8", "decode_cpu_ns_per_frame").verdict == Verdict::slower);
+    CHECK(cell_of(c, "02_03", "mpeg4", "decode_cpu_ns_per_frame").verdict == Verdict::same);
+  }
+  {
+    CompareOptions never;
+    never.adjust = ProbeAdjust::never;
+    const Comparison c = compare_runs({dir / "a", dir / "slow"}, never);
+    CHECK(cell_of(c, "02_03", "mpeg4", "decode_cpu_ns_per_frame").verdict == Verdict::slower);
+    CHECK(cell_of(c, "02_03", "mpeg4", "decode_cpu_ns_per_frame").basis == "raw");
+  }
+  {
+    const Comparison c = compare_runs({dir / "a", dir / "other-cpu"});
+    const CompareCell& x = cell_of(c, "02_03", "mpeg4", "decode_cpu_ns_per_frame");
+    CHECK(x.basis == "raw");
+    CHECK_FALSE(x.adjusted_ratio);
+    CHECK(x.verdict == Verdict::slower);  // between CPUs the difference is the answer
+    CHECK(any_note(c, "different CPU types"));
+    CompareOptions always;
+    always.adjust = ProbeAdjust::always;
+    CHECK(cell_of(compare_runs({dir / "a", dir / "other-cpu"}, always), "02_03", "mpeg4", "decode_cpu_ns_per_frame").basis ==
+          "adjusted");
+  }
 }

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <algorithm>
+#include <set>
 
 #include "bench/runner/study.h"
 #include "codecs/bapindex/bapindex.h"
@@ -272,7 +273,16 @@ TEST_CASE("tables CLI writes every file, refuses another commit's folder, and co
   {
     // samples.csv: one row per timed repetition; table2's counts and medians agree with it.
     CsvTable smp = report::read_csv(dir / "a" / "fps33" / "samples.csv");
-    CHECK(smp.header() == std::vector<std::string>{"clip", "codec", "measure", "unit", "meter", "rep", "value"});
+    CHECK(smp.header() == std::vector<std::string>{"clip", "codec", "measure", "unit", "meter", "rep", "round", "value"});
+    // Decodes, their speed probe and the encodes are timed in 3 rounds (--decode-rounds), each labelled.
+    for (const std::string codec : {"mpeg4", "bai8", "bounded-rans", "speed-probe"}) {
+      std::set<std::string> rounds;
+      const std::string measure = codec == "speed-probe" ? "probe_cpu_ns_per_pass" : "decode_cpu_ns_per_frame";
+      for (std::size_t r = 0; r < smp.rows().size(); ++r)
+        if (smp.at(r, "codec") == codec && smp.at(r, "measure") == measure) rounds.insert(smp.at(r, "round"));
+      INFO(codec);
+      CHECK(rounds == std::set<std::string>{"1", "2", "3"});
+    }
     CsvTable t2a = report::read_csv(dir / "a" / "fps33" / "table2.csv");
     for (const auto& [codec, prefix] : std::vector<std::pair<std::string, std::string>>{
              {"mpeg4", "mpeg4"}, {"mpeg4-fast", "mpeg4_fast"}, {"bai8", "bai8"}, {"bai_packed", "bai_packed"},
@@ -296,6 +306,13 @@ TEST_CASE("tables CLI writes every file, refuses another commit's folder, and co
     CHECK(c.clip == "02_03");
     CHECK(c.ratio);  // every cell both runs hold gets a ratio
     CHECK(c.n_a > 0);  // from samples.csv
+    if (c.measure == "decode_cpu_ns_per_frame") {
+      // one machine: judged on the probe-adjusted ratio, its interval widened by the 3 rounds
+      CHECK(c.basis == "adjusted");
+      CHECK(c.probe_ratio);
+      CHECK(c.rounds_a == 3);
+      CHECK(c.rounds_b == 3);
+    }
   }
   REQUIRE(run(bapbench() + " compare " + (dir / "a").string() + " " + (dir / "b").string() + " -o " +
               (dir / "cmp.csv").string()) == 0);

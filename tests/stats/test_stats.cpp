@@ -112,11 +112,11 @@ TEST_CASE("the runner interleaves the operations' repetitions and pins the threa
   bench::GroupMeasurement g = runner.run_interleaved(
       {{"A", [&] { work(0); }, 10, 100}, {"B", [&] { work(1); }, 20, 200}, {"C", [&] { work(2); }, 5, 50}});
   REQUIRE(g.ops.size() == 3);
-  // calibration: a cold call, then one batch of 1 (it already lasts rep_seconds / 8), op by op: A A B B C C;
-  // then warm-up (2) and timed (6) calls each, strictly interleaved A B C A B C ...
-  REQUIRE(order.size() == 30);
-  for (std::size_t k = 0; k < 6; ++k) CHECK(order[k] == static_cast<int>(k / 2));
-  for (std::size_t k = 6; k < order.size(); ++k) CHECK(order[k] == static_cast<int>(k % 3));
+  // calibration: a cold call, then one batch of 1 timed twice (it already lasts rep_seconds / 8), op by
+  // op: A A A B B B C C C; then warm-up (2) and timed (6) calls each, strictly interleaved A B C A B C ...
+  REQUIRE(order.size() == 33);
+  for (std::size_t k = 0; k < 9; ++k) CHECK(order[k] == static_cast<int>(k / 3));
+  for (std::size_t k = 9; k < order.size(); ++k) CHECK(order[k] == static_cast<int>(k % 3));
   for (const auto& op : g.ops) {
     CHECK(op.reps == 6);
     CHECK(op.cpu.per_frame.size() == 6);
@@ -128,7 +128,7 @@ TEST_CASE("the runner interleaves the operations' repetitions and pins the threa
   if (g.cpu >= 0) {
     CHECK(g.pinning == "pinned to CPU " + std::to_string(g.cpu));
     // every timed call ran on the pinned CPU
-    for (std::size_t k = 12; k < cpus.size(); ++k) CHECK(cpus[k] == g.cpu);
+    for (std::size_t k = 15; k < cpus.size(); ++k) CHECK(cpus[k] == g.cpu);
   } else {
     CHECK(g.pinning.rfind("not pinned", 0) == 0);
   }
@@ -188,4 +188,57 @@ TEST_CASE("calibration ignores a slow first call: repetitions get the calls a wa
   // One cold call alone would give ceil(0.5 ms / 20 ms) = 1 call per repetition, and every sample
   // would carry the meters' start/stop cost; warm calls of ≤ 10 µs give at least 50.
   CHECK(m.calls_per_rep >= 50);
+}
+
+TEST_CASE("calibration counts CPU time: a call held up off the CPU does not cut the calls per repetition", "[stats][runner]") {
+  bench::RunnerOptions o;
+  o.counters = false;
+  o.rapl = false;
+  o.rep_seconds = 0.0005;
+  o.warmup_max_reps = 2;
+  o.min_reps = 3;
+  o.min_seconds = 0;
+  o.max_seconds = 0;
+  bench::Runner runner(o);
+  int calls = 0;
+  volatile double sink = 0;
+  // The second call (the first of calibration's batches) waits 20 ms off the CPU, as a preempted one
+  // does on a loaded machine; every call is otherwise about a microsecond of arithmetic.
+  auto op = [&] {
+    if (++calls == 2) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (int k = 0; k < 200; ++k) sink = sink + std::sqrt(static_cast<double>(k));
+  };
+  const bench::OpMeasurement m = runner.run("held-up", op, 1, 1);
+  // Timed by the wall clock that batch would give ceil(0.5 ms / 20 ms) = 1 call per repetition.
+  CHECK(m.calls_per_rep >= 50);
+}
+
+TEST_CASE("rounds pool into one measurement: samples appended and labelled, repetitions summed", "[stats][runner]") {
+  bench::RunnerOptions o;
+  o.counters = false;
+  o.rapl = false;
+  o.rep_seconds = 1e-12;
+  o.warmup_max_reps = 2;
+  o.min_seconds = 0;
+  o.max_seconds = 0;
+  bench::Runner runner(o);
+  volatile double sink = 0;
+  auto op = [&] {
+    for (int k = 0; k < 200; ++k) sink = sink + std::sqrt(static_cast<double>(k));
+  };
+  bench::RoundOptions round;
+  round.min_reps = 4;
+  bench::OpMeasurement a = runner.run_interleaved({{"op", op, 2, 2}}, round).ops.front();
+  round.min_reps = 6;
+  bench::OpMeasurement b = runner.run_interleaved({{"op", op, 2, 2}}, round).ops.front();
+  REQUIRE(a.reps == 4);
+  REQUIRE(b.reps == 6);
+  const std::vector<double> wall_a = a.wall.per_frame, wall_b = b.wall.per_frame;
+  bench::append_round(a, std::move(b));
+  CHECK(a.reps == 10);
+  CHECK(a.rounds == std::vector<int>{1, 1, 1, 1, 2, 2, 2, 2, 2, 2});
+  REQUIRE(a.wall.per_frame.size() == 10);
+  CHECK(std::equal(wall_a.begin(), wall_a.end(), a.wall.per_frame.begin()));
+  CHECK(std::equal(wall_b.begin(), wall_b.end(), a.wall.per_frame.begin() + 4));
+  CHECK(a.cpu.per_frame.size() == 10);
 }
