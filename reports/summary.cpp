@@ -1,5 +1,6 @@
 #include "reports/summary.h"
 
+#include <algorithm>
 #include <fmt/format.h>
 
 #include "reports/csv.h"
@@ -200,11 +201,22 @@ std::string summary_markdown(const std::vector<SummaryRun>& runs, const std::vec
   o += "## Meters\n\n";
   for (const auto& m : meters) o += "- " + m + "\n";
   if (!plots_note.empty()) o += "\n## Figures\n\n" + plots_note + "\n";
-  o += "\nDecode cost method: per clip all decoders are measured together, their repetitions interleaved "
-       "(A B C A B C ...) on one pinned CPU, each after a warm-up that runs until the median of its last 3 samples "
-       "moves by less than 2 %; repetitions continue until the median's 95 % confidence half-width (order-statistic "
-       "interval) is within the target of the median, or the per-measurement time cap. Every repetition's sample is "
-       "in `samples.csv`.\n";
+  int rounds = 1;
+  for (const auto& r : runs)
+    for (const auto& c : r.clips) rounds = std::max(rounds, c.decode_rounds);
+  o += fmt::format(
+      "\nDecode cost method: per clip all decoders and the machine-speed probe (`speed-probe`) are measured "
+      "together, their repetitions interleaved (A B C A B C ...) on one pinned CPU, each after calibration by CPU "
+      "time and a warm-up that runs until the median of its last 3 samples moves by less than 2 %; repetitions "
+      "continue until the median's 95 % confidence half-width (order-statistic interval) is within the target of "
+      "the median, or the per-measurement time cap. {}Every repetition's sample is in `samples.csv`, with its "
+      "round; `bapbench compare` widens its intervals by the rounds' spread and, between runs on one CPU type, "
+      "divides each ratio by the probe's.\n",
+      rounds > 1 ? fmt::format("This runs in {} rounds over each batch of up to 8 clips (clip 1, 2, ..., then again), "
+                               "each round from fresh copies of the streams, with its share of the repetitions; the "
+                               "encode times of Table 3 too. ",
+                               rounds)
+                 : std::string());
   o += "\nDEF is eq. 8 (sum over joints of the mean joint distance), shown in cm (CMU: 1 unit = 0.0254/0.45 m). "
        "WNIC energies are modeled by eq. 10; each decode cost names the meter that gave it.\n";
   for (const auto& r : runs) {
