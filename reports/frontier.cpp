@@ -101,7 +101,8 @@ std::size_t bandwidths(const std::vector<FrontierPoint>& pts) {
 
 std::vector<std::string> frontier_csv_header() {
   return {"clip", "motion", "fps", "frames", "codec", "settings", "params", "bytes", "max_error_cm", "def_cm", "p99_cm",
-          "rms_cm", "decode_cycles_per_frame", "decode_cycles_source", "decode_ns_per_frame", "decode_ns_per_frame_min",
+          "rms_cm", "decode_cost_per_frame", "decode_cost_unit", "decode_cost_source", "decode_cycles_per_frame",
+          "decode_cycles_source", "decode_ns_per_frame", "decode_ns_per_frame_min",
           "decode_ns_per_frame_max", "decode_ns_source", "decode_reps", "decode_instructions_per_frame",
           "decode_instructions_source", "encode_ms", "encode_ms_min", "encode_reps", "encode_source"};
 }
@@ -126,7 +127,8 @@ void write_frontier(const std::filesystem::path& dir, const std::vector<Frontier
     if (p.decode_energy_per_frame.value) dec_mJ = *p.decode_energy_per_frame.value * 1e3 * static_cast<double>(p.frames);
     t.cell(p.clip).cell(p.motion).cell(g(p.fps)).cell_int(static_cast<long long>(p.frames)).cell(p.codec).cell(p.settings);
     t.cell(p.params).cell_int(static_cast<long long>(p.bytes)).cell(g(p.max_error_cm)).cell(g(p.def_cm)).cell(g(p.p99_cm));
-    t.cell(g(p.rms_cm)).cell(opt(p.cycles_per_frame.value)).cell(p.cycles_per_frame.provenance.label());
+    t.cell(g(p.rms_cm)).cell(opt(p.cost_per_frame.value)).cell(p.cost_per_frame.unit).cell(p.cost_per_frame.provenance.label());
+    t.cell(opt(p.cycles_per_frame.value)).cell(p.cycles_per_frame.provenance.label());
     t.cell(g(p.ns_per_frame_median)).cell(g(p.ns_per_frame_min)).cell(g(p.ns_per_frame_max));
     t.cell("measured by steady_clock (median of the runner's repetitions)").cell_int(static_cast<long long>(p.decode_reps));
     t.cell(opt(inst.value)).cell(inst.provenance.label());
@@ -156,6 +158,7 @@ void write_frontier(const std::filesystem::path& dir, const std::vector<Frontier
     rows.push_back({{"clip", p.clip}, {"motion", p.motion}, {"fps", p.fps}, {"frames", p.frames}, {"codec", p.codec},
                     {"settings", p.settings}, {"params", p.params}, {"bytes", p.bytes}, {"max_error_cm", p.max_error_cm},
                     {"def_cm", p.def_cm}, {"p99_cm", p.p99_cm}, {"rms_cm", p.rms_cm},
+                    {"decode_cost_per_frame", m(p.cost_per_frame)}, {"decode_cost_unit", p.cost_per_frame.unit},
                     {"decode_cycles_per_frame", m(p.cycles_per_frame)},
                     {"decode_ns_per_frame", {{"median", p.ns_per_frame_median}, {"min", p.ns_per_frame_min},
                                              {"max", p.ns_per_frame_max}, {"reps", p.decode_reps},

@@ -18,8 +18,9 @@ struct FrontierPoint {
   double fps = 0, duration_s = 0;
   std::size_t frames = 0, bytes = 0;
   double max_error_cm = 0, def_cm = 0, p99_cm = 0, rms_cm = 0;
-  // Decode cost per frame: cycles (perf, or TSC reference cycles, labelled), wall ns with spread.
-  Measurement cycles_per_frame, instructions_per_frame, callgrind_instructions_per_frame;
+  // Decode cost per frame: the best meter present (perf cycles, else thread CPU ns), named; perf cycles
+  // alone (unavailable without a PMU, with why); wall ns with spread.
+  Measurement cost_per_frame, cycles_per_frame, instructions_per_frame, callgrind_instructions_per_frame;
   double ns_per_frame_median = 0, ns_per_frame_min = 0, ns_per_frame_max = 0;
   std::size_t decode_reps = 0;
   double encode_ms_median = 0, encode_ms_min = 0;

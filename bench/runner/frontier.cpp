@@ -69,9 +69,11 @@ void fill_decode_cost(report::FrontierPoint& p, Runner& runner, const std::strin
     p.ns_per_frame_max = wall.back();
     p.ns_per_frame_median = wall.size() % 2 ? wall[wall.size() / 2] : (wall[wall.size() / 2 - 1] + wall[wall.size() / 2]) / 2;
   }
-  // Cycles: perf core cycles where measured, else the TSC's reference ticks, labelled as such.
-  const Measurement core = op.cycles_per_frame();
-  p.cycles_per_frame = core.value ? core : op.tsc_ticks_per_frame();
+  p.cost_per_frame = op.cost_per_frame();
+  p.cycles_per_frame = op.cycles_per_frame();
+  // The CPU energy model counts cycles: perf core cycles where measured, else the TSC's reference ticks.
+  const Measurement& core = p.cycles_per_frame;
+  const Measurement model_cycles = core.value ? core : op.tsc_ticks_per_frame();
   p.instructions_per_frame = op.instructions_per_frame();
   const Measurement rapl = op.rapl_energy_per_frame_J();
   if (rapl.value) {
@@ -79,10 +81,10 @@ void fill_decode_cost(report::FrontierPoint& p, Runner& runner, const std::strin
   } else if (!opt.cpu) {
     p.decode_energy_per_frame =
         Measurement::unavailable("energy_per_frame", "J", opt.cpu_unavailable + "; RAPL " + rapl.provenance.detail);
-  } else if (p.cycles_per_frame.value) {
+  } else if (model_cycles.value) {
     p.decode_energy_per_frame =
-        cpu_energy(*opt.cpu, p.cycles_per_frame.value, core.value ? CycleKind::core : CycleKind::tsc_reference,
-                   p.cycles_per_frame.provenance.label() + "; RAPL " + rapl.provenance.detail, "energy_per_frame");
+        cpu_energy(*opt.cpu, model_cycles.value, core.value ? CycleKind::core : CycleKind::tsc_reference,
+                   model_cycles.provenance.label() + "; RAPL " + rapl.provenance.detail, "energy_per_frame");
   } else {
     p.decode_energy_per_frame = Measurement::unavailable("energy_per_frame", "J",
                                                          "no cycle count to model from; RAPL " + rapl.provenance.detail);

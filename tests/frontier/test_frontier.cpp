@@ -115,7 +115,8 @@ TEST_CASE("a reduced frontier of the jog clip: every codec's grid, consistent Pa
   const report::CsvTable csv = report::read_csv(dir / "frontier.csv");
   REQUIRE(csv.rows().size() == r.points.size());
   for (const char* col : {"clip", "codec", "settings", "bytes", "max_error_cm", "def_cm", "p99_cm", "rms_cm",
-                          "decode_cycles_per_frame", "decode_cycles_source", "wnic_energy_mJ_128kbps",
+                          "decode_cost_per_frame", "decode_cost_unit", "decode_cost_source", "decode_cycles_per_frame",
+                          "decode_cycles_source", "wnic_energy_mJ_128kbps",
                           "wnic_energy_mJ_1Mbps", "wnic_energy_mJ_4Mbps", "decode_energy_mJ", "decode_energy_source",
                           "pareto_max", "pareto_def"})
     CHECK_NOTHROW(csv.column(col));
@@ -123,6 +124,13 @@ TEST_CASE("a reduced frontier of the jog clip: every codec's grid, consistent Pa
     const std::string pm = csv.at(i, "pareto_max");
     CHECK((pm == "true" || pm == "false"));
     CHECK(!csv.at(i, "decode_cycles_source").empty());
+    // The cost names its meter: perf cycles where the PMU counts, else thread CPU time in ns; never the
+    // TSC under a cycles name.
+    const std::string unit = csv.at(i, "decode_cost_unit"), src = csv.at(i, "decode_cost_source");
+    CHECK(!csv.at(i, "decode_cost_per_frame").empty());
+    CHECK(((unit == "cycles" && src.find("perf:cycles") != std::string::npos) || (unit == "ns" && (src.find("task-clock") != std::string::npos || src.find("thread-cputime") != std::string::npos))));
+    if (csv.at(i, "decode_cycles_per_frame").empty()) CHECK(csv.at(i, "decode_cycles_source").rfind("unavailable", 0) == 0);
+    else CHECK(csv.at(i, "decode_cycles_source").find("tsc") == std::string::npos);
   }
   std::ifstream jf(dir / "frontier.json");
   const auto j = nlohmann::json::parse(jf);
