@@ -151,8 +151,8 @@ report::SampleSeries series_of(const Samples& s, const OpMeasurement& op) {
   return out;
 }
 
-report::DecodeCost decode_cost(const OpMeasurement& op, const std::string& codec_label, const Stream& s,
-                               const Motion& m, const StudyOptions& opt) {
+// What every timed operation reports: its repetitions, meters and samples.
+report::DecodeCost timed_cost(const OpMeasurement& op, const std::string& codec_label) {
   report::DecodeCost c;
   c.codec = codec_label;
   c.reps = op.reps;
@@ -174,6 +174,12 @@ report::DecodeCost decode_cost(const OpMeasurement& op, const std::string& codec
   c.ns_per_frame = op.wall_ns_per_frame();
   c.tsc_per_frame = op.tsc_ticks_per_frame();
   for (const Samples& x : op.all_samples()) c.samples.push_back(series_of(x, op));
+  return c;
+}
+
+report::DecodeCost decode_cost(const OpMeasurement& op, const std::string& codec_label, const Stream& s,
+                               const Motion& m, const StudyOptions& opt) {
+  report::DecodeCost c = timed_cost(op, codec_label);
   if (op.energy) c.warnings = op.energy->warnings, c.energy_domains = package_energy(*op.energy).domains;
   Measurement rapl = op.rapl_energy_per_frame_J();
   if (rapl.value) {
@@ -230,24 +236,11 @@ report::DecodeCost decode_cost(const OpMeasurement& op, const std::string& codec
   return c;
 }
 
+// The speed probe's figures are per pass: its samples are named probe_*_per_pass.
 report::DecodeCost probe_cost(const OpMeasurement& op) {
-  report::DecodeCost c;
-  c.codec = op.label;
-  c.reps = op.reps;
-  c.calls_per_rep = op.calls_per_rep;
-  c.warmup_reps = op.warmup_reps;
-  c.warmed = op.warmed;
-  c.stop = op.stop;
-  c.cost_per_frame = op.cost_per_frame();
-  const Samples cost = op.cost();
-  c.cost_unit = cost.unit, c.cost_meter = cost.meter, c.cost_measure = cost.measure;
-  c.cpu_ns_per_frame = op.cpu_ns_per_frame();
-  c.ns_per_frame = op.wall_ns_per_frame();
-  for (const Samples& x : op.all_samples()) {
-    report::SampleSeries series = series_of(x, op);
-    series.measure = report::speed_probe_measure(series.measure);
-    c.samples.push_back(std::move(series));
-  }
+  report::DecodeCost c = timed_cost(op, op.label);
+  for (report::SampleSeries& series : c.samples) series.measure = report::speed_probe_measure(series.measure);
+  c.cost_measure = report::speed_probe_measure(c.cost_measure);
   return c;
 }
 
