@@ -320,23 +320,29 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
 
     // The speed probe of each clip and measure, both runs' samples (TSC ticks in ns), tested once.
     const bool want_adjust = opt.adjust == ProbeAdjust::always || (opt.adjust == ProbeAdjust::automatic && a.cpu == b.cpu);
-    std::map<std::pair<std::string, std::string>, std::optional<ShiftTest>> probe_tests;
-    auto probe_test = [&](const std::string& clip, const std::string& measure) -> const std::optional<ShiftTest>& {
+    struct Probe {
+      ShiftTest test;
+      std::vector<double> a, b;  // samples, TSC ticks in ns
+      std::vector<int> rounds_a, rounds_b;
+    };
+    std::map<std::pair<std::string, std::string>, std::optional<Probe>> probe_tests;
+    auto probe_test = [&](const std::string& clip, const std::string& measure) -> const std::optional<Probe>& {
       const std::string pm = speed_probe_measure(measure);
       auto [it, fresh] = probe_tests.try_emplace({clip, pm});
       if (!fresh || medians_only) return it->second;
       auto pa = fa.cells.find({clip, kSpeedProbe, pm}), pb = fb.cells.find({clip, kSpeedProbe, pm});
       if (pa == fa.cells.end() || pb == fb.cells.end()) return it->second;
-      std::vector<double> sa = pa->second.samples, sb = pb->second.samples;
+      Probe p{{}, pa->second.samples, pb->second.samples, pa->second.rounds, pb->second.rounds};
       if (is_tsc_measure(pm)) {
         if (!a.tsc_hz || !b.tsc_hz) return it->second;
-        for (double& v : sa) v = v / *a.tsc_hz * 1e9;
-        for (double& v : sb) v = v / *b.tsc_hz * 1e9;
+        for (double& v : p.a) v = v / *a.tsc_hz * 1e9;
+        for (double& v : p.b) v = v / *b.tsc_hz * 1e9;
       }
       try {
-        if (!sa.empty() && !sb.empty()) {
-          it->second = shift_test(sa, sb, opt.confidence);
-          widen_by_rounds(*it->second, sa, pa->second.rounds, sb, pb->second.rounds, opt.confidence);
+        if (!p.a.empty() && !p.b.empty()) {
+          p.test = shift_test(p.a, p.b, opt.confidence);
+          widen_by_rounds(p.test, p.a, p.rounds_a, p.b, p.rounds_b, opt.confidence);
+          it->second = std::move(p);
         }
       } catch (const std::invalid_argument&) {
       }
@@ -410,8 +416,24 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
             c.basis = "raw";
             if (want_adjust && adjustable(key.measure)) {
               if (const auto& p = probe_test(key.clip, key.measure)) {
-                const AdjustedRatio adj = adjust_by(t, *p);
-                c.probe_ratio = p->hl_ratio;
+                // The quotient of the two ratios, its interval from both (independent errors). With
+                // rounds, also each sample over its own round's probe median (probe and decode timed at
+                // the same moment): its estimate is the ratio, and the interval the wider of the two,
+                // since the probe follows the machine only in part (a slow state cost MPEG-4 1.7×, the
+                // probe 1.19×).
+                AdjustedRatio adj = adjust_by(t, p->test);
+                const auto ra = relative_by_round(ca.samples, ca.rounds, p->a, p->rounds_a);
+                const auto rb = relative_by_round(cb.samples, cb.rounds, p->b, p->rounds_b);
+                if (ra && rb && adj.ci_low && adj.ci_high) {
+                  ShiftTest rel = shift_test(*ra, *rb, opt.confidence);
+                  widen_by_rounds(rel, *ra, ca.rounds, *rb, cb.rounds, opt.confidence);
+                  if (rel.ci_low && rel.ci_high) {
+                    const double lo = std::max(rel.hl_ratio / *rel.ci_low, adj.ratio / *adj.ci_low);
+                    const double hi = std::max(*rel.ci_high / rel.hl_ratio, *adj.ci_high / adj.ratio);
+                    adj = {rel.hl_ratio, rel.hl_ratio / lo, rel.hl_ratio * hi};
+                  }
+                }
+                c.probe_ratio = p->test.hl_ratio;
                 c.adjusted_ratio = adj.ratio;
                 c.adjusted_ci_low = adj.ci_low;
                 c.adjusted_ci_high = adj.ci_high;
@@ -439,9 +461,10 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
       if (!fa.cells.count(key) && a.data.count(key.clip)) cells_only_b.push_back(fmt::format("{} {} {}", key.clip, key.codec, key.measure));
     if (want_adjust) {
       std::vector<std::string> moved;
-      for (const auto& [k, t] : probe_tests)
-        if (t && k.second == "probe_cpu_ns_per_pass")
-          moved.push_back(fmt::format("{} {:.3f} [{}, {}]", k.first, t->hl_ratio, fmt_ci(t->ci_low), fmt_ci(t->ci_high)));
+      for (const auto& [k, p] : probe_tests)
+        if (p && k.second == "probe_cpu_ns_per_pass")
+          moved.push_back(fmt::format("{} {:.3f} [{}, {}]", k.first, p->test.hl_ratio, fmt_ci(p->test.ci_low),
+                                      fmt_ci(p->test.ci_high)));
       if (!moved.empty())
         out.notes.push_back(fmt::format(
             "{}/ in {}: verdicts judge each ratio divided by the speed probe's of the same clip and meter (the "

@@ -96,6 +96,24 @@ void widen_by_rounds(ShiftTest& t, std::span<const double> a, std::span<const in
   t.rounds_b = mb.size();
 }
 
+std::optional<std::vector<double>> relative_by_round(std::span<const double> samples, std::span<const int> rounds,
+                                                     std::span<const double> reference,
+                                                     std::span<const int> reference_rounds) {
+  if (rounds.empty() || rounds.size() != samples.size() || reference_rounds.size() != reference.size()) return std::nullopt;
+  std::map<int, std::vector<double>> by;
+  for (std::size_t i = 0; i < reference.size(); ++i) by[reference_rounds[i]].push_back(reference[i]);
+  std::map<int, double> median;
+  for (auto& [round, v] : by) median[round] = median_of(v);
+  std::vector<double> out;
+  out.reserve(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    auto m = median.find(rounds[i]);
+    if (m == median.end() || !(m->second > 0)) return std::nullopt;
+    out.push_back(samples[i] / m->second);
+  }
+  return out;
+}
+
 double median_of(std::vector<double> v) {
   if (v.empty()) throw std::invalid_argument("median of no values");
   std::sort(v.begin(), v.end());

@@ -60,6 +60,13 @@ struct AdjustedRatio {
 };
 AdjustedRatio adjust_by(const ShiftTest& cell, const ShiftTest& reference);
 
+// Each sample divided by the median of the reference's samples of the same round (the speed probe timed
+// beside it at that moment), so a moment's machine speed leaves the quotient. Empty when either has no
+// round labels, or a round of the samples has no reference samples.
+std::optional<std::vector<double>> relative_by_round(std::span<const double> samples, std::span<const int> rounds,
+                                                     std::span<const double> reference,
+                                                     std::span<const int> reference_rounds);
+
 // Exact null distribution of U for sample sizes m and n without ties: counts of U = 0..m·n
 // (coefficients of the Gaussian binomial [m+n choose m]_q). m, n ≤ 50.
 std::vector<double> mann_whitney_counts(std::size_t m, std::size_t n);
