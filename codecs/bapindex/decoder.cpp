@@ -12,6 +12,7 @@
 #include "codecs/common/bytes.h"
 #include "codecs/common/checksum.h"
 #include "codecs/common/error.h"
+#include "codecs/common/xxh3_stripes.h"
 
 namespace bap::bapindex {
 
@@ -83,10 +84,25 @@ void apply_order(const std::byte* order, std::size_t rows, std::size_t m, float*
   }
 }
 
+// The trailer against the checksum of every byte before it (the file length is already checked).
+void check_checksum(std::span<const std::byte> bytes, std::uint32_t computed, const std::string& file) {
+  const std::size_t body = bytes.size() - kTrailerBytes;
+  std::uint32_t stored;
+  std::memcpy(&stored, bytes.data() + body, 4);
+  if (stored != computed)
+    throw InputError::at_byte(
+        file, body,
+        fmt::format("checksum mismatch (stored 0x{:08x}, computed 0x{:08x}): the file is corrupt", stored, computed));
+}
+
+void check_trailer(std::span<const std::byte> bytes, const Header& h, const std::string& file) {
+  const auto body = bytes.first(bytes.size() - kTrailerBytes);
+  check_checksum(bytes, h.version == 1 ? checksum32(body) : checksum_xxh3_32(body), file);
+}
+
 template <bool DOnly>
-void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file, const DecodeOptions& o) {
-  const impl::SegmentKernel kernel = impl::kernel_for(o.path);
-  const Header h = read_header(bytes, file, o.verify);
+void decode_segments(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file, const Header& h,
+                     impl::SegmentKernel kernel, Xxh3Stripes* hash) {
   const Shape s = h.shape();
   const std::size_t n = h.n, m = h.m, fdf = h.fdf;
   const std::size_t want_rows = DOnly ? n - 1 : n;
@@ -102,6 +118,10 @@ void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std:
   const Layout layout = h.pack ? Layout::packed : (h.bits <= 8 ? Layout::u8 : Layout::u16);
   const bool may_overflow = !h.pack && h.bits % 8 != 0;
   std::size_t off = kHeaderFixedBytes + 4 * m + order_bytes(s);
+  // Enough hash blocks per 16 rows that the hash ends about with the last row.
+  const std::size_t hash_blocks = hash ? hash->stripes / Xxh3Stripes::kStripesPerBlock : 0;
+  const std::size_t row_groups = rows_total / 16;
+  const std::size_t hash_per_16_rows = row_groups > 0 ? (hash_blocks + row_groups - 1) / row_groups : 0;
   const std::byte* prev_floats = I;
   const std::byte* file_end = base + bytes.size();
   for (std::size_t k = 0; k < segs; ++k) {
@@ -127,7 +147,9 @@ void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std:
         case Layout::packed: acc = decode_d_segment<Layout::packed>(v, m, fdf, h.bits, seg_out, prev_floats); break;
       }
     } else {
-      const impl::SegmentArgs args{v.table, v.floats, v.indices, file_end, rows, m, fdf, h.bits, layout, seg_out, prev};
+      const impl::SegmentArgs args{v.table, v.floats, v.indices, file_end,         rows,         m,
+                                   fdf,     h.bits,   layout,    seg_out,  prev, hash, hash_per_16_rows,
+                                   k + 1 == segs};
       acc = kernel(args);
     }
     if (may_overflow && (acc >> h.bits) != 0) bad_index(v, m - fdf, h.bits, h.bits > 8, file);
@@ -135,6 +157,26 @@ void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std:
     off += kSegmentOverheadBytes + table_bytes + rows * fdf * 4 + segment_index_bytes(s, rows);
   }
   if (h.ordered) apply_order(base + h.order_offset, want_rows, m, X);
+}
+
+template <bool DOnly>
+void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file, const DecodeOptions& o) {
+  const impl::SegmentKernel kernel = impl::kernel_for(o.path);
+  // A version-2 stream long enough for XXH3's stripes is verified while it is decoded (the AVX-512
+  // loop runs the hash beside its lookups; others leave it to the end); a mismatch still wins over
+  // any other error the corrupt bytes cause. Shorter and version-1 streams are verified first.
+  const Header h = read_header(bytes, file, false);
+  const bool verify_while_decoding =
+      !DOnly && o.verify && h.version >= 2 && bytes.size() - kTrailerBytes >= Xxh3Stripes::kMinBytes;
+  if (o.verify && !verify_while_decoding) check_trailer(bytes, h, file);
+  alignas(64) Xxh3Stripes hash(bytes.first(bytes.size() - kTrailerBytes));
+  try {
+    decode_segments<DOnly>(bytes, out, file, h, kernel, verify_while_decoding ? &hash : nullptr);
+  } catch (const InputError&) {
+    if (verify_while_decoding) check_checksum(bytes, static_cast<std::uint32_t>(hash.digest()), file);
+    throw;
+  }
+  if (verify_while_decoding) check_checksum(bytes, static_cast<std::uint32_t>(hash.digest()), file);
 }
 
 }  // namespace
@@ -197,14 +239,7 @@ Header read_header(std::span<const std::byte> bytes, const std::string& file, bo
       seen[c / 64] |= std::uint64_t{1} << (c % 64);
     }
   }
-  if (!verify) return h;
-  const std::size_t body = expected - kTrailerBytes;
-  std::uint32_t stored;
-  std::memcpy(&stored, bytes.data() + body, 4);
-  const std::uint32_t computed = h.version == 1 ? checksum32(bytes.first(body)) : checksum_xxh3_32(bytes.first(body));
-  if (stored != computed)
-    r.fail_at(body, fmt::format("checksum mismatch (stored 0x{:08x}, computed 0x{:08x}): the file is corrupt", stored,
-                                computed));
+  if (verify) check_trailer(bytes, h, file);
   return h;
 }
 

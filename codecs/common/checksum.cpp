@@ -9,9 +9,8 @@ namespace bap {
 std::uint32_t checksum32(std::span<const std::byte> bytes, std::uint32_t seed) {
   return XXH32(bytes.data(), bytes.size(), seed);
 }
-std::uint32_t checksum_xxh3_32(std::span<const std::byte> bytes) {
-  return static_cast<std::uint32_t>(XXH3_64bits_dispatch(bytes.data(), bytes.size()));
-}
+std::uint32_t checksum_xxh3_32(std::span<const std::byte> bytes) { return static_cast<std::uint32_t>(xxh3_64(bytes)); }
+std::uint64_t xxh3_64(std::span<const std::byte> bytes) { return XXH3_64bits_dispatch(bytes.data(), bytes.size()); }
 std::uint32_t container_checksum(std::span<const std::byte> body) {
   const unsigned char bai[4] = {'B', 'A', 'I', '1'};
   if (body.size() >= 6 && std::memcmp(body.data(), bai, 4) == 0) {

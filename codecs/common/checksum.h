@@ -12,6 +12,8 @@ std::uint32_t checksum32(std::span<const std::byte> bytes, std::uint32_t seed = 
 // The low 32 bits of XXH3-64 (seed 0): the .bai v2 trailer. Several times faster than XXH32 on
 // this size of input; libxxhash's x86 dispatch picks its AVX-512, AVX2 or SSE2 loop at run time.
 std::uint32_t checksum_xxh3_32(std::span<const std::byte> bytes);
+// All 64 bits of that XXH3 (seed 0).
+std::uint64_t xxh3_64(std::span<const std::byte> bytes);
 // The trailer checksum a container's reader expects for `body` (everything before the trailer):
 // checksum_xxh3_32 for BAP-Indexing version ≥ 2 (magic "BAI1", u16 version at byte 4), checksum32
 // otherwise. For tools and tests that re-seal crafted streams.

@@ -15,8 +15,10 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <utility>
 
 #include "codecs/bapindex/impl/decode_kernels.h"
+#include "codecs/common/xxh3_stripes.h"
 
 namespace bap::bapindex::impl {
 
@@ -70,104 +72,237 @@ BAP_AVX512 inline __m512i plane(__m512i ix, __m512i t0, __m512i t1, __m512i t2, 
   }
 }
 
+// The stream's XXH3 (codecs/common/xxh3_stripes.h) carried in registers through the row loop: one
+// stripe per row (a load, a xor, a shift, a multiply and two adds, on ports the lookups leave idle),
+// so verifying the input costs little where hashing it first costs a pass over the stream. Rows
+// go 16 at a time with a block of 16 stripes, so each stripe's key offset is a constant.
+struct StripeHash {
+  __m512i acc, pending;
+  const std::byte* data;
+  std::size_t next, stripes, blocks_left;  // blocks_left: XXH3's whole blocks of 16 stripes not yet run
+  std::size_t blocks_per_16_rows;
+  const std::uint8_t* secret;
+
+  BAP_AVX512 StripeHash()
+      : acc(_mm512_setzero_si512()), pending(_mm512_setzero_si512()), data(nullptr), next(0), stripes(0), blocks_left(0),
+        blocks_per_16_rows(0), secret(nullptr) {}
+  BAP_AVX512 StripeHash(const Xxh3Stripes& h, std::size_t blocks_per_16)
+      : acc(_mm512_load_si512(h.acc)), pending(_mm512_load_si512(h.pending)), data(h.data), next(h.next),
+        stripes(h.stripes), blocks_left(h.stripes / Xxh3Stripes::kStripesPerBlock - h.next / Xxh3Stripes::kStripesPerBlock),
+        blocks_per_16_rows(blocks_per_16), secret(Xxh3Stripes::secret()) {}
+  BAP_AVX512 void save(Xxh3Stripes& h) const {
+    _mm512_store_si512(h.acc, acc);
+    _mm512_store_si512(h.pending, pending);
+    h.next = next;
+  }
+  // XXH3_accumulate_512 on stripe next + j of a block, the swap of the input words deferred to the
+  // block's end (`pending`).
+  BAP_AVX512 __attribute__((always_inline)) void stripe(std::size_t j) {
+    const __m512i d = _mm512_loadu_si512(data + (next + j) * Xxh3Stripes::kStripeBytes);
+    const __m512i dk = _mm512_xor_si512(d, _mm512_loadu_si512(secret + 8 * j));
+    acc = _mm512_add_epi64(acc, _mm512_mul_epu32(dk, _mm512_srli_epi64(dk, 32)));
+    pending = _mm512_add_epi64(pending, d);
+  }
+  // After a block's 16 stripes: XXH3_scrambleAcc, acc = (acc ^ acc >> 47 ^ key) · PRIME32_1.
+  BAP_AVX512 void end_block() {
+    next += Xxh3Stripes::kStripesPerBlock;
+    --blocks_left;
+    acc = _mm512_add_epi64(acc, _mm512_shuffle_epi32(pending, _MM_PERM_BADC));
+    pending = _mm512_setzero_si512();
+    const __m512i x = _mm512_xor_si512(_mm512_xor_si512(acc, _mm512_srli_epi64(acc, 47)),
+                                       _mm512_loadu_si512(secret + Xxh3Stripes::kScrambleSecret));
+    const __m512i prime = _mm512_set1_epi32(static_cast<int>(0x9E3779B1u));  // XXH_PRIME32_1
+    acc = _mm512_add_epi64(_mm512_mul_epu32(x, prime),
+                           _mm512_slli_epi64(_mm512_mul_epu32(_mm512_srli_epi64(x, 32), prime), 32));
+  }
+  BAP_AVX512 void block() {
+    for (std::size_t j = 0; j < Xxh3Stripes::kStripesPerBlock; ++j) stripe(j);
+    end_block();
+  }
+  // The rest after the last row: whole blocks, then the last block's stripes (digest() adds XXH3's
+  // final stripe and merges).
+  BAP_AVX512 void finish() {
+    while (blocks_left > 0) block();
+    for (std::size_t j = 0; next + j < stripes; ++j) stripe(j);
+    next = stripes;
+  }
+};
+
 // Row r's float columns, X itself.
-BAP_AVX512 inline void copy_floats(const SegmentArgs& a, std::size_t r) {
-  const std::size_t fdf = a.fdf;
-  const std::byte* f = a.floats + r * fdf * 4;
-  float* x = a.out + r * a.m;
+BAP_AVX512 inline void copy_floats(const std::byte* f, float* x, std::size_t fdf) {
   for (std::size_t c = 0; c < fdf; c += 16) {
     const __mmask16 kf = static_cast<__mmask16>(fdf - c >= 16 ? 0xffffu : (1u << (fdf - c)) - 1);
     _mm512_mask_storeu_ps(x + c, kf, _mm512_maskz_loadu_ps(kf, f + 4 * c));
   }
 }
 
-template <Lookup K, bool Packed>
-BAP_AVX512 std::uint32_t segment(const SegmentArgs& a) {
-  const int b = a.bits;
-  const std::size_t m = a.m, fdf = a.fdf, w = m - fdf, K_entries = std::size_t{1} << b;
-  // The table as byte planes: pl[p][t] = byte p of entry t; entries past 2^b are 0 (never chosen).
-  alignas(64) std::uint8_t pl[4][256];
-  const std::size_t planes_len = K == Lookup::one ? 64 : K == Lookup::pair ? 128 : 256;
-  for (std::size_t t = 0; t < planes_len; t += 16) {
-    const std::size_t live = t < K_entries ? std::min<std::size_t>(16, K_entries - t) : 0;
-    const __m512i v = _mm512_maskz_loadu_epi32(static_cast<__mmask16>((1u << live) - 1), a.table + 4 * t);
-    for (int p = 0; p < 4; ++p)
-      _mm_store_si128(reinterpret_cast<__m128i*>(&pl[p][t]), _mm512_cvtepi32_epi8(_mm512_srli_epi32(v, 8 * p)));
-  }
+// The table as byte planes in registers: T[p][q] = byte p of entries 64q..64q + 63 (entries past
+// 2^b are 0, never chosen).
+template <Lookup K>
+struct Planes {
   __m512i T[4][4];
-  for (int p = 0; p < 4; ++p)
-    for (std::size_t q = 0; q < 4; ++q)
-      T[p][q] = q * 64 < planes_len ? _mm512_load_si512(&pl[p][q * 64]) : _mm512_setzero_si512();
-  const __m512i order = _mm512_load_si512(kColumnOrder.data());
-  const __m512i mask = _mm512_set1_epi8(static_cast<char>(K_entries - 1));
-  // Built once per process (b ≤ 7): 1 KiB each, too costly to redo per segment.
+  BAP_AVX512 explicit Planes(const std::byte* table, int b) {
+    const std::size_t K_entries = std::size_t{1} << b;
+    alignas(64) std::uint8_t pl[4][256];
+    constexpr std::size_t planes_len = K == Lookup::one ? 64 : K == Lookup::pair ? 128 : 256;
+    for (std::size_t t = 0; t < planes_len; t += 16) {
+      const std::size_t live = t < K_entries ? std::min<std::size_t>(16, K_entries - t) : 0;
+      const __m512i v = _mm512_maskz_loadu_epi32(static_cast<__mmask16>((1u << live) - 1), table + 4 * t);
+      for (int p = 0; p < 4; ++p)
+        _mm_store_si128(reinterpret_cast<__m128i*>(&pl[p][t]), _mm512_cvtepi32_epi8(_mm512_srli_epi32(v, 8 * p)));
+    }
+    for (int p = 0; p < 4; ++p)
+      for (std::size_t q = 0; q < 4; ++q)
+        T[p][q] = q * 64 < planes_len ? _mm512_load_si512(&pl[p][q * 64]) : _mm512_setzero_si512();
+  }
+};
+
+// Byte permute and shift controls per b, built once per process (b ≤ 7): 1 KiB each, too costly to
+// redo per segment.
+const PackedControls& packed_controls(int b) {
   static const std::array<PackedControls, 8> controls = [] {
     std::array<PackedControls, 8> c{};
     for (int bits = 1; bits < 8; ++bits) c[static_cast<std::size_t>(bits)] = PackedControls(bits);
     return c;
   }();
-  [[maybe_unused]] const PackedControls* ctl = &controls[static_cast<std::size_t>(b & 7)];
-  __m512i seen = _mm512_setzero_si512();
-  if (w == 0)
-    for (std::size_t r = 0; r < a.rows; ++r) copy_floats(a, r);
+  return controls[static_cast<std::size_t>(b & 7)];
+}
 
-  for (std::size_t c0 = 0; c0 < w; c0 += 64) {
-    const std::size_t nc = std::min<std::size_t>(64, w - c0);
-    const __mmask64 live = nc == 64 ? ~__mmask64{0} : (__mmask64{1} << nc) - 1;
-    __mmask16 ks[4];
-    __m512 acc[4];
+// The rows of one group of up to 64 index columns [c0, c0 + nc); the first group also copies the
+// float columns (Floats). Everything the loop reads is a member, kept in registers once inlined:
+// the output stores may alias any byte, so fields read through `a` would be reloaded every row.
+template <Lookup K, bool Packed, bool Floats>
+struct ColumnGroup {
+  const Planes<K>& P;
+  const int b;
+  const std::size_t m, fdf, w, c0, nc;
+  const __mmask64 live;
+  const __m512i order, mask;
+  const PackedControls& ctl;
+  const std::byte* ip;
+  const std::byte* fp;
+  float* x;
+  __mmask16 ks[4];
+  __m512 acc[4];
+  __m512i seen;
+
+  BAP_AVX512 __attribute__((always_inline)) ColumnGroup(const SegmentArgs& a, const Planes<K>& planes, std::size_t c0_,
+                                                        __m512i seen_)
+      : P(planes), b(a.bits), m(a.m), fdf(a.fdf), w(a.m - a.fdf), c0(c0_), nc(std::min<std::size_t>(64, w - c0_)),
+        live(nc == 64 ? ~__mmask64{0} : (__mmask64{1} << nc) - 1), order(_mm512_load_si512(kColumnOrder.data())),
+        mask(_mm512_set1_epi8(static_cast<char>((1u << a.bits) - 1))), ctl(packed_controls(a.bits)),
+        ip(a.indices + (Packed ? 0 : c0_)), fp(a.floats), x(a.out + a.fdf + c0_), seen(seen_) {
     for (int k = 0; k < 4; ++k) {
       ks[k] = static_cast<__mmask16>(live >> (16 * k));
       acc[k] = _mm512_maskz_loadu_ps(ks[k], a.prev + fdf + c0 + 16 * k);
     }
-    for (std::size_t r = 0; r < a.rows; ++r) {
-      float* x = a.out + r * m;
-      if (c0 == 0) copy_floats(a, r);
-      __m512i raw;
-      if constexpr (Packed) {
-        const std::size_t s = (r * w + c0) * static_cast<std::size_t>(b), off = s & 7;
-        const std::size_t nbytes = (off + nc * static_cast<std::size_t>(b) + 7) >> 3;
-        const __mmask64 kb = nbytes >= 64 ? ~__mmask64{0} : (__mmask64{1} << nbytes) - 1;
-        const __m512i bytes = _mm512_maskz_loadu_epi8(kb, a.indices + (s >> 3));
-        raw = _mm512_multishift_epi64_epi8(_mm512_load_si512(ctl->shift[off]),
-                                           _mm512_permutexvar_epi8(_mm512_load_si512(ctl->perm[off]), bytes));
-      } else {
-        raw = _mm512_maskz_loadu_epi8(live, a.indices + r * w + c0);
+  }
+
+  BAP_AVX512 __attribute__((always_inline)) void row(std::size_t r) {
+    if constexpr (Floats) copy_floats(fp + r * fdf * 4, x - fdf, fdf);
+    __m512i raw;
+    if constexpr (Packed) {
+      const std::size_t s = (r * w + c0) * static_cast<std::size_t>(b), off = s & 7;
+      const std::size_t nbytes = (off + nc * static_cast<std::size_t>(b) + 7) >> 3;
+      const __mmask64 kb = nbytes >= 64 ? ~__mmask64{0} : (__mmask64{1} << nbytes) - 1;
+      const __m512i bytes = _mm512_maskz_loadu_epi8(kb, ip + (s >> 3));
+      raw = _mm512_and_si512(mask, _mm512_multishift_epi64_epi8(_mm512_load_si512(ctl.shift[off]),
+                                                                _mm512_permutexvar_epi8(_mm512_load_si512(ctl.perm[off]), bytes)));
+    } else {
+      raw = _mm512_maskz_loadu_epi8(live, ip);
+      ip += w;
+      // b = 8 cannot overflow a byte and needs no mask; below it an index ≥ 2^b is seen (and
+      // reported after the segment) and kept inside the table.
+      if constexpr (K != Lookup::two_pairs) {
         seen = _mm512_or_si512(seen, raw);
+        raw = _mm512_and_si512(raw, mask);
       }
-      const __m512i ix = _mm512_permutexvar_epi8(order, _mm512_and_si512(raw, mask));
-      const __mmask64 high = _mm512_movepi8_mask(ix);
-      const __m512i p0 = plane<K>(ix, T[0][0], T[0][1], T[0][2], T[0][3], high);
-      const __m512i p1 = plane<K>(ix, T[1][0], T[1][1], T[1][2], T[1][3], high);
-      const __m512i p2 = plane<K>(ix, T[2][0], T[2][1], T[2][2], T[2][3], high);
-      const __m512i p3 = plane<K>(ix, T[3][0], T[3][1], T[3][2], T[3][3], high);
-      const __m512i lo01 = _mm512_unpacklo_epi8(p0, p1), hi01 = _mm512_unpackhi_epi8(p0, p1);
-      const __m512i lo23 = _mm512_unpacklo_epi8(p2, p3), hi23 = _mm512_unpackhi_epi8(p2, p3);
-      acc[0] = _mm512_add_ps(acc[0], _mm512_castsi512_ps(_mm512_unpacklo_epi16(lo01, lo23)));
-      acc[1] = _mm512_add_ps(acc[1], _mm512_castsi512_ps(_mm512_unpackhi_epi16(lo01, lo23)));
-      acc[2] = _mm512_add_ps(acc[2], _mm512_castsi512_ps(_mm512_unpacklo_epi16(hi01, hi23)));
-      acc[3] = _mm512_add_ps(acc[3], _mm512_castsi512_ps(_mm512_unpackhi_epi16(hi01, hi23)));
-      for (int k = 0; k < 4; ++k) _mm512_mask_storeu_ps(x + fdf + c0 + 16 * k, ks[k], acc[k]);
     }
+    const __m512i ix = _mm512_permutexvar_epi8(order, raw);
+    const __mmask64 high = _mm512_movepi8_mask(ix);
+    const __m512i p0 = plane<K>(ix, P.T[0][0], P.T[0][1], P.T[0][2], P.T[0][3], high);
+    const __m512i p1 = plane<K>(ix, P.T[1][0], P.T[1][1], P.T[1][2], P.T[1][3], high);
+    const __m512i p2 = plane<K>(ix, P.T[2][0], P.T[2][1], P.T[2][2], P.T[2][3], high);
+    const __m512i p3 = plane<K>(ix, P.T[3][0], P.T[3][1], P.T[3][2], P.T[3][3], high);
+    const __m512i lo01 = _mm512_unpacklo_epi8(p0, p1), hi01 = _mm512_unpackhi_epi8(p0, p1);
+    const __m512i lo23 = _mm512_unpacklo_epi8(p2, p3), hi23 = _mm512_unpackhi_epi8(p2, p3);
+    acc[0] = _mm512_add_ps(acc[0], _mm512_castsi512_ps(_mm512_unpacklo_epi16(lo01, lo23)));
+    acc[1] = _mm512_add_ps(acc[1], _mm512_castsi512_ps(_mm512_unpackhi_epi16(lo01, lo23)));
+    acc[2] = _mm512_add_ps(acc[2], _mm512_castsi512_ps(_mm512_unpacklo_epi16(hi01, hi23)));
+    acc[3] = _mm512_add_ps(acc[3], _mm512_castsi512_ps(_mm512_unpackhi_epi16(hi01, hi23)));
+    for (int k = 0; k < 4; ++k) _mm512_mask_storeu_ps(x + 16 * k, ks[k], acc[k]);
+    x += m;
+  }
+};
+
+// Rows r..r+15 with one hash stripe each: constant key offsets, no per-row bookkeeping.
+template <typename Group, std::size_t... J>
+BAP_AVX512 __attribute__((always_inline)) inline void rows_with_block(Group& g, StripeHash& h, std::size_t r,
+                                                                      std::index_sequence<J...>) {
+  ((g.row(r + J), h.stripe(J)), ...);
+}
+
+template <Lookup K, bool Packed, bool Floats>
+BAP_AVX512 __attribute__((always_inline)) inline __m512i column_group(const SegmentArgs& a, const Planes<K>& P,
+                                                                      std::size_t c0, StripeHash* hash, __m512i seen) {
+  ColumnGroup<K, Packed, Floats> g(a, P, c0, seen);
+  const std::size_t rows = a.rows;
+  std::size_t r = 0;
+  if (hash) {
+    for (; r + Xxh3Stripes::kStripesPerBlock <= rows && hash->blocks_left > 0; r += Xxh3Stripes::kStripesPerBlock) {
+      rows_with_block(g, *hash, r, std::make_index_sequence<Xxh3Stripes::kStripesPerBlock>{});
+      hash->end_block();
+      for (std::size_t i = 1; i < hash->blocks_per_16_rows && hash->blocks_left > 0; ++i) hash->block();
+    }
+  }
+  for (; r < rows; ++r) g.row(r);
+  return g.seen;
+}
+
+template <Lookup K, bool Packed, bool Hash>
+BAP_AVX512 std::uint32_t segment(const SegmentArgs& a) {
+  const std::size_t m = a.m, fdf = a.fdf, w = m - fdf;
+  const Planes<K> P(a.table, a.bits);
+  alignas(64) StripeHash hash = Hash ? StripeHash(*a.hash, a.hash_blocks_per_16_rows) : StripeHash{};
+  StripeHash* const h = Hash ? &hash : nullptr;
+  __m512i seen = _mm512_setzero_si512();
+  if (w == 0)
+    for (std::size_t r = 0; r < a.rows; ++r) copy_floats(a.floats + r * fdf * 4, a.out + r * m, fdf);
+  for (std::size_t c0 = 0; c0 < w; c0 += 64) {
+    if (c0 > 0)
+      seen = column_group<K, Packed, false>(a, P, c0, nullptr, seen);
+    else if (fdf > 0)
+      seen = column_group<K, Packed, true>(a, P, c0, h, seen);
+    else
+      seen = column_group<K, Packed, false>(a, P, c0, h, seen);
+  }
+  if constexpr (Hash) {
+    if (a.hash_finish) hash.finish();
+    hash.save(*a.hash);
   }
   const std::uint32_t v = static_cast<std::uint32_t>(_mm512_reduce_or_epi32(seen));
   return (v | v >> 8 | v >> 16 | v >> 24) & 0xffu;
 }
 
-template <bool Packed>
+template <bool Packed, bool Hash>
 std::uint32_t by_bits(const SegmentArgs& a) {
-  if (a.bits <= 6) return segment<Lookup::one, Packed>(a);
-  if (a.bits == 7) return segment<Lookup::pair, Packed>(a);
-  return segment<Lookup::two_pairs, Packed>(a);
+  if (a.bits <= 6) return segment<Lookup::one, Packed, Hash>(a);
+  if (a.bits == 7) return segment<Lookup::pair, Packed, Hash>(a);
+  return segment<Lookup::two_pairs, Packed, Hash>(a);
+}
+
+template <bool Hash>
+std::uint32_t by_layout(const SegmentArgs& a) {
+  // b = 8 packed is the byte layout bit for bit.
+  if (a.layout == Layout::packed && a.bits < 8) return by_bits<true, Hash>(a);
+  return by_bits<false, Hash>(a);
 }
 
 }  // namespace
 
 std::uint32_t decode_segment_avx512(const SegmentArgs& a) {
-  if (a.bits > 8 || a.layout == Layout::u16) return decode_segment_avx2(a);
-  // b = 8 packed is the byte layout bit for bit.
-  if (a.layout == Layout::packed && a.bits < 8) return by_bits<true>(a);
-  return by_bits<false>(a);
+  if (a.bits > 8 || a.layout == Layout::u16) return decode_segment_avx2(a);  // leaves a.hash to the caller
+  return a.hash ? by_layout<true>(a) : by_layout<false>(a);
 }
 
 }  // namespace bap::bapindex::impl

@@ -7,6 +7,7 @@
 
 #include "codecs/bapindex/bapindex.h"
 #include "codecs/common/bytes.h"
+#include "codecs/common/xxh3_stripes.h"
 
 namespace bap::bapindex::impl {
 
@@ -39,6 +40,12 @@ struct SegmentArgs {
   Layout layout;
   float* out;          // rows × m: X̂ rows of the segment
   const float* prev;   // the X̂ row before the segment
+  // The stream's checksum, run alongside the rows by loops that can (AVX-512): this many blocks of
+  // 16 stripes per 16 rows, and in the last segment (hash_finish) all that is left but XXH3's last
+  // stripe; null when not verifying. Loops that leave it leave it to Xxh3Stripes::digest().
+  Xxh3Stripes* hash = nullptr;
+  std::size_t hash_blocks_per_16_rows = 0;
+  bool hash_finish = false;
 };
 
 // X̂ rows of one segment. Returns the OR of every unmasked index (u8/u16 layouts) so that one
