@@ -65,9 +65,11 @@ std::uint32_t decode_d_segment(const SegmentView& v, std::size_t m, std::size_t 
 // A NaN or infinite table entry (possible only in a crafted file: the checksum catches corruption).
 void check_table(const std::byte* table, int bits, std::size_t offset, const std::string& file) {
   const std::size_t K = std::size_t{1} << bits;
-  std::uint32_t non_finite = 0;
-  for (std::size_t t = 0; t < K; ++t) non_finite |= (load_le<std::uint32_t>(table + 4 * t) & 0x7f800000u) == 0x7f800000u;
-  if (!non_finite) return;
+  // |x| ≥ 0x7f800000 (all exponent bits set) exactly when |x| + 2^23 reaches bit 31: an OR of sums,
+  // which the compiler vectorises, where a compare per entry stays scalar (it runs every decode).
+  std::uint32_t sums = 0;
+  for (std::size_t t = 0; t < K; ++t) sums |= (load_le<std::uint32_t>(table + 4 * t) & 0x7fffffffu) + 0x00800000u;
+  if (!(sums & 0x80000000u)) return;
   for (std::size_t t = 0; t < K; ++t)
     if (!std::isfinite(load_le<float>(table + 4 * t)))
       throw InputError::at_byte(file, offset + 4 * t, fmt::format("table entry {} is not a finite number", t));
@@ -118,10 +120,6 @@ void decode_segments(std::span<const std::byte> bytes, MotionMatrix& out, const 
   const Layout layout = h.pack ? Layout::packed : (h.bits <= 8 ? Layout::u8 : Layout::u16);
   const bool may_overflow = !h.pack && h.bits % 8 != 0;
   std::size_t off = kHeaderFixedBytes + 4 * m + order_bytes(s);
-  // Enough hash blocks per 16 rows that the hash ends about with the last row.
-  const std::size_t hash_blocks = hash ? hash->stripes / Xxh3Stripes::kStripesPerBlock : 0;
-  const std::size_t row_groups = rows_total / 16;
-  const std::size_t hash_per_16_rows = row_groups > 0 ? (hash_blocks + row_groups - 1) / row_groups : 0;
   const std::byte* prev_floats = I;
   const std::byte* file_end = base + bytes.size();
   for (std::size_t k = 0; k < segs; ++k) {
@@ -148,7 +146,7 @@ void decode_segments(std::span<const std::byte> bytes, MotionMatrix& out, const 
       }
     } else {
       const impl::SegmentArgs args{v.table, v.floats, v.indices, file_end,         rows,         m,
-                                   fdf,     h.bits,   layout,    seg_out,  prev, hash, hash_per_16_rows,
+                                   fdf,     h.bits,   layout,    seg_out,  prev, hash, rows_total - row0 - rows,
                                    k + 1 == segs};
       acc = kernel(args);
     }

@@ -75,21 +75,36 @@ BAP_AVX512 inline __m512i plane(__m512i ix, __m512i t0, __m512i t1, __m512i t2, 
 // The stream's XXH3 (codecs/common/xxh3_stripes.h) carried in registers through the row loop: one
 // stripe per row (a load, a xor, a shift, a multiply and two adds, on ports the lookups leave idle),
 // so verifying the input costs little where hashing it first costs a pass over the stream. Rows
-// go 16 at a time with a block of 16 stripes, so each stripe's key offset is a constant.
+// go 16 at a time with a block of 16 stripes, so each stripe's key offset is a constant; a stream
+// with more blocks than 16-row groups runs the extra blocks whole as soon as they are due.
 struct StripeHash {
   __m512i acc, pending;
   const std::byte* data;
   std::size_t next, stripes, blocks_left;  // blocks_left: XXH3's whole blocks of 16 stripes not yet run
-  std::size_t blocks_per_16_rows;
   const std::uint8_t* secret;
+  const std::uint8_t (*keys)[64];
+
+  // Stripe j's 64 key bytes (secret + 8j), copied once to aligned rows: loaded from the secret itself
+  // 14 of 16 would straddle two cache lines.
+  static const std::uint8_t (*stripe_keys())[64] {
+    struct Keys {
+      alignas(64) std::uint8_t k[Xxh3Stripes::kStripesPerBlock][64];
+    };
+    static const Keys keys = [] {
+      Keys c;
+      for (std::size_t j = 0; j < Xxh3Stripes::kStripesPerBlock; ++j) std::memcpy(c.k[j], Xxh3Stripes::secret() + 8 * j, 64);
+      return c;
+    }();
+    return keys.k;
+  }
 
   BAP_AVX512 StripeHash()
       : acc(_mm512_setzero_si512()), pending(_mm512_setzero_si512()), data(nullptr), next(0), stripes(0), blocks_left(0),
-        blocks_per_16_rows(0), secret(nullptr) {}
-  BAP_AVX512 StripeHash(const Xxh3Stripes& h, std::size_t blocks_per_16)
+        secret(nullptr), keys(nullptr) {}
+  BAP_AVX512 explicit StripeHash(const Xxh3Stripes& h)
       : acc(_mm512_load_si512(h.acc)), pending(_mm512_load_si512(h.pending)), data(h.data), next(h.next),
         stripes(h.stripes), blocks_left(h.stripes / Xxh3Stripes::kStripesPerBlock - h.next / Xxh3Stripes::kStripesPerBlock),
-        blocks_per_16_rows(blocks_per_16), secret(Xxh3Stripes::secret()) {}
+        secret(Xxh3Stripes::secret()), keys(stripe_keys()) {}
   BAP_AVX512 void save(Xxh3Stripes& h) const {
     _mm512_store_si512(h.acc, acc);
     _mm512_store_si512(h.pending, pending);
@@ -99,7 +114,7 @@ struct StripeHash {
   // block's end (`pending`).
   BAP_AVX512 __attribute__((always_inline)) void stripe(std::size_t j) {
     const __m512i d = _mm512_loadu_si512(data + (next + j) * Xxh3Stripes::kStripeBytes);
-    const __m512i dk = _mm512_xor_si512(d, _mm512_loadu_si512(secret + 8 * j));
+    const __m512i dk = _mm512_xor_si512(d, _mm512_load_si512(keys[j]));
     acc = _mm512_add_epi64(acc, _mm512_mul_epu32(dk, _mm512_srli_epi64(dk, 32)));
     pending = _mm512_add_epi64(pending, d);
   }
@@ -137,23 +152,39 @@ BAP_AVX512 inline void copy_floats(const std::byte* f, float* x, std::size_t fdf
 }
 
 // The table as byte planes in registers: T[p][q] = byte p of entries 64q..64q + 63 (entries past
-// 2^b are 0, never chosen).
+// 2^b are 0, never chosen). Built in registers (a byte permute per 16 entries, then a transpose of
+// 128-bit lanes): going through memory would stall on store forwarding, at every call.
 template <Lookup K>
 struct Planes {
   __m512i T[4][4];
   BAP_AVX512 explicit Planes(const std::byte* table, int b) {
     const std::size_t K_entries = std::size_t{1} << b;
-    alignas(64) std::uint8_t pl[4][256];
-    constexpr std::size_t planes_len = K == Lookup::one ? 64 : K == Lookup::pair ? 128 : 256;
-    for (std::size_t t = 0; t < planes_len; t += 16) {
-      const std::size_t live = t < K_entries ? std::min<std::size_t>(16, K_entries - t) : 0;
-      const __m512i v = _mm512_maskz_loadu_epi32(static_cast<__mmask16>((1u << live) - 1), table + 4 * t);
-      for (int p = 0; p < 4; ++p)
-        _mm_store_si128(reinterpret_cast<__m128i*>(&pl[p][t]), _mm512_cvtepi32_epi8(_mm512_srli_epi32(v, 8 * p)));
+    constexpr std::size_t groups = K == Lookup::one ? 1 : K == Lookup::pair ? 2 : 4;  // of 64 entries
+    // Within 16 entries: byte 16p + e = byte p of entry e.
+    const __m512i by_plane = _mm512_set_epi32(0x3f3b3733, 0x2f2b2723, 0x1f1b1713, 0x0f0b0703, 0x3e3a3632, 0x2e2a2622,
+                                              0x1e1a1612, 0x0e0a0602, 0x3d393531, 0x2d292521, 0x1d191511, 0x0d090501,
+                                              0x3c383430, 0x2c282420, 0x1c181410, 0x0c080400);
+    for (std::size_t q = 0; q < 4; ++q) {
+      if (q >= groups) {
+        for (int p = 0; p < 4; ++p) T[p][q] = _mm512_setzero_si512();
+        continue;
+      }
+      __m512i B[4];
+      for (std::size_t i = 0; i < 4; ++i) {
+        const std::size_t t = 64 * q + 16 * i;
+        const std::size_t live = t < K_entries ? std::min<std::size_t>(16, K_entries - t) : 0;
+        const __m512i v = _mm512_maskz_loadu_epi32(static_cast<__mmask16>((1u << live) - 1), table + 4 * t);
+        B[i] = _mm512_permutexvar_epi8(by_plane, v);  // lane p: byte p of these 16 entries
+      }
+      const __m512i t0 = _mm512_shuffle_i64x2(B[0], B[1], _MM_SHUFFLE(1, 0, 1, 0));
+      const __m512i t1 = _mm512_shuffle_i64x2(B[0], B[1], _MM_SHUFFLE(3, 2, 3, 2));
+      const __m512i t2 = _mm512_shuffle_i64x2(B[2], B[3], _MM_SHUFFLE(1, 0, 1, 0));
+      const __m512i t3 = _mm512_shuffle_i64x2(B[2], B[3], _MM_SHUFFLE(3, 2, 3, 2));
+      T[0][q] = _mm512_shuffle_i64x2(t0, t2, _MM_SHUFFLE(2, 0, 2, 0));
+      T[1][q] = _mm512_shuffle_i64x2(t0, t2, _MM_SHUFFLE(3, 1, 3, 1));
+      T[2][q] = _mm512_shuffle_i64x2(t1, t3, _MM_SHUFFLE(2, 0, 2, 0));
+      T[3][q] = _mm512_shuffle_i64x2(t1, t3, _MM_SHUFFLE(3, 1, 3, 1));
     }
-    for (int p = 0; p < 4; ++p)
-      for (std::size_t q = 0; q < 4; ++q)
-        T[p][q] = q * 64 < planes_len ? _mm512_load_si512(&pl[p][q * 64]) : _mm512_setzero_si512();
   }
 };
 
@@ -249,10 +280,13 @@ BAP_AVX512 __attribute__((always_inline)) inline __m512i column_group(const Segm
   const std::size_t rows = a.rows;
   std::size_t r = 0;
   if (hash) {
-    for (; r + Xxh3Stripes::kStripesPerBlock <= rows && hash->blocks_left > 0; r += Xxh3Stripes::kStripesPerBlock) {
-      rows_with_block(g, *hash, r, std::make_index_sequence<Xxh3Stripes::kStripesPerBlock>{});
+    constexpr std::size_t G = Xxh3Stripes::kStripesPerBlock;  // rows per block
+    for (; r + G <= rows && hash->blocks_left > 0; r += G) {
+      rows_with_block(g, *hash, r, std::make_index_sequence<G>{});
       hash->end_block();
-      for (std::size_t i = 1; i < hash->blocks_per_16_rows && hash->blocks_left > 0; ++i) hash->block();
+      // More blocks than 16-row groups left (this segment's and the later ones'): catch up here.
+      const std::size_t groups_after = (rows - r - G + a.hash_rows_after) / G;
+      while (hash->blocks_left > groups_after) hash->block();
     }
   }
   for (; r < rows; ++r) g.row(r);
@@ -263,7 +297,7 @@ template <Lookup K, bool Packed, bool Hash>
 BAP_AVX512 std::uint32_t segment(const SegmentArgs& a) {
   const std::size_t m = a.m, fdf = a.fdf, w = m - fdf;
   const Planes<K> P(a.table, a.bits);
-  alignas(64) StripeHash hash = Hash ? StripeHash(*a.hash, a.hash_blocks_per_16_rows) : StripeHash{};
+  alignas(64) StripeHash hash = Hash ? StripeHash(*a.hash) : StripeHash{};
   StripeHash* const h = Hash ? &hash : nullptr;
   __m512i seen = _mm512_setzero_si512();
   if (w == 0)

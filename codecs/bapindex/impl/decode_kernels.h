@@ -40,11 +40,11 @@ struct SegmentArgs {
   Layout layout;
   float* out;          // rows × m: X̂ rows of the segment
   const float* prev;   // the X̂ row before the segment
-  // The stream's checksum, run alongside the rows by loops that can (AVX-512): this many blocks of
-  // 16 stripes per 16 rows, and in the last segment (hash_finish) all that is left but XXH3's last
-  // stripe; null when not verifying. Loops that leave it leave it to Xxh3Stripes::digest().
+  // The stream's checksum, run alongside the rows by loops that can (AVX-512), paced by the rows of
+  // the later segments (hash_rows_after); the last segment (hash_finish) runs all that is left but
+  // XXH3's last stripe. Null when not verifying; loops that leave it leave it to Xxh3Stripes::digest().
   Xxh3Stripes* hash = nullptr;
-  std::size_t hash_blocks_per_16_rows = 0;
+  std::size_t hash_rows_after = 0;
   bool hash_finish = false;
 };
 
