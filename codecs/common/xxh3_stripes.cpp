@@ -2,6 +2,7 @@
 // file only), so it cannot drift from the library's XXH3_64bits.
 #include "codecs/common/xxh3_stripes.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "codecs/common/checksum.h"
@@ -24,15 +25,20 @@ Xxh3Stripes::Xxh3Stripes(std::span<const std::byte> bytes)
 
 const std::uint8_t* Xxh3Stripes::secret() { return XXH3_kSecret; }
 
-std::uint64_t Xxh3Stripes::digest() {
-  if (next == 0) return xxh3_64(std::span(data, len));
+void Xxh3Stripes::accumulate(std::size_t count) {
   for (std::size_t i = 0; i < 8; ++i) acc[i ^ 1] += pending[i];
   std::memset(pending, 0, sizeof pending);
   const auto* in = reinterpret_cast<const std::uint8_t*>(data);
-  for (; next < stripes; ++next) {
+  for (const std::size_t end = next + std::min(count, stripes - next); next < end; ++next) {
     XXH3_accumulate_512_scalar(acc, in + next * kStripeBytes, XXH3_kSecret + 8 * (next % kStripesPerBlock));
     if (next % kStripesPerBlock == kStripesPerBlock - 1) XXH3_scrambleAcc_scalar(acc, XXH3_kSecret + kScrambleSecret);
   }
+}
+
+std::uint64_t Xxh3Stripes::digest() {
+  if (next == 0) return xxh3_64(std::span(data, len));
+  accumulate(stripes - next);
+  const auto* in = reinterpret_cast<const std::uint8_t*>(data);
   XXH3_accumulate_512_scalar(acc, in + len - XXH_STRIPE_LEN,
                              XXH3_kSecret + XXH_SECRET_DEFAULT_SIZE - XXH_STRIPE_LEN - XXH_SECRET_LASTACC_START);
   return XXH3_mergeAccs(acc, XXH3_kSecret + XXH_SECRET_MERGEACCS_START, static_cast<std::uint64_t>(len) * XXH_PRIME64_1);

@@ -31,6 +31,8 @@ struct Xxh3Stripes {
   // XXH3's default 192-byte secret: stripe s uses key bytes [8·(s mod 16), +64).
   static const std::uint8_t* secret();
 
+  // Accumulates up to `count` more regular stripes, portably (a SIMD loop runs its own).
+  void accumulate(std::size_t count);
   // Runs the stripes not yet accumulated and XXH3's finish. If none were run, hashes the whole
   // buffer with libxxhash's dispatched XXH3 instead (the same value, faster than stripe by stripe).
   std::uint64_t digest();

@@ -176,3 +176,47 @@ TEST_CASE("the checksum is verified unless verify is off; version 1 streams (XXH
   decode(v1, Y, "v1.bai");
   CHECK(same_bits(Y, ref));
 }
+
+TEST_CASE("every decoder verifies the checksum while decoding: corruption anywhere is a checksum mismatch, not what it "
+          "breaks", "[bapindex][simd]") {
+  const Motion& mo = test::clip("02_01");
+  std::vector<DecoderPath> paths = simd_paths();
+  paths.push_back(DecoderPath::scalar);
+  struct Shape {
+    int bits, fdf;
+    std::size_t nd;
+    bool pack;
+  };
+  // One segment, many (the hash paced across them), float columns (more stream than rows), all
+  // floats (no index column), packed.
+  for (const Shape sh : {Shape{8, 0, 0, false}, Shape{5, 0, 37, false}, Shape{8, 12, 50, false}, Shape{8, 62, 0, false},
+                         Shape{4, 3, 0, true}}) {
+    Params p;
+    p.bits = sh.bits;
+    p.fdf = sh.fdf;
+    p.nd = sh.nd;
+    p.pack = sh.pack;
+    const Encoded e = encode(mo, p);
+    const std::size_t first_segment = kHeaderFixedBytes + 4 * 62;
+    // The first segment's c1 word (a "segment word" error otherwise), a table byte, a byte in the
+    // middle and the last byte before the trailer.
+    for (std::size_t at : {first_segment, first_segment + 4 + 9, e.bytes.size() / 2, e.bytes.size() - 5}) {
+      std::vector<std::byte> bad = e.bytes;
+      bad[at] ^= std::byte{0x40};
+      for (DecoderPath path : paths) {
+        MotionMatrix X(mo.frames(), mo.dofs());
+        DecodeOptions o;
+        o.path = path;
+        INFO(decoder_path_name(path) << " " << p.describe() << " byte " << at);
+        CHECK_THROWS_WITH(decode(bad, X, "bad.bai", o), Catch::Contains("checksum mismatch"));
+      }
+    }
+    for (DecoderPath path : paths) {
+      INFO(decoder_path_name(path) << " " << p.describe());
+      MotionMatrix X(mo.frames(), mo.dofs());
+      DecodeOptions o;
+      o.path = path;
+      CHECK_NOTHROW(decode(e.bytes, X, "good.bai", o));
+    }
+  }
+}

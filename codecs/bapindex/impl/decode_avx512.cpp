@@ -200,9 +200,9 @@ const PackedControls& packed_controls(int b) {
 }
 
 // The rows of one group of up to 64 index columns [c0, c0 + nc); the first group also copies the
-// float columns (Floats). Everything the loop reads is a member, kept in registers once inlined:
-// the output stores may alias any byte, so fields read through `a` would be reloaded every row.
-template <Lookup K, bool Packed, bool Floats>
+// float columns. Everything the loop reads is a member, kept in registers once inlined: the output
+// stores may alias any byte, so fields read through `a` would be reloaded every row.
+template <Lookup K, bool Packed>
 struct ColumnGroup {
   const Planes<K>& P;
   const int b;
@@ -210,6 +210,7 @@ struct ColumnGroup {
   const __mmask64 live;
   const __m512i order, mask;
   const PackedControls& ctl;
+  const bool floats;
   const std::byte* ip;
   const std::byte* fp;
   float* x;
@@ -222,7 +223,7 @@ struct ColumnGroup {
       : P(planes), b(a.bits), m(a.m), fdf(a.fdf), w(a.m - a.fdf), c0(c0_), nc(std::min<std::size_t>(64, w - c0_)),
         live(nc == 64 ? ~__mmask64{0} : (__mmask64{1} << nc) - 1), order(_mm512_load_si512(kColumnOrder.data())),
         mask(_mm512_set1_epi8(static_cast<char>((1u << a.bits) - 1))), ctl(packed_controls(a.bits)),
-        ip(a.indices + (Packed ? 0 : c0_)), fp(a.floats), x(a.out + a.fdf + c0_), seen(seen_) {
+        floats(c0_ == 0 && a.fdf > 0), ip(a.indices + (Packed ? 0 : c0_)), fp(a.floats), x(a.out + a.fdf + c0_), seen(seen_) {
     for (int k = 0; k < 4; ++k) {
       ks[k] = static_cast<__mmask16>(live >> (16 * k));
       acc[k] = _mm512_maskz_loadu_ps(ks[k], a.prev + fdf + c0 + 16 * k);
@@ -230,7 +231,7 @@ struct ColumnGroup {
   }
 
   BAP_AVX512 __attribute__((always_inline)) void row(std::size_t r) {
-    if constexpr (Floats) copy_floats(fp + r * fdf * 4, x - fdf, fdf);
+    if (floats) copy_floats(fp + r * fdf * 4, x - fdf, fdf);
     __m512i raw;
     if constexpr (Packed) {
       const std::size_t s = (r * w + c0) * static_cast<std::size_t>(b), off = s & 7;
@@ -266,23 +267,38 @@ struct ColumnGroup {
   }
 };
 
-// Rows r..r+15 with one hash stripe each: constant key offsets, no per-row bookkeeping.
+// Rows r.. with stripes j.. of a hash block, one each, unrolled so each key offset is a constant.
 template <typename Group, std::size_t... J>
-BAP_AVX512 __attribute__((always_inline)) inline void rows_with_block(Group& g, StripeHash& h, std::size_t r,
-                                                                      std::index_sequence<J...>) {
-  ((g.row(r + J), h.stripe(J)), ...);
+BAP_AVX512 __attribute__((always_inline)) inline void rows_with_stripes(Group& g, StripeHash& h, std::size_t r,
+                                                                        std::size_t j, std::index_sequence<J...>) {
+  ((g.row(r + J), h.stripe(j + J)), ...);
 }
 
-template <Lookup K, bool Packed, bool Floats>
+// Rows unrolled per call of rows_with_stripes: a whole block; sanitizer builds take 2, as clang's
+// ASan build of 16 takes minutes for this one file.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr std::size_t kUnrolledRows = 2;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr std::size_t kUnrolledRows = 2;
+#else
+constexpr std::size_t kUnrolledRows = Xxh3Stripes::kStripesPerBlock;
+#endif
+#else
+constexpr std::size_t kUnrolledRows = Xxh3Stripes::kStripesPerBlock;
+#endif
+
+template <Lookup K, bool Packed>
 BAP_AVX512 __attribute__((always_inline)) inline __m512i column_group(const SegmentArgs& a, const Planes<K>& P,
                                                                       std::size_t c0, StripeHash* hash, __m512i seen) {
-  ColumnGroup<K, Packed, Floats> g(a, P, c0, seen);
+  ColumnGroup<K, Packed> g(a, P, c0, seen);
   const std::size_t rows = a.rows;
   std::size_t r = 0;
   if (hash) {
     constexpr std::size_t G = Xxh3Stripes::kStripesPerBlock;  // rows per block
     for (; r + G <= rows && hash->blocks_left > 0; r += G) {
-      rows_with_block(g, *hash, r, std::make_index_sequence<G>{});
+      for (std::size_t j = 0; j < G; j += kUnrolledRows)
+        rows_with_stripes(g, *hash, r + j, j, std::make_index_sequence<kUnrolledRows>{});
       hash->end_block();
       // More blocks than 16-row groups left (this segment's and the later ones'): catch up here.
       const std::size_t groups_after = (rows - r - G + a.hash_rows_after) / G;
@@ -302,14 +318,7 @@ BAP_AVX512 std::uint32_t segment(const SegmentArgs& a) {
   __m512i seen = _mm512_setzero_si512();
   if (w == 0)
     for (std::size_t r = 0; r < a.rows; ++r) copy_floats(a.floats + r * fdf * 4, a.out + r * m, fdf);
-  for (std::size_t c0 = 0; c0 < w; c0 += 64) {
-    if (c0 > 0)
-      seen = column_group<K, Packed, false>(a, P, c0, nullptr, seen);
-    else if (fdf > 0)
-      seen = column_group<K, Packed, true>(a, P, c0, h, seen);
-    else
-      seen = column_group<K, Packed, false>(a, P, c0, h, seen);
-  }
+  for (std::size_t c0 = 0; c0 < w; c0 += 64) seen = column_group<K, Packed>(a, P, c0, c0 == 0 ? h : nullptr, seen);
   if constexpr (Hash) {
     if (a.hash_finish) hash.finish();
     hash.save(*a.hash);
