@@ -3,7 +3,8 @@
 // vpermb for b ≤ 6, vpermi2b for b = 7, two vpermi2b and a blend on bit 7 for b = 8. Two rounds
 // of unpacks put the four planes back together as 4 × 16 floats, which are added to the running
 // sum held in registers. Packed indices are unpacked by vpermb (gather each qword's bytes) and
-// vpmultishiftqb (shift each index to its byte). b > 8 goes to the AVX2 loop.
+// vpmultishiftqb (shift each index to its byte). b > 8 goes to the AVX2 loop. When verifying, the
+// stream's XXH3 runs beside the rows, a stripe per row (StripeHash).
 // GCC 12's AVX-512 intrinsics start from _mm512_undefined_*(), which -Wuninitialized flags
 // (GCC bug 105593); the values are fully overwritten.
 #pragma GCC diagnostic ignored "-Wuninitialized"
