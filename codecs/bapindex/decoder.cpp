@@ -12,6 +12,7 @@
 #include "codecs/common/bytes.h"
 #include "codecs/common/checksum.h"
 #include "codecs/common/error.h"
+#include "codecs/common/xxh3_stripes.h"
 
 namespace bap::bapindex {
 
@@ -64,9 +65,11 @@ std::uint32_t decode_d_segment(const SegmentView& v, std::size_t m, std::size_t 
 // A NaN or infinite table entry (possible only in a crafted file: the checksum catches corruption).
 void check_table(const std::byte* table, int bits, std::size_t offset, const std::string& file) {
   const std::size_t K = std::size_t{1} << bits;
-  std::uint32_t non_finite = 0;
-  for (std::size_t t = 0; t < K; ++t) non_finite |= (load_le<std::uint32_t>(table + 4 * t) & 0x7f800000u) == 0x7f800000u;
-  if (!non_finite) return;
+  // |x| ≥ 0x7f800000 (all exponent bits set) exactly when |x| + 2^23 reaches bit 31: an OR of sums,
+  // which the compiler vectorises, where a compare per entry stays scalar (it runs every decode).
+  std::uint32_t sums = 0;
+  for (std::size_t t = 0; t < K; ++t) sums |= (load_le<std::uint32_t>(table + 4 * t) & 0x7fffffffu) + 0x00800000u;
+  if (!(sums & 0x80000000u)) return;
   for (std::size_t t = 0; t < K; ++t)
     if (!std::isfinite(load_le<float>(table + 4 * t)))
       throw InputError::at_byte(file, offset + 4 * t, fmt::format("table entry {} is not a finite number", t));
@@ -83,10 +86,25 @@ void apply_order(const std::byte* order, std::size_t rows, std::size_t m, float*
   }
 }
 
+// The trailer against the checksum of every byte before it (the file length is already checked).
+void check_checksum(std::span<const std::byte> bytes, std::uint32_t computed, const std::string& file) {
+  const std::size_t body = bytes.size() - kTrailerBytes;
+  std::uint32_t stored;
+  std::memcpy(&stored, bytes.data() + body, 4);
+  if (stored != computed)
+    throw InputError::at_byte(
+        file, body,
+        fmt::format("checksum mismatch (stored 0x{:08x}, computed 0x{:08x}): the file is corrupt", stored, computed));
+}
+
+void check_trailer(std::span<const std::byte> bytes, const Header& h, const std::string& file) {
+  const auto body = bytes.first(bytes.size() - kTrailerBytes);
+  check_checksum(bytes, h.version == 1 ? checksum32(body) : checksum_xxh3_32(body), file);
+}
+
 template <bool DOnly>
-void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file, const DecodeOptions& o) {
-  const impl::SegmentKernel kernel = impl::kernel_for(o.path);
-  const Header h = read_header(bytes, file, o.verify);
+void decode_segments(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file, const Header& h,
+                     impl::SegmentKernel kernel, Xxh3Stripes* hash) {
   const Shape s = h.shape();
   const std::size_t n = h.n, m = h.m, fdf = h.fdf;
   const std::size_t want_rows = DOnly ? n - 1 : n;
@@ -127,7 +145,9 @@ void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std:
         case Layout::packed: acc = decode_d_segment<Layout::packed>(v, m, fdf, h.bits, seg_out, prev_floats); break;
       }
     } else {
-      const impl::SegmentArgs args{v.table, v.floats, v.indices, file_end, rows, m, fdf, h.bits, layout, seg_out, prev};
+      const impl::SegmentArgs args{v.table, v.floats, v.indices, file_end,         rows,         m,
+                                   fdf,     h.bits,   layout,    seg_out,  prev, hash, rows_total - row0 - rows,
+                                   k + 1 == segs};
       acc = kernel(args);
     }
     if (may_overflow && (acc >> h.bits) != 0) bad_index(v, m - fdf, h.bits, h.bits > 8, file);
@@ -135,6 +155,26 @@ void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std:
     off += kSegmentOverheadBytes + table_bytes + rows * fdf * 4 + segment_index_bytes(s, rows);
   }
   if (h.ordered) apply_order(base + h.order_offset, want_rows, m, X);
+}
+
+template <bool DOnly>
+void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file, const DecodeOptions& o) {
+  const impl::SegmentKernel kernel = impl::kernel_for(o.path);
+  // A version-2 stream long enough for XXH3's stripes is verified while it is decoded (the AVX-512
+  // loop runs the hash beside its lookups; others leave it to the end); a mismatch still wins over
+  // any other error the corrupt bytes cause. Shorter and version-1 streams are verified first.
+  const Header h = read_header(bytes, file, false);
+  const bool verify_while_decoding =
+      !DOnly && o.verify && h.version >= 2 && bytes.size() - kTrailerBytes >= Xxh3Stripes::kMinBytes;
+  if (o.verify && !verify_while_decoding) check_trailer(bytes, h, file);
+  alignas(64) Xxh3Stripes hash(bytes.first(bytes.size() - kTrailerBytes));
+  try {
+    decode_segments<DOnly>(bytes, out, file, h, kernel, verify_while_decoding ? &hash : nullptr);
+  } catch (const InputError&) {
+    if (verify_while_decoding) check_checksum(bytes, static_cast<std::uint32_t>(hash.digest()), file);
+    throw;
+  }
+  if (verify_while_decoding) check_checksum(bytes, static_cast<std::uint32_t>(hash.digest()), file);
 }
 
 }  // namespace
@@ -197,14 +237,7 @@ Header read_header(std::span<const std::byte> bytes, const std::string& file, bo
       seen[c / 64] |= std::uint64_t{1} << (c % 64);
     }
   }
-  if (!verify) return h;
-  const std::size_t body = expected - kTrailerBytes;
-  std::uint32_t stored;
-  std::memcpy(&stored, bytes.data() + body, 4);
-  const std::uint32_t computed = h.version == 1 ? checksum32(bytes.first(body)) : checksum_xxh3_32(bytes.first(body));
-  if (stored != computed)
-    r.fail_at(body, fmt::format("checksum mismatch (stored 0x{:08x}, computed 0x{:08x}): the file is corrupt", stored,
-                                computed));
+  if (verify) check_trailer(bytes, h, file);
   return h;
 }
 
