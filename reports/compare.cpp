@@ -19,6 +19,10 @@ namespace {
 
 constexpr const char* kTscMeasure = "decode_tsc_ticks_per_frame";
 
+// How far a decoder's log shift may exceed the speed probe's when the machine changes state (measured
+// up to 3x on this project's VM; see the verdict rule in compare_pair).
+constexpr double kProbeSensitivity = 3.0;
+
 bool is_tsc_measure(const std::string& m) { return m == kTscMeasure || m == "probe_tsc_ticks_per_pass"; }
 // Instruction counts do not move with the machine's speed: the probe adjusts time and cycles only.
 bool adjustable(const std::string& m) { return m.rfind("decode_", 0) == 0 && m.find("instructions") == std::string::npos; }
@@ -439,6 +443,21 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
                 c.adjusted_ci_high = adj.ci_high;
                 c.verdict = verdict_of(adj.ratio, adj.ci_low, adj.ci_high, opt.threshold);
                 c.basis = "adjusted";
+                // Where the machine itself changed speed, dividing by the probe is not enough: decoders
+                // respond to it by different amounts (between two runs on this VM whose native folder
+                // ran in a slow state, the probe moved 1.17-1.21x, MPEG-4 1.48-1.66x, bai8 1.08-1.11x,
+                // so up to 3x the probe's log shift). Then only a change beyond that is a verdict.
+                const double probe_shift = std::fabs(std::log(p->test.hl_ratio));
+                if (probe_shift > std::log1p(opt.threshold)) {
+                  const double allowed = std::log1p(opt.threshold) + kProbeSensitivity * probe_shift;
+                  if (c.verdict != Verdict::unknown && std::fabs(std::log(adj.ratio)) <= allowed) {
+                    c.verdict = Verdict::unknown;
+                    notes.push_back(fmt::format(
+                        "the machine changed speed (speed probe {:.3f} in this clip): a ratio within {:.3f}..{:.3f} "
+                        "cannot be told from it; rerun A and B back to back",
+                        p->test.hl_ratio, std::exp(-allowed), std::exp(allowed)));
+                  }
+                }
               } else {
                 clips_unadjusted.insert(key.clip);
               }

@@ -462,7 +462,7 @@ TEST_CASE("compare: rounds that disagree widen the interval; rounds that agree k
   CHECK(*real.ratio == Approx(1.1).epsilon(0.01));
 }
 
-TEST_CASE("compare: the speed probe divides away the machine's change on one CPU type, not between two", "[compare][runs]") {
+TEST_CASE("compare: the speed probe divides away the machine's change on one CPU type, not between two; a machine that changed gives no verdict within its reach", "[compare][runs]") {
   const auto dir = bap::test::scratch_dir("compare-probe");
   Rng rng(17);
   const std::vector<std::string> codecs = {"mpeg4", "bai8", "bounded-rans"};
@@ -477,6 +477,7 @@ TEST_CASE("compare: the speed probe divides away the machine's change on one CPU
   run(dir / "a", {1, 1, 1}, 1, "Test CPU");
   run(dir / "slow", {1.28, 1.26, 1.30}, 1.28, "Test CPU");        // the machine, 28 % slower: probe too
   run(dir / "bai8", {1, 1.3, 1}, 1, "Test CPU");                  // the code: bai8 only
+  run(dir / "both", {1.1, 2.6, 1.1}, 1.1, "Test CPU");            // the machine 10 % slower, and bai8 2x
   run(dir / "other-cpu", {1.28, 1.26, 1.30}, 1.28, "Other CPU");  // another CPU type
   {
     const Comparison c = compare_runs({dir / "a", dir / "slow"});
@@ -488,7 +489,9 @@ TEST_CASE("compare: the speed probe divides away the machine's change on one CPU
       CHECK(*x.adjusted_ratio == Approx(1.0).epsilon(0.025));
       CHECK(*x.adjusted_ci_low < *x.adjusted_ratio);
       CHECK(*x.adjusted_ci_high > *x.adjusted_ratio);
-      CHECK(x.verdict == Verdict::same);
+      // Near 1 once divided; but the machine changed, so no verdict, and the note says why.
+      CHECK(x.verdict == Verdict::unknown);
+      CHECK(x.note.find("the machine changed speed") != std::string::npos);
       CHECK(*x.ratio > 1.2);  // the raw ratio stays as measured
     }
     CHECK(cell_of(c, "02_03", "speed-probe", "probe_cpu_ns_per_pass").verdict == Verdict::slower);  // the machine's
@@ -498,6 +501,12 @@ TEST_CASE("compare: the speed probe divides away the machine's change on one CPU
     const Comparison c = compare_runs({dir / "a", dir / "bai8"});
     CHECK(cell_of(c, "02_03", "bai8", "decode_cpu_ns_per_frame").verdict == Verdict::slower);
     CHECK(cell_of(c, "02_03", "mpeg4", "decode_cpu_ns_per_frame").verdict == Verdict::same);
+  }
+  {
+    // A change far beyond what the machine's own 10 % could explain keeps its verdict; the rest are unknown.
+    const Comparison c = compare_runs({dir / "a", dir / "both"});
+    CHECK(cell_of(c, "02_03", "bai8", "decode_cpu_ns_per_frame").verdict == Verdict::slower);
+    CHECK(cell_of(c, "02_03", "mpeg4", "decode_cpu_ns_per_frame").verdict == Verdict::unknown);
   }
   {
     CompareOptions never;
