@@ -190,16 +190,23 @@ TEST_CASE("calibration ignores a slow first call: repetitions get the calls a wa
   CHECK(m.calls_per_rep >= 50);
 }
 
-TEST_CASE("calibration counts CPU time: a call held up off the CPU does not cut the calls per repetition", "[stats][runner]") {
+namespace {
+// Meters off, 2 warm-up samples, stop at min_reps: runner tests that look at calibration and pooling.
+bench::RunnerOptions quick_runner_options(double rep_seconds, int min_reps) {
   bench::RunnerOptions o;
   o.counters = false;
   o.rapl = false;
-  o.rep_seconds = 0.0005;
+  o.rep_seconds = rep_seconds;
   o.warmup_max_reps = 2;
-  o.min_reps = 3;
+  o.min_reps = min_reps;
   o.min_seconds = 0;
   o.max_seconds = 0;
-  bench::Runner runner(o);
+  return o;
+}
+}  // namespace
+
+TEST_CASE("calibration counts CPU time: a call held up off the CPU does not cut the calls per repetition", "[stats][runner]") {
+  bench::Runner runner(quick_runner_options(0.0005, 3));
   int calls = 0;
   volatile double sink = 0;
   // The second call (the first of calibration's batches) waits 20 ms off the CPU, as a preempted one
@@ -214,14 +221,7 @@ TEST_CASE("calibration counts CPU time: a call held up off the CPU does not cut 
 }
 
 TEST_CASE("rounds pool into one measurement: samples appended and labelled, repetitions summed", "[stats][runner]") {
-  bench::RunnerOptions o;
-  o.counters = false;
-  o.rapl = false;
-  o.rep_seconds = 1e-12;
-  o.warmup_max_reps = 2;
-  o.min_seconds = 0;
-  o.max_seconds = 0;
-  bench::Runner runner(o);
+  bench::Runner runner(quick_runner_options(1e-12, 6));
   volatile double sink = 0;
   auto op = [&] {
     for (int k = 0; k < 200; ++k) sink = sink + std::sqrt(static_cast<double>(k));
