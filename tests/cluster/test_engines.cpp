@@ -14,10 +14,12 @@ using test::quote;
 
 namespace {
 
-// Deterministic columns don't depend on timing: one repetition, a coarse nd grid, 33 fps only.
+// Deterministic columns don't depend on timing: one repetition, a coarse nd grid, 33 fps only. No
+// frontier inside tables (three quarters of a run's time): the frontier's own shards are tested below,
+// and the merge of tables' frontier.csv by the two-shard default-tables test.
 std::string corpus_options() {
   return " --data " + quote(test::shared_data_dir().string()) +
-         " --fps 33 --no-native --min-reps 1 --min-time 0 --max-nd-values 6 --meters none";
+         " --fps 33 --no-native --min-reps 1 --min-time 0 --max-nd-values 6 --meters none --no-frontier";
 }
 
 std::string script(const std::string& rel) { return quote((test::source_dir() / rel).string()); }
