@@ -441,16 +441,17 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
                 c.adjusted_ratio = adj.ratio;
                 c.adjusted_ci_low = adj.ci_low;
                 c.adjusted_ci_high = adj.ci_high;
-                c.verdict = verdict_of(adj.ratio, adj.ci_low, adj.ci_high, opt.threshold);
+                c.verdict = verdict_of(adj.ci_low, adj.ci_high, opt.threshold);
                 c.basis = "adjusted";
                 // Where the machine itself changed speed, dividing by the probe is not enough: decoders
                 // respond to it by different amounts (between two runs on this VM whose native folder
                 // ran in a slow state, the probe moved 1.17-1.21x, MPEG-4 1.48-1.66x, bai8 1.08-1.11x,
-                // so up to 3x the probe's log shift). Then only a change beyond that is a verdict.
+                // so up to 3x the probe's log shift). Then only an interval beyond that is a verdict.
                 const double probe_shift = std::fabs(std::log(p->test.hl_ratio));
                 if (probe_shift > std::log1p(opt.threshold)) {
                   const double allowed = std::log1p(opt.threshold) + kProbeSensitivity * probe_shift;
-                  if (c.verdict != Verdict::unknown && std::fabs(std::log(adj.ratio)) <= allowed) {
+                  if (c.verdict != Verdict::unknown &&
+                      verdict_beyond(adj.ci_low, adj.ci_high, allowed) == Verdict::same) {
                     c.verdict = Verdict::unknown;
                     notes.push_back(fmt::format(
                         "the machine changed speed (speed probe {:.3f} in this clip): a ratio within {:.3f}..{:.3f} "
@@ -462,6 +463,14 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
                 clips_unadjusted.insert(key.clip);
               }
             }
+            const bool adjusted = c.basis == "adjusted";
+            const auto judged_low = adjusted ? c.adjusted_ci_low : c.ci_low;
+            const auto judged_high = adjusted ? c.adjusted_ci_high : c.ci_high;
+            if (c.verdict == Verdict::same && excludes_one_within_floor(judged_low, judged_high, opt.threshold))
+              notes.push_back(fmt::format(
+                  "the {} interval [{:.4f}, {:.4f}] excludes 1 but reaches within the {:g} % noise floor: a shift "
+                  "that small is not claimed",
+                  adjusted ? "adjusted" : "ratio's", *judged_low, *judged_high, opt.threshold * 100));
             if (!t.ci_low)
               notes.push_back(fmt::format("{} against {} samples: too few for a {:.0f} % interval", c.n_a, c.n_b,
                                           opt.confidence * 100));

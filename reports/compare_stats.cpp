@@ -218,13 +218,17 @@ std::string_view to_string(Verdict v) {
   return "unknown";
 }
 
-Verdict verdict_of(const ShiftTest& t, double threshold) { return verdict_of(t.hl_ratio, t.ci_low, t.ci_high, threshold); }
+Verdict verdict_of(const ShiftTest& t, double threshold) { return verdict_of(t.ci_low, t.ci_high, threshold); }
 
-Verdict verdict_of(double ratio, std::optional<double> ci_low, std::optional<double> ci_high, double threshold) {
+Verdict verdict_beyond(std::optional<double> ci_low, std::optional<double> ci_high, double reach) {
   if (!ci_low || !ci_high) return Verdict::unknown;
-  if (*ci_low > 1 && ratio > 1 + threshold) return Verdict::slower;
-  if (*ci_high < 1 && ratio < 1 / (1 + threshold)) return Verdict::faster;
+  if (std::log(*ci_low) > reach) return Verdict::slower;
+  if (std::log(*ci_high) < -reach) return Verdict::faster;
   return Verdict::same;
+}
+
+bool excludes_one_within_floor(std::optional<double> ci_low, std::optional<double> ci_high, double threshold) {
+  return ci_low && ci_high && (*ci_low > 1 || *ci_high < 1) && verdict_of(ci_low, ci_high, threshold) == Verdict::same;
 }
 
 AdjustedRatio adjust_by(const ShiftTest& cell, const ShiftTest& reference) {

@@ -2,6 +2,7 @@
 // The statistics behind `bapbench compare`: a two-sided Mann–Whitney U test between two sample sets and
 // the Hodges–Lehmann estimate of their ratio with its distribution-free (Moses) confidence interval, all on
 // log values, so a shift is a ratio. As Google Benchmark's compare.py, a rank test: no normality assumed.
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -43,13 +44,19 @@ double student_t_quantile(double confidence, int df);
 enum class Verdict { faster, slower, same, unknown };
 std::string_view to_string(Verdict v);
 
-// `slower` when the CI lies above 1 and hl_ratio > 1 + threshold; `faster` when it lies below 1 and
-// hl_ratio < 1 / (1 + threshold); `unknown` without a CI; else `same`. (The Hodges–Lehmann ratio, not the
-// ratio of medians, since the interval belongs to it: with two-humped samples the medians' ratio can fall
-// outside the interval.)
+// `slower` when the whole CI lies above 1 + threshold, `faster` when it lies below 1 / (1 + threshold),
+// `unknown` without a CI, else `same`: a difference is claimed only where the interval clears the noise
+// floor, not where just the estimate does. (Two back-to-back default runs of one binary here, 60 cells:
+// a Hodges–Lehmann ratio of 0.969 [0.938, 0.9996] was `faster` under the estimate rule; a shift between
+// runs that no run's own spread shows is what the floor stands for.)
 Verdict verdict_of(const ShiftTest& t, double threshold);
-// The same rule on any ratio and interval.
-Verdict verdict_of(double ratio, std::optional<double> ci_low, std::optional<double> ci_high, double threshold);
+// The same rule on any interval; `reach` is the log of the floor's factor (log1p(threshold)).
+Verdict verdict_beyond(std::optional<double> ci_low, std::optional<double> ci_high, double reach);
+inline Verdict verdict_of(std::optional<double> ci_low, std::optional<double> ci_high, double threshold) {
+  return verdict_beyond(ci_low, ci_high, std::log1p(threshold));
+}
+// The interval excludes 1 but not the floor: a likely shift too small to claim (compare notes it).
+bool excludes_one_within_floor(std::optional<double> ci_low, std::optional<double> ci_high, double threshold);
 
 // A cell's ratio divided by a reference's (the machine-speed probe timed beside it), with the interval
 // of the quotient: on log ratios the lower half-width is √(cell's lower² + reference's upper²) and the

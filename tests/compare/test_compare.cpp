@@ -242,6 +242,15 @@ TEST_CASE("verdicts on synthetic samples: one distribution, a 10 % shift, a shif
   CHECK(*t.ci_low > 1);
   CHECK(verdict_of(t, 0.03) == Verdict::same);
   CHECK(verdict_of(t, 0.01) == Verdict::slower);
+  // The interval, not the estimate, must clear the floor: 0.969 [0.938, 0.9996] (two back-to-back runs of one
+  // binary here) is no claim, though its estimate lies 3.1 % out; [0.95, 0.965] and [1.035, 1.2] are.
+  CHECK(verdict_of(0.938, 0.9996, 0.03) == Verdict::same);
+  CHECK(excludes_one_within_floor(0.938, 0.9996, 0.03));
+  CHECK(verdict_of(0.95, 0.965, 0.03) == Verdict::faster);
+  CHECK(verdict_of(1.035, 1.2, 0.03) == Verdict::slower);
+  CHECK(verdict_of(1.025, 1.2, 0.03) == Verdict::same);
+  CHECK_FALSE(excludes_one_within_floor(0.99, 1.01, 0.03));
+  CHECK_FALSE(excludes_one_within_floor(1.035, 1.2, 0.03));
   // 3 against 3 cannot reach 95 %: no interval, verdict unknown.
   ShiftTest few = shift_test(std::vector<double>{1, 2, 3}, std::vector<double>{10, 20, 30});
   CHECK_FALSE(few.ci_low);
@@ -460,6 +469,23 @@ TEST_CASE("compare: rounds that disagree widen the interval; rounds that agree k
   const CompareCell& real = cell_of(compare_runs({dir / "c", dir / "d"}), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
   CHECK(real.verdict == Verdict::slower);
   CHECK(*real.ratio == Approx(1.1).epsilon(0.01));
+  // Consistent rounds 3.6 % apart: the interval excludes 1 but not the 3 % floor, so `same`, and a note says
+  // a shift that small is not claimed; a 1 % floor claims it.
+  write_run(dir / "e", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 20000, {1.0, 1.003, 0.997})}}});
+  write_run(dir / "f", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 20720, {0.997, 1.0, 1.003})}}});
+  const Comparison small = compare_runs({dir / "e", dir / "f"});
+  const CompareCell& near = cell_of(small, "02_03", "mpeg4", "decode_cpu_ns_per_frame");
+  REQUIRE(near.ci_low);
+  CAPTURE(*near.ratio, *near.ci_low, *near.ci_high);
+  CHECK(*near.ratio > 1.03);
+  CHECK(*near.ci_low > 1);
+  CHECK(*near.ci_low < 1.03);
+  CHECK(near.verdict == Verdict::same);
+  CHECK_THAT(near.note, Catch::Contains("reaches within the 3 % noise floor"));
+  CompareOptions tight;
+  tight.threshold = 0.01;
+  CHECK(cell_of(compare_runs({dir / "e", dir / "f"}, tight), "02_03", "mpeg4", "decode_cpu_ns_per_frame").verdict ==
+        Verdict::slower);
 }
 
 TEST_CASE("compare: the speed probe divides away the machine's change on one CPU type, not between two; a machine that changed gives no verdict within its reach", "[compare][runs]") {
