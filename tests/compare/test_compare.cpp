@@ -209,8 +209,7 @@ TEST_CASE("verdicts on synthetic samples: one distribution, a 10 % shift, a shif
   // Identical distributions in 5 % noise: the 95 % interval excludes 1 for about 1 pair in 20 and the verdict
   // stays `same` for at least 95 %. A 1 % drift in 0.5 % noise (two runs of one binary on a drifting machine):
   // the bare interval excludes 1 nearly always, the 3 % floor keeps every verdict `same`. A true 1 % shift in
-  // 5 % noise is `same` for most pairs; the few `slower` ones are pairs whose medians happen to differ by
-  // more than 3 % with an interval above 1, which is what the rule says.
+  // 5 % noise is `same` for most pairs (a `slower` one needs its whole interval above 1.03).
   int bare_null = 0, same_null = 0, bare_drift = 0, same_drift = 0, same_small = 0, faster_small = 0;
   const int trials = 200;
   for (int seed = 0; seed < trials; ++seed) {
