@@ -1,9 +1,7 @@
 // The edges a new user meets: one error line per failure with its documented exit code, paths
 // with quotes, plotting without gnuplot, progress lines, `codecs`, `measure`, and a moved install.
 #include <catch2/catch.hpp>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <cstdlib>
 #include <set>
 #include <sstream>
@@ -14,6 +12,7 @@
 
 #include "codecs/common/atomic_file.h"
 #include "reports/csv.h"
+#include "shell_command.h"
 #include "test_data.h"
 
 namespace fs = std::filesystem;
@@ -36,13 +35,8 @@ struct Result {
 // Runs `prefix bapbench args` with stdout and stderr kept apart.
 Result sh(const std::string& cmd, const fs::path& scratch) {
   const fs::path err = scratch / "stderr.txt";
-  Result r;
-  FILE* p = ::popen((cmd + " 2>" + q(err.string())).c_str(), "r");
-  REQUIRE(p);
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  const bap::test::ShellResult s = bap::test::run_command(cmd + " 2>" + q(err.string()));
+  Result r{s.code, s.out, {}};
   std::ifstream in(err);
   r.err.assign(std::istreambuf_iterator<char>(in), {});
   return r;

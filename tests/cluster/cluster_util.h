@@ -2,9 +2,7 @@
 // Helpers of the cluster tests: run a command, find the shared corpus, and compare the deterministic
 // columns of two `tables` folders (a single-process run and a merge of shards).
 #include <catch2/catch.hpp>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -15,14 +13,12 @@
 
 #include "codecs/common/atomic_file.h"
 #include "reports/csv.h"
+#include "shell_command.h"
 #include "test_data.h"
 
 namespace bap::test {
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
+using Result = ShellResult;  // out: stdout and stderr together
 
 inline std::string quote(const std::string& s) {
   std::string o = "'";
@@ -30,16 +26,7 @@ inline std::string quote(const std::string& s) {
   return o + "'";
 }
 
-inline Result run_shell(const std::string& cmd) {
-  Result r;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  REQUIRE(p);
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+inline Result run_shell(const std::string& cmd) { return run_command(cmd + " 2>&1"); }
 
 inline std::string bapbench() { return std::string(BAPBENCH_BINARY_DIR) + "/bench/bapbench"; }
 inline Result run_bapbench(const std::string& args) { return run_shell(quote(bapbench()) + " " + args); }

@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <sys/wait.h>
 #include <fstream>
 #include <map>
 
@@ -16,6 +14,7 @@
 #include "codecs/common/error.h"
 #include "reports/compare.h"
 #include "reports/compare_stats.h"
+#include "shell_command.h"
 #include "test_data.h"
 
 using namespace bap;
@@ -369,14 +368,9 @@ TEST_CASE("compare CLI: --json, --markdown, --threshold and compare.csv", "[comp
   const std::string bin = std::string(BAPBENCH_BINARY_DIR) + "/bench/bapbench compare ";
   const std::string runs = (dir / "a").string() + " " + (dir / "b").string() + " -o " + (dir / "cmp.csv").string();
   auto capture = [](const std::string& cmd, int& rc) {
-    std::string out;
-    FILE* p = ::popen((cmd + " 2>/dev/null").c_str(), "r");
-    REQUIRE(p);
-    char buf[4096];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-    rc = WEXITSTATUS(::pclose(p));
-    return out;
+    const test::ShellResult r = test::run_command(cmd + " 2>/dev/null");
+    rc = r.code;
+    return r.out;
   };
   int rc = -1;
   auto j = nlohmann::json::parse(capture(bin + "--json " + runs, rc));

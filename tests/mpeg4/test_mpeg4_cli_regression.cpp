@@ -1,22 +1,18 @@
 // Regression (issue 12, item 1): this mpeg4 encode once ended a segment with padding that broke the
 // zero-run stuffing rule, so its own decoder rejected the file (exit 3).
 #include <catch2/catch.hpp>
-#include <cstdio>
-#include <sys/wait.h>
+#include <string>
 
 #include "codecs/common/atomic_file.h"
+#include "shell_command.h"
 #include "test_data.h"
 
 namespace {
 
 int run_bapbench(const std::string& args, std::string& out) {
-  const std::string cmd = std::string(BAPBENCH_BINARY_DIR) + "/bench/bapbench " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = ::pclose(p);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const bap::test::ShellResult r = bap::test::run_command(std::string(BAPBENCH_BINARY_DIR) + "/bench/bapbench " + args + " 2>&1");
+  out += r.out;
+  return r.code;
 }
 
 }  // namespace
