@@ -113,6 +113,27 @@ BAP_INLINE void rotate_pair(V* A, V s, V c) {
   }
 }
 
+// w = R_axis(θ) · w on every lane, the same R as rotate_pair's.
+template <int I, int J, class V>
+BAP_INLINE void rotate_vector(V* w, V s, V c) {
+  const V x = w[I], y = w[J];
+  w[I] = c * x - s * y;
+  w[J] = s * x + c * y;
+}
+
+// sin, cos of bone b's k-th rotation on lanes [o, o + W): the original's when its column is exact.
+template <class V>
+BAP_INLINE void bone_angle(const FkBone& b, int k, std::size_t fdf, const double* original_sc, const float* xhat,
+                           const std::uint32_t* row, std::size_t o, V& s, V& c) {
+  if (b.rot_stream[k] < fdf) {
+    const double* sc = original_sc + b.rot_col[k] * 2 * kFkLanes + o;
+    s = load<V>(sc);
+    c = load<V>(sc + kFkLanes);
+  } else {
+    sincos_lanes(gather<V>(xhat + b.rot_stream[k], row + o), s, c);
+  }
+}
+
 // The frames of a block go W at a time; each lane keeps its own sum and maximum, so the result
 // does not depend on W.
 template <std::size_t W>
@@ -142,44 +163,62 @@ BAP_INLINE FkError run(const FkModel& M, const float* xhat, std::size_t fdf, dou
       double* out = work + b * kBone;
       for (std::size_t h = 0; h < H; ++h) {
         const std::size_t o = h * W;  // first lane
-        V A[9];
-        if (!P) {
-          for (int k = 0; k < 9; ++k) A[k] = V{} + bi.D[k];
-        } else {
-          V Pr[9];
-          for (int k = 0; k < 9; ++k) Pr[k] = load<V>(P + k * L + o);
-          for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 3; ++c)
-              A[3 * r + c] = Pr[3 * r] * bi.D[c] + Pr[3 * r + 1] * bi.D[3 + c] + Pr[3 * r + 2] * bi.D[6 + c];
-        }
-        for (int k = 0; k < bi.rotations; ++k) {
-          V s, c;
-          if (bi.rot_stream[k] < fdf) {
-            const double* sc = osc + bi.rot_col[k] * 2 * L + o;
-            s = load<V>(sc);
-            c = load<V>(sc + L);
-          } else {
-            sincos_lanes(gather<V>(xhat + bi.rot_stream[k], row + o), s, c);
-          }
-          switch (bi.rot_axis[k]) {
-            case 0: rotate_pair<1, 2>(A, s, c); break;  // R_x
-            case 1: rotate_pair<2, 0>(A, s, c); break;  // R_y
-            default: rotate_pair<0, 1>(A, s, c); break; // R_z
-          }
-        }
         V p[3];
-        if (!P) {
-          V t[3] = {};
-          for (int k = 0; k < bi.translations; ++k) t[bi.tr_axis[k]] = gather<V>(xhat + bi.tr_stream[k], row + o);
-          for (int r = 0; r < 3; ++r) p[r] = t[r] + M.root_position[r];
-        } else {
-          const double* pp = P + 9 * L + o;
+        if (P && !bi.has_children) {
+          // A leaf needs only p = p_parent + Q_parent·D·R_0···R_{r−1}·o: matrix-vector steps from
+          // the right instead of the matrix products.
+          V w[3] = {V{} + bi.o[0], V{} + bi.o[1], V{} + bi.o[2]};
+          for (int k = bi.rotations; k-- > 0;) {
+            V s, c;
+            bone_angle(bi, k, fdf, osc, xhat, row, o, s, c);
+            switch (bi.rot_axis[k]) {
+              case 0: rotate_vector<1, 2>(w, s, c); break;  // R_x
+              case 1: rotate_vector<2, 0>(w, s, c); break;  // R_y
+              default: rotate_vector<0, 1>(w, s, c); break; // R_z
+            }
+          }
+          if (!bi.identity) {
+            const V x = w[0], y = w[1], z = w[2];
+            for (int r = 0; r < 3; ++r) w[r] = x * bi.D[3 * r] + y * bi.D[3 * r + 1] + z * bi.D[3 * r + 2];
+          }
           for (int r = 0; r < 3; ++r)
-            p[r] = load<V>(pp + r * L) + A[3 * r] * bi.o[0] + A[3 * r + 1] * bi.o[1] + A[3 * r + 2] * bi.o[2];
-        }
-        if (bi.has_children) {
-          for (int k = 0; k < 9; ++k) store(out + k * L + o, A[k]);
-          for (int r = 0; r < 3; ++r) store(out + (9 + r) * L + o, p[r]);
+            p[r] = load<V>(P + (9 + r) * L + o) + load<V>(P + 3 * r * L + o) * w[0] +
+                   load<V>(P + (3 * r + 1) * L + o) * w[1] + load<V>(P + (3 * r + 2) * L + o) * w[2];
+        } else {
+          V A[9];
+          if (!P) {
+            for (int k = 0; k < 9; ++k) A[k] = V{} + bi.D[k];
+          } else if (bi.identity) {
+            for (int k = 0; k < 9; ++k) A[k] = load<V>(P + k * L + o);
+          } else {
+            V Pr[9];
+            for (int k = 0; k < 9; ++k) Pr[k] = load<V>(P + k * L + o);
+            for (int r = 0; r < 3; ++r)
+              for (int c = 0; c < 3; ++c)
+                A[3 * r + c] = Pr[3 * r] * bi.D[c] + Pr[3 * r + 1] * bi.D[3 + c] + Pr[3 * r + 2] * bi.D[6 + c];
+          }
+          for (int k = 0; k < bi.rotations; ++k) {
+            V s, c;
+            bone_angle(bi, k, fdf, osc, xhat, row, o, s, c);
+            switch (bi.rot_axis[k]) {
+              case 0: rotate_pair<1, 2>(A, s, c); break;  // R_x
+              case 1: rotate_pair<2, 0>(A, s, c); break;  // R_y
+              default: rotate_pair<0, 1>(A, s, c); break; // R_z
+            }
+          }
+          if (!P) {
+            V t[3] = {};
+            for (int k = 0; k < bi.translations; ++k) t[bi.tr_axis[k]] = gather<V>(xhat + bi.tr_stream[k], row + o);
+            for (int r = 0; r < 3; ++r) p[r] = t[r] + M.root_position[r];
+          } else {
+            const double* pp = P + 9 * L + o;
+            for (int r = 0; r < 3; ++r)
+              p[r] = load<V>(pp + r * L) + A[3 * r] * bi.o[0] + A[3 * r + 1] * bi.o[1] + A[3 * r + 2] * bi.o[2];
+          }
+          if (bi.has_children) {
+            for (int k = 0; k < 9; ++k) store(out + k * L + o, A[k]);
+            for (int r = 0; r < 3; ++r) store(out + (9 + r) * L + o, p[r]);
+          }
         }
         const double* po = orig + b * kBone + 9 * L + o;  // eq. 8's ‖p − p̂‖
         const V dx = load<V>(po) - p[0], dy = load<V>(po + L) - p[1], dz = load<V>(po + 2 * L) - p[2];

@@ -23,9 +23,10 @@ struct FkBone {
   int tr_axis[3] = {0, 0, 0};
   std::uint32_t tr_stream[3] = {0, 0, 0};
   double D[9] = {};  // C⁻¹_parent · C (root: C), row-major
+  bool identity = false;  // D = I exactly: Q_parent · D is Q_parent
   double o[3] = {};  // C⁻¹ · length · direction
   std::size_t needs_cols = 0;  // exact (the original's pose) when needs_cols ≤ FDF
-  bool has_children = false;   // else its pose is not kept
+  bool has_children = false;   // else only its position is needed (a leaf)
 };
 
 struct FkModel {

@@ -92,9 +92,12 @@ CachedFk::CachedFk(const Skeleton& s, const MotionMatrix& X, const std::vector<s
     BoneInfo& bi = bones_[static_cast<std::size_t>(b)];
     const Bone& bone = s.bones[static_cast<std::size_t>(b)];
     const Eigen::Matrix3d Cinv = C[static_cast<std::size_t>(b)].transpose();
-    store(bi.parent < 0 ? C[static_cast<std::size_t>(b)]
-                        : Eigen::Matrix3d(C[static_cast<std::size_t>(bi.parent)].transpose() * C[static_cast<std::size_t>(b)]),
-          bi.D);
+    // A bone whose axis is its parent's (most ASF spine, shin and forearm bones) has D = I: kept
+    // exact, not as C⁻¹·C's rounding, so the block FK can skip the product.
+    const Eigen::Matrix3d& Cb = C[static_cast<std::size_t>(b)];
+    const Eigen::Matrix3d D = bi.parent < 0 ? Cb : Eigen::Matrix3d(C[static_cast<std::size_t>(bi.parent)].transpose() * Cb);
+    bi.identity = bi.parent < 0 ? Cb == Eigen::Matrix3d::Identity() : Cb == C[static_cast<std::size_t>(bi.parent)];
+    store(bi.identity ? Eigen::Matrix3d::Identity() : D, bi.D);
     const Eigen::Vector3d o = Cinv * (bone.length * bone.direction);
     bi.o[0] = o.x(), bi.o[1] = o.y(), bi.o[2] = o.z();
     bi.needs_cols = 0;  // 1 + the highest stream position among the bone's columns
@@ -142,6 +145,7 @@ void CachedFk::build_block_model() {
       fb.tr_stream[q] = static_cast<std::uint32_t>(rank_[static_cast<std::size_t>(bi.tr_col[q])]);
     }
     std::memcpy(fb.D, bi.D, sizeof fb.D);
+    fb.identity = bi.identity;
     std::memcpy(fb.o, bi.o, sizeof fb.o);
     fb.needs_cols = bi.needs_cols;
     if (fb.parent >= 0) M.bones[static_cast<std::size_t>(fb.parent)].has_children = true;

@@ -48,6 +48,7 @@ class CachedFk {
     int translations = 0;
     int tr_axis[3] = {0, 0, 0}, tr_col[3] = {0, 0, 0};
     double D[9];   // C⁻¹_parent · C (root: C)
+    bool identity = false;  // D = I exactly
     double o[3];   // C⁻¹ · length · direction
     std::size_t needs_cols = 0;  // 1 + the last stream column of the bone and its ancestors
   };

@@ -73,6 +73,9 @@ namespace {
 //  - "cur + c/2 > target" is tested in integers, (2·cur + c)·buckets_left > 2·values_left: the
 //    same test, since unequal sides differ by ≥ 1/(2·buckets_left), far above target's rounding
 //    (values_left < 2^52);
+using Pair = double __attribute__((vector_size(16)));  // selective mode's sum and norm
+using PairBits = std::uint64_t __attribute__((vector_size(16)));
+
 template <TableMode Mode>
 int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint32_t* group_size,
                std::uint32_t next_fdf, const SegmentLists::Table& t, float* table, std::uint16_t* idx) {
@@ -82,11 +85,17 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
     return 0;
   }
   double sum = 0, norm = 0;
+  Pair sum_norm = {0.0, 0.0};
   std::uint32_t min_level = ~std::uint32_t{0};  // selective
   const auto reset = [&] {
     sum = 0;
     norm = 0;
+    sum_norm = Pair{0.0, 0.0};
     min_level = ~std::uint32_t{0};
+  };
+  const auto entry = [&] {
+    if constexpr (Mode == TableMode::selective) return static_cast<float>(sum_norm[0] / sum_norm[1]);
+    return static_cast<float>(sum / norm);
   };
   // Bucket j may close while buckets remain after it: (2·cur + c)·buckets_left > 2·values_left,
   // i.e. 2·cur + c > threshold = ⌊2·values_left / buckets_left⌋, or slack = groups_left −
@@ -105,7 +114,7 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
     prev = x.group;
     const std::uint64_t c = group_size[x.group] & (std::uint64_t{0} - first);
     if (first & (cur > 0) & ((2 * cur + c > threshold) | (slack <= 0))) {
-      table[j] = static_cast<float>(sum / norm);
+      table[j] = entry();
       left_values -= cur;
       --left_buckets;
       ++j;
@@ -125,16 +134,12 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
       sum += w * x.d;
       norm += w;
     } else {  // selective, as Accumulator::add: a smaller level restarts the sums
-      if (x.level < min_level) {
-        min_level = x.level;
-        sum = 0;
-        norm = 0;
-      }
-      // A select by bit mask, which the compiler keeps branch-free (+0.0, never −0.0, adds nothing
-      // to a sum that starts at +0.0), and off the chain of additions.
-      const bool take = x.level == min_level;
-      sum += std::bit_cast<double>(std::bit_cast<std::uint64_t>(x.d) & (std::uint64_t{0} - take));
-      norm += static_cast<double>(take);
+      // By bit masks, not a branch (a new minimum comes at random within a bucket): +0.0, never
+      // −0.0, adds nothing to a sum that starts at +0.0; sum and norm share one vector register.
+      const bool restart = x.level < min_level;
+      min_level = std::min(min_level, x.level);
+      const std::uint64_t keep = std::uint64_t{restart} - 1, take = std::uint64_t{0} - (x.level == min_level);
+      sum_norm = (Pair)((PairBits)sum_norm & (PairBits{} + keep)) + (Pair)((PairBits)Pair{x.d, 1.0} & (PairBits{} + take));
     }
     // The next FDF's list, in place (kept ≤ q).
     const bool keep = x.col >= next_fdf;
@@ -143,7 +148,7 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
     kept += keep;
   }
   size = kept;
-  table[j] = static_cast<float>(sum / norm);
+  table[j] = entry();
   const int used = j + 1;
   std::fill(table + used, table + K, table[used - 1]);
   return used;
