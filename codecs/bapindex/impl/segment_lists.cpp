@@ -73,7 +73,10 @@ namespace {
 //  - "cur + c/2 > target" is tested in integers, (2·cur + c)·buckets_left > 2·values_left: the
 //    same test, since unequal sides differ by ≥ 1/(2·buckets_left), far above target's rounding
 //    (values_left < 2^52);
-using Pair = double __attribute__((vector_size(16)));  // selective mode's sum and norm
+//  - a bucket's sum and norm are the two lanes of one vector register: selective mode restarts
+//    them by bit masks, not a branch (a new minimum level comes at random within a bucket);
+//    +0.0, never −0.0, adds nothing to a sum that starts at +0.0.
+using Pair = double __attribute__((vector_size(16)));
 using PairBits = std::uint64_t __attribute__((vector_size(16)));
 
 template <TableMode Mode>
@@ -84,19 +87,8 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
     std::fill(table, table + K, 0.0f);
     return 0;
   }
-  double sum = 0, norm = 0;
   Pair sum_norm = {0.0, 0.0};
   std::uint32_t min_level = ~std::uint32_t{0};  // selective
-  const auto reset = [&] {
-    sum = 0;
-    norm = 0;
-    sum_norm = Pair{0.0, 0.0};
-    min_level = ~std::uint32_t{0};
-  };
-  const auto entry = [&] {
-    if constexpr (Mode == TableMode::selective) return static_cast<float>(sum_norm[0] / sum_norm[1]);
-    return static_cast<float>(sum / norm);
-  };
   // Bucket j may close while buckets remain after it: (2·cur + c)·buckets_left > 2·values_left,
   // i.e. 2·cur + c > threshold = ⌊2·values_left / buckets_left⌋, or slack = groups_left −
   // (buckets_left − 1) ≤ 0. With one bucket left neither can hold.
@@ -105,7 +97,7 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
   std::uint64_t threshold = left_buckets > 1 ? 2 * left_values / left_buckets : kNever;
   std::int64_t slack = left_buckets > 1 ? static_cast<std::int64_t>(groups) - static_cast<std::int64_t>(left_buckets - 1)
                                         : std::numeric_limits<std::int64_t>::max();
-  std::uint16_t j = 0;
+  std::uint32_t j = 0;
   std::uint32_t prev = e[0].group + 1;
   std::size_t kept = 0;
   for (std::size_t q = 0; q < size; ++q) {
@@ -113,29 +105,26 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
     const bool first = x.group != prev;  // the first value of its key
     prev = x.group;
     const std::uint64_t c = group_size[x.group] & (std::uint64_t{0} - first);
-    if (first & (cur > 0) & ((2 * cur + c > threshold) | (slack <= 0))) {
-      table[j] = entry();
+    if (first & (cur > 0) & ((2 * cur + c > threshold) | (slack <= 0))) [[unlikely]] {
+      table[j] = static_cast<float>(sum_norm[0] / sum_norm[1]);
       left_values -= cur;
       --left_buckets;
       ++j;
       cur = 0;
-      reset();
+      sum_norm = Pair{0.0, 0.0};
+      min_level = ~std::uint32_t{0};
       threshold = left_buckets > 1 ? 2 * left_values / left_buckets : kNever;
       slack = left_buckets > 1 ? slack + 1 : std::numeric_limits<std::int64_t>::max();
     }
     cur += c;
     slack -= first;
-    idx[x.pos] = j;
+    idx[x.pos] = static_cast<std::uint16_t>(j);
     if constexpr (Mode == TableMode::mean) {
-      sum += x.d;
-      norm += 1;
+      sum_norm += Pair{x.d, 1.0};
     } else if constexpr (Mode == TableMode::weighted) {  // eq. 1
       const double w = t.weight[x.col];
-      sum += w * x.d;
-      norm += w;
+      sum_norm += Pair{w * x.d, w};
     } else {  // selective, as Accumulator::add: a smaller level restarts the sums
-      // By bit masks, not a branch (a new minimum comes at random within a bucket): +0.0, never
-      // −0.0, adds nothing to a sum that starts at +0.0; sum and norm share one vector register.
       const bool restart = x.level < min_level;
       min_level = std::min(min_level, x.level);
       const std::uint64_t keep = std::uint64_t{restart} - 1, take = std::uint64_t{0} - (x.level == min_level);
@@ -148,8 +137,8 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
     kept += keep;
   }
   size = kept;
-  table[j] = entry();
-  const int used = j + 1;
+  table[j] = static_cast<float>(sum_norm[0] / sum_norm[1]);
+  const int used = static_cast<int>(j) + 1;
   std::fill(table + used, table + K, table[used - 1]);
   return used;
 }
