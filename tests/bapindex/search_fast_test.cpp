@@ -3,6 +3,7 @@
 // encode → decode with the real codec, then bap::ForwardKinematics and eq. 8 over every joint.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -166,6 +167,36 @@ TEST_CASE("every block FK path gives the same DEF bit for bit, and the reference
         CHECK(e.max == scalar.max);
       }
     }
+  }
+}
+
+TEST_CASE("the block FK's shortcuts: D = I exact where a bone's axis is its parent's, leaves by position only",
+          "[bapindex][search]") {
+  // The DEF tests above run these paths: every default ASF skeleton has such bones and leaves.
+  for (const auto& name : test::default_clips()) {
+    const Motion& mo = test::clip(name);
+    if (!impl::CachedFk::supports(mo.skeleton)) continue;
+    const impl::CachedFk cfk(mo.skeleton, mo.X);
+    const impl::FkModel& model = cfk.block_model();
+    std::size_t same_axes = 0, leaves = 0;
+    for (const Bone& b : mo.skeleton.bones) {
+      const Eigen::Matrix3d C = euler_to_matrix(b.axis_deg, b.axis_order);
+      const auto& parent = mo.skeleton.bones[std::size_t(std::max(b.parent, 0))];
+      same_axes += b.parent < 0 ? C == Eigen::Matrix3d::Identity() : C == euler_to_matrix(parent.axis_deg, parent.axis_order);
+      leaves += b.children.empty();
+    }
+    std::size_t identities = 0, model_leaves = 0;
+    for (const impl::FkBone& b : model.bones) {
+      identities += b.identity;
+      model_leaves += !b.has_children;
+      if (b.identity)
+        for (int k = 0; k < 9; ++k) CHECK(b.D[k] == (k % 4 == 0 ? 1.0 : 0.0));
+    }
+    INFO(name);
+    CHECK(same_axes > 0);
+    CHECK(leaves > 0);
+    CHECK(identities == same_axes);
+    CHECK(model_leaves == leaves);
   }
 }
 

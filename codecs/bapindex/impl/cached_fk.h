@@ -36,6 +36,7 @@ class CachedFk {
   FkError error(const float* xhat_stream, std::size_t fdf, DecoderPath path, FkScratch& scratch) const {
     return block_fk_error(model_, xhat_stream, fdf, path, scratch);
   }
+  const FkModel& block_model() const { return model_; }
   // Joints whose position is exactly the original's for this FDF (they contribute 0 to DEF).
   bool joint_exact(int j, std::size_t fdf) const { return bones_[static_cast<std::size_t>(j)].needs_cols <= fdf; }
 
