@@ -1,7 +1,6 @@
 #include "codecs/bapindex/impl/segment_lists.h"
 
 #include <algorithm>
-#include <bit>
 #include <limits>
 
 namespace bap::bapindex::impl {
@@ -127,8 +126,8 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
     } else {  // selective, as Accumulator::add: a smaller level restarts the sums
       const bool restart = x.level < min_level;
       min_level = std::min(min_level, x.level);
-      const std::uint64_t keep = std::uint64_t{restart} - 1, take = std::uint64_t{0} - (x.level == min_level);
-      sum_norm = (Pair)((PairBits)sum_norm & (PairBits{} + keep)) + (Pair)((PairBits)Pair{x.d, 1.0} & (PairBits{} + take));
+      const std::uint64_t carry = std::uint64_t{restart} - 1, take = std::uint64_t{0} - (x.level == min_level);
+      sum_norm = (Pair)((PairBits)sum_norm & (PairBits{} + carry)) + (Pair)((PairBits)Pair{x.d, 1.0} & (PairBits{} + take));
     }
     // The next FDF's list, in place (kept ≤ q).
     const bool keep = x.col >= next_fdf;
