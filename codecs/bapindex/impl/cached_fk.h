@@ -36,6 +36,7 @@ class CachedFk {
   FkError error(const float* xhat_stream, std::size_t fdf, DecoderPath path, FkScratch& scratch) const {
     return block_fk_error(model_, xhat_stream, fdf, path, scratch);
   }
+  const FkModel& block_model() const { return model_; }
   // Joints whose position is exactly the original's for this FDF (they contribute 0 to DEF).
   bool joint_exact(int j, std::size_t fdf) const { return bones_[static_cast<std::size_t>(j)].needs_cols <= fdf; }
 
@@ -48,6 +49,7 @@ class CachedFk {
     int translations = 0;
     int tr_axis[3] = {0, 0, 0}, tr_col[3] = {0, 0, 0};
     double D[9];   // C⁻¹_parent · C (root: C)
+    bool identity = false;  // D = I exactly
     double o[3];   // C⁻¹ · length · direction
     std::size_t needs_cols = 0;  // 1 + the last stream column of the bone and its ancestors
   };

@@ -1,7 +1,6 @@
 #include "codecs/bapindex/impl/segment_lists.h"
 
 #include <algorithm>
-#include <bit>
 #include <limits>
 
 namespace bap::bapindex::impl {
@@ -73,6 +72,12 @@ namespace {
 //  - "cur + c/2 > target" is tested in integers, (2·cur + c)·buckets_left > 2·values_left: the
 //    same test, since unequal sides differ by ≥ 1/(2·buckets_left), far above target's rounding
 //    (values_left < 2^52);
+//  - a bucket's sum and norm are the two lanes of one vector register: selective mode restarts
+//    them by bit masks, not a branch (a new minimum level comes at random within a bucket);
+//    +0.0, never −0.0, adds nothing to a sum that starts at +0.0.
+using Pair = double __attribute__((vector_size(16)));
+using PairBits = std::uint64_t __attribute__((vector_size(16)));
+
 template <TableMode Mode>
 int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint32_t* group_size,
                std::uint32_t next_fdf, const SegmentLists::Table& t, float* table, std::uint16_t* idx) {
@@ -81,13 +86,8 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
     std::fill(table, table + K, 0.0f);
     return 0;
   }
-  double sum = 0, norm = 0;
+  Pair sum_norm = {0.0, 0.0};
   std::uint32_t min_level = ~std::uint32_t{0};  // selective
-  const auto reset = [&] {
-    sum = 0;
-    norm = 0;
-    min_level = ~std::uint32_t{0};
-  };
   // Bucket j may close while buckets remain after it: (2·cur + c)·buckets_left > 2·values_left,
   // i.e. 2·cur + c > threshold = ⌊2·values_left / buckets_left⌋, or slack = groups_left −
   // (buckets_left − 1) ≤ 0. With one bucket left neither can hold.
@@ -96,7 +96,7 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
   std::uint64_t threshold = left_buckets > 1 ? 2 * left_values / left_buckets : kNever;
   std::int64_t slack = left_buckets > 1 ? static_cast<std::int64_t>(groups) - static_cast<std::int64_t>(left_buckets - 1)
                                         : std::numeric_limits<std::int64_t>::max();
-  std::uint16_t j = 0;
+  std::uint32_t j = 0;
   std::uint32_t prev = e[0].group + 1;
   std::size_t kept = 0;
   for (std::size_t q = 0; q < size; ++q) {
@@ -104,37 +104,30 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
     const bool first = x.group != prev;  // the first value of its key
     prev = x.group;
     const std::uint64_t c = group_size[x.group] & (std::uint64_t{0} - first);
-    if (first & (cur > 0) & ((2 * cur + c > threshold) | (slack <= 0))) {
-      table[j] = static_cast<float>(sum / norm);
+    if (first & (cur > 0) & ((2 * cur + c > threshold) | (slack <= 0))) [[unlikely]] {
+      table[j] = static_cast<float>(sum_norm[0] / sum_norm[1]);
       left_values -= cur;
       --left_buckets;
       ++j;
       cur = 0;
-      reset();
+      sum_norm = Pair{0.0, 0.0};
+      min_level = ~std::uint32_t{0};
       threshold = left_buckets > 1 ? 2 * left_values / left_buckets : kNever;
       slack = left_buckets > 1 ? slack + 1 : std::numeric_limits<std::int64_t>::max();
     }
     cur += c;
     slack -= first;
-    idx[x.pos] = j;
+    idx[x.pos] = static_cast<std::uint16_t>(j);
     if constexpr (Mode == TableMode::mean) {
-      sum += x.d;
-      norm += 1;
+      sum_norm += Pair{x.d, 1.0};
     } else if constexpr (Mode == TableMode::weighted) {  // eq. 1
       const double w = t.weight[x.col];
-      sum += w * x.d;
-      norm += w;
+      sum_norm += Pair{w * x.d, w};
     } else {  // selective, as Accumulator::add: a smaller level restarts the sums
-      if (x.level < min_level) {
-        min_level = x.level;
-        sum = 0;
-        norm = 0;
-      }
-      // A select by bit mask, which the compiler keeps branch-free (+0.0, never −0.0, adds nothing
-      // to a sum that starts at +0.0), and off the chain of additions.
-      const bool take = x.level == min_level;
-      sum += std::bit_cast<double>(std::bit_cast<std::uint64_t>(x.d) & (std::uint64_t{0} - take));
-      norm += static_cast<double>(take);
+      const bool restart = x.level < min_level;
+      min_level = std::min(min_level, x.level);
+      const std::uint64_t carry = std::uint64_t{restart} - 1, take = std::uint64_t{0} - (x.level == min_level);
+      sum_norm = (Pair)((PairBits)sum_norm & (PairBits{} + carry)) + (Pair)((PairBits)Pair{x.d, 1.0} & (PairBits{} + take));
     }
     // The next FDF's list, in place (kept ≤ q).
     const bool keep = x.col >= next_fdf;
@@ -143,8 +136,8 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
     kept += keep;
   }
   size = kept;
-  table[j] = static_cast<float>(sum / norm);
-  const int used = j + 1;
+  table[j] = static_cast<float>(sum_norm[0] / sum_norm[1]);
+  const int used = static_cast<int>(j) + 1;
   std::fill(table + used, table + K, table[used - 1]);
   return used;
 }
