@@ -21,11 +21,12 @@ std::vector<DecoderPath> simd_paths() {
   return v;
 }
 
-MotionMatrix decode_with(const Encoded& e, const Motion& mo, DecoderPath path) {
+MotionMatrix decode_with(const Encoded& e, const Motion& mo, DecoderPath path, bool verify = true) {
   MotionMatrix X(mo.frames(), mo.dofs());
   X.setConstant(-7.0f);  // every value must be written
   DecodeOptions o;
   o.path = path;
+  o.verify = verify;
   decode(e.bytes, X, "simd.bai", o);
   return X;
 }
@@ -40,10 +41,12 @@ bool same_bits(const MotionMatrix& a, const MotionMatrix& b) {
 void check_paths(const Motion& mo, const Params& p) {
   const Encoded e = encode(mo, p);
   const MotionMatrix ref = decode_with(e, mo, DecoderPath::scalar);
-  for (DecoderPath path : simd_paths()) {
-    INFO("decoder " << decoder_path_name(path) << " " << p.describe());
-    CHECK(same_bits(decode_with(e, mo, path), ref));
-  }
+  // With and without the checksum: the AVX-512 loop that hashes beside the rows is another loop.
+  for (DecoderPath path : simd_paths())
+    for (bool verify : {true, false}) {
+      INFO("decoder " << decoder_path_name(path) << " verify " << verify << " " << p.describe());
+      CHECK(same_bits(decode_with(e, mo, path, verify), ref));
+    }
   CHECK(same_bits(decode_with(e, mo, DecoderPath::automatic), ref));
 }
 
@@ -88,6 +91,24 @@ TEST_CASE("SIMD decoders are bit-identical to scalar for b 1, 2 and 9..16 (u16 a
       p.nd = 50;
       check_paths(mo, p);
     }
+}
+
+TEST_CASE("SIMD decoders are bit-identical to scalar for segments shorter than the AVX-512 loop's pipeline",
+          "[bapindex][simd]") {
+  // The AVX-512 loop loads a row's indices up to four rows before it decodes it, so segments of
+  // 1..4 rows exercise loads past a segment's last row (which must read nothing) and the hash
+  // carried across many tiny segments.
+  const Motion& mo = test::clip("02_01");
+  for (std::size_t nd : {1, 2, 3, 4, 5})
+    for (int bits : {5, 8})
+      for (bool pack : {false, true}) {
+        Params p;
+        p.nd = static_cast<int>(nd);
+        p.bits = bits;
+        p.pack = pack;
+        p.fdf = bits == 5 ? 3 : 0;
+        check_paths(mo, p);
+      }
 }
 
 TEST_CASE("SIMD decoders handle rows wider than 64 indexed columns and every FDF up to m", "[bapindex][simd]") {

@@ -120,7 +120,7 @@ struct StripeHash {
     pending = _mm512_add_epi64(pending, d);
   }
   // After a block's 16 stripes: XXH3_scrambleAcc, acc = (acc ^ acc >> 47 ^ key) · PRIME32_1.
-  BAP_AVX512 void end_block() {
+  BAP_AVX512 __attribute__((always_inline)) void end_block() {
     next += Xxh3Stripes::kStripesPerBlock;
     --blocks_left;
     acc = _mm512_add_epi64(acc, _mm512_shuffle_epi32(pending, _MM_PERM_BADC));
@@ -131,7 +131,7 @@ struct StripeHash {
     acc = _mm512_add_epi64(_mm512_mul_epu32(x, prime),
                            _mm512_slli_epi64(_mm512_mul_epu32(_mm512_srli_epi64(x, 32), prime), 32));
   }
-  BAP_AVX512 void block() {
+  BAP_AVX512 __attribute__((always_inline)) void block() {
     for (std::size_t j = 0; j < Xxh3Stripes::kStripesPerBlock; ++j) stripe(j);
     end_block();
   }
@@ -203,11 +203,17 @@ const PackedControls& packed_controls(int b) {
 // The rows of one group of up to 64 index columns [c0, c0 + nc); the first group also copies the
 // float columns. Everything the loop reads is a member, kept in registers once inlined: the output
 // stores may alias any byte, so fields read through `a` would be reloaded every row.
-template <Lookup K, bool Packed>
+//
+// Rows are independent until their adds, so the loop is software-pipelined: a row's index bytes
+// are loaded kLoadAhead rows before its lookups and put in column order one row before. Otherwise
+// each row's chain (load → permute → lookups → unpacks → add) is so long that too few rows are in
+// flight to keep the shuffle units busy (about 20 % slower on Zen 5). Loads past the last row
+// have an empty mask: they read nothing.
+template <Lookup K, bool Packed, std::size_t kLoadAhead, bool kPermuteAhead>
 struct ColumnGroup {
   const Planes<K>& P;
   const int b;
-  const std::size_t m, fdf, w, c0, nc;
+  const std::size_t m, fdf, w, c0, nc, rows;
   const __mmask64 live;
   const __m512i order, mask;
   const PackedControls& ctl;
@@ -218,32 +224,47 @@ struct ColumnGroup {
   __mmask16 ks[4];
   __m512 acc[4];
   __m512i seen;
+  __m512i ahead[kLoadAhead];  // before row r: the bytes of rows r + 1 .. r + kLoadAhead
+  __m512i next_ix;            // before row r: row r's indices in column order
 
   BAP_AVX512 __attribute__((always_inline)) ColumnGroup(const SegmentArgs& a, const Planes<K>& planes, std::size_t c0_,
                                                         __m512i seen_)
       : P(planes), b(a.bits), m(a.m), fdf(a.fdf), w(a.m - a.fdf), c0(c0_), nc(std::min<std::size_t>(64, w - c0_)),
-        live(nc == 64 ? ~__mmask64{0} : (__mmask64{1} << nc) - 1), order(_mm512_load_si512(kColumnOrder.data())),
-        mask(_mm512_set1_epi8(static_cast<char>((1u << a.bits) - 1))), ctl(packed_controls(a.bits)),
-        floats(c0_ == 0 && a.fdf > 0), ip(a.indices + (Packed ? 0 : c0_)), fp(a.floats), x(a.out + a.fdf + c0_), seen(seen_) {
+        rows(a.rows), live(nc == 64 ? ~__mmask64{0} : (__mmask64{1} << nc) - 1),
+        order(_mm512_load_si512(kColumnOrder.data())), mask(_mm512_set1_epi8(static_cast<char>((1u << a.bits) - 1))),
+        ctl(packed_controls(a.bits)), floats(c0_ == 0 && a.fdf > 0), ip(a.indices + (Packed ? 0 : c0_)), fp(a.floats),
+        x(a.out + a.fdf + c0_), seen(seen_) {
     for (int k = 0; k < 4; ++k) {
       ks[k] = static_cast<__mmask16>(live >> (16 * k));
       acc[k] = _mm512_maskz_loadu_ps(ks[k], a.prev + fdf + c0 + 16 * k);
     }
+    if constexpr (kPermuteAhead) next_ix = in_column_order(load_row(0), 0);
+    for (std::size_t i = 0; i < kLoadAhead; ++i) ahead[i] = load_row(i + kPermuteAhead);
   }
 
-  BAP_AVX512 __attribute__((always_inline)) void row(std::size_t r) {
-    if (floats) copy_floats(fp + r * fdf * 4, x - fdf, fdf);
-    __m512i raw;
+  // Row q's index bytes as loaded (none past the last row: an empty mask at the segment's start).
+  // Branch-free: a branch here is one more taken jump per row.
+  BAP_AVX512 __attribute__((always_inline)) __m512i load_row(std::size_t q) const {
+    const std::uint64_t in = std::uint64_t{0} - static_cast<std::uint64_t>(q < rows);  // all ones or zero
     if constexpr (Packed) {
-      const std::size_t s = (r * w + c0) * static_cast<std::size_t>(b), off = s & 7;
+      const std::size_t s = (q * w + c0) * static_cast<std::size_t>(b), off = s & 7;
       const std::size_t nbytes = (off + nc * static_cast<std::size_t>(b) + 7) >> 3;
       const __mmask64 kb = nbytes >= 64 ? ~__mmask64{0} : (__mmask64{1} << nbytes) - 1;
-      const __m512i bytes = _mm512_maskz_loadu_epi8(kb, ip + (s >> 3));
+      return _mm512_maskz_loadu_epi8(kb & in, ip + ((s >> 3) & in));
+    } else {
+      return _mm512_maskz_loadu_epi8(live & in, ip + ((q * w) & in));
+    }
+  }
+
+  // Row q's indices, unpacked (packed layout) or masked to b bits, in the unpacks' column order.
+  BAP_AVX512 __attribute__((always_inline)) __m512i in_column_order(__m512i bytes, std::size_t q) {
+    __m512i raw;
+    if constexpr (Packed) {
+      const std::size_t off = ((q * w + c0) * static_cast<std::size_t>(b)) & 7;
       raw = _mm512_and_si512(mask, _mm512_multishift_epi64_epi8(_mm512_load_si512(ctl.shift[off]),
                                                                 _mm512_permutexvar_epi8(_mm512_load_si512(ctl.perm[off]), bytes)));
     } else {
-      raw = _mm512_maskz_loadu_epi8(live, ip);
-      ip += w;
+      raw = bytes;
       // b = 8 cannot overflow a byte and needs no mask; below it an index ≥ 2^b is seen (and
       // reported after the segment) and kept inside the table.
       if constexpr (K != Lookup::two_pairs) {
@@ -251,7 +272,21 @@ struct ColumnGroup {
         raw = _mm512_and_si512(raw, mask);
       }
     }
-    const __m512i ix = _mm512_permutexvar_epi8(order, raw);
+    return _mm512_permutexvar_epi8(order, raw);
+  }
+
+  // Row r; rows must come in order 0, 1, 2, ...
+  BAP_AVX512 __attribute__((always_inline)) void row(std::size_t r) {
+    if (floats) copy_floats(fp + r * fdf * 4, x - fdf, fdf);
+    __m512i ix;
+    if constexpr (kPermuteAhead) {
+      ix = next_ix;
+      next_ix = in_column_order(ahead[0], r + 1);
+    } else {
+      ix = in_column_order(ahead[0], r);
+    }
+    for (std::size_t i = 0; i + 1 < kLoadAhead; ++i) ahead[i] = ahead[i + 1];
+    ahead[kLoadAhead - 1] = load_row(r + kPermuteAhead + kLoadAhead);
     const __mmask64 high = _mm512_movepi8_mask(ix);
     const __m512i p0 = plane<K>(ix, P.T[0][0], P.T[0][1], P.T[0][2], P.T[0][3], high);
     const __m512i p1 = plane<K>(ix, P.T[1][0], P.T[1][1], P.T[1][2], P.T[1][3], high);
@@ -289,22 +324,36 @@ constexpr std::size_t kUnrolledRows = Xxh3Stripes::kStripesPerBlock;
 constexpr std::size_t kUnrolledRows = Xxh3Stripes::kStripesPerBlock;
 #endif
 
-template <Lookup K, bool Packed>
+// The pipeline's depth (ColumnGroup): loads three rows ahead and the column order one row ahead,
+// or beside the hash only the load, one row ahead. The hash's registers leave too few for the
+// deeper pipeline at b = 8 (16 registers of table): the compiler then reads tables as permute
+// memory operands, which are about three times slower than the register form on Zen 5, and the
+// loop ends up slower than without any pipelining (measured, README "Decode speed").
+template <bool Hashing>
+constexpr std::size_t kLoadAhead = Hashing ? 1 : 3;
+template <bool Hashing>
+constexpr bool kPermuteAhead = !Hashing;
+
+template <Lookup K, bool Packed, bool Hashing>
 BAP_AVX512 __attribute__((always_inline)) inline __m512i column_group(const SegmentArgs& a, const Planes<K>& P,
                                                                       std::size_t c0, StripeHash* hash, __m512i seen) {
-  ColumnGroup<K, Packed> g(a, P, c0, seen);
+  ColumnGroup<K, Packed, kLoadAhead<Hashing>, kPermuteAhead<Hashing>> g(a, P, c0, seen);
   const std::size_t rows = a.rows;
   std::size_t r = 0;
-  if (hash) {
+  if constexpr (Hashing) {
+    // A copy whose address never escapes, so it lives in registers: through `hash`, every output
+    // store (which may alias anything) would force the accumulators out to memory and back.
+    StripeHash h = *hash;
     constexpr std::size_t G = Xxh3Stripes::kStripesPerBlock;  // rows per block
-    for (; r + G <= rows && hash->blocks_left > 0; r += G) {
+    for (; r + G <= rows && h.blocks_left > 0; r += G) {
       for (std::size_t j = 0; j < G; j += kUnrolledRows)
-        rows_with_stripes(g, *hash, r + j, j, std::make_index_sequence<kUnrolledRows>{});
-      hash->end_block();
+        rows_with_stripes(g, h, r + j, j, std::make_index_sequence<kUnrolledRows>{});
+      h.end_block();
       // More blocks than 16-row groups left (this segment's and the later ones'): catch up here.
       const std::size_t groups_after = (rows - r - G + a.hash_rows_after) / G;
-      while (hash->blocks_left > groups_after) hash->block();
+      while (h.blocks_left > groups_after) h.block();
     }
+    *hash = h;
   }
   for (; r < rows; ++r) g.row(r);
   return g.seen;
@@ -319,7 +368,8 @@ BAP_AVX512 std::uint32_t segment(const SegmentArgs& a) {
   __m512i seen = _mm512_setzero_si512();
   if (w == 0)
     for (std::size_t r = 0; r < a.rows; ++r) copy_floats(a.floats + r * fdf * 4, a.out + r * m, fdf);
-  for (std::size_t c0 = 0; c0 < w; c0 += 64) seen = column_group<K, Packed>(a, P, c0, c0 == 0 ? h : nullptr, seen);
+  for (std::size_t c0 = 0; c0 < w; c0 += 64)
+    seen = Hash && c0 == 0 ? column_group<K, Packed, Hash>(a, P, c0, h, seen) : column_group<K, Packed, false>(a, P, c0, nullptr, seen);
   if constexpr (Hash) {
     if (a.hash_finish) hash.finish();
     hash.save(*a.hash);
