@@ -204,13 +204,18 @@ const PackedControls& packed_controls(int b) {
 // float columns. Everything the loop reads is a member, kept in registers once inlined: the output
 // stores may alias any byte, so fields read through `a` would be reloaded every row.
 //
-// Rows are independent until their adds, so the loop is software-pipelined: a row's index bytes
-// are loaded kLoadAhead rows before its lookups and put in column order one row before. Otherwise
-// each row's chain (load → permute → lookups → unpacks → add) is so long that too few rows are in
-// flight to keep the shuffle units busy (about 20 % slower on Zen 5). Loads past the last row
-// have an empty mask: they read nothing.
-template <Lookup K, bool Packed, std::size_t kLoadAhead, bool kPermuteAhead>
+// Without the hash (Pipelined) the rows are software-pipelined, as they are independent until
+// their adds: a row's index bytes are loaded kLoadAhead rows before its lookups and put in column
+// order one row before; otherwise each row's chain (load → permute → lookups → unpacks → add) is
+// so long that too few rows are in flight to keep the shuffle units busy (about 10 % of the loop
+// on Zen 5, README "Decode speed"). Loads past the last row have an empty mask: they read
+// nothing. Beside the hash there are too few registers for it at b = 8 (16 of them hold the
+// table): the compiler then reads table registers back as permute memory operands, which are
+// about three times slower than the register form on Zen 5, and every pipelined variant measured
+// was slower than this plain row there.
+template <Lookup K, bool Packed, bool Pipelined>
 struct ColumnGroup {
+  static constexpr std::size_t kLoadAhead = 3;
   const Planes<K>& P;
   const int b;
   const std::size_t m, fdf, w, c0, nc, rows;
@@ -224,8 +229,8 @@ struct ColumnGroup {
   __mmask16 ks[4];
   __m512 acc[4];
   __m512i seen;
-  __m512i ahead[kLoadAhead];  // before row r: the bytes of rows r + 1 .. r + kLoadAhead
-  __m512i next_ix;            // before row r: row r's indices in column order
+  __m512i ahead[kLoadAhead];  // Pipelined, before row r: the bytes of rows r + 1 .. r + kLoadAhead
+  __m512i next_ix;            // Pipelined, before row r: row r's indices in column order
 
   BAP_AVX512 __attribute__((always_inline)) ColumnGroup(const SegmentArgs& a, const Planes<K>& planes, std::size_t c0_,
                                                         __m512i seen_)
@@ -238,8 +243,10 @@ struct ColumnGroup {
       ks[k] = static_cast<__mmask16>(live >> (16 * k));
       acc[k] = _mm512_maskz_loadu_ps(ks[k], a.prev + fdf + c0 + 16 * k);
     }
-    if constexpr (kPermuteAhead) next_ix = in_column_order(load_row(0), 0);
-    for (std::size_t i = 0; i < kLoadAhead; ++i) ahead[i] = load_row(i + kPermuteAhead);
+    if constexpr (Pipelined) {
+      next_ix = in_column_order(load_row(0), 0);
+      for (std::size_t i = 0; i < kLoadAhead; ++i) ahead[i] = load_row(i + 1);
+    }
   }
 
   // Row q's index bytes as loaded (none past the last row: an empty mask at the segment's start).
@@ -279,14 +286,17 @@ struct ColumnGroup {
   BAP_AVX512 __attribute__((always_inline)) void row(std::size_t r) {
     if (floats) copy_floats(fp + r * fdf * 4, x - fdf, fdf);
     __m512i ix;
-    if constexpr (kPermuteAhead) {
+    if constexpr (Pipelined) {
       ix = next_ix;
       next_ix = in_column_order(ahead[0], r + 1);
+      for (std::size_t i = 0; i + 1 < kLoadAhead; ++i) ahead[i] = ahead[i + 1];
+      ahead[kLoadAhead - 1] = load_row(r + 1 + kLoadAhead);
+    } else if constexpr (Packed) {
+      ix = in_column_order(load_row(r), r);
     } else {
-      ix = in_column_order(ahead[0], r);
+      ix = in_column_order(_mm512_maskz_loadu_epi8(live, ip), r);
+      ip += w;
     }
-    for (std::size_t i = 0; i + 1 < kLoadAhead; ++i) ahead[i] = ahead[i + 1];
-    ahead[kLoadAhead - 1] = load_row(r + kPermuteAhead + kLoadAhead);
     const __mmask64 high = _mm512_movepi8_mask(ix);
     const __m512i p0 = plane<K>(ix, P.T[0][0], P.T[0][1], P.T[0][2], P.T[0][3], high);
     const __m512i p1 = plane<K>(ix, P.T[1][0], P.T[1][1], P.T[1][2], P.T[1][3], high);
@@ -324,20 +334,10 @@ constexpr std::size_t kUnrolledRows = Xxh3Stripes::kStripesPerBlock;
 constexpr std::size_t kUnrolledRows = Xxh3Stripes::kStripesPerBlock;
 #endif
 
-// The pipeline's depth (ColumnGroup): loads three rows ahead and the column order one row ahead,
-// or beside the hash only the load, one row ahead. The hash's registers leave too few for the
-// deeper pipeline at b = 8 (16 registers of table): the compiler then reads tables as permute
-// memory operands, which are about three times slower than the register form on Zen 5, and the
-// loop ends up slower than without any pipelining (measured, README "Decode speed").
-template <bool Hashing>
-constexpr std::size_t kLoadAhead = Hashing ? 1 : 3;
-template <bool Hashing>
-constexpr bool kPermuteAhead = !Hashing;
-
 template <Lookup K, bool Packed, bool Hashing>
 BAP_AVX512 __attribute__((always_inline)) inline __m512i column_group(const SegmentArgs& a, const Planes<K>& P,
                                                                       std::size_t c0, StripeHash* hash, __m512i seen) {
-  ColumnGroup<K, Packed, kLoadAhead<Hashing>, kPermuteAhead<Hashing>> g(a, P, c0, seen);
+  ColumnGroup<K, Packed, !Hashing> g(a, P, c0, seen);
   const std::size_t rows = a.rows;
   std::size_t r = 0;
   if constexpr (Hashing) {
