@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <type_traits>
 #include <utility>
 
 #include "codecs/bapindex/impl/decode_kernels.h"
@@ -203,22 +204,11 @@ const PackedControls& packed_controls(int b) {
 // The rows of one group of up to 64 index columns [c0, c0 + nc); the first group also copies the
 // float columns. Everything the loop reads is a member, kept in registers once inlined: the output
 // stores may alias any byte, so fields read through `a` would be reloaded every row.
-//
-// Without the hash (Pipelined) the rows are software-pipelined, as they are independent until
-// their adds: a row's index bytes are loaded kLoadAhead rows before its lookups and put in column
-// order one row before; otherwise each row's chain (load → permute → lookups → unpacks → add) is
-// so long that too few rows are in flight to keep the shuffle units busy (about 10 % of the loop
-// on Zen 5, README "Decode speed"). Loads past the last row have an empty mask: they read
-// nothing. Beside the hash there are too few registers for it at b = 8 (16 of them hold the
-// table): the compiler then reads table registers back as permute memory operands, which are
-// about three times slower than the register form on Zen 5, and every pipelined variant measured
-// was slower than this plain row there.
-template <Lookup K, bool Packed, bool Pipelined>
+template <Lookup K, bool Packed>
 struct ColumnGroup {
-  static constexpr std::size_t kLoadAhead = 3;
   const Planes<K>& P;
   const int b;
-  const std::size_t m, fdf, w, c0, nc, rows;
+  const std::size_t m, fdf, w, c0, nc;
   const __mmask64 live;
   const __m512i order, mask;
   const PackedControls& ctl;
@@ -229,10 +219,86 @@ struct ColumnGroup {
   __mmask16 ks[4];
   __m512 acc[4];
   __m512i seen;
-  __m512i ahead[kLoadAhead];  // Pipelined, before row r: the bytes of rows r + 1 .. r + kLoadAhead
-  __m512i next_ix;            // Pipelined, before row r: row r's indices in column order
 
   BAP_AVX512 __attribute__((always_inline)) ColumnGroup(const SegmentArgs& a, const Planes<K>& planes, std::size_t c0_,
+                                                        __m512i seen_)
+      : P(planes), b(a.bits), m(a.m), fdf(a.fdf), w(a.m - a.fdf), c0(c0_), nc(std::min<std::size_t>(64, w - c0_)),
+        live(nc == 64 ? ~__mmask64{0} : (__mmask64{1} << nc) - 1), order(_mm512_load_si512(kColumnOrder.data())),
+        mask(_mm512_set1_epi8(static_cast<char>((1u << a.bits) - 1))), ctl(packed_controls(a.bits)),
+        floats(c0_ == 0 && a.fdf > 0), ip(a.indices + (Packed ? 0 : c0_)), fp(a.floats), x(a.out + a.fdf + c0_), seen(seen_) {
+    for (int k = 0; k < 4; ++k) {
+      ks[k] = static_cast<__mmask16>(live >> (16 * k));
+      acc[k] = _mm512_maskz_loadu_ps(ks[k], a.prev + fdf + c0 + 16 * k);
+    }
+  }
+
+  BAP_AVX512 __attribute__((always_inline)) void row(std::size_t r) {
+    if (floats) copy_floats(fp + r * fdf * 4, x - fdf, fdf);
+    __m512i raw;
+    if constexpr (Packed) {
+      const std::size_t s = (r * w + c0) * static_cast<std::size_t>(b), off = s & 7;
+      const std::size_t nbytes = (off + nc * static_cast<std::size_t>(b) + 7) >> 3;
+      const __mmask64 kb = nbytes >= 64 ? ~__mmask64{0} : (__mmask64{1} << nbytes) - 1;
+      const __m512i bytes = _mm512_maskz_loadu_epi8(kb, ip + (s >> 3));
+      raw = _mm512_and_si512(mask, _mm512_multishift_epi64_epi8(_mm512_load_si512(ctl.shift[off]),
+                                                                _mm512_permutexvar_epi8(_mm512_load_si512(ctl.perm[off]), bytes)));
+    } else {
+      raw = _mm512_maskz_loadu_epi8(live, ip);
+      ip += w;
+      // b = 8 cannot overflow a byte and needs no mask; below it an index ≥ 2^b is seen (and
+      // reported after the segment) and kept inside the table.
+      if constexpr (K != Lookup::two_pairs) {
+        seen = _mm512_or_si512(seen, raw);
+        raw = _mm512_and_si512(raw, mask);
+      }
+    }
+    const __m512i ix = _mm512_permutexvar_epi8(order, raw);
+    const __mmask64 high = _mm512_movepi8_mask(ix);
+    const __m512i p0 = plane<K>(ix, P.T[0][0], P.T[0][1], P.T[0][2], P.T[0][3], high);
+    const __m512i p1 = plane<K>(ix, P.T[1][0], P.T[1][1], P.T[1][2], P.T[1][3], high);
+    const __m512i p2 = plane<K>(ix, P.T[2][0], P.T[2][1], P.T[2][2], P.T[2][3], high);
+    const __m512i p3 = plane<K>(ix, P.T[3][0], P.T[3][1], P.T[3][2], P.T[3][3], high);
+    const __m512i lo01 = _mm512_unpacklo_epi8(p0, p1), hi01 = _mm512_unpackhi_epi8(p0, p1);
+    const __m512i lo23 = _mm512_unpacklo_epi8(p2, p3), hi23 = _mm512_unpackhi_epi8(p2, p3);
+    acc[0] = _mm512_add_ps(acc[0], _mm512_castsi512_ps(_mm512_unpacklo_epi16(lo01, lo23)));
+    acc[1] = _mm512_add_ps(acc[1], _mm512_castsi512_ps(_mm512_unpackhi_epi16(lo01, lo23)));
+    acc[2] = _mm512_add_ps(acc[2], _mm512_castsi512_ps(_mm512_unpacklo_epi16(hi01, hi23)));
+    acc[3] = _mm512_add_ps(acc[3], _mm512_castsi512_ps(_mm512_unpackhi_epi16(hi01, hi23)));
+    for (int k = 0; k < 4; ++k) _mm512_mask_storeu_ps(x + 16 * k, ks[k], acc[k]);
+    x += m;
+  }
+};
+
+
+// ColumnGroup software-pipelined, for the loop without the hash: rows are independent until their
+// adds, so a row's index bytes are loaded kLoadAhead rows before its lookups and put in column
+// order one row before. Otherwise each row's chain (load → permute → lookups → unpacks → add) is so
+// long that too few rows are in flight to keep the shuffle units busy (about 10 % of the loop on
+// Zen 5, README "BAP-Indexing decoder loops"). Loads past the last row have an empty mask: they
+// read nothing. Beside the hash it runs out of registers at b = 8 (16 of them hold the table): the
+// compiler then reads table registers back as permute memory operands, about three times slower
+// than the register form on Zen 5, and every pipelined variant measured there was slower than
+// ColumnGroup's plain row.
+template <Lookup K, bool Packed>
+struct PipelinedColumnGroup {
+  static constexpr std::size_t kLoadAhead = 3;
+  const Planes<K>& P;
+  const int b;
+  const std::size_t m, fdf, w, c0, nc, rows;
+  const __mmask64 live;
+  const __m512i order, mask;
+  const PackedControls& ctl;
+  const bool floats;
+  const std::byte* const ip;
+  const std::byte* fp;
+  float* x;
+  __mmask16 ks[4];
+  __m512 acc[4];
+  __m512i seen;
+  __m512i ahead[kLoadAhead];  // before row r: the bytes of rows r + 1 .. r + kLoadAhead
+  __m512i next_ix;            // before row r: row r's indices in column order
+
+  BAP_AVX512 __attribute__((always_inline)) PipelinedColumnGroup(const SegmentArgs& a, const Planes<K>& planes, std::size_t c0_,
                                                         __m512i seen_)
       : P(planes), b(a.bits), m(a.m), fdf(a.fdf), w(a.m - a.fdf), c0(c0_), nc(std::min<std::size_t>(64, w - c0_)),
         rows(a.rows), live(nc == 64 ? ~__mmask64{0} : (__mmask64{1} << nc) - 1),
@@ -243,10 +309,8 @@ struct ColumnGroup {
       ks[k] = static_cast<__mmask16>(live >> (16 * k));
       acc[k] = _mm512_maskz_loadu_ps(ks[k], a.prev + fdf + c0 + 16 * k);
     }
-    if constexpr (Pipelined) {
-      next_ix = in_column_order(load_row(0), 0);
-      for (std::size_t i = 0; i < kLoadAhead; ++i) ahead[i] = load_row(i + 1);
-    }
+    next_ix = in_column_order(load_row(0), 0);
+    for (std::size_t i = 0; i < kLoadAhead; ++i) ahead[i] = load_row(i + 1);
   }
 
   // Row q's index bytes as loaded (none past the last row: an empty mask at the segment's start).
@@ -285,18 +349,10 @@ struct ColumnGroup {
   // Row r; rows must come in order 0, 1, 2, ...
   BAP_AVX512 __attribute__((always_inline)) void row(std::size_t r) {
     if (floats) copy_floats(fp + r * fdf * 4, x - fdf, fdf);
-    __m512i ix;
-    if constexpr (Pipelined) {
-      ix = next_ix;
-      next_ix = in_column_order(ahead[0], r + 1);
-      for (std::size_t i = 0; i + 1 < kLoadAhead; ++i) ahead[i] = ahead[i + 1];
-      ahead[kLoadAhead - 1] = load_row(r + 1 + kLoadAhead);
-    } else if constexpr (Packed) {
-      ix = in_column_order(load_row(r), r);
-    } else {
-      ix = in_column_order(_mm512_maskz_loadu_epi8(live, ip), r);
-      ip += w;
-    }
+    const __m512i ix = next_ix;
+    next_ix = in_column_order(ahead[0], r + 1);
+    for (std::size_t i = 0; i + 1 < kLoadAhead; ++i) ahead[i] = ahead[i + 1];
+    ahead[kLoadAhead - 1] = load_row(r + 1 + kLoadAhead);
     const __mmask64 high = _mm512_movepi8_mask(ix);
     const __m512i p0 = plane<K>(ix, P.T[0][0], P.T[0][1], P.T[0][2], P.T[0][3], high);
     const __m512i p1 = plane<K>(ix, P.T[1][0], P.T[1][1], P.T[1][2], P.T[1][3], high);
@@ -337,7 +393,7 @@ constexpr std::size_t kUnrolledRows = Xxh3Stripes::kStripesPerBlock;
 template <Lookup K, bool Packed, bool Hashing>
 BAP_AVX512 __attribute__((always_inline)) inline __m512i column_group(const SegmentArgs& a, const Planes<K>& P,
                                                                       std::size_t c0, StripeHash* hash, __m512i seen) {
-  ColumnGroup<K, Packed, !Hashing> g(a, P, c0, seen);
+  std::conditional_t<Hashing, ColumnGroup<K, Packed>, PipelinedColumnGroup<K, Packed>> g(a, P, c0, seen);
   const std::size_t rows = a.rows;
   std::size_t r = 0;
   if constexpr (Hashing) {
