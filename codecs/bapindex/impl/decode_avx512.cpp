@@ -269,7 +269,6 @@ struct ColumnGroup {
   }
 };
 
-
 // ColumnGroup software-pipelined, for the loop without the hash: rows are independent until their
 // adds, so a row's index bytes are loaded kLoadAhead rows before its lookups and put in column
 // order one row before. Otherwise each row's chain (load → permute → lookups → unpacks → add) is so
@@ -298,8 +297,8 @@ struct PipelinedColumnGroup {
   __m512i ahead[kLoadAhead];  // before row r: the bytes of rows r + 1 .. r + kLoadAhead
   __m512i next_ix;            // before row r: row r's indices in column order
 
-  BAP_AVX512 __attribute__((always_inline)) PipelinedColumnGroup(const SegmentArgs& a, const Planes<K>& planes, std::size_t c0_,
-                                                        __m512i seen_)
+  BAP_AVX512 __attribute__((always_inline)) PipelinedColumnGroup(const SegmentArgs& a, const Planes<K>& planes,
+                                                                 std::size_t c0_, __m512i seen_)
       : P(planes), b(a.bits), m(a.m), fdf(a.fdf), w(a.m - a.fdf), c0(c0_), nc(std::min<std::size_t>(64, w - c0_)),
         rows(a.rows), live(nc == 64 ? ~__mmask64{0} : (__mmask64{1} << nc) - 1),
         order(_mm512_load_si512(kColumnOrder.data())), mask(_mm512_set1_epi8(static_cast<char>((1u << a.bits) - 1))),
@@ -425,7 +424,8 @@ BAP_AVX512 std::uint32_t segment(const SegmentArgs& a) {
   if (w == 0)
     for (std::size_t r = 0; r < a.rows; ++r) copy_floats(a.floats + r * fdf * 4, a.out + r * m, fdf);
   for (std::size_t c0 = 0; c0 < w; c0 += 64)
-    seen = Hash && c0 == 0 ? column_group<K, Packed, Hash>(a, P, c0, h, seen) : column_group<K, Packed, false>(a, P, c0, nullptr, seen);
+    seen = Hash && c0 == 0 ? column_group<K, Packed, Hash>(a, P, c0, h, seen)
+                           : column_group<K, Packed, false>(a, P, c0, nullptr, seen);
   if constexpr (Hash) {
     if (a.hash_finish) hash.finish();
     hash.save(*a.hash);
