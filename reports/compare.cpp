@@ -588,8 +588,8 @@ nlohmann::json Comparison::json() const {
 
 std::string Comparison::markdown() const {
   std::string o = fmt::format("# compare: B / A, A = `{}`\n\n", run_a);
-  o += fmt::format("Verdict `faster`/`slower` only when the {:.0f} % interval excludes 1 and the ratio is beyond "
-                   "{:.1f} %; ratio = Hodges–Lehmann B/A (the median of all pairwise ratios b/a), whose interval it is; "
+  o += fmt::format("Verdict `faster`/`slower` only when the whole {:.0f} % interval lies beyond the {:.1f} % noise "
+                   "floor; ratio = Hodges–Lehmann B/A (the median of all pairwise ratios b/a), whose interval it is; "
                    "adjusted = ratio / the speed probe's ratio (same clip and meter), which the verdict judges where "
                    "given.\n\n",
                    confidence * 100, threshold * 100);

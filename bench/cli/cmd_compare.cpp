@@ -27,7 +27,7 @@ const Registration reg(
           ->type_name("DIR")->check(existing_dir());
       sub.add_option("-o,--out,--output", a->out, "CSV to write")->type_name("FILE")->capture_default_str();
       sub.add_option("--threshold", a->threshold_pct,
-                     "noise floor in %: `faster`/`slower` need the ratio beyond it as well as a CI excluding 1")
+                     "noise floor in %: `faster`/`slower` need the whole 95 % interval beyond it")
           ->capture_default_str()
           ->check(CLI::Range(0.0, 1000.0));
       sub.add_option("--adjust", a->adjust,
