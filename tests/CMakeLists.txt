@@ -41,5 +41,8 @@ foreach(_dir ${_areas})
   target_compile_definitions(test_${_area} PRIVATE
     BAPBENCH_SOURCE_DIR="${BAPBENCH_ROOT}"
     BAPBENCH_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  catch_discover_tests(test_${_area} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} TEST_PREFIX "${_area}: ")
+  # A test name that ctest cannot pass back to Catch (a ';' splits it) matches no test case and would pass
+  # without running: make that a failure.
+  catch_discover_tests(test_${_area} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} TEST_PREFIX "${_area}: "
+                       PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched")
 endforeach()

@@ -120,7 +120,7 @@ TEST_CASE("closed-loop option: --closed-loop gives DEF ≤ open loop at the same
   }
 }
 
-TEST_CASE("the best point is the feasible minimum of M; no feasible point is said so", "[bapindex][search]") {
+TEST_CASE("the best point is the feasible minimum of M — no feasible point is said so", "[bapindex][search]") {
   const Motion& mo = test::clip("02_03");
   SearchOptions o;
   o.nd_step = 10;

@@ -166,7 +166,7 @@ TEST_CASE("every decoder reports an index outside the table, at its byte", "[bap
   }
 }
 
-TEST_CASE("the checksum is verified unless verify is off; version 1 streams (XXH32) still decode",
+TEST_CASE("the checksum is verified unless verify is off — version 1 streams (XXH32) still decode",
           "[bapindex][simd]") {
   const Motion& mo = test::clip("02_03");
   Params p;

@@ -95,7 +95,7 @@ TEST_CASE("the registry lists bounded-rans with its options and a frontier grid"
   CHECK(codec->decode_working_bytes(enc.bytes) > 0);
 }
 
-TEST_CASE("every decoder path gives the scalar reference's bits; a path the CPU lacks is a usage error",
+TEST_CASE("every decoder path gives the scalar reference's bits — a path the CPU lacks is a usage error",
           "[bounded][stream][simd]") {
   const bounded::DecodePath paths[] = {bounded::DecodePath::scalar, bounded::DecodePath::avx2,
                                        bounded::DecodePath::avx512};

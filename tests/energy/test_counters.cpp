@@ -72,7 +72,7 @@ TEST_CASE("perf_event_open errors are explained", "[counters]") {
   CHECK(explain_perf_open_error(EFAULT, true, user, 2).first == CounterDrop::other);
 }
 
-TEST_CASE("An unknown event is dropped on its own; the others stay", "[counters]") {
+TEST_CASE("An unknown event is dropped on its own — the others stay", "[counters]") {
   CounterGroup g({"no-such-event-xyz", "perf::TASK-CLOCK"});
   REQUIRE(g.events().size() == 2);
   CHECK_FALSE(g.events()[0].opened);

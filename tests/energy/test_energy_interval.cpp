@@ -74,7 +74,7 @@ TEST_CASE("Energy interval: repeats to the minimum, subtracts idle, divides by f
   }
 }
 
-TEST_CASE("Energy interval without idle gives gross only; net says why not", "[rapl][interval]") {
+TEST_CASE("Energy interval without idle gives gross only — net says why not", "[rapl][interval]") {
   auto root = test::energy_fixture_copy("powercap-missing-domain", "energy-interval-noidle");
   FakePackage pkg{test::powercap_zone(root, "intel-rapl:0") / "energy_uj", 1000000};
   auto open = open_powercap_reader(root);

@@ -98,7 +98,7 @@ TEST_CASE("measure: runs a command under counters", "[probe][measure]") {
   CHECK_THROWS_AS(run_counted({}, {"perf::TASK-CLOCK"}), UsageError);
 }
 
-TEST_CASE("Machine frequency, SMT and load facts from a fixture tree; missing ones say why", "[machine]") {
+TEST_CASE("Machine frequency, SMT and load facts from a fixture tree — missing ones say why", "[machine]") {
   MachineInfo m = probe_machine(test::energy_fixture("machine"));
   CHECK(m.governor.text == "powersave");
   CHECK(m.scaling_driver.text == "intel_pstate");

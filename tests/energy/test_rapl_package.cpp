@@ -67,7 +67,7 @@ TEST_CASE("RAPL on two packages: both sockets summed, drams left out, per-domain
   CHECK_THAT(pkg.domains[0]["net_J"].get<std::string>(), Catch::StartsWith("unavailable: "));
 }
 
-TEST_CASE("RAPL packages: net summed when every socket has it; one socket unreadable spoils the sum", "[rapl][package]") {
+TEST_CASE("RAPL packages: net summed when every socket has it — one socket unreadable spoils the sum", "[rapl][package]") {
   EnergyInterval e;
   DomainEnergy a{"package-0", "rapl:powercap:intel-rapl:0 (package-0)", 2.0, 1.0, 1.5, 2e-6, 1.5e-6, ""};
   DomainEnergy b{"package-1", "rapl:powercap:intel-rapl:1 (package-1)", 1.0, 0.5, 0.25, 1e-6, 0.25e-6, ""};

@@ -110,7 +110,7 @@ TEST_CASE("BVH clips are written back and read again within print precision, End
   }
 }
 
-TEST_CASE("an mpeg4 stream of a BVH clip decodes back to BVH; its DEF matches a BVH FK written here", "[motion][bvh]") {
+TEST_CASE("an mpeg4 stream of a BVH clip decodes back to BVH — its DEF matches a BVH FK written here", "[motion][bvh]") {
   const Motion a = read_bvh(test::data_file("131_01.bvh"));
   mpeg4::Params p;
   p.step = 400;  // coarse, so DEF is well above rounding

@@ -158,7 +158,7 @@ TEST_CASE("mpeg4 rejects segments whose offsets or contents disagree", "[mpeg4][
   REQUIRE_THAT(error_of(c), Catch::Contains("out of order"));
 }
 
-TEST_CASE("mpeg4 decode checks the output size; options are validated", "[mpeg4][bad-input]") {
+TEST_CASE("mpeg4 decode checks the output size — options are validated", "[mpeg4][bad-input]") {
   const auto good = encoded(mpeg4::Backend::fba);
   MotionMatrix wrong(3, 62);
   REQUIRE_THROWS_AS(mpeg4::decode(good, wrong, kFile), UsageError);
@@ -201,7 +201,7 @@ TEST_CASE("mpeg4 rejects non-finite and out-of-range input values, naming the mo
 // Hand-made edge streams (tests/fuzz/corpus/mpeg4/hand-*.m4b, written field by field from FORMAT.md,
 // payloads from the FBA coder alone): the fuzzer starts from them; each decodes, and altered padding
 // is rejected.
-TEST_CASE("mpeg4 hand-made edge streams: padding with a stuffed 1, no payload, escapes; altered padding rejected",
+TEST_CASE("mpeg4 hand-made edge streams: padding with a stuffed 1, no payload, escapes — altered padding rejected",
           "[mpeg4][bad-input]") {
   const auto dir = bap::test::source_dir() / "tests" / "fuzz" / "corpus" / "mpeg4";
   auto load = [&](const char* name) { return read_binary_file(dir / name, 1 << 20); };

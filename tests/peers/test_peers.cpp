@@ -110,7 +110,7 @@ TEST_CASE("quant peers store int16 when every difference fits and int32 otherwis
   CHECK(std::memcmp(X.data(), ref.data(), sizeof(float) * static_cast<std::size_t>(X.size())) == 0);
 }
 
-TEST_CASE("quant-rans: order 0, order 1 and both layouts round trip; each payload is htscodecs' own stream") {
+TEST_CASE("quant-rans: order 0, order 1 and both layouts round trip — each payload is htscodecs' own stream") {
   const Motion& m = clip("05_02");
   // The integers zig-zagged in the test (FORMAT.md: 2v for v ≥ 0, −2v−1 otherwise), then htscodecs
   // called directly with the flags FORMAT.md names: the container must hold exactly that stream.
@@ -172,7 +172,7 @@ TEST_CASE("zfp keeps every value within its tolerance, and a larger tolerance gi
   }
 }
 
-TEST_CASE("peer streams carry the skeleton hash; decode_motion rejects another skeleton") {
+TEST_CASE("peer streams carry the skeleton hash — decode_motion rejects another skeleton") {
   const Motion& jog = clip("02_03");
   const Motion& jump = clip("16_01");
   for (const std::string name : {"quant-zstd", "quant-xz", "quant-rans", "quant-brotli", "zfp"}) {
