@@ -214,6 +214,39 @@ Run load_run(const fs::path& dir) {
   return r;
 }
 
+// The between-run spread of every cell, from runs of one binary: per run the log median (TSC ticks in ns),
+// and for the measures the probe adjusts also the log of median over the speed probe's median of the same
+// clip and meter, the basis that verdict judges.
+struct NoiseKey {
+  std::string folder, clip, codec, measure;
+  bool adjusted = false;
+  auto operator<=>(const NoiseKey&) const = default;
+};
+using NoiseModel = std::map<NoiseKey, BetweenRunSpread>;
+
+NoiseModel learn_noise(const std::vector<Run>& runs) {
+  std::map<NoiseKey, std::vector<double>> logs;
+  for (const Run& r : runs)
+    for (const auto& [name, f] : r.folder)
+      for (const auto& [key, d] : f.cells) {
+        if (d.samples.empty() || !d.median || !(*d.median > 0)) continue;
+        double m = *d.median;
+        if (is_tsc_measure(key.measure)) {
+          if (!r.tsc_hz) continue;
+          m = m / *r.tsc_hz * 1e9;
+        }
+        logs[{name, key.clip, key.codec, key.measure, false}].push_back(std::log(m));
+        if (!adjustable(key.measure)) continue;
+        auto p = f.cells.find({key.clip, kSpeedProbe, speed_probe_measure(key.measure)});
+        if (p == f.cells.end() || p->second.samples.empty() || !p->second.median || !(*p->second.median > 0)) continue;
+        logs[{name, key.clip, key.codec, key.measure, true}].push_back(std::log(*d.median / *p->second.median));
+      }
+  NoiseModel out;
+  for (const auto& [k, v] : logs)
+    if (v.size() >= 2) out[k] = between_run_spread(v);
+  return out;
+}
+
 std::string join(const std::vector<std::string>& v, const std::string& sep = ", ") {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
@@ -262,7 +295,7 @@ void note_common_shift(Comparison& out, std::size_t first, const std::string& fo
   }
 }
 
-void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Comparison& out) {
+void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, const NoiseModel* noise, Comparison& out) {
   const std::string A = a.dir.string(), B = b.dir.string();
   if (a.commit != b.commit)
     out.notes.push_back(fmt::format("different commits: {} is {}, {} is {}; the ratios include the code change", A,
@@ -409,6 +442,18 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
           try {
             ShiftTest t = shift_test(ca.samples, cb.samples, opt.confidence);
             widen_by_rounds(t, ca.samples, ca.rounds, cb.samples, cb.rounds, opt.confidence);
+            // Widens the interval the verdict judges by the noise runs' shift between runs of this cell, on
+            // that basis; noise_factor stays empty when the noise runs lack it.
+            auto widen_by_noise = [&](std::optional<double>& lo, std::optional<double>& hi, double estimate,
+                                      bool adjusted) {
+              if (!noise) return;
+              auto it = noise->find({name, key.clip, key.codec, key.measure, adjusted});
+              if (it == noise->end()) return;
+              const double half = between_run_half_width(it->second, opt.confidence);
+              widen_interval(lo, hi, estimate, half);
+              c.noise_runs = it->second.runs;
+              c.noise_factor = std::exp(half);
+            };
             c.rounds_a = t.rounds_a;
             c.rounds_b = t.rounds_b;
             c.ratio = t.hl_ratio;
@@ -437,6 +482,7 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
                     adj = {rel.hl_ratio, rel.hl_ratio / lo, rel.hl_ratio * hi};
                   }
                 }
+                widen_by_noise(adj.ci_low, adj.ci_high, adj.ratio, true);
                 c.probe_ratio = p->test.hl_ratio;
                 c.adjusted_ratio = adj.ratio;
                 c.adjusted_ci_low = adj.ci_low;
@@ -464,6 +510,15 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, Compari
               }
             }
             const bool adjusted = c.basis == "adjusted";
+            if (!adjusted) {
+              widen_by_noise(c.ci_low, c.ci_high, t.hl_ratio, false);
+              if (c.noise_factor) c.verdict = verdict_of(c.ci_low, c.ci_high, opt.threshold);
+            }
+            if (noise && !c.noise_factor) {
+              // Judged without the between-run spread, which a reader given noise runs would assume.
+              notes.push_back(fmt::format("not in the noise runs{}: interval from these two runs alone",
+                                          adjusted ? " (probe-adjusted)" : ""));
+            }
             const auto judged_low = adjusted ? c.adjusted_ci_low : c.ci_low;
             const auto judged_high = adjusted ? c.adjusted_ci_high : c.ci_high;
             if (c.verdict == Verdict::same && excludes_one_within_floor(judged_low, judged_high, opt.threshold))
@@ -533,13 +588,40 @@ Comparison compare_runs(const std::vector<fs::path>& dirs, const CompareOptions&
   std::vector<Run> runs;
   for (const auto& d : dirs) runs.push_back(load_run(d));
   Comparison out;
+  std::optional<NoiseModel> noise;
+  if (!options.noise_runs.empty()) {
+    if (options.noise_runs.size() < 2) throw UsageError("--noise-runs needs at least two runs of one binary");
+    std::vector<Run> aa;
+    for (const auto& d : options.noise_runs) {
+      std::error_code ec;
+      const fs::path nd = fs::weakly_canonical(d, ec);
+      for (const auto& r : dirs)
+        if (nd == fs::weakly_canonical(r, ec))
+          throw UsageError(fmt::format("noise run {} is also compared: the spread must come from other runs", d.string()));
+      aa.push_back(load_run(d));
+      out.noise_runs.push_back(d.string());
+    }
+    for (const Run& r : aa) {
+      if (r.commit != aa.front().commit)
+        throw UsageError(fmt::format("noise runs must be of one binary: {} is {}, {} is {}", aa.front().dir.string(),
+                                     short_commit(aa.front().commit), r.dir.string(), short_commit(r.commit)));
+      if (r.cpu != runs.front().cpu)
+        throw UsageError(fmt::format("noise run {} ran on {}, not on {} as {}: its spread is another machine's",
+                                     r.dir.string(), r.cpu, runs.front().cpu, runs.front().dir.string()));
+    }
+    noise = learn_noise(aa);
+    out.notes.push_back(fmt::format(
+        "intervals widened by the spread between {} runs of commit {} ({}): t({}) · √2 · their log medians' standard "
+        "deviation, per cell, in quadrature",
+        aa.size(), short_commit(aa.front().commit), join(out.noise_runs), aa.size() - 1));
+  }
   out.run_a = runs.front().dir.string();
   out.threshold = options.threshold;
   out.confidence = options.confidence;
   out.adjust = options.adjust == ProbeAdjust::always ? "always" : options.adjust == ProbeAdjust::never ? "never" : "automatic";
   for (std::size_t i = 1; i < runs.size(); ++i) {
     out.runs_b.push_back(runs[i].dir.string());
-    compare_pair(runs.front(), runs[i], options, out);
+    compare_pair(runs.front(), runs[i], options, noise ? &*noise : nullptr, out);
   }
   return out;
 }
@@ -547,13 +629,14 @@ Comparison compare_runs(const std::vector<fs::path>& dirs, const CompareOptions&
 CsvTable Comparison::table() const {
   CsvTable t({"folder", "clip", "motion", "codec", "measure", "unit", "meter", "n_a", "n_b", "median_a", "median_b",
               "median_ratio", "ratio", "ratio_ci_low", "ratio_ci_high", "p_value", "rounds_a", "rounds_b", "probe_ratio", "adjusted_ratio",
-              "adjusted_ci_low", "adjusted_ci_high", "basis", "verdict", "note", "run_a", "run_b"});
+              "adjusted_ci_low", "adjusted_ci_high", "basis", "noise_runs", "noise_factor", "verdict", "note", "run_a", "run_b"});
   for (const auto& c : cells) {
     t.cell(c.folder).cell(c.clip).cell(c.motion).cell(c.codec).cell(c.measure).cell(c.unit).cell(c.meter);
     t.cell_int(static_cast<long long>(c.n_a)).cell_int(static_cast<long long>(c.n_b));
     t.cell(c.median_a, 4).cell(c.median_b, 4).cell(c.median_ratio, 6).cell(c.ratio, 6).cell(c.ci_low, 6).cell(c.ci_high, 6).cell(c.p_value, 6);
     t.cell_int(static_cast<long long>(c.rounds_a)).cell_int(static_cast<long long>(c.rounds_b));
     t.cell(c.probe_ratio, 6).cell(c.adjusted_ratio, 6).cell(c.adjusted_ci_low, 6).cell(c.adjusted_ci_high, 6).cell(c.basis);
+    t.cell_int(static_cast<long long>(c.noise_runs)).cell(c.noise_factor, 6);
     t.cell(std::string(to_string(c.verdict))).cell(c.note).cell(run_a).cell(c.run_b);
     t.end_row();
   }
@@ -571,17 +654,20 @@ nlohmann::json Comparison::json() const {
                   {"ratio_ci_low", opt(c.ci_low)}, {"ratio_ci_high", opt(c.ci_high)}, {"p_value", opt(c.p_value)},
                   {"rounds_a", c.rounds_a}, {"rounds_b", c.rounds_b}, {"probe_ratio", opt(c.probe_ratio)}, {"adjusted_ratio", opt(c.adjusted_ratio)},
                   {"adjusted_ci_low", opt(c.adjusted_ci_low)}, {"adjusted_ci_high", opt(c.adjusted_ci_high)}, {"basis", c.basis},
-                  {"verdict", std::string(to_string(c.verdict))}, {"note", c.note}, {"run_b", c.run_b}});
+                  {"noise_runs", c.noise_runs}, {"noise_factor", opt(c.noise_factor)}, {"verdict", std::string(to_string(c.verdict))}, {"note", c.note}, {"run_b", c.run_b}});
   return {{"run_a", run_a},
           {"runs_b", runs_b},
           {"threshold", threshold},
           {"confidence", confidence},
           {"adjust", adjust},
+          {"noise_runs", noise_runs},
           {"method", "Mann-Whitney U test (two-sided) and Hodges-Lehmann/Moses interval on log values; "
                      "ratio = Hodges-Lehmann B/A (median of all pairwise ratios); median_ratio = median B / median A; "
                      "adjusted_ratio = ratio / the speed probe's ratio (same clip and meter), its interval from both "
                      "(log half-widths in quadrature); basis says which the verdict judged; where both runs timed decodes in "
-                     "rounds, the intervals add the Student-t half-width of the rounds' log medians in quadrature"},
+                     "rounds, the intervals add the Student-t half-width of the rounds' log medians in quadrature; with noise_runs "
+                     "(runs of one binary), also t(K-1) * sqrt(2) * the standard deviation of their log medians of the cell "
+                     "(noise_factor = exp of it)"},
           {"notes", notes},
           {"cells", cj}};
 }
@@ -593,13 +679,19 @@ std::string Comparison::markdown() const {
                    "adjusted = ratio / the speed probe's ratio (same clip and meter), which the verdict judges where "
                    "given.\n\n",
                    confidence * 100, threshold * 100);
+  if (!noise_runs.empty())
+    o += "Each interval is widened first by the between-run spread of the noise runs (`between runs`: the factor "
+         "exp(t · √2 · sd) applied on the log scale, in quadrature).\n\n";
   for (const auto& n : notes) o += "- " + n + "\n";
   if (!notes.empty()) o += "\n";
+  const bool aa = !noise_runs.empty();
   o += "| folder | motion | codec | measure | unit | n A/B | median A | median B | ratio | 95 % CI | p | probe | adjusted "
-       "| adjusted 95 % CI | verdict | note |\n";
-  o += "|---|---|---|---|---|---:|---:|---:|---:|---|---:|---:|---:|---|---|---|\n";
-  for (const auto& c : cells)
-    o += fmt::format("| {} | {} | {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", c.folder,
+       "| adjusted 95 % CI |";
+  o += aa ? " between runs | verdict | note |\n" : " verdict | note |\n";
+  o += aa ? "|---|---|---|---|---|---:|---:|---:|---:|---|---:|---:|---:|---|---:|---|---|\n"
+          : "|---|---|---|---|---|---:|---:|---:|---:|---|---:|---:|---:|---|---|---|\n";
+  for (const auto& c : cells) {
+    o += fmt::format("| {} | {} | {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} |", c.folder,
                      c.motion.empty() ? c.clip : c.motion, c.codec, c.measure, c.unit, c.n_a, c.n_b,
                      fmt_cost(c.median_a), fmt_cost(c.median_b), fmt_opt(c.ratio),
                      c.ci_low ? fmt::format("[{}, {}]", fmt_opt(c.ci_low), fmt_opt(c.ci_high)) : std::string("n/a"),
@@ -607,8 +699,10 @@ std::string Comparison::markdown() const {
                      c.probe_ratio ? fmt_opt(c.probe_ratio) : std::string("–"),
                      c.adjusted_ratio ? fmt_opt(c.adjusted_ratio) : std::string("–"),
                      c.adjusted_ci_low ? fmt::format("[{}, {}]", fmt_opt(c.adjusted_ci_low), fmt_opt(c.adjusted_ci_high))
-                                       : std::string("–"),
-                     to_string(c.verdict), c.note);
+                                       : std::string("–"));
+    if (aa) o += fmt::format(" {} |", c.noise_factor ? "×" + fmt_opt(c.noise_factor, 3) : std::string("–"));
+    o += fmt::format(" {} | {} |\n", to_string(c.verdict), c.note);
+  }
   return o;
 }
 

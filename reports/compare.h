@@ -22,6 +22,10 @@ struct CompareOptions {
   double threshold = 0.03;   // noise floor: a verdict other than `same` needs |shift| above it
   double confidence = 0.95;
   ProbeAdjust adjust = ProbeAdjust::automatic;
+  // `tables` runs of one binary on this machine, none of them compared here ("A/A" runs): each cell's
+  // interval is widened by the spread between their medians (between_run_half_width), the shift between
+  // runs that no run's own samples show. Empty: the intervals come from the compared runs alone.
+  std::vector<std::filesystem::path> noise_runs;
 };
 
 // One clip × codec × measure of one rate folder, run B against run A.
@@ -38,6 +42,10 @@ struct CompareCell {
   // it, with an interval that combines both (log half-widths in quadrature); empty when not adjusted.
   std::optional<double> probe_ratio, adjusted_ratio, adjusted_ci_low, adjusted_ci_high;
   std::string basis;                      // what the verdict judged: "adjusted" or "raw"
+  // With noise runs: how many held this cell, and the factor exp(half-width) the judged interval was
+  // widened by (in quadrature); empty when not widened.
+  std::size_t noise_runs = 0;
+  std::optional<double> noise_factor;
   Verdict verdict = Verdict::unknown;
   std::string note;                       // why unknown, converted units, differing QCPs or meters
 };
@@ -47,6 +55,7 @@ struct Comparison {
   std::vector<std::string> runs_b;
   double threshold = 0.03, confidence = 0.95;
   std::string adjust;                     // "automatic", "always" or "never"
+  std::vector<std::string> noise_runs;    // CompareOptions::noise_runs, as given
   std::vector<std::string> notes;         // commits, CPUs, what was left out, old formats
   std::vector<CompareCell> cells;
 
@@ -60,7 +69,10 @@ struct Comparison {
 // made before samples.csv existed) and compares every later run with the first on the cells both hold.
 // TSC ticks are converted to ns with each run's tsc_hz, never divided across machines. Where the speed
 // probe adjusts (options.adjust), each verdict judges the adjusted ratio and its interval.
-// Throws UsageError when a clip both runs hold has different data (hashes), InputError on malformed files.
+// With options.noise_runs, every interval is first widened by those runs' between-run spread of the cell.
+// Throws UsageError when a clip both runs hold has different data (hashes), when the noise runs are fewer
+// than 2, of more than one commit, of another CPU type, or among the compared runs; InputError on
+// malformed files.
 Comparison compare_runs(const std::vector<std::filesystem::path>& runs, const CompareOptions& options = {});
 
 }  // namespace bap::report

@@ -88,12 +88,34 @@ void widen_by_rounds(ShiftTest& t, std::span<const double> a, std::span<const in
   const int df = static_cast<int>(ma.size() + mb.size()) - 2;
   const double se = std::sqrt(ss / df * (1.0 / static_cast<double>(ma.size()) + 1.0 / static_cast<double>(mb.size())));
   const double half = student_t_quantile(confidence, df) * se;
-  const double lo = std::log(t.hl_ratio / *t.ci_low), hi = std::log(*t.ci_high / t.hl_ratio);
-  t.ci_low = t.hl_ratio * std::exp(-std::hypot(lo, half));
-  t.ci_high = t.hl_ratio * std::exp(std::hypot(hi, half));
+  widen_interval(t.ci_low, t.ci_high, t.hl_ratio, half);
   t.rounds_half_width = half;
   t.rounds_a = ma.size();
   t.rounds_b = mb.size();
+}
+
+void widen_interval(std::optional<double>& lo, std::optional<double>& hi, double estimate, double half) {
+  if (!lo || !hi || !(estimate > 0) || !(half > 0)) return;
+  lo = estimate * std::exp(-std::hypot(std::log(estimate / *lo), half));
+  hi = estimate * std::exp(std::hypot(std::log(*hi / estimate), half));
+}
+
+BetweenRunSpread between_run_spread(std::span<const double> log_medians) {
+  BetweenRunSpread s;
+  s.runs = log_medians.size();
+  if (s.runs < 2) return s;
+  double mean = 0;
+  for (double x : log_medians) mean += x;
+  mean /= static_cast<double>(s.runs);
+  double ss = 0;
+  for (double x : log_medians) ss += (x - mean) * (x - mean);
+  s.sd = std::sqrt(ss / static_cast<double>(s.runs - 1));
+  return s;
+}
+
+double between_run_half_width(const BetweenRunSpread& s, double confidence) {
+  if (s.runs < 2) return 0;
+  return student_t_quantile(confidence, static_cast<int>(s.runs) - 1) * std::sqrt(2.0) * s.sd;
 }
 
 std::optional<std::vector<double>> relative_by_round(std::span<const double> samples, std::span<const int> rounds,

@@ -38,6 +38,21 @@ ShiftTest shift_test(std::span<const double> a, std::span<const double> b, doubl
 void widen_by_rounds(ShiftTest& t, std::span<const double> a, std::span<const int> rounds_a, std::span<const double> b,
                      std::span<const int> rounds_b, double confidence = 0.95);
 
+// How far one run's log median of a cell lies from another's on this machine, learned from runs of one binary
+// ("A/A" runs): the sample standard deviation of their log medians, K of them. Within a run the intervals
+// cannot see this shift (measured on this project's VM: the 33 fps forward-jump mpeg4-fast cell at 1.13×
+// between two runs of one binary, outside both runs' intervals).
+struct BetweenRunSpread {
+  std::size_t runs = 0;
+  double sd = 0;
+};
+BetweenRunSpread between_run_spread(std::span<const double> log_medians);
+// The half-width on a log ratio of two new runs that the spread allows: t(K − 1) · √2 · sd (a prediction
+// interval for a difference of two run effects); 0 with fewer than 2 runs.
+double between_run_half_width(const BetweenRunSpread& s, double confidence = 0.95);
+// Widens [lo, hi] around `estimate` by `half` on the log scale, in quadrature with each side's half-width.
+void widen_interval(std::optional<double>& lo, std::optional<double>& hi, double estimate, double half);
+
 // Two-sided Student-t quantile: P(|T| ≤ q) = confidence for `df` degrees of freedom (df ≥ 1).
 double student_t_quantile(double confidence, int df);
 

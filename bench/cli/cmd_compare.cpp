@@ -15,6 +15,7 @@ struct CompareArgs {
   double threshold_pct = 3;
   bool json = false, markdown = false;
   std::string adjust = "auto";
+  std::vector<std::string> noise_runs;
 };
 
 const Registration reg(
@@ -36,6 +37,13 @@ const Registration reg(
           ->capture_default_str()
           ->type_name("auto|always|never")
           ->check(CLI::IsMember({"auto", "always", "never"}));
+      sub.add_option("--noise-runs", a->noise_runs,
+                     "comma-separated `tables` folders of one binary on this machine, none of them compared: each "
+                     "cell's interval is widened by the spread between their medians (the shift between runs that "
+                     "one run cannot see); at least 2, better 4 or more")
+          ->delimiter(',')
+          ->type_name("DIR,DIR,...")
+          ->check(existing_dir());
       auto* j = sub.add_flag("--json", a->json, "print the comparison as JSON instead of the text table");
       sub.add_flag("--markdown", a->markdown, "print the comparison as a Markdown table")->excludes(j);
       sub.callback([a] {
@@ -45,6 +53,7 @@ const Registration reg(
         o.adjust = a->adjust == "always"  ? report::ProbeAdjust::always
                    : a->adjust == "never" ? report::ProbeAdjust::never
                                           : report::ProbeAdjust::automatic;
+        o.noise_runs.assign(a->noise_runs.begin(), a->noise_runs.end());
         report::Comparison c = report::compare_runs(dirs, o);
         c.table().write(a->out);
         if (a->json) fmt::print("{}\n", c.json().dump(2));

@@ -436,7 +436,7 @@ FakeCell round_cell(Rng& rng, const std::string& codec, double median, const std
 }
 }  // namespace
 
-TEST_CASE("compare: rounds that disagree widen the interval; rounds that agree keep a real shift", "[compare][runs]") {
+TEST_CASE("compare: rounds that disagree widen the interval — rounds that agree keep a real shift", "[compare][runs]") {
   const auto dir = bap::test::scratch_dir("compare-rounds");
   Rng rng(5);
   // Moments of one run differ by ±5 %: B is 4 % dearer overall, which those moments cannot tell from noise.
@@ -455,7 +455,15 @@ TEST_CASE("compare: rounds that disagree widen the interval; rounds that agree k
   write_run(dir / "b0", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 20000, moments_b, false)}}});
   const CompareCell& pooled = cell_of(compare_runs({dir / "a0", dir / "b0"}), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
   CHECK(pooled.rounds_a == 0);
-  CHECK(pooled.verdict == Verdict::slower);
+  REQUIRE(pooled.ci_low);
+  CAPTURE(*pooled.ratio, *pooled.ci_low, *pooled.ci_high);
+  CHECK(*pooled.ci_low > 1);
+  CompareOptions one_pct;
+  one_pct.threshold = 0.01;
+  CHECK(cell_of(compare_runs({dir / "a0", dir / "b0"}, one_pct), "02_03", "mpeg4", "decode_cpu_ns_per_frame").verdict ==
+        Verdict::slower);
+  CHECK(cell_of(compare_runs({dir / "a", dir / "b"}, one_pct), "02_03", "mpeg4", "decode_cpu_ns_per_frame").verdict ==
+        Verdict::same);
   // Rounds that agree (±0.5 %) leave a 10 % shift slower.
   write_run(dir / "c", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 20000, {1.0, 1.005, 0.995})}}});
   write_run(dir / "d", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 22000, {0.995, 1.0, 1.005})}}});
@@ -481,7 +489,7 @@ TEST_CASE("compare: rounds that disagree widen the interval; rounds that agree k
         Verdict::slower);
 }
 
-TEST_CASE("compare: the speed probe divides away the machine's change on one CPU type, not between two; a machine that changed gives no verdict within its reach", "[compare][runs]") {
+TEST_CASE("compare: the speed probe divides away the machine's change on one CPU type, not between two — a machine that changed gives no verdict within its reach", "[compare][runs]") {
   const auto dir = bap::test::scratch_dir("compare-probe");
   Rng rng(17);
   const std::vector<std::string> codecs = {"mpeg4", "bai8", "bounded-rans"};
@@ -546,4 +554,115 @@ TEST_CASE("compare: the speed probe divides away the machine's change on one CPU
     CHECK(cell_of(compare_runs({dir / "a", dir / "other-cpu"}, always), "02_03", "mpeg4", "decode_cpu_ns_per_frame").basis ==
           "adjusted");
   }
+}
+
+TEST_CASE("compare: noise runs of one binary widen each cell by their between-run spread", "[compare][runs]") {
+  const auto dir = bap::test::scratch_dir("compare-noise");
+  Rng rng(23);
+  // Samples whose median is exactly `median`: an odd count, symmetric multipliers around 1.
+  auto exact = [](double median) {
+    std::vector<double> v;
+    for (double m : {0.99, 0.995, 0.998, 1.0, 1.002, 1.005, 1.01}) v.push_back(median * m);
+    return v;
+  };
+  // Four runs of one binary whose run effects on mpeg4 are 1, 1.08, 0.95, 1.03; bai8 stays within 0.5 %.
+  const std::vector<double> effects = {1.0, 1.08, 0.95, 1.03};
+  std::vector<fs::path> noise;
+  for (std::size_t k = 0; k < effects.size(); ++k) {
+    noise.push_back(dir / fmt::format("n{}", k));
+    write_run(noise.back(), "same-binary", 2e9, {"02_03"},
+              {{"fps33", {cpu_cell("02_03", "mpeg4", exact(20000 * effects[k])),
+                          cpu_cell("02_03", "bai8", exact(9 * (1 + 0.005 * static_cast<double>(k % 2))))}}});
+  }
+  // Back-to-back runs A and B of that binary: mpeg4's run effect moved 9 %, bai8 is 30 % dearer (the code).
+  write_run(dir / "b", "same-binary", 2e9, {"02_03"},
+            {{"fps33", {cpu_cell("02_03", "mpeg4", costs(rng, 30, 21800, 0.003)),
+                        cpu_cell("02_03", "bai8", costs(rng, 30, 11.7, 0.003)),
+                        cpu_cell("02_03", "bounded-rans", costs(rng, 30, 150, 0.003))}}});
+  write_run(dir / "a", "same-binary", 2e9, {"02_03"},
+            {{"fps33", {cpu_cell("02_03", "mpeg4", costs(rng, 30, 20000, 0.003)),
+                        cpu_cell("02_03", "bai8", costs(rng, 30, 9, 0.003)),
+                        cpu_cell("02_03", "bounded-rans", costs(rng, 30, 150, 0.003))}}});
+
+  // Alone, the two runs' samples call mpeg4's run effect a slowdown.
+  const Comparison alone = compare_runs({dir / "a", dir / "b"});
+  CHECK(cell_of(alone, "02_03", "mpeg4", "decode_cpu_ns_per_frame").verdict == Verdict::slower);
+  CHECK(cell_of(alone, "02_03", "mpeg4", "decode_cpu_ns_per_frame").noise_runs == 0);
+
+  CompareOptions o;
+  o.noise_runs = noise;
+  const Comparison c = compare_runs({dir / "a", dir / "b"}, o);
+  const CompareCell& mp = cell_of(c, "02_03", "mpeg4", "decode_cpu_ns_per_frame");
+  CHECK(mp.verdict == Verdict::same);
+  CHECK(mp.noise_runs == 4);
+  // By hand: the sample standard deviation of log(effects), times √2 and t(3, 97.5 %) = 3.182446.
+  double mean = 0, ss = 0;
+  for (double e : effects) mean += std::log(e) / 4;
+  for (double e : effects) ss += (std::log(e) - mean) * (std::log(e) - mean);
+  const double half = 3.182446 * std::sqrt(2.0) * std::sqrt(ss / 3);
+  REQUIRE(mp.noise_factor);
+  CHECK(*mp.noise_factor == Approx(std::exp(half)).epsilon(1e-5));
+  REQUIRE(mp.ci_low);
+  CHECK(std::log(*mp.ratio / *mp.ci_low) >= half);  // the interval holds at least the between-run allowance
+  // A 30 % change far beyond bai8's between-run spread stays a claim.
+  CHECK(cell_of(c, "02_03", "bai8", "decode_cpu_ns_per_frame").verdict == Verdict::slower);
+  CHECK(*cell_of(c, "02_03", "bai8", "decode_cpu_ns_per_frame").noise_factor < 1.02);
+  // A cell the noise runs lack is judged on the two runs alone, and says so.
+  const CompareCell& br = cell_of(c, "02_03", "bounded-rans", "decode_cpu_ns_per_frame");
+  CHECK(br.noise_runs == 0);
+  CHECK_FALSE(br.noise_factor);
+  CHECK_THAT(br.note, Catch::Contains("not in the noise runs"));
+  CHECK(any_note(c, "spread between 4 runs of commit same-binary"));
+  c.table().write(dir / "cmp.csv");
+  CHECK(read_csv(dir / "cmp.csv").at(0, "noise_runs") == "4");
+
+  // Misuse: one run, two binaries, another CPU, or a compared run among them.
+  CompareOptions one;
+  one.noise_runs = {noise[0]};
+  CHECK_THROWS_AS(compare_runs({dir / "a", dir / "b"}, one), UsageError);
+  write_run(dir / "other-commit", "another-binary", 2e9, {"02_03"}, {{"fps33", {cpu_cell("02_03", "mpeg4", exact(20000))}}});
+  CompareOptions mixed;
+  mixed.noise_runs = {noise[0], noise[1], dir / "other-commit"};
+  CHECK_THROWS_WITH(compare_runs({dir / "a", dir / "b"}, mixed), Catch::Contains("of one binary"));
+  write_run(dir / "other-cpu", "same-binary", 2e9, {"02_03"}, {{"fps33", {cpu_cell("02_03", "mpeg4", exact(20000))}}},
+            "Other CPU");
+  CompareOptions cpu;
+  cpu.noise_runs = {noise[0], dir / "other-cpu"};
+  CHECK_THROWS_WITH(compare_runs({dir / "a", dir / "b"}, cpu), Catch::Contains("another machine's"));
+  CompareOptions self;
+  self.noise_runs = {noise[0], dir / "b"};
+  CHECK_THROWS_WITH(compare_runs({dir / "a", dir / "b"}, self), Catch::Contains("is also compared"));
+}
+
+TEST_CASE("compare: with the speed probe, noise runs are learned on the probe-adjusted basis", "[compare][runs]") {
+  const auto dir = bap::test::scratch_dir("compare-noise-probe");
+  Rng rng(29);
+  // The machine's speed moves mpeg4 and the probe together by up to 12 % between noise runs; relative to
+  // the probe, mpeg4 moves under 0.5 %. The adjusted spread, which the verdict judges, is the small one.
+  const std::vector<double> machine = {1.0, 1.12, 0.96, 1.05}, own = {1.0, 1.004, 0.997, 1.002};
+  std::vector<fs::path> noise;
+  auto cells = [&](double m, double o) {
+    return std::vector<FakeCell>{
+        cpu_cell("02_03", "mpeg4", costs(rng, 31, 20000 * m * o, 0.001)),
+        {"02_03", "speed-probe", "probe_cpu_ns_per_pass", "ns", "thread-cputime", costs(rng, 31, 70000 * m, 0.001)}};
+  };
+  for (std::size_t k = 0; k < machine.size(); ++k) {
+    noise.push_back(dir / fmt::format("n{}", k));
+    write_run(noise.back(), "c1", 2e9, {"02_03"}, {{"fps33", cells(machine[k], own[k])}});
+  }
+  write_run(dir / "a", "c1", 2e9, {"02_03"}, {{"fps33", cells(1.0, 1.0)}});
+  write_run(dir / "b", "c1", 2e9, {"02_03"}, {{"fps33", cells(1.0, 1.06)}});  // the code, 6 % dearer
+  CompareOptions o;
+  o.noise_runs = noise;
+  const CompareCell& x = cell_of(compare_runs({dir / "a", dir / "b"}, o), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
+  CHECK(x.basis == "adjusted");
+  CAPTURE(*x.adjusted_ratio, *x.adjusted_ci_low, *x.adjusted_ci_high);
+  REQUIRE(x.noise_factor);
+  CHECK(*x.noise_factor < 1.03);  // raw medians spread 12 %: their factor would exceed 1.2
+  CHECK(x.verdict == Verdict::slower);
+  o.adjust = ProbeAdjust::never;
+  const CompareCell& raw = cell_of(compare_runs({dir / "a", dir / "b"}, o), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
+  CHECK(raw.basis == "raw");
+  CHECK(*raw.noise_factor > 1.2);
+  CHECK(raw.verdict == Verdict::same);
 }
