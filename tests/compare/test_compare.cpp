@@ -632,6 +632,19 @@ TEST_CASE("compare: noise runs of one binary widen each cell by their between-ru
   CompareOptions self;
   self.noise_runs = {noise[0], dir / "b"};
   CHECK_THROWS_WITH(compare_runs({dir / "a", dir / "b"}, self), Catch::Contains("is also compared"));
+
+  // The CLI: --noise-runs takes a comma-separated list; one run is a usage error (exit 2).
+  const std::string bin = std::string(BAPBENCH_BINARY_DIR) + "/bench/bapbench compare --json -o " +
+                          (dir / "cli.csv").string() + " " + (dir / "a").string() + " " + (dir / "b").string();
+  std::string list;
+  for (const auto& n : noise) list += (list.empty() ? "" : ",") + n.string();
+  const test::ShellResult ok = test::run_command(bin + " --noise-runs " + list + " 2>/dev/null");
+  REQUIRE(ok.code == 0);
+  const auto j = nlohmann::json::parse(ok.out);
+  CHECK(j["noise_runs"].size() == 4);
+  CHECK(j["cells"][0]["noise_runs"] == 4);
+  CHECK(j["cells"][0]["verdict"] == "same");
+  CHECK(test::run_command(bin + " --noise-runs " + noise[0].string() + " 2>&1").code == 2);
 }
 
 TEST_CASE("compare: with the speed probe, noise runs are learned on the probe-adjusted basis", "[compare][runs]") {
