@@ -63,13 +63,18 @@ std::uint32_t decode_d_segment(const SegmentView& v, std::size_t m, std::size_t 
 }
 
 // A NaN or infinite table entry (possible only in a crafted file: the checksum catches corruption).
-void check_table(const std::byte* table, int bits, std::size_t offset, const std::string& file) {
+// `wide`: the CPU has AVX-512 (the loop below then runs only to find the bad entry).
+void check_table(const std::byte* table, int bits, std::size_t offset, const std::string& file, bool wide) {
   const std::size_t K = std::size_t{1} << bits;
-  // |x| ≥ 0x7f800000 (all exponent bits set) exactly when |x| + 2^23 reaches bit 31: an OR of sums,
-  // which the compiler vectorises, where a compare per entry stays scalar (it runs every decode).
-  std::uint32_t sums = 0;
-  for (std::size_t t = 0; t < K; ++t) sums |= (load_le<std::uint32_t>(table + 4 * t) & 0x7fffffffu) + 0x00800000u;
-  if (!(sums & 0x80000000u)) return;
+  if (wide) {
+    if (!impl::table_has_nonfinite_avx512(table, bits)) return;
+  } else {
+    // |x| ≥ 0x7f800000 (all exponent bits set) exactly when |x| + 2^23 reaches bit 31: an OR of sums,
+    // which the compiler vectorises, where a compare per entry stays scalar (it runs every decode).
+    std::uint32_t sums = 0;
+    for (std::size_t t = 0; t < K; ++t) sums |= (load_le<std::uint32_t>(table + 4 * t) & 0x7fffffffu) + 0x00800000u;
+    if (!(sums & 0x80000000u)) return;
+  }
   for (std::size_t t = 0; t < K; ++t)
     if (!std::isfinite(load_le<float>(table + 4 * t)))
       throw InputError::at_byte(file, offset + 4 * t, fmt::format("table entry {} is not a finite number", t));
@@ -104,7 +109,7 @@ void check_trailer(std::span<const std::byte> bytes, const Header& h, const std:
 
 template <bool DOnly>
 void decode_segments(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file, const Header& h,
-                     impl::SegmentKernel kernel, Xxh3Stripes* hash) {
+                     impl::SegmentKernel kernel, bool wide_table_check, Xxh3Stripes* hash) {
   const Shape s = h.shape();
   const std::size_t n = h.n, m = h.m, fdf = h.fdf;
   const std::size_t want_rows = DOnly ? n - 1 : n;
@@ -134,7 +139,7 @@ void decode_segments(std::span<const std::byte> bytes, MotionMatrix& out, const 
     v.indices = v.floats + rows * fdf * 4;
     v.rows = rows;
     v.index_offset = static_cast<std::size_t>(v.indices - base);
-    check_table(v.table, h.bits, off + kSegmentOverheadBytes, file);
+    check_table(v.table, h.bits, off + kSegmentOverheadBytes, file, wide_table_check);
     float* seg_out = DOnly ? X + row0 * m : X + (row0 + 1) * m;
     const float* prev = DOnly ? nullptr : X + row0 * m;
     std::uint32_t acc = 0;
@@ -160,6 +165,9 @@ void decode_segments(std::span<const std::byte> bytes, MotionMatrix& out, const 
 template <bool DOnly>
 void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file, const DecodeOptions& o) {
   const impl::SegmentKernel kernel = impl::kernel_for(o.path);
+  // The table check goes 16 entries a vector beside the AVX-512 loop (the other paths keep the
+  // portable one, so the callgrind gate, which runs AVX2, counts what it did).
+  const bool wide_table_check = resolve_decoder_path(o.path) == DecoderPath::avx512;
   // A version-2 stream long enough for XXH3's stripes is verified while it is decoded (the AVX-512
   // loop runs the hash beside its lookups; others leave it to the end); a mismatch still wins over
   // any other error the corrupt bytes cause. Shorter and version-1 streams are verified first.
@@ -169,7 +177,7 @@ void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std:
   if (o.verify && !verify_while_decoding) check_trailer(bytes, h, file);
   alignas(64) Xxh3Stripes hash(bytes.first(bytes.size() - kTrailerBytes));
   try {
-    decode_segments<DOnly>(bytes, out, file, h, kernel, verify_while_decoding ? &hash : nullptr);
+    decode_segments<DOnly>(bytes, out, file, h, kernel, wide_table_check, verify_while_decoding ? &hash : nullptr);
   } catch (const InputError&) {
     if (verify_while_decoding) check_checksum(bytes, static_cast<std::uint32_t>(hash.digest()), file);
     throw;

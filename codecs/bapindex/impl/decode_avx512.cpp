@@ -115,10 +115,16 @@ struct StripeHash {
   // XXH3_accumulate_512 on stripe next + j of a block, the swap of the input words deferred to the
   // block's end (`pending`).
   BAP_AVX512 __attribute__((always_inline)) void stripe(std::size_t j) {
-    const __m512i d = _mm512_loadu_si512(data + (next + j) * Xxh3Stripes::kStripeBytes);
+    __m512i d = _mm512_loadu_si512(data + (next + j) * Xxh3Stripes::kStripeBytes);
+    // One load into a register: left to itself GCC folds it into both the xor and the add, two
+    // loads of a stripe that straddles cache lines wherever the stream is not 64-byte aligned.
+    asm("" : "+v"(d));
     const __m512i dk = _mm512_xor_si512(d, _mm512_load_si512(keys[j]));
     acc = _mm512_add_epi64(acc, _mm512_mul_epu32(dk, _mm512_srli_epi64(dk, 32)));
     pending = _mm512_add_epi64(pending, d);
+    // Each stripe's sums made here: left free, GCC reassociates a block's 16 adds into a tree and
+    // keeps the 16 products alive across the rows, which spills them to the stack.
+    asm("" : "+v"(acc), "+v"(pending));
   }
   // After a block's 16 stripes: XXH3_scrambleAcc, acc = (acc ^ acc >> 47 ^ key) · PRIME32_1.
   BAP_AVX512 __attribute__((always_inline)) void end_block() {
@@ -201,8 +207,8 @@ const PackedControls& packed_controls(int b) {
   return controls[static_cast<std::size_t>(b & 7)];
 }
 
-// The rows of one group of up to 64 index columns [c0, c0 + nc); the first group also copies the
-// float columns. Everything the loop reads is a member, kept in registers once inlined: the output
+// The rows of one group of up to 64 index columns [c0, c0 + nc) (the float columns are copied
+// before, segment()). Everything the loop reads is a member, kept in registers once inlined: the output
 // stores may alias any byte, so fields read through `a` would be reloaded every row.
 template <Lookup K, bool Packed>
 struct ColumnGroup {
@@ -212,9 +218,7 @@ struct ColumnGroup {
   const __mmask64 live;
   const __m512i order, mask;
   const PackedControls& ctl;
-  const bool floats;
   const std::byte* ip;
-  const std::byte* fp;
   float* x;
   __mmask16 ks[4];
   __m512 acc[4];
@@ -225,7 +229,7 @@ struct ColumnGroup {
       : P(planes), b(a.bits), m(a.m), fdf(a.fdf), w(a.m - a.fdf), c0(c0_), nc(std::min<std::size_t>(64, w - c0_)),
         live(nc == 64 ? ~__mmask64{0} : (__mmask64{1} << nc) - 1), order(_mm512_load_si512(kColumnOrder.data())),
         mask(_mm512_set1_epi8(static_cast<char>((1u << a.bits) - 1))), ctl(packed_controls(a.bits)),
-        floats(c0_ == 0 && a.fdf > 0), ip(a.indices + (Packed ? 0 : c0_)), fp(a.floats), x(a.out + a.fdf + c0_), seen(seen_) {
+        ip(a.indices + (Packed ? 0 : c0_)), x(a.out + a.fdf + c0_), seen(seen_) {
     for (int k = 0; k < 4; ++k) {
       ks[k] = static_cast<__mmask16>(live >> (16 * k));
       acc[k] = _mm512_maskz_loadu_ps(ks[k], a.prev + fdf + c0 + 16 * k);
@@ -233,7 +237,6 @@ struct ColumnGroup {
   }
 
   BAP_AVX512 __attribute__((always_inline)) void row(std::size_t r) {
-    if (floats) copy_floats(fp + r * fdf * 4, x - fdf, fdf);
     __m512i raw;
     if constexpr (Packed) {
       const std::size_t s = (r * w + c0) * static_cast<std::size_t>(b), off = s & 7;
@@ -287,9 +290,7 @@ struct PipelinedColumnGroup {
   const __mmask64 live;
   const __m512i order, mask;
   const PackedControls& ctl;
-  const bool floats;
   const std::byte* const ip;
-  const std::byte* fp;
   float* x;
   __mmask16 ks[4];
   __m512 acc[4];
@@ -302,8 +303,7 @@ struct PipelinedColumnGroup {
       : P(planes), b(a.bits), m(a.m), fdf(a.fdf), w(a.m - a.fdf), c0(c0_), nc(std::min<std::size_t>(64, w - c0_)),
         rows(a.rows), live(nc == 64 ? ~__mmask64{0} : (__mmask64{1} << nc) - 1),
         order(_mm512_load_si512(kColumnOrder.data())), mask(_mm512_set1_epi8(static_cast<char>((1u << a.bits) - 1))),
-        ctl(packed_controls(a.bits)), floats(c0_ == 0 && a.fdf > 0), ip(a.indices + (Packed ? 0 : c0_)), fp(a.floats),
-        x(a.out + a.fdf + c0_), seen(seen_) {
+        ctl(packed_controls(a.bits)), ip(a.indices + (Packed ? 0 : c0_)), x(a.out + a.fdf + c0_), seen(seen_) {
     for (int k = 0; k < 4; ++k) {
       ks[k] = static_cast<__mmask16>(live >> (16 * k));
       acc[k] = _mm512_maskz_loadu_ps(ks[k], a.prev + fdf + c0 + 16 * k);
@@ -347,7 +347,6 @@ struct PipelinedColumnGroup {
 
   // Row r; rows must come in order 0, 1, 2, ...
   BAP_AVX512 __attribute__((always_inline)) void row(std::size_t r) {
-    if (floats) copy_floats(fp + r * fdf * 4, x - fdf, fdf);
     const __m512i ix = next_ix;
     next_ix = in_column_order(ahead[0], r + 1);
     for (std::size_t i = 0; i + 1 < kLoadAhead; ++i) ahead[i] = ahead[i + 1];
@@ -421,8 +420,9 @@ BAP_AVX512 std::uint32_t segment(const SegmentArgs& a) {
   alignas(64) StripeHash hash = Hash ? StripeHash(*a.hash) : StripeHash{};
   StripeHash* const h = Hash ? &hash : nullptr;
   __m512i seen = _mm512_setzero_si512();
-  if (w == 0)
-    for (std::size_t r = 0; r < a.rows; ++r) copy_floats(a.floats + r * fdf * 4, a.out + r * m, fdf);
+  // The float columns in a pass of their own: inside the row loop their branch and pointers cost
+  // general registers, which the compiler then finds by spilling the loop's pointers to the stack.
+  for (std::size_t r = 0; r < a.rows && fdf > 0; ++r) copy_floats(a.floats + r * fdf * 4, a.out + r * m, fdf);
   for (std::size_t c0 = 0; c0 < w; c0 += 64)
     seen = Hash && c0 == 0 ? column_group<K, Packed, Hash>(a, P, c0, h, seen)
                            : column_group<K, Packed, false>(a, P, c0, nullptr, seen);
@@ -449,6 +449,20 @@ std::uint32_t by_layout(const SegmentArgs& a) {
 }
 
 }  // namespace
+
+// The decoder's test (decoder.cpp, check_table): |x| ≥ 0x7f800000 exactly when |x| + 2^23 reaches
+// bit 31. Lanes past 2^b (b < 4) load as 0, which never does.
+BAP_AVX512 bool table_has_nonfinite_avx512(const std::byte* table, int bits) {
+  const std::size_t entries = std::size_t{1} << bits;
+  const __m512i magnitude = _mm512_set1_epi32(0x7fffffff), exponent_carry = _mm512_set1_epi32(0x00800000);
+  __m512i sums = _mm512_setzero_si512();
+  for (std::size_t t = 0; t < entries; t += 16) {
+    const __mmask16 live = static_cast<__mmask16>(entries - t >= 16 ? 0xffffu : (1u << (entries - t)) - 1);
+    const __m512i v = _mm512_maskz_loadu_epi32(live, table + 4 * t);
+    sums = _mm512_or_si512(sums, _mm512_add_epi32(_mm512_and_si512(v, magnitude), exponent_carry));
+  }
+  return _mm512_test_epi32_mask(sums, _mm512_set1_epi32(static_cast<int>(0x80000000u))) != 0;
+}
 
 std::uint32_t decode_segment_avx512(const SegmentArgs& a) {
   if (a.bits > 8 || a.layout == Layout::u16) return decode_segment_avx2(a);  // leaves a.hash to the caller

@@ -57,6 +57,11 @@ std::uint32_t decode_segment_scalar(const SegmentArgs& a);
 std::uint32_t decode_segment_avx2(const SegmentArgs& a);
 std::uint32_t decode_segment_avx512(const SegmentArgs& a);  // falls back to AVX2 for b > 8
 
+// Whether some of the 2^b table entries is NaN or infinite, 16 entries a vector (the decoder's
+// table check where the CPU has AVX-512: the portable loop it replaces vectorises to SSE2 only,
+// 4 entries a step, and runs on every segment of every decode).
+bool table_has_nonfinite_avx512(const std::byte* table, int bits);
+
 bool cpu_has_avx2();
 bool cpu_has_avx512vbmi();  // AVX-512 F, BW, VL and VBMI, and the OS saves the zmm state
 
