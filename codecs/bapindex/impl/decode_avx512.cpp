@@ -1,8 +1,8 @@
 // AVX-512 VBMI decoder loop for b ≤ 8: a row's 64 indices sit in one zmm of bytes, and the table
 // is held as four byte planes (byte p of every entry), so each plane is one byte permute:
 // vpermb for b ≤ 6, vpermi2b for b = 7, two vpermi2b and a blend on bit 7 for b = 8. Two rounds
-// of unpacks put the four planes back together as 4 × 16 floats, which are added to the running
-// sum held in registers. Packed indices are unpacked by vpermb (gather each qword's bytes) and
+// of shuffles (byte unpacks or two-source permutes, then word unpacks) put the four planes back
+// together as 4 × 16 floats, which are added to the running sum held in registers. Packed indices are unpacked by vpermb (gather each qword's bytes) and
 // vpmultishiftqb (shift each index to its byte). b > 8 goes to the AVX2 loop. When verifying, the
 // stream's XXH3 runs beside the rows, a stripe per row (StripeHash).
 // GCC 12's AVX-512 intrinsics start from _mm512_undefined_*(), which -Wuninitialized flags
@@ -28,8 +28,9 @@ namespace {
 
 #define BAP_AVX512 __attribute__((target("avx512f,avx512bw,avx512vl,avx512vbmi")))
 
-// The unpacks leave float k, lane L, element e holding the index at byte 16L + 4k + e; this
-// permute puts column 16k + 4L + e there, so the four vectors come out in column order.
+// PipelinedColumnGroup's way to column order: the unpacks leave float k, lane L, element e holding
+// the index at byte 16L + 4k + e; this permute of the indices puts column 16k + 4L + e there, so
+// the four vectors come out in column order.
 constexpr std::array<std::uint8_t, 64> column_order() {
   std::array<std::uint8_t, 64> c{};
   for (int pos = 0; pos < 64; ++pos) {
@@ -39,6 +40,23 @@ constexpr std::array<std::uint8_t, 64> column_order() {
   return c;
 }
 alignas(64) constexpr std::array<std::uint8_t, 64> kColumnOrder = column_order();
+
+// The other way to column order (ColumnGroup): the lookups take the indices as loaded, and two-source
+// byte permutes pair planes 0 and 1 (and 2 and 3) of 32 columns into words, placed so that the
+// word unpacks after them give columns in order: lane L holds columns c0 + 4L .. c0 + 4L + 3 in its
+// low four words and c0 + 16 + 4L .. c0 + 16 + 4L + 3 in its high four, for c0 = 0 or 32. Four
+// permutes instead of a permute and four byte unpacks, and none before the lookups.
+constexpr std::array<std::uint8_t, 64> word_pairs(int c0) {
+  std::array<std::uint8_t, 64> c{};
+  for (int pos = 0; pos < 64; ++pos) {
+    const int L = pos / 16, w = (pos % 16) / 2, plane = pos % 2;  // plane 0: first source, 1: second
+    const int col = c0 + (w < 4 ? 4 * L + w : 16 + 4 * L + w - 4);
+    c[static_cast<std::size_t>(pos)] = static_cast<std::uint8_t>(64 * plane + col);
+  }
+  return c;
+}
+alignas(64) constexpr std::array<std::uint8_t, 64> kWordPairsLow = word_pairs(0);
+alignas(64) constexpr std::array<std::uint8_t, 64> kWordPairsHigh = word_pairs(32);
 
 // Byte permute and shift controls that unpack 64 b-bit indices starting at bit `off` (0..7) of a
 // 64-byte load: qword q gathers the 8 bytes from the one holding index 8q's first bit, and byte
@@ -208,15 +226,18 @@ const PackedControls& packed_controls(int b) {
 }
 
 // The rows of one group of up to 64 index columns [c0, c0 + nc) (the float columns are copied
-// before, segment()). Everything the loop reads is a member, kept in registers once inlined: the output
-// stores may alias any byte, so fields read through `a` would be reloaded every row.
+// before, segment()). Everything the loop reads is a member, kept in registers once inlined: the
+// output stores may alias any byte, so fields read through `a` would be reloaded every row. Column
+// order by kWordPairs*: beside the hash this row is 3–8 % faster than with kColumnOrder's permute
+// before the lookups (in the pipelined loop without the hash it is slower, README "BAP-Indexing
+// decoder loops").
 template <Lookup K, bool Packed>
 struct ColumnGroup {
   const Planes<K>& P;
   const int b;
   const std::size_t m, fdf, w, c0, nc;
   const __mmask64 live;
-  const __m512i order, mask;
+  const __m512i pairs_low, pairs_high, mask;
   const PackedControls& ctl;
   const std::byte* ip;
   float* x;
@@ -227,9 +248,9 @@ struct ColumnGroup {
   BAP_AVX512 __attribute__((always_inline)) ColumnGroup(const SegmentArgs& a, const Planes<K>& planes, std::size_t c0_,
                                                         __m512i seen_)
       : P(planes), b(a.bits), m(a.m), fdf(a.fdf), w(a.m - a.fdf), c0(c0_), nc(std::min<std::size_t>(64, w - c0_)),
-        live(nc == 64 ? ~__mmask64{0} : (__mmask64{1} << nc) - 1), order(_mm512_load_si512(kColumnOrder.data())),
-        mask(_mm512_set1_epi8(static_cast<char>((1u << a.bits) - 1))), ctl(packed_controls(a.bits)),
-        ip(a.indices + (Packed ? 0 : c0_)), x(a.out + a.fdf + c0_), seen(seen_) {
+        live(nc == 64 ? ~__mmask64{0} : (__mmask64{1} << nc) - 1), pairs_low(_mm512_load_si512(kWordPairsLow.data())),
+        pairs_high(_mm512_load_si512(kWordPairsHigh.data())), mask(_mm512_set1_epi8(static_cast<char>((1u << a.bits) - 1))),
+        ctl(packed_controls(a.bits)), ip(a.indices + (Packed ? 0 : c0_)), x(a.out + a.fdf + c0_), seen(seen_) {
     for (int k = 0; k < 4; ++k) {
       ks[k] = static_cast<__mmask16>(live >> (16 * k));
       acc[k] = _mm512_maskz_loadu_ps(ks[k], a.prev + fdf + c0 + 16 * k);
@@ -255,18 +276,19 @@ struct ColumnGroup {
         raw = _mm512_and_si512(raw, mask);
       }
     }
-    const __m512i ix = _mm512_permutexvar_epi8(order, raw);
-    const __mmask64 high = _mm512_movepi8_mask(ix);
-    const __m512i p0 = plane<K>(ix, P.T[0][0], P.T[0][1], P.T[0][2], P.T[0][3], high);
-    const __m512i p1 = plane<K>(ix, P.T[1][0], P.T[1][1], P.T[1][2], P.T[1][3], high);
-    const __m512i p2 = plane<K>(ix, P.T[2][0], P.T[2][1], P.T[2][2], P.T[2][3], high);
-    const __m512i p3 = plane<K>(ix, P.T[3][0], P.T[3][1], P.T[3][2], P.T[3][3], high);
-    const __m512i lo01 = _mm512_unpacklo_epi8(p0, p1), hi01 = _mm512_unpackhi_epi8(p0, p1);
-    const __m512i lo23 = _mm512_unpacklo_epi8(p2, p3), hi23 = _mm512_unpackhi_epi8(p2, p3);
-    acc[0] = _mm512_add_ps(acc[0], _mm512_castsi512_ps(_mm512_unpacklo_epi16(lo01, lo23)));
-    acc[1] = _mm512_add_ps(acc[1], _mm512_castsi512_ps(_mm512_unpackhi_epi16(lo01, lo23)));
-    acc[2] = _mm512_add_ps(acc[2], _mm512_castsi512_ps(_mm512_unpacklo_epi16(hi01, hi23)));
-    acc[3] = _mm512_add_ps(acc[3], _mm512_castsi512_ps(_mm512_unpackhi_epi16(hi01, hi23)));
+    const __mmask64 high = _mm512_movepi8_mask(raw);
+    const __m512i p0 = plane<K>(raw, P.T[0][0], P.T[0][1], P.T[0][2], P.T[0][3], high);
+    const __m512i p1 = plane<K>(raw, P.T[1][0], P.T[1][1], P.T[1][2], P.T[1][3], high);
+    const __m512i p2 = plane<K>(raw, P.T[2][0], P.T[2][1], P.T[2][2], P.T[2][3], high);
+    const __m512i p3 = plane<K>(raw, P.T[3][0], P.T[3][1], P.T[3][2], P.T[3][3], high);
+    const __m512i w01_low = _mm512_permutex2var_epi8(p0, pairs_low, p1);
+    const __m512i w01_high = _mm512_permutex2var_epi8(p0, pairs_high, p1);
+    const __m512i w23_low = _mm512_permutex2var_epi8(p2, pairs_low, p3);
+    const __m512i w23_high = _mm512_permutex2var_epi8(p2, pairs_high, p3);
+    acc[0] = _mm512_add_ps(acc[0], _mm512_castsi512_ps(_mm512_unpacklo_epi16(w01_low, w23_low)));
+    acc[1] = _mm512_add_ps(acc[1], _mm512_castsi512_ps(_mm512_unpackhi_epi16(w01_low, w23_low)));
+    acc[2] = _mm512_add_ps(acc[2], _mm512_castsi512_ps(_mm512_unpacklo_epi16(w01_high, w23_high)));
+    acc[3] = _mm512_add_ps(acc[3], _mm512_castsi512_ps(_mm512_unpackhi_epi16(w01_high, w23_high)));
     for (int k = 0; k < 4; ++k) _mm512_mask_storeu_ps(x + 16 * k, ks[k], acc[k]);
     x += m;
   }
