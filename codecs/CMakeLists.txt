@@ -26,6 +26,8 @@ target_link_libraries(bap_bapindex PUBLIC bap_motion PRIVATE OpenMP::OpenMP_CXX 
 # The block FK's baseline, AVX2 and AVX-512 builds must round alike: no FMA contraction; sqrt
 # without errno so it vectorises.
 set_source_files_properties(bapindex/impl/block_fk.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
+# The lanes bucketing adds w·d as the scalar pass does, never fused.
+set_source_files_properties(bapindex/impl/segment_lists_avx512.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
 bap_library(bap_mpeg4 mpeg4)
 target_link_libraries(bap_mpeg4 PUBLIC bap_motion bap_entropy PRIVATE PkgConfig::XXHASH)

@@ -54,6 +54,19 @@ Ranges ranges_of(const SearchOptions& o, std::size_t n, std::size_t m) {
   return r;
 }
 
+DecoderPath resolve_bucket_path(DecoderPath p) {
+  const bool lanes = impl::SegmentLists::lanes_supported();
+  switch (p) {
+    case DecoderPath::automatic: return lanes ? DecoderPath::avx512 : DecoderPath::scalar;
+    case DecoderPath::scalar: return p;
+    case DecoderPath::avx512:
+      if (!lanes) throw UsageError("search: the avx512 bucketing needs AVX-512 F/BW/DQ/VL, which this CPU lacks");
+      return p;
+    case DecoderPath::avx2: break;
+  }
+  throw UsageError("search: there is no avx2 bucketing (scalar, avx512 or auto)");
+}
+
 // eq. 8 (Σ ‖p − p̂‖ / n) and the largest single distance, in one pass over the joints listed.
 void compare(const JointPositions& a, const JointPositions& b, const std::vector<int>& joints, double& def,
              double& max_error) {
@@ -131,6 +144,8 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
   std::vector<int> all_joints(static_cast<std::size_t>(original.cols() / 3));
   for (std::size_t j = 0; j < all_joints.size(); ++j) all_joints[j] = static_cast<int>(j);
   const DecoderPath fk_path = impl::resolve_fk_path(o.fk_path);
+  const bool lanes = resolve_bucket_path(o.bucket_path) == DecoderPath::avx512;
+  constexpr std::size_t L = impl::SegmentLists::kLanes;
 
   const std::size_t F = R.fdf.size(), P = R.packs.size(), ND = R.nd.size();
   SearchResult res;
@@ -165,9 +180,11 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
     MotionMatrix xhat_motion(ordered && !cached ? static_cast<Eigen::Index>(n) : 0, static_cast<Eigen::Index>(m));
     std::copy(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(m), xhat.data());
     impl::SegmentLists lists;
-    std::vector<std::uint16_t> idx(rows_total * m);
+    std::vector<std::uint16_t> idx(rows_total * m * (lanes ? L : 1));
     std::vector<float> table;
     impl::FkScratch fk_scratch;
+    // The lanes path reconstructs up to L FDFs side by side, each into its own X̂.
+    std::vector<MotionMatrix> xhat_lanes(lanes ? L : 0, xhat);
 
 #pragma omp for schedule(dynamic, 1)
     for (long t = 0; t < tasks; ++t) {
@@ -177,34 +194,23 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
       }
       const std::size_t bi = static_cast<std::size_t>(t) / ND, ni = static_cast<std::size_t>(t) % ND;
       const int bits = R.bits[bi];
+      const std::size_t K = std::size_t{1} << bits;
       const std::size_t nd = std::min<std::size_t>(static_cast<std::size_t>(R.nd[ni]), rows_total);
-      table.resize(std::size_t{1} << bits);
+      table.resize(K * (lanes ? L : 1));
       const impl::SegmentLists::Table table_setup{bits, base.lut, pr.weight.data()};
-      // Every segment's sorted values, once per (b, nd); each FDF drops a column and buckets the rest.
-      lists.split(sorted, row_of.data(), pr.d.data(), level_rank.data(), rows_total, m, nd);
-      for (std::size_t fi = 0; fi < F; ++fi) {
+      // DEF of X̂ at grid point fi (its FDF's columns [0, fdf) exact), into every layout's point.
+      auto evaluate = [&](const MotionMatrix& xh, std::size_t fi) {
         const std::size_t fdf = static_cast<std::size_t>(R.fdf[fi]);
-        const std::size_t next_fdf = fi + 1 < F ? static_cast<std::size_t>(R.fdf[fi + 1]) : fdf;
-        lists.drop_columns_below(fdf);
-        for (std::size_t k = 0; k < lists.segments(); ++k) {
-          const std::size_t row0 = k * nd, rows = std::min(nd, rows_total - row0);
-          std::uint16_t* seg_idx = idx.data() + row0 * m;
-          lists.build(k, next_fdf, table_setup, table.data(), seg_idx);
-          impl::SegmentRows sr{table.data(), bits, m, fdf, rows, row0 + 1, x.data(), pr.xu.data()};
-          if (base.closed_loop) impl::reconstruct_closed(sr, seg_idx, xhat.data());
-          else impl::reconstruct_open(sr, seg_idx, xhat.data());
-        }
-        lists.advance(next_fdf);
         double def = 0, max_error = 0;
         if (cached) {
-          const impl::FkError e = cfk->error(xhat.data(), fdf, fk_path, fk_scratch);
+          const impl::FkError e = cfk->error(xh.data(), fdf, fk_path, fk_scratch);
           def = e.sum / static_cast<double>(n);  // eq. 8
           max_error = e.max;
         } else {
           if (ordered)
             for (std::size_t i = 0; i < n; ++i)
-              for (std::size_t j = 0; j < m; ++j) xhat_motion.data()[i * m + order[j]] = xhat.data()[i * m + j];
-          fk.positions(ordered ? xhat_motion : xhat, pos);
+              for (std::size_t j = 0; j < m; ++j) xhat_motion.data()[i * m + order[j]] = xh.data()[i * m + j];
+          fk.positions(ordered ? xhat_motion : xh, pos);
           compare(original, pos, all_joints, def, max_error);
         }
         for (std::size_t pi = 0; pi < P; ++pi) {
@@ -225,6 +231,43 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
           g.file_bytes = g.size_bytes + kFileOverheadBytes;
           g.def = def;
           g.max_error = max_error;
+        }
+      };
+      // Every segment's sorted values, once per (b, nd); each FDF drops a column and buckets the rest.
+      lists.split(sorted, row_of.data(), pr.d.data(), level_rank.data(), rows_total, m, nd);
+      if (lanes) {
+        for (std::size_t f0 = 0; f0 < F; f0 += L) {
+          const std::size_t count = std::min(L, F - f0);
+          std::size_t fdfs[L];
+          for (std::size_t l = 0; l < count; ++l) fdfs[l] = static_cast<std::size_t>(R.fdf[f0 + l]);
+          lists.drop_columns_below(fdfs[0]);
+          for (std::size_t k = 0; k < lists.segments(); ++k) {
+            const std::size_t row0 = k * nd, rows = std::min(nd, rows_total - row0);
+            std::uint16_t* seg_idx = idx.data() + row0 * m * L;
+            lists.build_lanes(k, fdfs, count, table_setup, table.data(), seg_idx);
+            for (std::size_t l = 0; l < count; ++l) {
+              impl::SegmentRows sr{table.data() + l * K, bits, m, fdfs[l], rows, row0 + 1, x.data(), pr.xu.data(), L};
+              if (base.closed_loop) impl::reconstruct_closed(sr, seg_idx + l, xhat_lanes[l].data());
+              else impl::reconstruct_open(sr, seg_idx + l, xhat_lanes[l].data());
+            }
+          }
+          for (std::size_t l = 0; l < count; ++l) evaluate(xhat_lanes[l], f0 + l);
+        }
+      } else {
+        for (std::size_t fi = 0; fi < F; ++fi) {
+          const std::size_t fdf = static_cast<std::size_t>(R.fdf[fi]);
+          const std::size_t next_fdf = fi + 1 < F ? static_cast<std::size_t>(R.fdf[fi + 1]) : fdf;
+          lists.drop_columns_below(fdf);
+          for (std::size_t k = 0; k < lists.segments(); ++k) {
+            const std::size_t row0 = k * nd, rows = std::min(nd, rows_total - row0);
+            std::uint16_t* seg_idx = idx.data() + row0 * m;
+            lists.build(k, next_fdf, table_setup, table.data(), seg_idx);
+            impl::SegmentRows sr{table.data(), bits, m, fdf, rows, row0 + 1, x.data(), pr.xu.data()};
+            if (base.closed_loop) impl::reconstruct_closed(sr, seg_idx, xhat.data());
+            else impl::reconstruct_open(sr, seg_idx, xhat.data());
+          }
+          lists.advance(next_fdf);
+          evaluate(xhat, fi);
         }
       }
       if (o.on_progress) {

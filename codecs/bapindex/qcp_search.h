@@ -24,6 +24,9 @@ struct SearchOptions {
   Params base{};
   // The FK loop of the DEF evaluation (ASF skeletons; every path gives the same DEF bit for bit).
   DecoderPath fk_path = DecoderPath::automatic;
+  // The bucketing: scalar (one pass per FDF) or avx512 (eight FDFs per pass, SegmentLists::
+  // build_lanes); automatic takes avx512 where the CPU has AVX-512 F/BW/DQ/VL. Same grid bit for bit.
+  DecoderPath bucket_path = DecoderPath::automatic;
   // Called after each (b, nd) task with (tasks done, tasks in all), from one thread at a time.
   std::function<void(std::size_t done, std::size_t total)> on_progress = {};
   // Asked before each (b, nd) task, from any thread (--time-limit): true skips the task, whose

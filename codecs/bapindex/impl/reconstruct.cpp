@@ -13,8 +13,8 @@ void reconstruct_open(const SegmentRows& s, const std::uint16_t* idx, float* xha
     float* out = xhat + i * m;
     const float* prev = out - m;
     std::memcpy(out, s.x + i * m, s.fdf * sizeof(float));
-    const std::uint16_t* k = idx + r * m;
-    for (std::size_t c = s.fdf; c < m; ++c) out[c] = prev[c] + s.table[k[c]];
+    const std::uint16_t* k = idx + r * m * s.idx_stride;
+    for (std::size_t c = s.fdf; c < m; ++c) out[c] = prev[c] + s.table[k[c * s.idx_stride]];
   }
 }
 
@@ -25,11 +25,12 @@ void reconstruct_closed(const SegmentRows& s, std::uint16_t* idx, float* xhat) {
     float* out = xhat + i * m;
     const float* prev = out - m;
     std::memcpy(out, s.x + i * m, s.fdf * sizeof(float));
-    std::uint16_t* k = idx + r * m;
+    std::uint16_t* k = idx + r * m * s.idx_stride;
     const double* t = s.target + i * m;
     for (std::size_t c = s.fdf; c < m; ++c) {
-      k[c] = nearest_index(s.table, s.bits, t[c] - static_cast<double>(prev[c]));
-      out[c] = prev[c] + s.table[k[c]];
+      std::uint16_t& kc = k[c * s.idx_stride];
+      kc = nearest_index(s.table, s.bits, t[c] - static_cast<double>(prev[c]));
+      out[c] = prev[c] + s.table[kc];
     }
   }
 }

@@ -13,6 +13,7 @@ struct SegmentRows {
   std::size_t x_row0 = 0;        // X̂ row of the segment's first d row (d row r → X̂ row x_row0 + r)
   const float* x = nullptr;      // original X (n × m): the float columns are copied from it
   const double* target = nullptr;  // closed loop: xu (n × m), the values to approach
+  std::size_t idx_stride = 1;    // the index of (r, c) is idx[(r·m + c)·idx_stride] (SegmentLists::build_lanes)
 };
 
 // Open loop: X̂[i][c] = X̂[i−1][c] + table[idx] for c ≥ FDF, X̂[i][c] = X[i][c] for c < FDF.

@@ -42,6 +42,16 @@ class SegmentLists {
   // After build() of every segment with the same next_fdf.
   void advance(std::size_t next_fdf) { fdf_ = next_fdf > fdf_ ? next_fdf : fdf_; }
 
+  // AVX-512 (lanes_supported()): the same tables and indices as build() for up to kLanes FDFs at
+  // once, fdf[l] for lane l, increasing and all ≥ fdf() (call drop_columns_below(fdf[0]) first),
+  // in one pass over segment k whose lanes each keep one FDF's bucketing state; the list is left
+  // as it is. tables: lanes × 2^b entries; idx[pos·kLanes + l] for lane l's values (lane l reads
+  // only positions of columns ≥ fdf[l]; the other slots hold junk).
+  static constexpr std::size_t kLanes = 8;
+  static bool lanes_supported();
+  void build_lanes(std::size_t k, const std::size_t* fdf, std::size_t lanes, const Table& t, float* tables,
+                   std::uint16_t* idx);
+
  private:
   std::size_t m_ = 0, nd_ = 0, fdf_ = 0;
   std::vector<ActiveEntry> entries_;      // segment k at [k·nd·m, …)
@@ -50,6 +60,10 @@ class SegmentLists {
   std::vector<std::uint32_t> group_size_; // per segment, by group: values left
   std::vector<std::uint32_t> segment_of_row_, next_group_, group_max_col_;
   std::vector<std::int64_t> last_key_;
+  // build_lanes: per group and lane, the group's values in that lane; the bucket closes, logged.
+  std::vector<std::uint32_t> lane_count_;
+  std::vector<double> close_sum_, close_norm_;
+  std::vector<std::uint64_t> close_slot_;
 };
 
 }  // namespace bap::bapindex::impl
