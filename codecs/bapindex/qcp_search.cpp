@@ -240,7 +240,6 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
           const std::size_t count = std::min(L, F - f0);
           std::size_t fdfs[L];
           for (std::size_t l = 0; l < count; ++l) fdfs[l] = static_cast<std::size_t>(R.fdf[f0 + l]);
-          lists.drop_columns_below(fdfs[0]);
           for (std::size_t k = 0; k < lists.segments(); ++k) {
             const std::size_t row0 = k * nd, rows = std::min(nd, rows_total - row0);
             std::uint16_t* seg_idx = idx.data() + row0 * m * L;
@@ -251,6 +250,7 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
               else impl::reconstruct_open(sr, seg_idx + l, xhat_lanes[l].data());
             }
           }
+          lists.advance(fdfs[0]);
           for (std::size_t l = 0; l < count; ++l) evaluate(xhat_lanes[l], f0 + l);
         }
       } else {

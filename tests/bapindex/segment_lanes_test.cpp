@@ -58,7 +58,6 @@ std::size_t compare_lanes(const Motion& mo, const Params& p, std::size_t nd) {
     const std::size_t count = std::min(L, m + 1 - f0);
     std::size_t fdf[L];
     for (std::size_t l = 0; l < count; ++l) fdf[l] = f0 + l;
-    lanes.drop_columns_below(f0);
     std::vector<std::vector<float>> lane_table(lanes.segments());
     std::vector<std::vector<std::uint16_t>> lane_index(lanes.segments());
     for (std::size_t k = 0; k < lanes.segments(); ++k) {
@@ -67,6 +66,7 @@ std::size_t compare_lanes(const Motion& mo, const Params& p, std::size_t nd) {
       lane_table[k] = lane_tables;
       lane_index[k] = lane_idx;
     }
+    lanes.advance(f0);
     for (std::size_t l = 0; l < count; ++l) {
       const std::size_t f = fdf[l], next = f < m ? f + 1 : f;
       scalar.drop_columns_below(f);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 
 namespace bap::bapindex::impl {
 
@@ -10,6 +11,7 @@ void SegmentLists::split(std::span<const Entry> all, const std::uint32_t* row_of
   m_ = m;
   nd_ = nd;
   fdf_ = 0;
+  group_sizes_stale_ = false;
   const std::size_t segs = (rows + nd - 1) / nd;
   entries_.resize(rows * m);
   size_.assign(segs, 0);
@@ -48,6 +50,7 @@ void SegmentLists::split(std::span<const Entry> all, const std::uint32_t* row_of
 
 void SegmentLists::drop_columns_below(std::size_t fdf) {
   if (fdf <= fdf_) return;
+  if (group_sizes_stale_) throw std::logic_error("SegmentLists: drop_columns_below after build_lanes");
   const std::uint32_t f = static_cast<std::uint32_t>(fdf);
   for (std::size_t k = 0; k < size_.size(); ++k) {
     ActiveEntry* e = entries_.data() + k * nd_ * m_;
@@ -145,6 +148,7 @@ int build_pass(ActiveEntry* e, std::size_t& size, std::size_t groups, std::uint3
 }  // namespace
 
 int SegmentLists::build(std::size_t k, std::size_t next_fdf, const Table& t, float* table, std::uint16_t* idx) {
+  if (group_sizes_stale_) throw std::logic_error("SegmentLists: build after build_lanes");
   ActiveEntry* e = entries_.data() + k * nd_ * m_;
   std::uint32_t* group_size = group_size_.data() + k * nd_ * m_;
   const std::size_t groups = groups_[k * (m_ + 1) + fdf_];

@@ -43,9 +43,10 @@ class SegmentLists {
   void advance(std::size_t next_fdf) { fdf_ = next_fdf > fdf_ ? next_fdf : fdf_; }
 
   // AVX-512 (lanes_supported()): the same tables and indices as build() for up to kLanes FDFs at
-  // once, fdf[l] for lane l, increasing and all ≥ fdf() (call drop_columns_below(fdf[0]) first),
-  // in one pass over segment k whose lanes each keep one FDF's bucketing state; the list is left
-  // as it is. tables: lanes × 2^b entries; idx[pos·kLanes + l] for lane l's values (lane l reads
+  // once, fdf[l] for lane l, increasing and all ≥ fdf(), in one pass over segment k whose lanes
+  // each keep one FDF's bucketing state. It drops segment k's columns < fdf[0] on the way (for
+  // every segment, then advance(fdf[0])); after it only build_lanes() may run until the next
+  // split(). tables: lanes × 2^b entries; idx[pos·kLanes + l] for lane l's values (lane l reads
   // only positions of columns ≥ fdf[l]; the other slots hold junk).
   static constexpr std::size_t kLanes = 8;
   static bool lanes_supported();
@@ -60,6 +61,7 @@ class SegmentLists {
   std::vector<std::uint32_t> group_size_; // per segment, by group: values left
   std::vector<std::uint32_t> segment_of_row_, next_group_, group_max_col_;
   std::vector<std::int64_t> last_key_;
+  bool group_sizes_stale_ = false;  // build_lanes() dropped values without group_size_
   // build_lanes: per group and lane, the group's values in that lane; the bucket closes, logged.
   std::vector<std::uint32_t> lane_count_;
   std::vector<double> close_sum_, close_norm_;

@@ -27,14 +27,16 @@ constexpr std::size_t L = SegmentLists::kLanes;
 static_assert(L == 8, "one zmm of 64-bit lanes");
 
 // Per group and lane, how many of the group's values that lane takes (build()'s group_size at the
-// lane's FDF), written at the group's index; lane totals in `total`.
-BAP_LANES void count_lanes(const ActiveEntry* e, std::size_t size, __m256i fdf, std::uint32_t* count,
-                           std::uint32_t* total) {
+// lane's FDF), written at the group's index; lane totals in `total`. The same pass drops the
+// values of columns < drop_below from the list (they are in no lane) and returns its new size.
+BAP_LANES std::size_t count_lanes(ActiveEntry* e, std::size_t size, __m256i fdf, std::uint32_t drop_below,
+                                  std::uint32_t* count, std::uint32_t* total) {
   __m256i acc = _mm256_setzero_si256(), sum = _mm256_setzero_si256();
   const __m256i minus_one = _mm256_set1_epi32(-1);
   std::uint32_t prev = ~std::uint32_t{0};
+  std::size_t kept = 0;
   for (std::size_t q = 0; q < size; ++q) {
-    const ActiveEntry& x = e[q];
+    const ActiveEntry x = e[q];
     const __mmask8 take = _mm256_cmpge_epu32_mask(_mm256_set1_epi32(static_cast<int>(x.col)), fdf);
     const __mmask8 same = static_cast<__mmask8>(0 - static_cast<unsigned>(x.group == prev));
     prev = x.group;
@@ -42,8 +44,11 @@ BAP_LANES void count_lanes(const ActiveEntry* e, std::size_t size, __m256i fdf, 
     acc = _mm256_mask_sub_epi32(acc, take, acc, minus_one);
     sum = _mm256_mask_sub_epi32(sum, take, sum, minus_one);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(count + std::size_t{x.group} * L), acc);
+    e[kept] = x;  // stable, in place (kept ≤ q)
+    kept += x.col >= drop_below;
   }
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(total), sum);
+  return kept;
 }
 
 // Lane masks as all-ones / zero vectors, not k registers: on Zen 5 a compare into k and its use
@@ -66,7 +71,7 @@ BAP_LANES void bucket_lanes(const ActiveEntry* e, std::size_t size, const std::u
                             const double* weight, float* tables, std::uint16_t* idx, double* close_sum,
                             double* close_norm, std::uint64_t* close_slot) {
   const std::uint64_t K = std::uint64_t{1} << bits;
-  const __m512i one = _mm512_set1_epi64(1), two = _mm512_set1_epi64(2), zero = _mm512_setzero_si512();
+  const __m512i one = _mm512_set1_epi64(1), zero = _mm512_setzero_si512();
   const __m512i fdf_minus_one = _mm512_sub_epi64(fdf, one);
   const __m512i no_level = _mm512_set1_epi64(std::int64_t{1} << 62);  // above every level rank
   const __m512i one_pd = _mm512_castpd_si512(_mm512_set1_pd(1.0));
@@ -105,13 +110,13 @@ BAP_LANES void bucket_lanes(const ActiveEntry* e, std::size_t size, const std::u
     const __m512i excess = select(closed, excess_if_closed, excess_if_not);
     const __m512i buckets_left = _mm512_add_epi64(buckets_before, closed);
     const __m512i slack = _mm512_sub_epi64(slack_before, closed);
-    // The test, from values ready before the last close: c·buckets_left > excess; buckets_left > 1; slack ≤ 0.
+    // The test, from values ready before the last close: c·buckets_left > excess or slack ≤ 0.
+    // build_pass's "buckets_left > 1" needs no test here: with one bucket left slack counts the
+    // groups left (≥ 1) and excess = 2·values_left − 2·cur ≥ 2c > P = c, so neither holds.
     const __m512i over = negative(select(closed, _mm512_add_epi64(_mm512_sub_epi64(excess_if_closed, c_times_before), c),
                                          _mm512_sub_epi64(excess_if_not, c_times_before)));
-    const __m512i alive = select(closed, negative(_mm512_sub_epi64(two, buckets_before)),
-                                 negative(_mm512_sub_epi64(one, buckets_before)));
     const __m512i spent = select(closed, negative(slack_before), negative(_mm512_sub_epi64(slack_before, one)));
-    const __m512i may = _mm512_and_si512(_mm512_and_si512(starts, seen), alive);
+    const __m512i may = _mm512_and_si512(starts, seen);
     const __m512i close = _mm512_ternarylogic_epi64(may, over, spent, 0xE0);  // may & (over | spent)
     const __mmask8 close_k = _mm512_movepi64_mask(close);
     // Closed buckets go to a log, replayed into the tables after the pass (no scatter here).
@@ -147,7 +152,7 @@ BAP_LANES void bucket_lanes(const ActiveEntry* e, std::size_t size, const std::u
       const __m512i reset = select(close, no_level, min_level);
       const __m512i restart = negative(_mm512_sub_epi64(level, reset));  // level < min_level
       min_level = _mm512_min_epi64(reset, level);
-      const __m512i take = _mm512_and_si512(active, negative(_mm512_sub_epi64(_mm512_xor_si512(level, min_level), one)));
+      const __m512i take = _mm512_andnot_si512(negative(_mm512_sub_epi64(min_level, level)), active);  // level = min
       const __m512i drop = _mm512_or_si512(close, restart);
       sum = _mm512_add_pd(andnot_pd(drop, sum), and_pd(_mm512_set1_pd(x.d), take));
       norm = _mm512_add_pd(andnot_pd(drop, norm), _mm512_castsi512_pd(_mm512_and_si512(one_pd, take)));
@@ -181,8 +186,7 @@ bool SegmentLists::lanes_supported() {
 
 BAP_LANES void SegmentLists::build_lanes(std::size_t k, const std::size_t* fdf, std::size_t lanes, const Table& t,
                                          float* tables, std::uint16_t* idx) {
-  const ActiveEntry* e = entries_.data() + k * nd_ * m_;
-  const std::size_t size = size_[k];
+  ActiveEntry* e = entries_.data() + k * nd_ * m_;
   const std::size_t K = std::size_t{1} << t.bits;
   // Lanes past `lanes` get an FDF no column reaches: they take no value.
   alignas(32) std::uint32_t fdf32[L];
@@ -194,12 +198,17 @@ BAP_LANES void SegmentLists::build_lanes(std::size_t k, const std::size_t* fdf, 
     fdf64[l] = fdf32[l];
     groups[l] = used ? static_cast<std::int64_t>(groups_[k * (m_ + 1) + fdf[l]]) : 0;
   }
-  lane_count_.resize(std::max(lane_count_.size(), size * L));
+  lane_count_.resize(std::max(lane_count_.size(), size_[k] * L));
   close_sum_.resize(L * K + L);
   close_norm_.resize(L * K + L);
   close_slot_.resize(L * K + L);
   alignas(32) std::uint32_t total[L];
-  count_lanes(e, size, _mm256_load_si256(reinterpret_cast<const __m256i*>(fdf32)), lane_count_.data(), total);
+  // Drops the columns < fdf[0] as drop_columns_below() would, but leaves group_size_ as it was:
+  // only build_lanes() may follow, until the next split().
+  group_sizes_stale_ = true;
+  const std::size_t size = size_[k] =
+      count_lanes(e, size_[k], _mm256_load_si256(reinterpret_cast<const __m256i*>(fdf32)),
+                  static_cast<std::uint32_t>(std::max(fdf[0], fdf_)), lane_count_.data(), total);
   const __m512i f = _mm512_load_si512(fdf64);
   switch (t.lut) {
     case TableMode::mean:
