@@ -6,15 +6,31 @@
 
 namespace bap::bapindex::impl {
 
-void reconstruct_open(const SegmentRows& s, const std::uint16_t* idx, float* xhat) {
-  const std::size_t m = s.m;
+namespace {
+
+// The stride as a constant where it is known (1, or the search's lanes), so the loop has no
+// multiply and unrolls.
+template <std::size_t Stride>
+void open_rows(const SegmentRows& s, const std::uint16_t* idx, float* xhat, std::size_t stride) {
+  const std::size_t m = s.m, step = Stride ? Stride : stride;
   for (std::size_t r = 0; r < s.rows; ++r) {
     const std::size_t i = s.x_row0 + r;
     float* out = xhat + i * m;
     const float* prev = out - m;
     std::memcpy(out, s.x + i * m, s.fdf * sizeof(float));
-    const std::uint16_t* k = idx + r * m * s.idx_stride;
-    for (std::size_t c = s.fdf; c < m; ++c) out[c] = prev[c] + s.table[k[c * s.idx_stride]];
+    const std::uint16_t* k = idx + r * m * step;
+#pragma GCC unroll 4
+    for (std::size_t c = s.fdf; c < m; ++c) out[c] = prev[c] + s.table[k[c * step]];
+  }
+}
+
+}  // namespace
+
+void reconstruct_open(const SegmentRows& s, const std::uint16_t* idx, float* xhat) {
+  switch (s.idx_stride) {
+    case 1: return open_rows<1>(s, idx, xhat, 1);
+    case 8: return open_rows<8>(s, idx, xhat, 8);
+    default: return open_rows<0>(s, idx, xhat, s.idx_stride);
   }
 }
 
