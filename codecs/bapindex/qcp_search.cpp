@@ -236,6 +236,8 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
       // Every segment's sorted values, once per (b, nd); each FDF drops a column and buckets the rest.
       lists.split(sorted, row_of.data(), pr.d.data(), level_rank.data(), rows_total, m, nd);
       if (lanes) {
+        // Lane l's X̂ holds X in the columns below its last FDF (of this task; none before).
+        std::size_t exact[L] = {};
         for (std::size_t f0 = 0; f0 < F; f0 += L) {
           const std::size_t count = std::min(L, F - f0);
           std::size_t fdfs[L];
@@ -245,12 +247,14 @@ SearchResult qcp_search(const Motion& motion, const SearchOptions& o) {
             std::uint16_t* seg_idx = idx.data() + row0 * m * L;
             lists.build_lanes(k, fdfs, count, table_setup, table.data(), seg_idx);
             for (std::size_t l = 0; l < count; ++l) {
-              impl::SegmentRows sr{table.data() + l * K, bits, m, fdfs[l], rows, row0 + 1, x.data(), pr.xu.data(), L};
+              impl::SegmentRows sr{table.data() + l * K, bits, m, fdfs[l], rows, row0 + 1, x.data(), pr.xu.data(), L,
+                                   exact[l]};
               if (base.closed_loop) impl::reconstruct_closed(sr, seg_idx + l, xhat_lanes[l].data());
               else impl::reconstruct_open(sr, seg_idx + l, xhat_lanes[l].data());
             }
           }
           lists.advance(fdfs[0]);
+          for (std::size_t l = 0; l < count; ++l) exact[l] = fdfs[l];
           for (std::size_t l = 0; l < count; ++l) evaluate(xhat_lanes[l], f0 + l);
         }
       } else {

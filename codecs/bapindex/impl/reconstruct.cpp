@@ -17,7 +17,7 @@ void open_rows(const SegmentRows& s, const std::uint16_t* idx, float* xhat, std:
     const std::size_t i = s.x_row0 + r;
     float* out = xhat + i * m;
     const float* prev = out - m;
-    std::memcpy(out, s.x + i * m, s.fdf * sizeof(float));
+    if (s.fdf > s.exact_from) std::memcpy(out + s.exact_from, s.x + i * m + s.exact_from, (s.fdf - s.exact_from) * sizeof(float));
     const std::uint16_t* k = idx + r * m * step;
 #pragma GCC unroll 4
     for (std::size_t c = s.fdf; c < m; ++c) out[c] = prev[c] + s.table[k[c * step]];
@@ -40,7 +40,7 @@ void reconstruct_closed(const SegmentRows& s, std::uint16_t* idx, float* xhat) {
     const std::size_t i = s.x_row0 + r;
     float* out = xhat + i * m;
     const float* prev = out - m;
-    std::memcpy(out, s.x + i * m, s.fdf * sizeof(float));
+    if (s.fdf > s.exact_from) std::memcpy(out + s.exact_from, s.x + i * m + s.exact_from, (s.fdf - s.exact_from) * sizeof(float));
     std::uint16_t* k = idx + r * m * s.idx_stride;
     const double* t = s.target + i * m;
     for (std::size_t c = s.fdf; c < m; ++c) {

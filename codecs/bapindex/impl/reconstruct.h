@@ -14,6 +14,9 @@ struct SegmentRows {
   const float* x = nullptr;      // original X (n × m): the float columns are copied from it
   const double* target = nullptr;  // closed loop: xu (n × m), the values to approach
   std::size_t idx_stride = 1;    // the index of (r, c) is idx[(r·m + c)·idx_stride] (SegmentLists::build_lanes)
+  // Float columns [0, exact_from) of X̂ already hold X (an earlier call's, for a smaller FDF):
+  // only [exact_from, fdf) are copied.
+  std::size_t exact_from = 0;
 };
 
 // Open loop: X̂[i][c] = X̂[i−1][c] + table[idx] for c ≥ FDF, X̂[i][c] = X[i][c] for c < FDF.
