@@ -74,7 +74,6 @@ BAP_LANES void bucket_lanes(const ActiveEntry* e, std::size_t size, const std::u
   const __m512i one = _mm512_set1_epi64(1), zero = _mm512_setzero_si512();
   const __m512i fdf_minus_one = _mm512_sub_epi64(fdf, one);
   const __m512i no_level = _mm512_set1_epi64(std::int64_t{1} << 62);  // above every level rank
-  const __m512i one_pd = _mm512_castpd_si512(_mm512_set1_pd(1.0));
   const __m128i one16 = _mm_set1_epi16(1);
   // build_pass's state, lane by lane. Its test "2·cur + c > ⌊2·values_left / buckets_left⌋" is
   // c·buckets_left > excess = 2·values_left − 2·cur·buckets_left (the same for integers), excess
@@ -93,6 +92,11 @@ BAP_LANES void bucket_lanes(const ActiveEntry* e, std::size_t size, const std::u
   const __m512i slot = _mm512_mullo_epi64(_mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0), _mm512_set1_epi64(static_cast<long long>(K)));
   __m128i bucket16 = _mm_setzero_si128();
   __m512d sum = _mm512_setzero_pd(), norm = _mm512_setzero_pd();
+  // mean and selective: the norm is a count of values, kept as an integer and logged in the
+  // slot's high bits (one compress fewer per step); the same double once converted.
+  constexpr bool counted = Mode != TableMode::weighted;
+  constexpr int kSlotBits = 20;  // slot < kLanes · 2^16
+  __m512i taken = zero;
   std::size_t closes = 0;
   std::uint32_t prev = ~std::uint32_t{0};
   for (std::size_t q = 0; q < size; ++q) {
@@ -121,8 +125,13 @@ BAP_LANES void bucket_lanes(const ActiveEntry* e, std::size_t size, const std::u
     const __mmask8 close_k = _mm512_movepi64_mask(close);
     // Closed buckets go to a log, replayed into the tables after the pass (no scatter here).
     _mm512_storeu_pd(close_sum + closes, _mm512_maskz_compress_pd(close_k, sum));
-    _mm512_storeu_pd(close_norm + closes, _mm512_maskz_compress_pd(close_k, norm));
-    _mm512_storeu_si512(close_slot + closes, _mm512_maskz_compress_epi64(close_k, _mm512_add_epi64(slot, bucket)));
+    if constexpr (counted) {
+      const __m512i code = _mm512_or_si512(_mm512_slli_epi64(taken, kSlotBits), _mm512_add_epi64(slot, bucket));
+      _mm512_storeu_si512(close_slot + closes, _mm512_maskz_compress_epi64(close_k, code));
+    } else {
+      _mm512_storeu_pd(close_norm + closes, _mm512_maskz_compress_pd(close_k, norm));
+      _mm512_storeu_si512(close_slot + closes, _mm512_maskz_compress_epi64(close_k, _mm512_add_epi64(slot, bucket)));
+    }
     closes += static_cast<std::size_t>(__builtin_popcount(close_k));
     // The next step's inputs, both ways.
     const __m512i twice_cur = _mm512_add_epi64(cur, cur), twice_P = _mm512_add_epi64(P, P);
@@ -142,7 +151,7 @@ BAP_LANES void bucket_lanes(const ActiveEntry* e, std::size_t size, const std::u
     // changes nothing (a sum from +0.0 is never −0.0).
     if constexpr (Mode == TableMode::mean) {
       sum = _mm512_add_pd(andnot_pd(close, sum), and_pd(_mm512_set1_pd(x.d), active));
-      norm = _mm512_add_pd(andnot_pd(close, norm), _mm512_castsi512_pd(_mm512_and_si512(one_pd, active)));
+      taken = _mm512_add_epi64(_mm512_andnot_si512(close, taken), _mm512_and_si512(one, active));
     } else if constexpr (Mode == TableMode::weighted) {  // eq. 1
       const double w = weight[x.col];
       sum = _mm512_add_pd(andnot_pd(close, sum), and_pd(_mm512_set1_pd(w * x.d), active));
@@ -155,10 +164,18 @@ BAP_LANES void bucket_lanes(const ActiveEntry* e, std::size_t size, const std::u
       const __m512i take = _mm512_andnot_si512(negative(_mm512_sub_epi64(min_level, level)), active);  // level = min
       const __m512i drop = _mm512_or_si512(close, restart);
       sum = _mm512_add_pd(andnot_pd(drop, sum), and_pd(_mm512_set1_pd(x.d), take));
-      norm = _mm512_add_pd(andnot_pd(drop, norm), _mm512_castsi512_pd(_mm512_and_si512(one_pd, take)));
+      taken = _mm512_add_epi64(_mm512_andnot_si512(drop, taken), _mm512_and_si512(one, take));
     }
   }
-  for (std::size_t i = 0; i < closes; ++i) tables[close_slot[i]] = static_cast<float>(close_sum[i] / close_norm[i]);
+  if constexpr (counted) {
+    constexpr std::uint64_t kSlotMask = (std::uint64_t{1} << kSlotBits) - 1;
+    for (std::size_t i = 0; i < closes; ++i)
+      tables[close_slot[i] & kSlotMask] =
+          static_cast<float>(close_sum[i] / static_cast<double>(close_slot[i] >> kSlotBits));
+    norm = _mm512_cvtepu64_pd(taken);
+  } else {
+    for (std::size_t i = 0; i < closes; ++i) tables[close_slot[i]] = static_cast<float>(close_sum[i] / close_norm[i]);
+  }
   alignas(64) double sums[L], norms[L];
   alignas(64) std::uint64_t last[L];
   _mm512_store_pd(sums, sum);
