@@ -4,8 +4,15 @@
 
 // The vector helpers below are always inlined, so the ABI of passing vectors never applies.
 #pragma GCC diagnostic ignored "-Wpsabi"
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_*(), which -Wuninitialized flags
+// (GCC bug 105593); the values are fully overwritten.
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC only; clang has no such group
+#endif
 
 #include <fmt/format.h>
+#include <immintrin.h>
 
 #include <algorithm>
 #include <cmath>
@@ -121,28 +128,71 @@ BAP_INLINE void rotate_vector(V* w, V s, V c) {
   w[J] = s * x + c * y;
 }
 
+// The AVX-512 loop's X̂ of one block by columns, [column][lane] in doubles: 8 × 8 float tiles
+// transposed in registers, so each angle is one load instead of eight scalar loads and inserts
+// (~15 % of that loop). Columns [first, m); the rows past the last frame repeat it (row[]).
+__attribute__((target("avx512f,avx512vl"))) inline void block_columns(const float* xhat, const std::uint32_t* row,
+                                                                       std::size_t first, std::size_t m, double* out) {
+  for (std::size_t c = first; c < m; c += 8) {
+    const std::size_t w = std::min<std::size_t>(8, m - c);
+    const __mmask8 in = static_cast<__mmask8>((1u << w) - 1);  // no load past the row (nor the matrix)
+    __m256 r[8];
+    for (int l = 0; l < 8; ++l) r[l] = _mm256_maskz_loadu_ps(in, xhat + row[l] + c);
+    __m256 t[8], u[8];
+    for (int l = 0; l < 8; l += 2) {
+      t[l] = _mm256_unpacklo_ps(r[l], r[l + 1]);
+      t[l + 1] = _mm256_unpackhi_ps(r[l], r[l + 1]);
+    }
+    for (int h = 0; h < 8; h += 4) {
+      u[h] = _mm256_shuffle_ps(t[h], t[h + 2], 0x44);
+      u[h + 1] = _mm256_shuffle_ps(t[h], t[h + 2], 0xEE);
+      u[h + 2] = _mm256_shuffle_ps(t[h + 1], t[h + 3], 0x44);
+      u[h + 3] = _mm256_shuffle_ps(t[h + 1], t[h + 3], 0xEE);
+    }
+    for (std::size_t k = 0; k < w; ++k) {  // column c + k: rows 0–3 from u[k % 4], 4–7 from u[4 + k % 4]
+      const __m256 col = k < 4 ? _mm256_permute2f128_ps(u[k], u[4 + k], 0x20)
+                               : _mm256_permute2f128_ps(u[k - 4], u[k], 0x31);
+      _mm512_storeu_pd(out + (c + k) * L, _mm512_cvtps_pd(col));
+    }
+  }
+}
+
+// X̂ of a column on lanes [o, o + W): from block_columns' copy in the AVX-512 loop, else gathered.
+template <class V>
+BAP_INLINE V column(const float* xhat, const double* columns, std::uint32_t col, const std::uint32_t* row,
+                    std::size_t o) {
+  if constexpr (sizeof(V) == L * sizeof(double)) return load<V>(columns + col * L + o);
+  else return gather<V>(xhat + col, row + o);
+}
+
 // sin, cos of bone b's k-th rotation on lanes [o, o + W): the original's when its column is exact.
 template <class V>
 BAP_INLINE void bone_angle(const FkBone& b, int k, std::size_t fdf, const double* original_sc, const float* xhat,
-                           const std::uint32_t* row, std::size_t o, V& s, V& c) {
+                           const double* columns, const std::uint32_t* row, std::size_t o, V& s, V& c) {
   if (b.rot_stream[k] < fdf) {
     const double* sc = original_sc + b.rot_col[k] * 2 * kFkLanes + o;
     s = load<V>(sc);
     c = load<V>(sc + kFkLanes);
   } else {
-    sincos_lanes(gather<V>(xhat + b.rot_stream[k], row + o), s, c);
+    sincos_lanes(column<V>(xhat, columns, b.rot_stream[k], row, o), s, c);
   }
 }
 
 // The frames of a block go W at a time; each lane keeps its own sum and maximum, so the result
 // does not depend on W.
 template <std::size_t W>
-BAP_INLINE FkError run(const FkModel& M, const float* xhat, std::size_t fdf, double* work, const double** node) {
+BAP_INLINE FkError run(const FkModel& M, const float* xhat, std::size_t fdf, double* work, const double** node,
+                       double* columns) {
   using V = typename Lanes<W>::V;
   constexpr std::size_t H = L / W;
   const std::size_t J = M.bones.size(), m = M.m, n = M.n;
   constexpr std::size_t kBone = 12 * L;
   V sum[H] = {}, mx[H] = {};
+  // The first X̂ column read: angles only ≥ fdf (the original's below), translations even below.
+  std::size_t first_read = fdf;
+  for (const FkBone& b : M.bones)
+    if (b.needs_cols > fdf)
+      for (int k = 0; k < b.translations; ++k) first_read = std::min<std::size_t>(first_read, b.tr_stream[k]);
   for (std::size_t blk = 0; blk < M.blocks; ++blk) {
     const double* orig = M.original.data() + blk * J * kBone;
     const double* osc = M.original_sc.data() + blk * m * 2 * L;
@@ -153,6 +203,7 @@ BAP_INLINE FkError run(const FkModel& M, const float* xhat, std::size_t fdf, dou
       row[l] = static_cast<std::uint32_t>(std::min(f, n - 1) * m);
       valid[l] = f < n ? 1.0 : 0.0;
     }
+    if constexpr (W == L) block_columns(xhat, row, first_read, m, columns);
     for (std::size_t b = 0; b < J; ++b) {
       const FkBone& bi = M.bones[b];
       if (bi.needs_cols <= fdf) {
@@ -170,7 +221,7 @@ BAP_INLINE FkError run(const FkModel& M, const float* xhat, std::size_t fdf, dou
           V w[3] = {V{} + bi.o[0], V{} + bi.o[1], V{} + bi.o[2]};
           for (int k = bi.rotations; k-- > 0;) {
             V s, c;
-            bone_angle(bi, k, fdf, osc, xhat, row, o, s, c);
+            bone_angle(bi, k, fdf, osc, xhat, columns, row, o, s, c);
             switch (bi.rot_axis[k]) {
               case 0: rotate_vector<1, 2>(w, s, c); break;  // R_x
               case 1: rotate_vector<2, 0>(w, s, c); break;  // R_y
@@ -199,7 +250,7 @@ BAP_INLINE FkError run(const FkModel& M, const float* xhat, std::size_t fdf, dou
           }
           for (int k = 0; k < bi.rotations; ++k) {
             V s, c;
-            bone_angle(bi, k, fdf, osc, xhat, row, o, s, c);
+            bone_angle(bi, k, fdf, osc, xhat, columns, row, o, s, c);
             switch (bi.rot_axis[k]) {
               case 0: rotate_pair<1, 2>(A, s, c); break;  // R_x
               case 1: rotate_pair<2, 0>(A, s, c); break;  // R_y
@@ -208,7 +259,7 @@ BAP_INLINE FkError run(const FkModel& M, const float* xhat, std::size_t fdf, dou
           }
           if (!P) {
             V t[3] = {};
-            for (int k = 0; k < bi.translations; ++k) t[bi.tr_axis[k]] = gather<V>(xhat + bi.tr_stream[k], row + o);
+            for (int k = 0; k < bi.translations; ++k) t[bi.tr_axis[k]] = column<V>(xhat, columns, bi.tr_stream[k], row, o);
             for (int r = 0; r < 3; ++r) p[r] = t[r] + M.root_position[r];
           } else {
             const double* pp = P + 9 * L + o;
@@ -243,11 +294,11 @@ BAP_INLINE FkError run(const FkModel& M, const float* xhat, std::size_t fdf, dou
 }
 
 FkError run_baseline(const FkModel& M, const float* x, std::size_t fdf, double* w, const double** node) {
-  return run<2>(M, x, fdf, w, node);
+  return run<2>(M, x, fdf, w, node, nullptr);
 }
 __attribute__((target("avx2"))) FkError run_avx2(const FkModel& M, const float* x, std::size_t fdf, double* w,
                                                  const double** node) {
-  return run<4>(M, x, fdf, w, node);
+  return run<4>(M, x, fdf, w, node, nullptr);
 }
 // 512-bit vectors wanted: GCC spells it prefer-vector-width, clang min_vector_width.
 #if defined(__clang__)
@@ -256,8 +307,8 @@ __attribute__((target("avx2"))) FkError run_avx2(const FkModel& M, const float* 
 #define BAP_FK_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,prefer-vector-width=512")))
 #endif
 BAP_FK_AVX512 FkError run_avx512(
-    const FkModel& M, const float* x, std::size_t fdf, double* w, const double** node) {
-  return run<8>(M, x, fdf, w, node);
+    const FkModel& M, const float* x, std::size_t fdf, double* w, const double** node, double* columns) {
+  return run<8>(M, x, fdf, w, node, columns);
 }
 
 bool cpu_has_avx512_fk() {
@@ -294,7 +345,9 @@ FkError block_fk_error(const FkModel& model, const float* xhat, std::size_t fdf,
   double* work = scratch.work.data();
   const double** node = scratch.node.data();
   switch (resolve_fk_path(path)) {
-    case DecoderPath::avx512: return run_avx512(model, xhat, fdf, work, node);
+    case DecoderPath::avx512:
+      scratch.columns.resize(model.m * L);
+      return run_avx512(model, xhat, fdf, work, node, scratch.columns.data());
     case DecoderPath::avx2: return run_avx2(model, xhat, fdf, work, node);
     case DecoderPath::scalar:
     case DecoderPath::automatic: break;

@@ -52,6 +52,7 @@ struct FkError {
 struct FkScratch {  // per thread
   std::vector<double> work;         // each computed bone's block, [bone][12][lane]
   std::vector<const double*> node;  // each bone's current block: its own or the original's
+  std::vector<double> columns;      // the AVX-512 loop's X̂ of a block, [column][lane]
 };
 FkError block_fk_error(const FkModel& model, const float* xhat, std::size_t fdf, DecoderPath path, FkScratch& scratch);
 
