@@ -23,6 +23,11 @@ constexpr const char* kTscMeasure = "decode_tsc_ticks_per_frame";
 // up to 3x on this project's VM; see the verdict rule in compare_pair).
 constexpr double kProbeSensitivity = 3.0;
 
+// A noise run whose speed probe lies this far from the other noise runs' ran in another machine state,
+// not in the spread between runs: here the probe moved up to 4.5 % between runs in one state, and
+// 1.17–1.26× into the VM's slow one.
+constexpr double kOtherStateProbe = 0.10;
+
 bool is_tsc_measure(const std::string& m) { return m == kTscMeasure || m == "probe_tsc_ticks_per_pass"; }
 // Instruction counts do not move with the machine's speed: the probe adjusts time and cycles only.
 bool adjustable(const std::string& m) { return m.rfind("decode_", 0) == 0 && m.find("instructions") == std::string::npos; }
@@ -216,7 +221,10 @@ Run load_run(const fs::path& dir) {
 
 // The between-run spread of every cell, from runs of one binary: per run the log median (TSC ticks in ns),
 // and for the measures the probe adjusts also the log of median over the speed probe's median of the same
-// clip and meter, the basis that verdict judges.
+// clip and meter, the basis that verdict judges. A run whose CPU-time probe in a clip lies kOtherStateProbe
+// from the other runs' median ran that clip in another machine state (here: the probe 1.26×, bai8 1.7×):
+// that shift is the probe rule's to judge in compare (`unknown`), so the clip's time cells of that run are
+// left out of the spread, and `left_out` names them.
 struct NoiseKey {
   std::string folder, clip, codec, measure;
   bool adjusted = false;
@@ -224,12 +232,40 @@ struct NoiseKey {
 };
 using NoiseModel = std::map<NoiseKey, BetweenRunSpread>;
 
-NoiseModel learn_noise(const std::vector<Run>& runs) {
-  std::map<NoiseKey, std::vector<double>> logs;
-  for (const Run& r : runs)
-    for (const auto& [name, f] : r.folder)
+std::optional<double> probe_median(const Folder& f, const std::string& clip, const std::string& probe_measure) {
+  auto p = f.cells.find({clip, kSpeedProbe, probe_measure});
+  if (p == f.cells.end() || p->second.samples.empty() || !p->second.median || !(*p->second.median > 0)) return std::nullopt;
+  return p->second.median;
+}
+
+NoiseModel learn_noise(const std::vector<Run>& runs, std::vector<std::string>& left_out) {
+  // Which runs' clips ran in another state: the CPU-time probe against the median of the other runs' (of
+  // that folder and clip), so that one slow run among four does not move the yardstick.
+  const std::string cpu_probe = speed_probe_measure("decode_cpu_ns_per_frame");
+  std::set<std::tuple<std::size_t, std::string, std::string>> off;  // (run, folder, clip)
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    for (const auto& [name, f] : runs[i].folder)
       for (const auto& [key, d] : f.cells) {
+        if (key.codec != kSpeedProbe || key.measure != cpu_probe) continue;
+        const auto mine = probe_median(f, key.clip, cpu_probe);
+        std::vector<double> others;
+        for (std::size_t j = 0; j < runs.size(); ++j)
+          if (j != i)
+            if (auto fo = runs[j].folder.find(name); fo != runs[j].folder.end())
+              if (auto m = probe_median(fo->second, key.clip, cpu_probe)) others.push_back(*m);
+        if (!mine || others.empty()) continue;
+        const double ratio = *mine / median_of(others);
+        if (std::fabs(std::log(ratio)) <= std::log1p(kOtherStateProbe)) continue;
+        off.insert({i, name, key.clip});
+        left_out.push_back(fmt::format("{} {}/ {} (probe {:.3f}× the others')", runs[i].dir.string(), name, key.clip, ratio));
+      }
+  std::map<NoiseKey, std::vector<double>> logs;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    for (const auto& [name, f] : runs[i].folder)
+      for (const auto& [key, d] : f.cells) {
+        const Run& r = runs[i];
         if (d.samples.empty() || !d.median || !(*d.median > 0)) continue;
+        if (adjustable(key.measure) && off.count({i, name, key.clip})) continue;
         double m = *d.median;
         if (is_tsc_measure(key.measure)) {
           if (!r.tsc_hz) continue;
@@ -237,9 +273,8 @@ NoiseModel learn_noise(const std::vector<Run>& runs) {
         }
         logs[{name, key.clip, key.codec, key.measure, false}].push_back(std::log(m));
         if (!adjustable(key.measure)) continue;
-        auto p = f.cells.find({key.clip, kSpeedProbe, speed_probe_measure(key.measure)});
-        if (p == f.cells.end() || p->second.samples.empty() || !p->second.median || !(*p->second.median > 0)) continue;
-        logs[{name, key.clip, key.codec, key.measure, true}].push_back(std::log(*d.median / *p->second.median));
+        if (auto p = probe_median(f, key.clip, speed_probe_measure(key.measure)))
+          logs[{name, key.clip, key.codec, key.measure, true}].push_back(std::log(*d.median / *p));
       }
   NoiseModel out;
   for (const auto& [k, v] : logs)
@@ -609,7 +644,12 @@ Comparison compare_runs(const std::vector<fs::path>& dirs, const CompareOptions&
         throw UsageError(fmt::format("noise run {} ran on {}, not on {} as {}: its spread is another machine's",
                                      r.dir.string(), r.cpu, runs.front().cpu, runs.front().dir.string()));
     }
-    noise = learn_noise(aa);
+    std::vector<std::string> left_out;
+    noise = learn_noise(aa, left_out);
+    if (!left_out.empty())
+      out.notes.push_back(fmt::format("noise runs left out where their speed probe lay {:g} % or more from the other "
+                                      "runs' median (another machine state, which the probe rule judges): {}",
+                                      kOtherStateProbe * 100, join(left_out, "; ")));
     out.notes.push_back(fmt::format(
         "intervals widened by the spread between {} runs of commit {} ({}): t({}) · √2 · their log medians' standard "
         "deviation, per cell, in quadrature",

@@ -443,7 +443,7 @@ TEST_CASE("compare: rounds that disagree widen the interval — rounds that agre
   const std::vector<double> moments_a = {1.00, 1.05, 0.95}, moments_b = {1.04 * 0.97, 1.04 * 1.03, 1.04 * 1.00};
   write_run(dir / "a", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 20000, moments_a)}}});
   write_run(dir / "b", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 20000, moments_b)}}});
-  const CompareCell& c = cell_of(compare_runs({dir / "a", dir / "b"}), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
+  const CompareCell c = cell_of(compare_runs({dir / "a", dir / "b"}), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
   CHECK(c.rounds_a == 3);
   CHECK(c.rounds_b == 3);
   CHECK(c.verdict == Verdict::same);
@@ -453,7 +453,7 @@ TEST_CASE("compare: rounds that disagree widen the interval — rounds that agre
   rng = Rng(5);
   write_run(dir / "a0", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 20000, moments_a, false)}}});
   write_run(dir / "b0", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 20000, moments_b, false)}}});
-  const CompareCell& pooled = cell_of(compare_runs({dir / "a0", dir / "b0"}), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
+  const CompareCell pooled = cell_of(compare_runs({dir / "a0", dir / "b0"}), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
   CHECK(pooled.rounds_a == 0);
   REQUIRE(pooled.ci_low);
   CAPTURE(*pooled.ratio, *pooled.ci_low, *pooled.ci_high);
@@ -467,7 +467,7 @@ TEST_CASE("compare: rounds that disagree widen the interval — rounds that agre
   // Rounds that agree (±0.5 %) leave a 10 % shift slower.
   write_run(dir / "c", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 20000, {1.0, 1.005, 0.995})}}});
   write_run(dir / "d", "c1", 2e9, {"02_03"}, {{"fps33", {round_cell(rng, "mpeg4", 22000, {0.995, 1.0, 1.005})}}});
-  const CompareCell& real = cell_of(compare_runs({dir / "c", dir / "d"}), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
+  const CompareCell real = cell_of(compare_runs({dir / "c", dir / "d"}), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
   CHECK(real.verdict == Verdict::slower);
   CHECK(*real.ratio == Approx(1.1).epsilon(0.01));
   // Consistent rounds 3.6 % apart: the interval excludes 1 but not the 3 % floor, so `same`, and a note says
@@ -650,9 +650,9 @@ TEST_CASE("compare: noise runs of one binary widen each cell by their between-ru
 TEST_CASE("compare: with the speed probe, noise runs are learned on the probe-adjusted basis", "[compare][runs]") {
   const auto dir = bap::test::scratch_dir("compare-noise-probe");
   Rng rng(29);
-  // The machine's speed moves mpeg4 and the probe together by up to 12 % between noise runs; relative to
+  // The machine's speed moves mpeg4 and the probe together by up to 6 % between noise runs; relative to
   // the probe, mpeg4 moves under 0.5 %. The adjusted spread, which the verdict judges, is the small one.
-  const std::vector<double> machine = {1.0, 1.12, 0.96, 1.05}, own = {1.0, 1.004, 0.997, 1.002};
+  const std::vector<double> machine = {1.0, 1.06, 0.98, 1.03}, own = {1.0, 1.004, 0.997, 1.002};
   std::vector<fs::path> noise;
   auto cells = [&](double m, double o) {
     return std::vector<FakeCell>{
@@ -667,15 +667,26 @@ TEST_CASE("compare: with the speed probe, noise runs are learned on the probe-ad
   write_run(dir / "b", "c1", 2e9, {"02_03"}, {{"fps33", cells(1.0, 1.06)}});  // the code, 6 % dearer
   CompareOptions o;
   o.noise_runs = noise;
-  const CompareCell& x = cell_of(compare_runs({dir / "a", dir / "b"}, o), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
+  const CompareCell x = cell_of(compare_runs({dir / "a", dir / "b"}, o), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
   CHECK(x.basis == "adjusted");
   CAPTURE(*x.adjusted_ratio, *x.adjusted_ci_low, *x.adjusted_ci_high);
   REQUIRE(x.noise_factor);
-  CHECK(*x.noise_factor < 1.03);  // raw medians spread 12 %: their factor would exceed 1.2
+  CHECK(*x.noise_factor < 1.03);  // raw medians spread 6 %: their factor exceeds 1.1
   CHECK(x.verdict == Verdict::slower);
+  // A fifth noise run whose clip ran in the VM's slow state (probe 1.25×, mpeg4 1.3× beyond it) is left
+  // out of that clip's spread, by name, rather than widening it by its state.
+  write_run(dir / "slow", "c1", 2e9, {"02_03"}, {{"fps33", cells(1.25, 1.3)}});
+  CompareOptions five = o;
+  five.noise_runs.push_back(dir / "slow");
+  const Comparison c5 = compare_runs({dir / "a", dir / "b"}, five);
+  const CompareCell& x5 = cell_of(c5, "02_03", "mpeg4", "decode_cpu_ns_per_frame");
+  CHECK(x5.noise_runs == 4);
+  CHECK(*x5.noise_factor == Approx(*x.noise_factor));
+  CHECK(x5.verdict == Verdict::slower);
+  CHECK(any_note(c5, "slow fps33/ 02_03 (probe 1.23"));  // 1.25 / the others' median 1.015
   o.adjust = ProbeAdjust::never;
-  const CompareCell& raw = cell_of(compare_runs({dir / "a", dir / "b"}, o), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
+  const CompareCell raw = cell_of(compare_runs({dir / "a", dir / "b"}, o), "02_03", "mpeg4", "decode_cpu_ns_per_frame");
   CHECK(raw.basis == "raw");
-  CHECK(*raw.noise_factor > 1.2);
+  CHECK(*raw.noise_factor > 1.1);
   CHECK(raw.verdict == Verdict::same);
 }
