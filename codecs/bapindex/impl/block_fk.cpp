@@ -4,15 +4,9 @@
 
 // The vector helpers below are always inlined, so the ABI of passing vectors never applies.
 #pragma GCC diagnostic ignored "-Wpsabi"
-// GCC 12's AVX-512 intrinsics start from _mm512_undefined_*(), which -Wuninitialized flags
-// (GCC bug 105593); the values are fully overwritten.
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC only; clang has no such group
-#endif
+#include "codecs/common/intrinsics.h"  // before the rest: its pragmas cover this file
 
 #include <fmt/format.h>
-#include <immintrin.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,13 +1,7 @@
 // AVX2 decoder loop: 8 columns at a time, the table entries fetched by vpgatherdd (vgatherdps);
 // packed indices are gathered as 32-bit words at their byte offsets and shifted into place.
 // Compiled for AVX2 per function, so the build needs no -march; run only when cpuid says so.
-// GCC 12's AVX-512 intrinsics start from _mm512_undefined_*(), which -Wuninitialized flags
-// (GCC bug 105593); the values are fully overwritten.
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC only; clang has no such group
-#endif
-#include <immintrin.h>
+#include "codecs/common/intrinsics.h"  // first: its pragmas cover this file
 
 #include <algorithm>
 #include <cstring>

@@ -5,13 +5,7 @@
 // together as 4 × 16 floats, which are added to the running sum held in registers. Packed indices are unpacked by vpermb (gather each qword's bytes) and
 // vpmultishiftqb (shift each index to its byte). b > 8 goes to the AVX2 loop. When verifying, the
 // stream's XXH3 runs beside the rows, a stripe per row (StripeHash).
-// GCC 12's AVX-512 intrinsics start from _mm512_undefined_*(), which -Wuninitialized flags
-// (GCC bug 105593); the values are fully overwritten.
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC only; clang has no such group
-#endif
-#include <immintrin.h>
+#include "codecs/common/intrinsics.h"  // first: its pragmas cover this file
 
 #include <algorithm>
 #include <array>

@@ -4,13 +4,7 @@
 // its FDF, in the same (key, pos) order, and does build_pass's integer tests and float additions
 // in that order: the tables and indices are bit for bit build()'s. Per value this is some forty
 // vector instructions for eight FDFs, where build() spends ~65 on one.
-// GCC 12's AVX-512 intrinsics start from _mm512_undefined_*(), which -Wuninitialized flags
-// (GCC bug 105593); the values are fully overwritten.
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC only; clang has no such group
-#endif
-#include <immintrin.h>
+#include "codecs/common/intrinsics.h"  // first: its pragmas cover this file
 
 #include <algorithm>
 

@@ -1,13 +1,7 @@
 // The AVX-512 symbol decoder: all 16 rANS lanes in one register, the model lookup as one gather, the
 // refill as one expand (vpexpandd places the next words into the lanes that need them, in lane order,
 // which is the order the scalar loop and the AVX2 path take them). Chosen at run time (have_avx512).
-// GCC 12's AVX-512 intrinsics start from _mm512_undefined_*(), which -Wuninitialized flags
-// (GCC bug 105593); the values are fully overwritten.
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC only; clang has no such group
-#endif
-#include <immintrin.h>
+#include "codecs/common/intrinsics.h"  // first: its pragmas cover this file
 
 #include <bit>
 #include <cstring>
