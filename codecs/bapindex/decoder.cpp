@@ -167,7 +167,7 @@ void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std:
   const impl::SegmentKernel kernel = impl::kernel_for(o.path);
   // The table check goes 16 entries a vector beside the AVX-512 loop (the other paths keep the
   // portable one, so the callgrind gate, which runs AVX2, counts what it did).
-  const bool wide_table_check = resolve_decoder_path(o.path) == DecoderPath::avx512;
+  const bool wide_table_check = kernel == impl::decode_segment_avx512;
   // A version-2 stream long enough for XXH3's stripes is verified while it is decoded (the AVX-512
   // loop runs the hash beside its lookups; others leave it to the end); a mismatch still wins over
   // any other error the corrupt bytes cause. Shorter and version-1 streams are verified first.
