@@ -16,6 +16,29 @@ option(BAPBENCH_TESTS "Build the Catch2 tests" ON)
 option(BAPBENCH_MICRO "Build the Google Benchmark micro-benchmarks (bapbench_micro)" ON)
 
 add_compile_options(-Wall -Wextra)
+
+# The target architecture (cmake/toolchain-aarch64.cmake sets CMAKE_SYSTEM_PROCESSOR when cross-compiling):
+# the AVX2/AVX-512 sources are built on x86_64 only, the NEON ones on aarch64 only (codecs/common/arch.h).
+string(TOLOWER "${CMAKE_SYSTEM_PROCESSOR}" _bap_processor)
+if(_bap_processor MATCHES "^(x86_64|amd64)$")
+  set(BAPBENCH_ARCH x86_64)
+elseif(_bap_processor MATCHES "^(aarch64|arm64)$")
+  set(BAPBENCH_ARCH aarch64)
+else()
+  set(BAPBENCH_ARCH ${_bap_processor})
+endif()
+message(STATUS "bapbench: target architecture ${BAPBENCH_ARCH}")
+if(NOT BAPBENCH_ARCH STREQUAL "x86_64")
+  # GCC fuses a*b+c into an FMA wherever the target has one (every aarch64), which x86-64's baseline
+  # never does: off, so sizes, QCPs and DEF equal the x86-64 build's (scripts/deterministic-columns).
+  # Eigen's NEON pmadd calls vfmaq itself where __ARM_FEATURE_FMA is defined, whatever the flag:
+  # undefined, it is vmlaq, a multiply then an add, as SSE2's. Left as it is on x86-64, where its
+  # object code and the callgrind baseline stay as they were.
+  add_compile_options(-ffp-contract=off)
+  if(BAPBENCH_ARCH STREQUAL "aarch64")
+    add_compile_options(-U__ARM_FEATURE_FMA)
+  endif()
+endif()
 if(BAPBENCH_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -56,6 +79,7 @@ add_custom_target(bapbench_commit_stamp
   BYPRODUCTS ${BAPBENCH_GENERATED_DIR}/bapbench_commit.h
   COMMENT "stamping the git commit")
 
+add_subdirectory(base)
 add_subdirectory(codecs)
 add_subdirectory(energy)
 add_subdirectory(reports)

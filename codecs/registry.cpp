@@ -3,7 +3,7 @@
 #include <cstring>
 
 #include "codecs/codec.h"
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/peers/peers.h"
 
 namespace bap {
@@ -13,11 +13,12 @@ CodecEntry bapindex_codec_entry();
 CodecEntry mpeg4_codec_entry();
 CodecEntry mpeg4_fast_codec_entry();
 CodecEntry bounded_rans_codec_entry();
+CodecEntry bounded_pack_codec_entry();
 
 const std::vector<CodecEntry>& codec_registry() {
   static const std::vector<CodecEntry> entries = {
       bapindex_codec_entry(),          mpeg4_codec_entry(),            mpeg4_fast_codec_entry(),
-      bounded_rans_codec_entry(),
+      bounded_rans_codec_entry(),      bounded_pack_codec_entry(),
       peers::quant_zstd_codec_entry(), peers::quant_xz_codec_entry(), peers::quant_rans_codec_entry(),
       peers::quant_brotli_codec_entry(), peers::zfp_codec_entry()};
   return entries;
@@ -45,7 +46,7 @@ Motion decode_motion(std::span<const std::byte> bytes, const std::string& file, 
                      const LevelMap& levels, const CodecOptions& options) {
   const auto& entry = codec_for_stream(bytes, file);
   auto codec = entry.create(options);
-  StreamInfo info = codec->probe(bytes, file);
+  StreamInfo info = codec->stream_info(bytes, file);
   if (info.skeleton_hash != skeleton.layout_hash())
     throw InputError::at_byte(file, 0,
                               fmt::format("stream was encoded for another skeleton layout (hash {:016x}, {} has {:016x})",

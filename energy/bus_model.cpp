@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "energy/impl/profile_json.h"
 
 namespace bap {
@@ -26,16 +26,16 @@ BusProfile load_bus_profile(const std::filesystem::path& file) {
   return p;
 }
 
-BusBytes bus_bytes(std::uint64_t compressed_bytes, const DecoderTraffic& t, std::uint64_t decoded_values,
+BusBytes bus_bytes(std::uint64_t compressed_bytes, const DecodeTraffic& t, std::uint64_t decoded_values,
                    std::uint64_t bytes_per_value) {
   BusBytes b;
   b.mw = compressed_bytes;
   std::uint64_t cm = 0;
   for (std::uint64_t v : {t.stream_bytes_read, t.index_bytes_read, t.table_bytes_read, t.table_bytes_written,
-                          t.other_bytes_read, t.other_bytes_written, t.bytes_written})
+                          t.state_bytes_read, t.state_bytes_written, t.output_bytes_written})
     cm = add(cm, v);
   b.cm = cm;
-  b.counted_by = t.counted_by;
+  b.counted_by = t.method;
   if (bytes_per_value != 0 && decoded_values > ~std::uint64_t{0} / bytes_per_value)
     throw UsageError("bus model: decoded byte count overflows 64 bits");
   b.mg = decoded_values * bytes_per_value;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "base/decode_traffic.h"
 #include "energy/measurement.h"
 
 namespace bap {
@@ -26,25 +27,13 @@ struct BusProfile {
 // Reads a {"kind": "bus", ...} profile file. Throws InputError naming the field.
 BusProfile load_bus_profile(const std::filesystem::path& file);
 
-// What one decode reads and writes in memory, each access counted.
-struct DecoderTraffic {
-  std::uint64_t stream_bytes_read = 0;   // header, checksum pass, intra rows, float columns, coded payload
-  std::uint64_t index_bytes_read = 0;    // index loads (BAP-Indexing)
-  std::uint64_t table_bytes_read = 0;    // one entry per table lookup; adaptive-model entries per symbol
-  std::uint64_t table_bytes_written = 0; // adaptive-model updates
-  std::uint64_t other_bytes_read = 0;    // the previous row, per-column decoder state
-  std::uint64_t other_bytes_written = 0;
-  std::uint64_t bytes_written = 0;       // the decoded output
-  std::string counted_by;                // "counting decoder codecs/mpeg4/decode_traffic.cpp"
-};
-
 struct BusBytes {
   std::uint64_t mw = 0, cm = 0, mg = 0;
   std::string counted_by;
 };
 // mw = compressed_bytes; cm = all reads + writes; mg = decoded_values × bytes_per_value.
 // Throws UsageError when a count overflows 64 bits.
-BusBytes bus_bytes(std::uint64_t compressed_bytes, const DecoderTraffic& traffic, std::uint64_t decoded_values,
+BusBytes bus_bytes(std::uint64_t compressed_bytes, const DecodeTraffic& traffic, std::uint64_t decoded_values,
                    std::uint64_t bytes_per_value = 4);
 
 struct BusEnergy {

@@ -1,6 +1,9 @@
 #pragma once
-// Clocks that always work: steady_clock, and the TSC as a source of *reference* cycles.
-// The TSC ticks at a constant rate regardless of the core's frequency, so it is never reported as core cycles.
+// Clocks that always work: steady_clock, and a constant-rate counter as a source of *reference* ticks:
+// the TSC on x86-64, the ARM generic timer (cntvct_el0, at cntfrq_el0 Hz) on aarch64. Both tick at
+// a constant rate regardless of the core's frequency, so neither is ever reported as core cycles.
+// The API keeps the TSC's names (tsc_*, the "tsc" meter and column ids); provenance strings name
+// the counter that ran (reference_counter_label()).
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -20,17 +23,25 @@ inline std::uint64_t steady_now_ns() {
 // perf's task-clock cannot be opened. Time the thread spends descheduled does not count.
 std::uint64_t thread_cpu_now_ns();
 
-// True on x86-64 builds, where rdtsc/rdtscp exist.
+// True on x86-64 builds (rdtsc/rdtscp) and aarch64 builds (cntvct_el0).
 bool tsc_supported();
-// rdtsc, preceded by lfence so earlier instructions retire first (start of an interval).
+// "tsc" on x86-64, "arm generic timer cntvct_el0" on aarch64: how provenance strings name the counter.
+const char* reference_counter_label();
+bool tsc_is_x86();  // the counter is the x86 TSC (not the ARM generic timer)
+// x86-64: rdtsc, preceded by lfence so earlier instructions retire first (start of an interval).
+// aarch64: isb, then cntvct_el0.
 std::uint64_t read_tsc_start();
-// rdtscp then lfence: waits for earlier instructions, and keeps later ones from starting early (end of an interval).
+// x86-64: rdtscp then lfence: waits for earlier instructions, and keeps later ones from starting
+// early (end of an interval). aarch64: isb, cntvct_el0, isb.
 std::uint64_t read_tsc_end();
+// aarch64: cntfrq_el0, the generic timer's frequency as firmware set it (0 elsewhere).
+std::uint64_t generic_timer_frequency();
 
 struct TscCalibration {
   bool available = false;
-  double hz = 0;                 // TSC ticks per second, measured against steady_clock
-  double calibration_ms = 0;     // the span it was measured over
+  double hz = 0;                 // ticks per second: measured against steady_clock (TSC), cntfrq_el0 (ARM)
+  double calibration_ms = 0;     // the span it was measured (ARM: checked) over
+  double measured_hz = 0;        // ARM: the rate measured against steady_clock, beside cntfrq_el0's
   std::string why_unavailable;   // set when !available
   std::string label() const;     // "tsc reference cycles @ 2.096 GHz (calibrated vs steady_clock over 50 ms)"
 };
@@ -52,7 +63,8 @@ class ClockMeter final : public Meter {
     tsc1_ = tsc_supported() ? read_tsc_end() : 0;
     t1_ns_ = steady_now_ns();
   }
-  // "wall_time" [ns] measured:clock:steady_clock, "tsc_reference_cycles" [reference cycles] measured:tsc.
+  // "wall_time" [ns] measured:clock:steady_clock, "tsc_reference_cycles" [reference cycles] measured:tsc
+  // (measured:arm generic timer cntvct_el0 on aarch64).
   std::vector<Measurement> read() const override;
   std::uint64_t elapsed_ns() const { return t1_ns_ - t0_ns_; }
   std::uint64_t elapsed_tsc() const { return tsc1_ - tsc0_; }

@@ -6,7 +6,8 @@
 #include <cmath>
 #include <regex>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
+#include "energy/clock.h"
 #include "energy/impl/profile_json.h"
 #include "energy/profiles.h"
 
@@ -100,9 +101,11 @@ Measurement cpu_energy(const CpuProfile& p, std::optional<double> cycles, CycleK
                        const std::string& cycles_source, const std::string& name) {
   if (!cycles || !std::isfinite(*cycles) || *cycles < 0)
     return Measurement::unavailable(name, "J", "cpu model: no cycle count (" + cycles_source + " unavailable)");
-  std::string what = kind == CycleKind::core
-                         ? "core cycles"
-                         : "TSC reference cycles (equal to core cycles only if the core ran at the TSC rate)";
+  std::string what = "core cycles";
+  if (kind != CycleKind::core)
+    what = tsc_is_x86() ? "TSC reference cycles (equal to core cycles only if the core ran at the TSC rate)"
+                        : fmt::format("{} reference ticks (not core cycles: the timer's rate is fixed)",
+                                      reference_counter_label());
   return {name, *cycles * p.nJ_per_cycle * 1e-9, "J",
           Provenance::modeled(fmt::format("cpu:cycles×J/cycle profile={} {}nJ/cycle ({}) cycles={:.0f} {} from {}",
                                           p.name, p.nJ_per_cycle, p.derivation, *cycles, what, cycles_source))};

@@ -4,7 +4,7 @@
 
 #include <thread>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "energy/clock.h"
 
 namespace bap {

@@ -4,6 +4,9 @@
 
 #include <perfmon/pfmlib.h>
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <set>
 #include <sstream>
@@ -94,6 +97,13 @@ void read_cpuinfo(const std::filesystem::path& root, MachineInfo& m) {
     }
   }
   m.logical_cpus = processors;
+  m.arm_cores = parse_arm_midrs(f.text);
+  if (!m.arm_cores.empty()) {
+    // arm64 kernels print no "model name" (a 32-bit compat one says only "ARMv8 Processor rev N"): the MIDR
+    // decoded is what names the CPU for merge, compare and the CPU energy profiles.
+    if (m.vendor.empty()) m.vendor = m.arm_cores.front().implementer_name();
+    if (m.model_name.empty() || m.model_name.starts_with("ARMv")) m.model_name = arm_cpu_name(m.arm_cores);
+  }
   if (!cores.empty()) m.physical_cores = static_cast<int>(cores.size());
   if (!packages.empty()) m.sockets = static_cast<int>(packages.size());
   if (!m.cpuinfo_mhz.number && m.cpuinfo_mhz.why.empty()) m.cpuinfo_mhz.why = path.string() + " has no cpu MHz line";
@@ -242,7 +252,7 @@ std::string libpfm_version() {
   return std::to_string(PFM_MAJ_VERSION(v)) + "." + std::to_string(PFM_MIN_VERSION(v));
 }
 
-MachineInfo probe_machine(const std::filesystem::path& root) {
+MachineInfo read_machine_info(const std::filesystem::path& root) {
   MachineInfo m;
   read_cpuinfo(root, m);
   read_caches(root, m);
@@ -253,6 +263,33 @@ MachineInfo probe_machine(const std::filesystem::path& root) {
   if (!m.perf_event_paranoid) m.notes.push_back("perf_event_paranoid unreadable");
   return m;
 }
+
+namespace {
+// null on x86; otherwise the first core's fields, the whole CPU's code ("0x41/0xd05 r2p0 x4 + ...") and every
+// distinct part.
+nlohmann::json arm_midr_json(const std::vector<ArmMidr>& cores) {
+  if (cores.empty()) return nullptr;
+  nlohmann::json parts = nlohmann::json::array();
+  std::string code;
+  std::vector<std::string> seen;
+  for (const auto& c : cores) {
+    const std::string k = c.code();
+    int n = 0;
+    for (const auto& d : cores) n += d.code() == k;
+    if (std::find(seen.begin(), seen.end(), k) != seen.end()) continue;
+    seen.push_back(k);
+    code += (code.empty() ? "" : " + ") + k + " x" + std::to_string(n);
+    parts.push_back({{"implementer", fmt::format("{:#04x}", c.implementer)},
+                     {"part", fmt::format("{:#05x}", c.part)},
+                     {"variant", c.variant ? nlohmann::json(*c.variant) : nlohmann::json(nullptr)},
+                     {"revision", c.revision ? nlohmann::json(*c.revision) : nlohmann::json(nullptr)},
+                     {"name", c.name()},
+                     {"cores", n},
+                     {"libpfm_pmu", c.libpfm_pmu().empty() ? nlohmann::json(nullptr) : nlohmann::json(c.libpfm_pmu())}});
+  }
+  return {{"code", code}, {"name", arm_cpu_name(cores)}, {"parts", parts}};
+}
+}  // namespace
 
 nlohmann::json MachineInfo::to_json() const {
   using nlohmann::json;
@@ -273,7 +310,8 @@ nlohmann::json MachineInfo::to_json() const {
             {"smt_active", smt_active.to_json()},
             {"smt_control", smt_control.to_json()},
             {"hypervisor", hypervisor},
-            {"tsc_flags", tsc_flags}}},
+            {"tsc_flags", tsc_flags},
+            {"midr", arm_midr_json(arm_cores)}}},
           {"frequency",
            {{"governor", governor.to_json()},
             {"scaling_driver", scaling_driver.to_json()},

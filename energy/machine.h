@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "energy/cpu_identity.h"
+
 namespace bap {
 
 struct CacheLevel {
@@ -48,9 +50,11 @@ struct MachineInfo {
   SysFact boost;                      // "on"/"off": cpufreq/boost, or intel_pstate/no_turbo inverted
   SysFact load_average;               // /proc/loadavg: "1 min, 5 min, 15 min"
   std::optional<double> load_1min;
+  // aarch64: every processor's MIDR fields from /proc/cpuinfo (empty on x86). Where cpuinfo gives no model
+  // name (arm64 kernels print none), model_name is the decoded name and vendor the implementer's.
+  std::vector<ArmMidr> arm_cores;
   std::vector<std::string> notes;  // what could not be read, and why
 
-  bool is_amd() const { return vendor == "AuthenticAMD" || vendor == "HygonGenuine"; }
   bool is_intel() const { return vendor == "GenuineIntel"; }
   nlohmann::json to_json() const;
 };
@@ -58,7 +62,7 @@ struct MachineInfo {
 // Reads /proc/cpuinfo, /proc/loadavg, /sys/devices/system/cpu/{cpu0/cache,cpu0/cpufreq,cpufreq,smt},
 // /proc/sys/kernel/* under `root`
 // (fixture trees in tests). With root "/", the kernel string comes from uname().
-MachineInfo probe_machine(const std::filesystem::path& root = "/");
+MachineInfo read_machine_info(const std::filesystem::path& root = "/");
 
 // libpfm4's version (pfm_get_version), "major.minor".
 std::string libpfm_version();

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cstdlib>
 
-#include "codecs/common/error.h"
-#include "codecs/common/resources.h"
+#include "base/error.h"
+#include "base/resources.h"
 
 namespace bap {
 

@@ -7,7 +7,7 @@
 
 namespace bap {
 
-// The environment variable BAPBENCH_ENERGY_PROFILES overrides resource_path("energy/profiles") (codecs/common/resources.h).
+// The environment variable BAPBENCH_ENERGY_PROFILES overrides resource_path("energy/profiles") (base/resources.h).
 std::filesystem::path energy_profile_dir();
 // Profile names of one kind, sorted.
 std::vector<std::string> list_energy_profiles(std::string_view kind);

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "energy/clock.h"
 
 namespace bap {

@@ -8,8 +8,8 @@
 #include <cerrno>
 #include <nlohmann/json.hpp>
 
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 #include "energy/clock.h"
 #include "energy/impl/sysfs.h"
 #include "energy/machine.h"
@@ -175,7 +175,11 @@ std::optional<std::uint64_t> RecordedMsr::read(std::uint32_t address, int& err) 
 
 RaplOpen open_msr_reader(const std::filesystem::path& root, int cpu, std::shared_ptr<MsrAccess> msr) {
   RaplOpen out;
-  MachineInfo m = probe_machine(root);
+  MachineInfo m = read_machine_info(root);
+  if (!m.arm_cores.empty()) {
+    out.why_not = "an ARM CPU (" + m.model_name + "): RAPL MSRs are x86 only";
+    return out;
+  }
   if (m.vendor.empty() || !m.family) {
     out.why_not = "CPU vendor/family unknown (" + energy_impl::under_root(root, "/proc/cpuinfo").string() + " unreadable)";
     return out;

@@ -9,7 +9,7 @@
 #include <csignal>
 #include <memory>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "energy/clock.h"
 #include "energy/impl/sysfs.h"
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "energy/impl/profile_json.h"
 
 namespace bap {

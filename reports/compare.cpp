@@ -1,15 +1,17 @@
+// bapbench compare, the judging: every cell of each later run against the first, its interval widened by
+// rounds and noise runs, divided by the speed probe where that applies, and its verdict. Loading is
+// compare_load.cpp's, formatting compare_format.cpp's.
 #include "reports/compare.h"
 
 #include <fmt/format.h>
 
-#include <cmath>
 #include <algorithm>
-#include <charconv>
+#include <cmath>
 #include <map>
 #include <set>
 
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/error.h"
+#include "base/error.h"
+#include "reports/compare_load.h"
 #include "reports/study.h"
 
 namespace bap::report {
@@ -17,7 +19,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kTscMeasure = "decode_tsc_ticks_per_frame";
+using compare_load::CellData;
+using compare_load::CellKey;
+using compare_load::Folder;
+using compare_load::is_tsc_measure;
+using compare_load::load_run;
+using compare_load::Run;
 
 // How far a decoder's log shift may exceed the speed probe's when the machine changes state (measured
 // up to 3x on this project's VM; see the verdict rule in compare_pair).
@@ -28,196 +35,8 @@ constexpr double kProbeSensitivity = 3.0;
 // 1.17–1.26× into the VM's slow one.
 constexpr double kOtherStateProbe = 0.10;
 
-bool is_tsc_measure(const std::string& m) { return m == kTscMeasure || m == "probe_tsc_ticks_per_pass"; }
 // Instruction counts do not move with the machine's speed: the probe adjusts time and cycles only.
 bool adjustable(const std::string& m) { return m.rfind("decode_", 0) == 0 && m.find("instructions") == std::string::npos; }
-
-struct CellKey {
-  std::string clip, codec, measure;
-  auto operator<=>(const CellKey&) const = default;
-};
-
-struct CellData {
-  std::string unit, meter;
-  std::vector<double> samples;    // per repetition, per frame; empty for a median-only (old) run
-  std::optional<double> median;   // of the samples, or table2.csv's figure
-  std::vector<int> rounds;        // per sample, from samples.csv's `round` column; empty when it has none
-};
-
-struct Folder {
-  bool has_samples = false;
-  std::vector<CellKey> order;     // first appearance
-  std::map<CellKey, CellData> cells;
-  std::map<std::string, std::string> motion_of;            // clip -> motion (table2.csv)
-  std::map<std::string, std::map<std::string, std::string>> qcp;  // clip -> QCP column -> value
-};
-
-struct Run {
-  fs::path dir;
-  nlohmann::json machine;
-  std::string cpu, commit;
-  std::optional<double> tsc_hz;
-  std::vector<std::string> folders;
-  std::map<std::string, Folder> folder;
-  std::map<std::string, nlohmann::json> data;  // clip -> its machine.json data entry
-};
-
-const char* kOldCodecs[] = {"mpeg4", "bai8", "bai_packed", "bai_closed"};
-const char* kQcpColumns[] = {"bai8_fdf", "bai8_nd", "bai_packed_fdf", "bai_packed_nd", "bai_packed_bits",
-                             "bai_closed_fdf", "bai_closed_nd", "bounded_rans_max_error_bound_cm"};
-
-std::optional<double> number(const std::string& s) {
-  if (s.empty()) return std::nullopt;
-  try {
-    std::size_t used = 0;
-    double v = std::stod(s, &used);
-    if (used != s.size() || !std::isfinite(v)) return std::nullopt;
-    return v;
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
-
-bool has_column(const CsvTable& t, const std::string& c) {
-  for (const auto& h : t.header())
-    if (h == c) return true;
-  return false;
-}
-
-// "measured:perf:cycles" -> "perf:cycles"; "measured:tsc reference cycles at ..." -> "tsc".
-std::string meter_of_source(const std::string& source) {
-  std::string s = source.rfind("measured:", 0) == 0 ? source.substr(9) : source;
-  if (s.rfind("tsc", 0) == 0) return "tsc";
-  return s.substr(0, s.find(' '));
-}
-
-void add_cell(Folder& f, CellKey key, CellData d) {
-  if (!f.cells.count(key)) f.order.push_back(key);
-  f.cells[key] = std::move(d);
-}
-
-void read_samples(const fs::path& file, Folder& f) {
-  const CsvTable t = read_csv(file);
-  for (const char* c : {"clip", "codec", "measure", "unit", "meter", "rep", "value"})
-    if (!has_column(t, c)) throw InputError::at_line(file.string(), 1, std::string("no column ") + c);
-  const bool with_rounds = has_column(t, "round");  // runs made before decode rounds have none
-  for (std::size_t r = 0; r < t.rows().size(); ++r) {
-    const auto line = static_cast<std::uint64_t>(r + 2);
-    CellKey key{t.at(r, "clip"), t.at(r, "codec"), t.at(r, "measure")};
-    if (key.clip.empty() || key.codec.empty() || key.measure.empty())
-      throw InputError::at_line(file.string(), line, "empty clip, codec or measure");
-    auto v = number(t.at(r, "value"));
-    if (!v) throw InputError::at_line(file.string(), line, "value '" + t.at(r, "value") + "' is not a finite number");
-    if (!f.cells.count(key)) {
-      f.order.push_back(key);
-      f.cells[key] = {t.at(r, "unit"), t.at(r, "meter"), {}, std::nullopt, {}};
-    }
-    CellData& d = f.cells[key];
-    if (d.unit != t.at(r, "unit"))
-      throw InputError::at_line(file.string(), line,
-                                fmt::format("unit '{}' differs from the cell's earlier '{}'", t.at(r, "unit"), d.unit));
-    d.samples.push_back(*v);
-    if (with_rounds) {
-      const std::string& cell = t.at(r, "round");
-      int round = 0;
-      const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), round);
-      if (ec != std::errc() || end != cell.data() + cell.size() || round < 1)
-        throw InputError::at_line(file.string(), line, "round '" + cell + "' is not a positive integer");
-      d.rounds.push_back(round);
-    }
-  }
-  for (auto& [key, d] : f.cells) d.median = median_of(d.samples);
-}
-
-// table2.csv of a run made before samples.csv existed: one median per codec and figure.
-void read_old_table2(const CsvTable& t, Folder& f) {
-  for (std::size_t r = 0; r < t.rows().size(); ++r) {
-    const std::string clip = t.at(r, "clip");
-    for (const char* codec : kOldCodecs) {
-      const std::string p = std::string(codec) + "_decode_";
-      if (has_column(t, p + "cycles_per_frame") && has_column(t, p + "cycles_source")) {
-        const std::string src = t.at(r, p + "cycles_source");
-        const std::string meter = meter_of_source(src);
-        if (auto v = number(t.at(r, p + "cycles_per_frame")); v && src.rfind("measured:", 0) == 0) {
-          if (meter == "tsc") add_cell(f, {clip, codec, kTscMeasure}, {"ticks", meter, {}, v, {}});
-          else add_cell(f, {clip, codec, "decode_cycles_per_frame"}, {"cycles", meter, {}, v, {}});
-        }
-      }
-      if (has_column(t, p + "ns_per_frame"))
-        if (auto v = number(t.at(r, p + "ns_per_frame")))
-          add_cell(f, {clip, codec, "decode_wall_ns_per_frame"}, {"ns", "steady_clock", {}, v, {}});
-      if (has_column(t, p + "energy_uJ_per_frame") && has_column(t, p + "energy_source"))
-        if (auto v = number(t.at(r, p + "energy_uJ_per_frame")))
-          add_cell(f, {clip, codec, "decode_energy_uJ_per_frame"},
-                   {"uJ", meter_of_source(t.at(r, p + "energy_source")), {}, v, {}});
-    }
-  }
-}
-
-Run load_run(const fs::path& dir) {
-  Run r;
-  r.dir = dir;
-  const fs::path mj = dir / "machine.json";
-  if (!fs::exists(mj)) throw UsageError(dir.string() + " is not a `bapbench tables` folder (no machine.json)");
-  try {
-    r.machine = nlohmann::json::parse(read_text_file(mj, 1 << 24));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError::whole_file(mj.string(), std::string("not valid JSON: ") + e.what());
-  }
-  // A file of the right syntax but the wrong shape is bad input too, not an internal error.
-  const auto& j = r.machine;
-  auto bad_shape = [&](const std::string& what) { throw InputError::whole_file(mj.string(), what); };
-  if (!j.is_object()) bad_shape("is not a JSON object");
-  if (!j.contains("machine") || !j["machine"].is_object() || !j["machine"].contains("cpu") ||
-      !j["machine"]["cpu"].is_object())
-    bad_shape("has no machine.cpu object");
-  if (!j.contains("folders") || !j["folders"].is_array()) bad_shape("has no folders array");
-  for (const auto& f : j["folders"])
-    if (!f.is_string()) bad_shape("folders holds a non-string entry");
-  if (!j.contains("data") || !j["data"].is_array()) bad_shape("has no data array");
-  for (const auto& d : j["data"])
-    if (!d.is_object() || !d.contains("clip") || !d["clip"].is_string()) bad_shape("data holds an entry without a clip");
-  if (!j.contains("git_commit") || !j["git_commit"].is_string()) bad_shape("has no git_commit string");
-  if (j["machine"]["cpu"].contains("model_name") && !j["machine"]["cpu"]["model_name"].is_string())
-    bad_shape("machine.cpu.model_name is not a string");
-  r.cpu = j["machine"]["cpu"].value("model_name", std::string("unknown CPU"));
-  r.commit = j["git_commit"].get<std::string>();
-  // tsc_hz (top level) since machine.json records it there; tsc.hz before.
-  if (j.contains("tsc_hz") && j["tsc_hz"].is_number()) r.tsc_hz = j["tsc_hz"].get<double>();
-  else if (j.contains("tsc") && j["tsc"].is_object() && j["tsc"].contains("hz") && j["tsc"]["hz"].is_number())
-    r.tsc_hz = j["tsc"]["hz"].get<double>();
-  if (r.tsc_hz && !(*r.tsc_hz > 0)) r.tsc_hz.reset();
-  for (const auto& d : j["data"]) r.data[d["clip"].get<std::string>()] = d;
-  for (const auto& fj : j["folders"]) {
-    const std::string name = fj.get<std::string>();
-    if (name.empty() || name.find('/') != std::string::npos || name == "..")
-      bad_shape("folders holds '" + name + "', not a folder name");
-    r.folders.push_back(name);
-    Folder& f = r.folder[name];
-    const fs::path t2 = dir / name / "table2.csv";
-    const fs::path samples = dir / name / "samples.csv";
-    std::optional<CsvTable> table2;
-    if (fs::exists(t2)) table2 = read_csv(t2);
-    if (table2 && has_column(*table2, "clip") && has_column(*table2, "motion"))
-      for (std::size_t row = 0; row < table2->rows().size(); ++row) {
-        const std::string clip = table2->at(row, "clip");
-        f.motion_of[clip] = table2->at(row, "motion");
-        for (const char* q : kQcpColumns)
-          if (has_column(*table2, q)) f.qcp[clip][q] = table2->at(row, q);
-      }
-    if (fs::exists(samples)) {
-      f.has_samples = true;
-      read_samples(samples, f);
-    } else if (table2) {
-      if (!has_column(*table2, "clip")) throw InputError::at_line(t2.string(), 1, "no column clip");
-      read_old_table2(*table2, f);
-    } else {
-      throw UsageError(fmt::format("{}: neither samples.csv nor table2.csv", (dir / name).string()));
-    }
-  }
-  if (r.folders.empty()) throw InputError::whole_file(mj.string(), "lists no result folders");
-  return r;
-}
 
 // The between-run spread of every cell, from runs of one binary: per run the log median (TSC ticks in ns),
 // and for the measures the probe adjusts also the log of median over the speed probe's median of the same
@@ -292,11 +111,11 @@ std::string fmt_ci(const std::optional<double>& v) { return v ? fmt::format("{:.
 
 std::string short_commit(const std::string& c) { return c.size() > 12 && c.find('-') > 12 ? c.substr(0, 12) : c; }
 
-// The codec a QCP column belongs to ("bai_packed_nd" -> "bai_packed").
-// The samples.csv codec a QCP column belongs to: bai8_nd -> bai8; bounded-rans' chosen bound -> bounded-rans.
+// The samples.csv stream a QCP column belongs to (kQcpColumns).
 std::string qcp_codec(const std::string& column) {
-  if (column.rfind("bounded_rans_", 0) == 0) return "bounded-rans";
-  return column.substr(0, column.rfind('_'));
+  for (const auto& q : compare_load::kQcpColumns)
+    if (column == q.column) return q.stream;
+  return column;
 }
 
 // A shift every codec shares is the machine's (frequency, co-tenants of a VM), not any one codec's: within a
@@ -328,6 +147,25 @@ void note_common_shift(Comparison& out, std::size_t first, const std::string& fo
         "(runs that both timed the speed probe on one CPU type are judged on probe-adjusted ratios)",
         folder, measure, run_b, moved, cells.size(), slower > faster ? "slower" : "faster", median));
   }
+}
+
+// The state rule: a cell whose runs were timed in different machine states gets no verdict, with the
+// signals and both values in its note. `unknown_by` counts the cells per signal, for the run's note.
+void judge_state(CompareCell& c, const CellData& ca, const CellData& cb, std::vector<std::string>& notes,
+                 std::map<std::string, std::size_t>& unknown_by) {
+  c.state_a = summarize_state(ca.state);
+  c.state_b = summarize_state(cb.state);
+  const std::vector<StateDifference> diffs = state_differences(c.state_a, c.state_b);
+  if (diffs.empty()) return;
+  std::vector<std::string> texts;
+  for (const auto& d : diffs) {
+    c.state_differs.push_back(d.signal);
+    texts.push_back(d.text());
+    ++unknown_by[d.signal];
+  }
+  notes.push_back("the machine's state differs between the runs (" + join(texts, "; ") +
+                  "): a shift may be the machine's, so no verdict; rerun both in one state");
+  c.verdict = Verdict::unknown;
 }
 
 void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, const NoiseModel* noise, Comparison& out) {
@@ -421,6 +259,15 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, const N
       return it->second;
     };
     std::set<std::string> clips_unadjusted;  // decode cells left raw for want of probe samples
+    std::map<std::string, std::size_t> state_unknown;  // signal -> cells made unknown by it
+    if (!medians_only && (!fa.has_state || !fb.has_state)) {
+      std::vector<std::string> without;
+      if (!fa.has_state) without.push_back(A);
+      if (!fb.has_state) without.push_back(B);
+      out.notes.push_back(fmt::format("{}/: no machine state in {} (a run made before samples.csv recorded it): "
+                                      "cells judged without the state rule",
+                                      name, join(without, " and ")));
+    }
     std::vector<std::string> cells_only_a, cells_only_b;
     const std::size_t first_cell = out.cells.size();
     for (const CellKey& key : fa.order) {
@@ -540,6 +387,19 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, const N
                         p->test.hl_ratio, std::exp(-allowed), std::exp(allowed)));
                   }
                 }
+                // The probe's division must not make the claim: where the raw ratio says otherwise, the
+                // verdict would rest on how far the probe followed this decoder (here once mpeg4-fast,
+                // unchanged, came out 0.92 `faster` on the adjusted basis).
+                const Verdict raw = verdict_of(t, opt.threshold);
+                if ((c.verdict == Verdict::faster || c.verdict == Verdict::slower) && raw != c.verdict) {
+                  notes.push_back(fmt::format(
+                      "the adjusted ratio {:.3f} says {}, the raw ratio {:.3f} [{}, {}] {}: the claim would rest on "
+                      "dividing by the speed probe ({:.3f}), which follows a decoder only in part",
+                      adj.ratio, to_string(c.verdict), t.hl_ratio, fmt_ci(t.ci_low), fmt_ci(t.ci_high),
+                      raw == Verdict::same ? "does not" : std::string("says ") + std::string(to_string(raw)),
+                      p->test.hl_ratio));
+                  c.verdict = Verdict::unknown;
+                }
               } else {
                 clips_unadjusted.insert(key.clip);
               }
@@ -572,6 +432,27 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, const N
           notes.push_back("medians only: no samples");
         }
       }
+      if (key.codec == kSpeedProbe) {
+        c.state_a = summarize_state(ca.state);
+        c.state_b = summarize_state(cb.state);
+        c.verdict = Verdict::state;
+        notes.push_back("the speed probe times the machine, not the code: its ratio is the machine's change between "
+                        "the runs, reported as state");
+      } else {
+        judge_state(c, ca, cb, notes, state_unknown);
+        // Encode and search have no probe of their kind (allocation- and cache-heavy, unlike the decode loops):
+        // where the machine's speed moved, a ratio of theirs cannot be told from it.
+        const bool call_timing = key.measure.rfind("encode_", 0) == 0 || key.measure.rfind("qcp_search", 0) == 0;
+        if (call_timing && want_adjust && c.verdict != Verdict::unknown) {
+          if (const auto& p = probe_test(key.clip, "decode_cpu_ns_per_frame");
+              p && std::fabs(std::log(p->test.hl_ratio)) > std::log1p(opt.threshold)) {
+            c.verdict = Verdict::unknown;
+            notes.push_back(fmt::format("the machine changed speed (speed probe {:.3f} in this clip), and encode and QCP "
+                                        "search have no probe of their own kind to divide by: no verdict",
+                                        p->test.hl_ratio));
+          }
+        }
+      }
       c.note = join(notes, "; ");
       out.cells.push_back(std::move(c));
     }
@@ -597,21 +478,19 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, const N
                                       "would divide away the CPUs' difference; --adjust always to divide anyway)",
                                       name, B));
     }
+    if (!state_unknown.empty()) {
+      std::vector<std::string> by;
+      for (const auto& [signal, n] : state_unknown) by.push_back(fmt::format("{} ({} cells)", signal, n));
+      out.notes.push_back(fmt::format("{}/ in {}: cells whose runs were timed in different machine states get no verdict "
+                                      "(each cell's note names the signal and both values): {}",
+                                      name, B, join(by)));
+    }
     note_common_shift(out, first_cell, name, B, opt.threshold);
     if (!cells_only_a.empty())
       out.notes.push_back(fmt::format("left out, only in {}: {}/ {}", A, name, join(cells_only_a)));
     if (!cells_only_b.empty())
       out.notes.push_back(fmt::format("left out, only in {}: {}/ {}", B, name, join(cells_only_b)));
   }
-}
-
-std::string fmt_opt(const std::optional<double>& v, int precision = 4) {
-  return v ? format_number(*v, precision) : std::string("n/a");
-}
-
-std::string fmt_cost(const std::optional<double>& v) {
-  if (!v) return "n/a";
-  return std::fabs(*v) >= 100 ? fmt::format("{:.0f}", *v) : fmt::format("{:.4g}", *v);
 }
 
 }  // namespace
@@ -656,6 +535,9 @@ Comparison compare_runs(const std::vector<fs::path>& dirs, const CompareOptions&
         aa.size(), short_commit(aa.front().commit), join(out.noise_runs), aa.size() - 1));
   }
   out.run_a = runs.front().dir.string();
+  if (const auto& m = runs.front().machine; m.contains("machine_state") && m["machine_state"].is_object() &&
+                                            m["machine_state"].contains("signals"))
+    out.state_sources = m["machine_state"]["signals"];
   out.threshold = options.threshold;
   out.confidence = options.confidence;
   out.adjust = options.adjust == ProbeAdjust::always ? "always" : options.adjust == ProbeAdjust::never ? "never" : "automatic";
@@ -664,106 +546,6 @@ Comparison compare_runs(const std::vector<fs::path>& dirs, const CompareOptions&
     compare_pair(runs.front(), runs[i], options, noise ? &*noise : nullptr, out);
   }
   return out;
-}
-
-CsvTable Comparison::table() const {
-  CsvTable t({"folder", "clip", "motion", "codec", "measure", "unit", "meter", "n_a", "n_b", "median_a", "median_b",
-              "median_ratio", "ratio", "ratio_ci_low", "ratio_ci_high", "p_value", "rounds_a", "rounds_b", "probe_ratio", "adjusted_ratio",
-              "adjusted_ci_low", "adjusted_ci_high", "basis", "noise_runs", "noise_factor", "verdict", "note", "run_a", "run_b"});
-  for (const auto& c : cells) {
-    t.cell(c.folder).cell(c.clip).cell(c.motion).cell(c.codec).cell(c.measure).cell(c.unit).cell(c.meter);
-    t.cell_int(static_cast<long long>(c.n_a)).cell_int(static_cast<long long>(c.n_b));
-    t.cell(c.median_a, 4).cell(c.median_b, 4).cell(c.median_ratio, 6).cell(c.ratio, 6).cell(c.ci_low, 6).cell(c.ci_high, 6).cell(c.p_value, 6);
-    t.cell_int(static_cast<long long>(c.rounds_a)).cell_int(static_cast<long long>(c.rounds_b));
-    t.cell(c.probe_ratio, 6).cell(c.adjusted_ratio, 6).cell(c.adjusted_ci_low, 6).cell(c.adjusted_ci_high, 6).cell(c.basis);
-    t.cell_int(static_cast<long long>(c.noise_runs)).cell(c.noise_factor, 6);
-    t.cell(std::string(to_string(c.verdict))).cell(c.note).cell(run_a).cell(c.run_b);
-    t.end_row();
-  }
-  return t;
-}
-
-nlohmann::json Comparison::json() const {
-  using nlohmann::json;
-  auto opt = [](const std::optional<double>& v) -> json { return v ? json(*v) : json(nullptr); };
-  json cj = json::array();
-  for (const auto& c : cells)
-    cj.push_back({{"folder", c.folder}, {"clip", c.clip}, {"motion", c.motion}, {"codec", c.codec},
-                  {"measure", c.measure}, {"unit", c.unit}, {"meter", c.meter}, {"n_a", c.n_a}, {"n_b", c.n_b},
-                  {"median_a", opt(c.median_a)}, {"median_b", opt(c.median_b)}, {"median_ratio", opt(c.median_ratio)}, {"ratio", opt(c.ratio)},
-                  {"ratio_ci_low", opt(c.ci_low)}, {"ratio_ci_high", opt(c.ci_high)}, {"p_value", opt(c.p_value)},
-                  {"rounds_a", c.rounds_a}, {"rounds_b", c.rounds_b}, {"probe_ratio", opt(c.probe_ratio)}, {"adjusted_ratio", opt(c.adjusted_ratio)},
-                  {"adjusted_ci_low", opt(c.adjusted_ci_low)}, {"adjusted_ci_high", opt(c.adjusted_ci_high)}, {"basis", c.basis},
-                  {"noise_runs", c.noise_runs}, {"noise_factor", opt(c.noise_factor)}, {"verdict", std::string(to_string(c.verdict))}, {"note", c.note}, {"run_b", c.run_b}});
-  return {{"run_a", run_a},
-          {"runs_b", runs_b},
-          {"threshold", threshold},
-          {"confidence", confidence},
-          {"adjust", adjust},
-          {"noise_runs", noise_runs},
-          {"method", "Mann-Whitney U test (two-sided) and Hodges-Lehmann/Moses interval on log values; "
-                     "ratio = Hodges-Lehmann B/A (median of all pairwise ratios); median_ratio = median B / median A; "
-                     "adjusted_ratio = ratio / the speed probe's ratio (same clip and meter), its interval from both "
-                     "(log half-widths in quadrature); basis says which the verdict judged; where both runs timed decodes in "
-                     "rounds, the intervals add the Student-t half-width of the rounds' log medians in quadrature; with noise_runs "
-                     "(runs of one binary), also t(K-1) * sqrt(2) * the standard deviation of their log medians of the cell "
-                     "(noise_factor = exp of it)"},
-          {"notes", notes},
-          {"cells", cj}};
-}
-
-std::string Comparison::markdown() const {
-  std::string o = fmt::format("# compare: B / A, A = `{}`\n\n", run_a);
-  o += fmt::format("Verdict `faster`/`slower` only when the whole {:.0f} % interval lies beyond the {:.1f} % noise "
-                   "floor; ratio = Hodges–Lehmann B/A (the median of all pairwise ratios b/a), whose interval it is; "
-                   "adjusted = ratio / the speed probe's ratio (same clip and meter), which the verdict judges where "
-                   "given.\n\n",
-                   confidence * 100, threshold * 100);
-  if (!noise_runs.empty())
-    o += "Each interval is widened first by the between-run spread of the noise runs (`between runs`: the factor "
-         "exp(t · √2 · sd) applied on the log scale, in quadrature).\n\n";
-  for (const auto& n : notes) o += "- " + n + "\n";
-  if (!notes.empty()) o += "\n";
-  const bool aa = !noise_runs.empty();
-  o += "| folder | motion | codec | measure | unit | n A/B | median A | median B | ratio | 95 % CI | p | probe | adjusted "
-       "| adjusted 95 % CI |";
-  o += aa ? " between runs | verdict | note |\n" : " verdict | note |\n";
-  o += aa ? "|---|---|---|---|---|---:|---:|---:|---:|---|---:|---:|---:|---|---:|---|---|\n"
-          : "|---|---|---|---|---|---:|---:|---:|---:|---|---:|---:|---:|---|---|---|\n";
-  for (const auto& c : cells) {
-    o += fmt::format("| {} | {} | {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} |", c.folder,
-                     c.motion.empty() ? c.clip : c.motion, c.codec, c.measure, c.unit, c.n_a, c.n_b,
-                     fmt_cost(c.median_a), fmt_cost(c.median_b), fmt_opt(c.ratio),
-                     c.ci_low ? fmt::format("[{}, {}]", fmt_opt(c.ci_low), fmt_opt(c.ci_high)) : std::string("n/a"),
-                     c.p_value ? fmt::format("{:.2g}", *c.p_value) : std::string("n/a"),
-                     c.probe_ratio ? fmt_opt(c.probe_ratio) : std::string("–"),
-                     c.adjusted_ratio ? fmt_opt(c.adjusted_ratio) : std::string("–"),
-                     c.adjusted_ci_low ? fmt::format("[{}, {}]", fmt_opt(c.adjusted_ci_low), fmt_opt(c.adjusted_ci_high))
-                                       : std::string("–"));
-    if (aa) o += fmt::format(" {} |", c.noise_factor ? "×" + fmt_opt(c.noise_factor, 3) : std::string("–"));
-    o += fmt::format(" {} | {} |\n", to_string(c.verdict), c.note);
-  }
-  return o;
-}
-
-std::string Comparison::text() const {
-  std::string o;
-  o += fmt::format("A = {}\n", run_a);
-  for (const auto& b : runs_b) o += fmt::format("B = {}\n", b);
-  for (const auto& n : notes) o += "note: " + n + "\n";
-  auto interval = [](const std::optional<double>& lo, const std::optional<double>& hi) {
-    return lo ? fmt::format("[{}, {}]", fmt_opt(lo, 3), fmt_opt(hi, 3)) : std::string("n/a");
-  };
-  o += fmt::format("{:<7} {:<13} {:<12} {:<30} {:>11} {:>11} {:>7} {:>15} {:>7} {:>15}  {}\n", "folder", "motion",
-                   "codec", "measure", "median A", "median B", "ratio", "95% CI", "adj", "adj 95% CI", "verdict");
-  for (const auto& c : cells)
-    o += fmt::format("{:<7} {:<13} {:<12} {:<30} {:>11} {:>11} {:>7} {:>15} {:>7} {:>15}  {}\n", c.folder,
-                     c.motion.empty() ? c.clip : c.motion, c.codec, c.measure, fmt_cost(c.median_a),
-                     fmt_cost(c.median_b), fmt_opt(c.ratio, 3), interval(c.ci_low, c.ci_high),
-                     c.adjusted_ratio ? fmt_opt(c.adjusted_ratio, 3) : std::string("-"),
-                     c.adjusted_ratio ? interval(c.adjusted_ci_low, c.adjusted_ci_high) : std::string("-"),
-                     to_string(c.verdict));
-  return o;
 }
 
 }  // namespace bap::report

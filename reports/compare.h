@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/compare_state.h"
 #include "reports/compare_stats.h"
 #include "reports/csv.h"
 
@@ -46,7 +47,11 @@ struct CompareCell {
   // widened by (in quadrature); empty when not widened.
   std::size_t noise_runs = 0;
   std::optional<double> noise_factor;
-  Verdict verdict = Verdict::unknown;
+  // The machine's recorded state of this cell in each run (samples.csv's state columns, the mean per signal),
+  // and the signals in which the two differ: then the verdict is unknown, and the note names them.
+  CellState state_a, state_b;
+  std::vector<std::string> state_differs;
+  Verdict verdict = Verdict::unknown;     // `state` for the speed probe's rows: the machine, not judged
   std::string note;                       // why unknown, converted units, differing QCPs or meters
 };
 
@@ -57,6 +62,7 @@ struct Comparison {
   std::string adjust;                     // "automatic", "always" or "never"
   std::vector<std::string> noise_runs;    // CompareOptions::noise_runs, as given
   std::vector<std::string> notes;         // commits, CPUs, what was left out, old formats
+  nlohmann::json state_sources;           // A's machine.json "machine_state" signals (null when it has none)
   std::vector<CompareCell> cells;
 
   CsvTable table() const;                 // compare.csv

@@ -235,6 +235,7 @@ std::string_view to_string(Verdict v) {
     case Verdict::faster: return "faster";
     case Verdict::slower: return "slower";
     case Verdict::same: return "same";
+    case Verdict::state: return "state";
     case Verdict::unknown: break;
   }
   return "unknown";

@@ -56,7 +56,8 @@ void widen_interval(std::optional<double>& lo, std::optional<double>& hi, double
 // Two-sided Student-t quantile: P(|T| ≤ q) = confidence for `df` degrees of freedom (df ≥ 1).
 double student_t_quantile(double confidence, int df);
 
-enum class Verdict { faster, slower, same, unknown };
+// `state`: a row that measures the machine (the speed probe), reported as its state, never judged.
+enum class Verdict { faster, slower, same, unknown, state };
 std::string_view to_string(Verdict v);
 
 // `slower` when the whole CI lies above 1 + threshold, `faster` when it lies below 1 / (1 + threshold),

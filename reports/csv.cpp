@@ -5,8 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 
 namespace bap::report {
 

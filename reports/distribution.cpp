@@ -8,7 +8,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 
 namespace bap::report {
 

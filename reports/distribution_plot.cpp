@@ -12,8 +12,8 @@
 #include <cstring>
 #include <map>
 
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 #include "reports/distribution.h"
 
 extern char** environ;

@@ -1,14 +1,17 @@
 #include "reports/frontier.h"
 
 #include <fmt/format.h>
+
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
+#include <tuple>
 
-#include "codecs/common/atomic_file.h"
+#include "base/atomic_file.h"
 #include "reports/csv.h"
 
 namespace bap::report {
@@ -37,10 +40,11 @@ void mark_pareto(std::vector<FrontierPoint>& points) {
 std::vector<EqualErrorCell> equal_error_table(const std::vector<FrontierPoint>& points,
                                               const std::vector<double>& levels_cm) {
   // Per (clip, codec) in first-seen order: the codec's own Pareto points by max error.
-  std::vector<std::pair<std::string, std::string>> keys;
-  std::map<std::pair<std::string, std::string>, std::vector<const FrontierPoint*>> by;
+  using Key = std::tuple<std::string, double, std::string>;  // clip, fps, codec
+  std::vector<Key> keys;
+  std::map<Key, std::vector<const FrontierPoint*>> by;
   for (const auto& p : points) {
-    auto k = std::make_pair(p.clip, p.codec);
+    Key k{p.clip, p.fps, p.codec};
     if (!by.count(k)) keys.push_back(k);
     by[k].push_back(&p);
   }
@@ -54,7 +58,7 @@ std::vector<EqualErrorCell> equal_error_table(const std::vector<FrontierPoint>& 
     for (auto* p : v)
       if (p->max_error_cm > 0 && (front.empty() || p->bytes < front.back()->bytes)) front.push_back(p);
     for (double e : levels_cm) {
-      EqualErrorCell c{k.first, k.second, e, std::nullopt, ""};
+      EqualErrorCell c{std::get<0>(k), std::get<2>(k), std::get<1>(k), e, std::nullopt, ""};
       if (front.empty()) {
         c.note = "no point with a positive max error";
       } else if (e < front.front()->max_error_cm) {
@@ -104,7 +108,10 @@ std::vector<std::string> frontier_csv_header() {
           "rms_cm", "decode_cost_per_frame", "decode_cost_unit", "decode_cost_source", "decode_cycles_per_frame",
           "decode_cycles_source", "decode_ns_per_frame", "decode_ns_per_frame_min",
           "decode_ns_per_frame_max", "decode_ns_source", "decode_reps", "decode_instructions_per_frame",
-          "decode_instructions_source", "encode_ms", "encode_ms_min", "encode_reps", "encode_source"};
+          "decode_instructions_source", "encode_ms", "encode_ms_min", "encode_reps", "encode_source",
+          "decode_cpu_ns_per_frame", "decode_cpu_ns_per_frame_min", "decode_cpu_ns_per_frame_max", "decode_cpu_ns_source",
+          "sample_ns_per_pose", "sample_ns_per_pose_min", "sample_ns_per_pose_max", "sample_reps", "sample_ns_source",
+          "sample_cost"};
 }
 
 void write_frontier(const std::filesystem::path& dir, const std::vector<FrontierPoint>& points,
@@ -115,6 +122,9 @@ void write_frontier(const std::filesystem::path& dir, const std::vector<Frontier
   header.push_back("wnic_source");
   header.push_back("decode_energy_mJ");
   header.push_back("decode_energy_source");
+  for (const char* m : {"hwmon", "battery"})
+    for (const char* c : {"_decode_energy_mJ", "_decode_energy_uncertainty_mJ", "_decode_energy_source"})
+      header.push_back(std::string(m) + c);
   for (std::size_t i = 0; i < nb; ++i) header.push_back("client_mW_" + bw_label(points, i));
   header.push_back("pareto_max");
   header.push_back("pareto_def");
@@ -134,6 +144,10 @@ void write_frontier(const std::filesystem::path& dir, const std::vector<Frontier
     t.cell(opt(inst.value)).cell(inst.provenance.label());
     t.cell(g(p.encode_ms_median)).cell(g(p.encode_ms_min)).cell_int(static_cast<long long>(p.encode_reps));
     t.cell("measured by steady_clock (median)");
+    t.cell(opt(p.cpu_ns_per_frame.value)).cell(g(p.cpu_ns_per_frame_min)).cell(g(p.cpu_ns_per_frame_max));
+    t.cell(p.cpu_ns_per_frame.provenance.label());
+    t.cell(opt(p.sample_ns_per_pose.value)).cell(g(p.sample_ns_min)).cell(g(p.sample_ns_max));
+    t.cell_int(static_cast<long long>(p.sample_reps)).cell(p.sample_ns_per_pose.provenance.label()).cell(p.sample_cost);
     nlohmann::json wj = nlohmann::json::array();
     for (std::size_t i = 0; i < nb; ++i) {
       t.cell(i < p.wnic.size() ? g(p.wnic[i].energy_mJ) : std::string());
@@ -143,6 +157,18 @@ void write_frontier(const std::filesystem::path& dir, const std::vector<Frontier
     }
     t.cell(p.wnic.empty() ? std::string() : p.wnic.front().source);
     t.cell(opt(dec_mJ)).cell(p.decode_energy_per_frame.provenance.label());
+    nlohmann::json whole = nlohmann::json::object();
+    for (auto [name, e, u] : {std::tuple{"hwmon", &p.hwmon_energy_per_frame, &p.hwmon_uncertainty_per_frame},
+                              std::tuple{"battery", &p.battery_energy_per_frame, &p.battery_uncertainty_per_frame}}) {
+      const double frames = static_cast<double>(p.frames);
+      std::optional<double> mJ, u_mJ;
+      if (e->value) mJ = *e->value * 1e3 * frames;
+      if (e->value && *u) u_mJ = **u * 1e3 * frames;
+      t.cell(opt(mJ)).cell(opt(u_mJ)).cell(e->provenance.label());
+      whole[name] = {{"value", mJ ? nlohmann::json(*mJ) : nlohmann::json(nullptr)},
+                     {"uncertainty", u_mJ ? nlohmann::json(*u_mJ) : nlohmann::json(nullptr)},
+                     {"source", e->provenance.label()}};
+    }
     nlohmann::json cj = nlohmann::json::object();
     for (std::size_t i = 0; i < nb; ++i) {
       t.cell(opt(p.client_mW(i)));
@@ -166,17 +192,22 @@ void write_frontier(const std::filesystem::path& dir, const std::vector<Frontier
                     {"decode_instructions_per_frame", m(inst)},
                     {"encode_ms", {{"median", p.encode_ms_median}, {"min", p.encode_ms_min}, {"reps", p.encode_reps},
                                    {"source", "measured by steady_clock"}}},
+                    {"decode_cpu_ns_per_frame", m(p.cpu_ns_per_frame)},
+                    {"sample_ns_per_pose", m(p.sample_ns_per_pose)},
+                    {"sample_ns_per_pose_spread", {{"min", p.sample_ns_min}, {"max", p.sample_ns_max}, {"reps", p.sample_reps}}},
+                    {"sample_cost", p.sample_cost},
                     {"wnic", wj}, {"decode_energy_mJ", m(p.decode_energy_per_frame)}, {"client_mW", cj},
                     {"pareto_max", p.pareto_max}, {"pareto_def", p.pareto_def}});
     if (dec_mJ) rows.back()["decode_energy_mJ"]["value"] = *dec_mJ;
+    rows.back()["whole_machine_decode_energy_mJ"] = whole;
   }
   t.write(dir / "frontier.csv");
-  CsvTable e({"clip", "codec", "max_error_cm", "bytes", "note"});
+  CsvTable e({"clip", "fps", "codec", "max_error_cm", "bytes", "note"});
   nlohmann::json ej = nlohmann::json::array();
   for (const auto& c : table) {
-    e.cell(c.clip).cell(c.codec).cell(g(c.error_cm)).cell(c.bytes ? fmt::format("{:.0f}", *c.bytes) : std::string()).cell(c.note);
+    e.cell(c.clip).cell(g(c.fps)).cell(c.codec).cell(g(c.error_cm)).cell(c.bytes ? fmt::format("{:.0f}", *c.bytes) : std::string()).cell(c.note);
     e.end_row();
-    ej.push_back({{"clip", c.clip}, {"codec", c.codec}, {"max_error_cm", c.error_cm},
+    ej.push_back({{"clip", c.clip}, {"fps", c.fps}, {"codec", c.codec}, {"max_error_cm", c.error_cm},
                   {"bytes", c.bytes ? nlohmann::json(*c.bytes) : nlohmann::json(nullptr)}, {"note", c.note}});
   }
   e.write(dir / "frontier_equal_error.csv");
@@ -191,33 +222,36 @@ std::string frontier_markdown(const std::vector<FrontierPoint>& points, const st
                               const std::vector<std::string>& pictures, const std::string& heading) {
   std::string s = fmt::format("## {}\n\n", heading);
   std::set<std::string> pareto_codecs;
-  std::vector<std::string> clips;
+  std::vector<std::pair<std::string, double>> clips;  // (clip, fps), as first seen
   for (const auto& p : points)
-    if (std::find(clips.begin(), clips.end(), p.clip) == clips.end()) clips.push_back(p.clip);
+    if (std::find(clips.begin(), clips.end(), std::make_pair(p.clip, p.fps)) == clips.end()) clips.push_back({p.clip, p.fps});
+  const bool rates = std::any_of(points.begin(), points.end(), [&](const auto& p) { return p.fps != points.front().fps; });
   s += "Bytes of each codec at equal max joint error E, log–log interpolated between the codec's own Pareto "
        "points (empty: E is outside the codec's range; never extrapolated). `frontier.csv` has every point.\n\n";
   std::vector<double> levels;
   for (const auto& c : table)
     if (std::find(levels.begin(), levels.end(), c.error_cm) == levels.end()) levels.push_back(c.error_cm);
-  for (const auto& clip : clips) {
+  for (const auto& [clip, fps] : clips) {
     std::set<std::string> on_front;
     for (const auto& p : points)
-      if (p.clip == clip && p.pareto_max) on_front.insert(p.codec);
+      if (p.clip == clip && p.fps == fps && p.pareto_max) on_front.insert(p.codec);
     std::string fl;
     for (const auto& c : on_front) fl += (fl.empty() ? "" : ", ") + c;
-    s += fmt::format("**{}** (Pareto set on max error: {})\n\n| codec |", clip, fl);
+    const std::string name = rates ? fmt::format("{} at {} fps", clip, g(fps)) : clip;
+    s += fmt::format("**{}** (Pareto set on max error: {})\n\n| codec |", name, fl);
     for (double e : levels) s += fmt::format(" {} cm |", g(e));
     s += "\n|---|";
     for (std::size_t i = 0; i < levels.size(); ++i) s += "---:|";
     s += "\n";
     std::vector<std::string> codecs;
     for (const auto& c : table)
-      if (c.clip == clip && std::find(codecs.begin(), codecs.end(), c.codec) == codecs.end()) codecs.push_back(c.codec);
+      if (c.clip == clip && c.fps == fps && std::find(codecs.begin(), codecs.end(), c.codec) == codecs.end())
+        codecs.push_back(c.codec);
     for (const auto& codec : codecs) {
       s += "| " + codec + " |";
       for (double e : levels)
         for (const auto& c : table)
-          if (c.clip == clip && c.codec == codec && c.error_cm == e) s += c.bytes ? fmt::format(" {:.0f} |", *c.bytes) : " – |";
+          if (c.clip == clip && c.fps == fps && c.codec == codec && c.error_cm == e) s += c.bytes ? fmt::format(" {:.0f} |", *c.bytes) : " – |";
       s += "\n";
     }
     s += "\n";

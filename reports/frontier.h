@@ -23,10 +23,24 @@ struct FrontierPoint {
   Measurement cost_per_frame, cycles_per_frame, instructions_per_frame, callgrind_instructions_per_frame;
   double ns_per_frame_median = 0, ns_per_frame_min = 0, ns_per_frame_max = 0;
   std::size_t decode_reps = 0;
+  // Thread CPU ns per frame (task-clock, else the thread's CPU clock): the meter `tables` uses where
+  // there are no cycles; median of the runner's repetitions, with the spread below.
+  Measurement cpu_ns_per_frame;
+  double cpu_ns_per_frame_min = 0, cpu_ns_per_frame_max = 0;
+  // One pose at a time (Codec::sampler) over a fixed pseudo-random sequence of frames: CPU ns per pose,
+  // median of the runner's repetitions, with their spread; and the codec's own statement of the cost.
+  Measurement sample_ns_per_pose;
+  double sample_ns_min = 0, sample_ns_max = 0;
+  std::size_t sample_reps = 0;
+  std::string sample_cost;
   double encode_ms_median = 0, encode_ms_min = 0;
   std::size_t encode_reps = 0;
   std::vector<WnicFigure> wnic;         // eq. 10 at each bandwidth, for the whole clip [mJ]
   Measurement decode_energy_per_frame;  // J: RAPL, or the CPU model from the cycles
+  // J, beside RAPL's: the whole-machine meters over work/idle windows (--meters hwmon,battery), with ± bounds.
+  Measurement hwmon_energy_per_frame = Measurement::unavailable("energy_per_frame", "J", "hwmon not requested (--meters)");
+  Measurement battery_energy_per_frame = Measurement::unavailable("energy_per_frame", "J", "battery not requested (--meters)");
+  std::optional<double> hwmon_uncertainty_per_frame, battery_uncertainty_per_frame;
   bool pareto_max = false, pareto_def = false;
 
   // Client energy per second of motion [mJ/s = mW]: WNIC reception at `wnic[i]` plus decode.
@@ -41,6 +55,7 @@ void mark_pareto(std::vector<FrontierPoint>& points);
 // Pareto points that bracket E; empty with the reason outside its range (never extrapolated).
 struct EqualErrorCell {
   std::string clip, codec;
+  double fps = 0;  // the rate of the points it comes from (a frontier may run several)
   double error_cm = 0;
   std::optional<double> bytes;
   std::string note;  // "interpolated between step=8 and step=16", or why empty

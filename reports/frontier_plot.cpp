@@ -4,9 +4,9 @@
 #include <cctype>
 #include <cmath>
 
-#include "codecs/common/error.h"
-#include "codecs/common/resources.h"
-#include "codecs/common/spawn.h"
+#include "base/error.h"
+#include "base/resources.h"
+#include "base/spawn.h"
 #include "reports/csv.h"
 #include "reports/frontier.h"
 
@@ -98,6 +98,7 @@ std::vector<EqualErrorCell> read_equal_error_table(const fs::path& equal_error_c
     EqualErrorCell c;
     c.clip = r.text("clip");
     c.codec = r.text("codec");
+    c.fps = r.number("fps");
     c.error_cm = r.number("max_error_cm");
     if (!r.text("bytes").empty()) c.bytes = r.number("bytes");
     c.note = r.text("note");

@@ -8,10 +8,10 @@
 
 #include <fmt/format.h>
 
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/spawn.h"
-#include "codecs/common/checksum.h"
-#include "codecs/common/error.h"
+#include "base/atomic_file.h"
+#include "base/spawn.h"
+#include "base/checksum.h"
+#include "base/error.h"
 #include "energy/clock.h"
 #include "energy/machine.h"
 
@@ -98,15 +98,19 @@ nlohmann::json profile_record(const std::filesystem::path& file) {
 
 nlohmann::json machine_json(const BuildInfo& build, const RunOptions& options) {
   nlohmann::json j;
-  j["machine"] = probe_machine().to_json();
+  j["machine"] = read_machine_info().to_json();
   if (tsc_supported()) {
     const auto& cal = tsc_calibration();
-    j["tsc"] = {{"hz", cal.hz}, {"source", "measured: rdtsc against steady_clock"}};
+    j["tsc"] = {{"hz", cal.hz},
+                {"source", tsc_is_x86()
+                               ? "measured: rdtsc against steady_clock"
+                               : fmt::format("cntfrq_el0 (arm generic timer cntvct_el0; {:.0f} Hz measured against steady_clock)",
+                                             cal.measured_hz)}};
     if (cal.available && cal.hz > 0) j["tsc_hz"] = cal.hz;
     else j["tsc_hz"] = "unavailable: " + cal.why_unavailable;
   } else {
-    j["tsc"] = {{"hz", nullptr}, {"source", "unavailable: no TSC on this CPU"}};
-    j["tsc_hz"] = "unavailable: no TSC on this CPU";
+    j["tsc"] = {{"hz", nullptr}, {"source", "unavailable: no TSC or generic timer on this CPU"}};
+    j["tsc_hz"] = "unavailable: no TSC or generic timer on this CPU";
   }
   j["build"] = {{"bapbench_version", build.version},
                 {"compiler", build.compiler},
@@ -121,17 +125,6 @@ nlohmann::json machine_json(const BuildInfo& build, const RunOptions& options) {
   j["options"] = nlohmann::json::object();
   for (const auto& [k, v] : options) j["options"][k] = v;
   return j;
-}
-
-std::string results_commit(const std::filesystem::path& dir) {
-  const auto f = dir / "machine.json";
-  if (!std::filesystem::exists(f)) return {};
-  try {
-    auto j = nlohmann::json::parse(read_text_file(f, 1 << 24));
-    return j.value("git_commit", std::string("unknown"));
-  } catch (const std::exception&) {
-    return "unreadable";
-  }
 }
 
 }  // namespace bap::report

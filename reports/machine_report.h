@@ -35,7 +35,5 @@ nlohmann::json library_versions();
 // An energy-model parameter file as machine.json records it: path, xxh64 of its bytes, and its values.
 nlohmann::json profile_record(const std::filesystem::path& file);
 
-// The commit a results folder was made from (its machine.json), or empty when there is none.
-std::string results_commit(const std::filesystem::path& dir);
 
 }  // namespace bap::report

@@ -8,12 +8,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 #include "reports/compare.h"
 #include "reports/csv.h"
 #include "reports/distribution.h"
 #include "reports/machine_report.h"
+#include "reports/run_manifest.h"
 
 namespace bap::report {
 namespace fs = std::filesystem;
@@ -30,50 +31,22 @@ struct ShardRun {
 };
 
 ShardRun load_shard(const fs::path& dir) {
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw IoError(dir.string(), "not a folder");
-  const fs::path mjp = dir / "machine.json";
-  if (!fs::exists(mjp))
-    throw InputError::whole_file(mjp.string(), "missing: not a finished `bapbench tables` or `frontier` folder (did the shard fail, or is it still running?)");
   ShardRun s;
   s.dir = dir;
   s.kind = fs::exists(dir / "frontier.csv") ? "frontier" : "tables";
-  try {
-    s.mj = json::parse(read_text_file(mjp, 1 << 26));
-  } catch (const json::exception& e) {
-    throw InputError::whole_file(mjp.string(), std::string("not valid JSON: ") + e.what());
-  }
-  const json& j = s.mj;
-  auto bad = [&](const std::string& what) { return InputError::whole_file(mjp.string(), what); };
-  if (!j.is_object()) throw bad("is not a JSON object");
-  if (!j.contains("git_commit") || !j["git_commit"].is_string()) throw bad("has no git_commit string");
-  if (!j.contains("options") || !j["options"].is_object()) throw bad("has no options object");
-  if (!j.contains("folders") || !j["folders"].is_array()) throw bad("has no folders array");
-  for (const auto& f : j["folders"])
-    if (!f.is_string() || f.get<std::string>().empty() || f.get<std::string>().find('/') != std::string::npos)
-      throw bad("folders holds something other than a folder name");
-  if (!j.contains("data") || !j["data"].is_array()) throw bad("has no data array");
-  for (const auto& d : j["data"])
-    if (!d.is_object() || !d.contains("clip") || !d["clip"].is_string() || !d.contains("index") ||
-        !d["index"].is_number_unsigned())
-      throw bad("a data entry has no clip name or corpus index (made by a bapbench without --shard?)");
-  if (!j.contains("corpus") || !j["corpus"].is_object() || !j["corpus"].contains("fingerprint") ||
-      !j["corpus"]["fingerprint"].is_string() || !j["corpus"].contains("clips") || !j["corpus"]["clips"].is_number_unsigned())
-    throw bad("has no corpus fingerprint (made by a bapbench without --shard?)");
-  if (!j.contains("shard") || !j["shard"].is_object() || !j["shard"].contains("k") || !j["shard"]["k"].is_number_integer() ||
-      !j["shard"].contains("n") || !j["shard"]["n"].is_number_integer() || !j["shard"].contains("clips") ||
-      !j["shard"]["clips"].is_number_unsigned())
-    throw bad("has no shard {k, n, clips}");
-  s.k = j["shard"]["k"].get<int>();
-  s.n = j["shard"]["n"].get<int>();
-  if (s.n < 1 || s.k < 1 || s.k > s.n) throw bad(fmt::format("shard {}/{} does not exist", s.k, s.n));
-  if (j.contains("skipped") && !j["skipped"].is_array()) throw bad("skipped is not an array");
+  const RunManifest m = read_manifest(dir, "`bapbench tables` or `frontier`");
+  const std::string mjp = (dir / "machine.json").string();
+  auto bad = [&](const std::string& what) { return InputError::whole_file(mjp, what); };
+  for (const auto& d : m.doc["data"])
+    if (!d.contains("index")) throw bad("a data entry has no corpus index (made by a bapbench without --shard?)");
+  if (!m.corpus) throw bad("has no corpus fingerprint (made by a bapbench without --shard?)");
+  if (!m.shard) throw bad("has no shard {k, n, clips}");
+  s.k = m.shard->k;
+  s.n = m.shard->n;
   // The CPU type: shards of one type make one run; several types make a comparison.
-  const json cpu = j.contains("machine") && j["machine"].is_object() && j["machine"].contains("cpu") ? j["machine"]["cpu"] : json::object();
-  if (!cpu.is_object()) throw bad("machine.cpu is not an object");
-  auto str = [&](const char* key) { return cpu.contains(key) ? cpu[key].dump() : std::string("null"); };
-  s.cpu_key = str("vendor") + "|" + str("family") + "|" + str("model") + "|" + str("stepping") + "|" + str("model_name");
-  s.cpu_name = cpu.contains("model_name") && cpu["model_name"].is_string() ? cpu["model_name"].get<std::string>() : "unknown CPU";
+  s.cpu_key = m.cpu_key();
+  s.cpu_name = m.cpu_name();
+  s.mj = m.doc;
   return s;
 }
 
@@ -535,7 +508,7 @@ void merge_group(const fs::path& out, std::vector<ShardRun> group, const MergeOp
   mj["elapsed_s"] = elapsed;  // the shards' sum: machine time, not the wall time of the job
   mj["merged"] = merged;
   write_file_atomic(out / "summary.md", shards_md(group, mj, opt) + body);
-  write_file_atomic(out / "machine.json", mj.dump(2) + "\n");  // last: marks the folder complete
+  write_manifest(out, RunManifest::from_json(mj, (out / "machine.json").string()));  // last: marks the folder complete
   res.runs.push_back(out);
   res.clips = data.size();
 }

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 #include "reports/frontier.h"
 #include "reports/merge.h"
 

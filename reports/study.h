@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/decode_traffic.h"
+#include "energy/machine_state.h"
 #include "energy/measurement.h"
 
 namespace bap::report {
@@ -30,10 +32,15 @@ struct StreamFigures {
 
 // Per-repetition samples of one meter, normalised per frame (decode) or per call (encode, search).
 // `measure`, `unit` and `meter` are samples.csv's columns of the same names.
+// Per-repetition samples of one meter, each normalised per frame (or per pass, for the speed probe):
+// what the runner measures and samples.csv holds.
 struct SampleSeries {
-  std::string measure, unit, meter;
+  std::string measure;  // samples.csv names: decode_cpu_ns_per_frame, decode_wall_ns_per_frame, ...
+  std::string unit;     // "ns", "cycles", "instructions", "ticks"
+  std::string meter;    // "task-clock", "thread-cputime", "steady_clock", "tsc", "perf:cycles"
   std::vector<double> values;
-  std::vector<int> rounds;  // per value: the decode round it was timed in; empty: one round
+  std::vector<int> rounds = {};  // per value: the decode round it was timed in; empty: one round
+  std::vector<MachineState> state = {};  // per value: the machine over the interval it was timed in; empty: not read
 };
 
 // The machine-speed probe's samples.csv codec, and its measure beside a decode measure:
@@ -41,15 +48,14 @@ struct SampleSeries {
 inline constexpr const char* kSpeedProbe = "speed-probe";
 std::string speed_probe_measure(const std::string& decode_measure);
 
-// What the counting decoder says one decode reads and writes (the bus model's input).
-struct DecodeTrafficFigures {
-  bool counted = false;
-  std::string source;  // Provenance label of the count
-  double read_bytes_per_frame = 0, written_bytes_per_frame = 0;
-  double table_bytes_read_per_frame = 0, index_bytes_read_per_frame = 0;
-  std::optional<double> search_steps_per_value;  // entropy-coded symbols: model entries compared per value
-  double symbols_per_value = 0;
-  std::optional<double> mean_alphabet;  // mean alphabet size (escape included) of the models those symbols used
+// A whole-machine meter's figure (hwmon, the battery gauge) over interleaved work/idle windows.
+struct WindowEnergyFigure {
+  Measurement per_frame_J = Measurement::unavailable("energy_per_frame", "J", "not measured");  // net, work − idle
+  std::optional<double> uncertainty_J;  // the ± bound of per_frame_J (from the reading's step size and update period)
+  std::optional<double> work_power_W, idle_power_W, spread_per_frame_J;
+  std::optional<double> process_cpu_s_per_frame;  // this process's CPU time per frame over the same windows
+  std::size_t pairs = 0, pairs_used = 0;
+  double window_s = 0;
 };
 
 struct DecodeCost {
@@ -63,9 +69,11 @@ struct DecodeCost {
   Measurement energy_per_frame_J;
   std::vector<std::string> warnings;  // RAPL interval warnings, also in energy_per_frame_J's provenance
   nlohmann::json energy_domains = nlohmann::json::array();  // RAPL per package domain (energy.json); empty without RAPL
+  WindowEnergyFigure hwmon_energy, battery_energy;  // beside RAPL's: whole-machine meters (--meters hwmon,battery)
   std::vector<SampleSeries> samples;  // every meter's per-repetition samples
   std::vector<Measurement> bus;  // modeled bus energies (mJ per decode of the clip): mw, cm, mg, total
-  DecodeTrafficFigures traffic;
+  std::optional<DecodeTraffic> traffic;  // what the counting decoder says one decode reads and writes
+  std::string traffic_source;            // its Provenance label, or why there is none
   std::size_t reps = 0, calls_per_rep = 1, warmup_reps = 0;
   bool warmed = false;
   std::string stop;  // "ci", "time cap", "rep cap"
@@ -83,6 +91,7 @@ struct Timing {
   std::string meter = "steady_clock";
   std::vector<double> wall_ms, cpu_ms;  // per call; cpu_ms empty where the work is multi-threaded
   std::vector<int> rounds;              // per call: the round it was timed in; empty: one round
+  std::vector<MachineState> state;      // per call: the machine over the call; empty: not read
   int threads = 1;  // OpenMP threads the timed work ran on
 };
 
@@ -148,6 +157,7 @@ struct ClipStudy {
   int decode_cpu = -1;           // the CPU the timed thread was pinned to; -1 when not
   std::string decode_pinning;    // "pinned to CPU 1" or why not
   double load_before = -1, load_after = -1;  // 1-minute load average around it; -1 unreadable
+  std::vector<MachineState> decode_states;   // per round: the machine over its timed repetitions
   int online_cpus = 0;
   double decode_seconds = 0;
   int decode_rounds = 1;         // rounds whose samples are pooled (bench::measure_decode_rounds)

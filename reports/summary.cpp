@@ -108,15 +108,20 @@ void table2(std::string& o, const std::vector<ClipStudy>& clips) {
   o += "| motion | M4 mean alphabet K | M4 steps/value | M4-fast steps/value | M4 B read+written/frame | M4-fast B/frame | "
        "BAI b=8 B/frame | M4 cost | M4-fast cost |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   auto steps = [](const DecodeCost& d) {
-    return d.traffic.search_steps_per_value ? num(*d.traffic.search_steps_per_value, 2) : std::string("n/a");
+    const auto s = d.traffic ? d.traffic->per_symbol(d.traffic->search_steps) : std::nullopt;
+    return s ? num(*s, 2) : std::string("n/a");
+  };
+  auto mean_alphabet = [](const DecodeCost& d) {  // of the models the coded symbols used, escape included
+    const auto k = d.traffic ? d.traffic->per_symbol(d.traffic->alphabet_sum) : std::nullopt;
+    return k ? num(*k, 0) : std::string("n/a");
   };
   auto bytes = [](const DecodeCost& d) {
-    return d.traffic.counted ? num(d.traffic.read_bytes_per_frame + d.traffic.written_bytes_per_frame, 0)
-                             : std::string("n/a");
+    return d.traffic ? num(d.traffic->per_frame(d.traffic->bytes_read() + d.traffic->bytes_written()), 0)
+                     : std::string("n/a");
   };
   for (const auto& c : clips)
     o += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", c.motion,
-                     c.mpeg4_decode.traffic.mean_alphabet ? num(*c.mpeg4_decode.traffic.mean_alphabet, 0) : "n/a",
+                     mean_alphabet(c.mpeg4_decode),
                      steps(c.mpeg4_decode),
                      steps(c.mpeg4_fast_decode), bytes(c.mpeg4_decode), bytes(c.mpeg4_fast_decode), bytes(c.bai8_decode),
                      cost_cell(c.mpeg4_decode), cost_cell(c.mpeg4_fast_decode));
@@ -152,13 +157,24 @@ std::string busy_warning(const std::vector<SummaryRun>& runs) {
   for (const auto& r : runs)
     for (const auto& c : r.clips) {
       const double load = std::max(c.load_before, c.load_after);
-      if (load < 0 || c.online_cpus <= 0 || (load - 1.0) / c.online_cpus <= 0.5) continue;
-      lines += fmt::format("{} {} (load {} before, {} after)", lines.empty() ? "" : ",", r.folder + "/" + c.motion,
-                           num(c.load_before, 2), num(c.load_after, 2));
+      // The decode rounds' steal and running processes (energy/machine_state.h), where read.
+      double steal = -1, running = -1;
+      for (const auto& st : c.decode_states) {
+        if (st.steal_pct) steal = std::max(steal, *st.steal_pct);
+        if (st.running_tasks) running = std::max(running, *st.running_tasks);
+      }
+      const bool by_load = load >= 0 && c.online_cpus > 0 && (load - 1.0) / c.online_cpus > 0.5;
+      const bool by_steal = steal >= 5.0;
+      const bool by_running = running >= 0 && c.online_cpus > 0 && running - 1.0 >= 0.5 * c.online_cpus;
+      if (!by_load && !by_steal && !by_running) continue;
+      lines += fmt::format("{} {} (load {} before, {} after{}{})", lines.empty() ? "" : ",", r.folder + "/" + c.motion,
+                           num(c.load_before, 2), num(c.load_after, 2),
+                           steal >= 0 ? fmt::format("; steal up to {} %", num(steal, 1)) : std::string(),
+                           running >= 0 ? fmt::format("; up to {} running processes", num(running, 0)) : std::string());
     }
   if (lines.empty()) return "";
   return "**Warning: the machine was busy** while decodes were timed (1-minute load average, less this benchmark's own "
-         "thread, above 0.5 per CPU):" + lines + ". CPU-time meters exclude time spent descheduled, but caches and "
+         "thread, above 0.5 per CPU; running processes besides it at least half the CPUs; or steal at least 5 %):" + lines + ". CPU-time meters exclude time spent descheduled, but caches and "
          "frequency are shared: treat small differences with care, or rerun on an idle machine.\n\n";
 }
 
@@ -192,11 +208,12 @@ void fdf_order_sentence(std::string& o, const std::vector<ClipStudy>& clips) {
 
 std::string summary_markdown(const std::vector<SummaryRun>& runs, const std::vector<std::string>& meters,
                              const std::string& command, const std::string& machine_line, double elapsed_s,
-                             const std::string& plots_note) {
+                             const std::string& plots_note, const std::string& state_note) {
   std::string o = "# bapbench tables\n\n";
   o += fmt::format("Produced by `{}` on {} in {:.1f} s. The CSV files beside this page hold every column with its "
                    "source; this page shows a selection.\n\n",
                    command, machine_line, elapsed_s);
+  o += state_note;
   o += busy_warning(runs);
   o += "## Meters\n\n";
   for (const auto& m : meters) o += "- " + m + "\n";

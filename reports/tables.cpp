@@ -4,7 +4,7 @@
 
 #include <iterator>
 
-#include "codecs/common/atomic_file.h"
+#include "base/atomic_file.h"
 #include "reports/stats.h"
 #include "reports/legend.h"
 
@@ -85,6 +85,8 @@ void decode_header(std::vector<std::string>& h, const std::string& p) {
   h.push_back(d + "ns_source");
   stat_header(h, d + "ns_per_frame", false);
   for (const char* c : {"tsc_ticks_per_frame", "tsc_source", "energy_uJ_per_frame", "energy_source", "energy_warnings",
+                        "hwmon_energy_uJ_per_frame", "hwmon_energy_uncertainty_uJ", "hwmon_energy_source",
+                        "battery_energy_uJ_per_frame", "battery_energy_uncertainty_uJ", "battery_energy_source",
                         "ns_per_value", "reps", "calls_per_rep", "warmup_reps", "warmed", "search_steps_per_value",
                         "read_bytes_per_frame", "written_bytes_per_frame", "table_bytes_read_per_frame",
                         "bytes_per_frame", "traffic_source"})
@@ -110,6 +112,12 @@ void decode_cells(CsvTable& t, const DecodeCost& d) {
   std::string warnings;
   for (const auto& w : d.warnings) warnings += (warnings.empty() ? "" : "; ") + w;
   t.cell(warnings);
+  // The whole-machine meters beside RAPL's figure: value, ± bound, source.
+  for (const WindowEnergyFigure* w : {&d.hwmon_energy, &d.battery_energy}) {
+    t.cell(w->per_frame_J.value ? std::optional<double>(*w->per_frame_J.value * 1e6) : std::nullopt, 4);
+    t.cell(w->per_frame_J.value && w->uncertainty_J ? std::optional<double>(*w->uncertainty_J * 1e6) : std::nullopt, 4);
+    t.cell(w->per_frame_J.provenance.label());
+  }
   const bool timed = d.reps > 0 && d.ns_per_frame.value && d.values_per_call && d.frames_per_call;
   t.cell(timed ? std::optional<double>(*d.ns_per_frame.value * static_cast<double>(d.frames_per_call) /
                                        static_cast<double>(d.values_per_call))
@@ -118,11 +126,12 @@ void decode_cells(CsvTable& t, const DecodeCost& d) {
   t.cell_int(static_cast<long long>(d.reps)).cell_int(static_cast<long long>(d.calls_per_rep));
   t.cell_int(static_cast<long long>(d.warmup_reps)).cell_bool(d.warmed);
   const auto& tr = d.traffic;
-  t.cell(tr.search_steps_per_value, 3);
-  auto counted = [&](double v) { return tr.counted ? std::optional<double>(v) : std::nullopt; };
-  t.cell(counted(tr.read_bytes_per_frame), 1).cell(counted(tr.written_bytes_per_frame), 1);
-  t.cell(counted(tr.table_bytes_read_per_frame), 1);
-  t.cell(counted(tr.read_bytes_per_frame + tr.written_bytes_per_frame), 1).cell(tr.source);
+  auto per_frame = [&](auto count) { return tr ? std::optional<double>(tr->per_frame(count(*tr))) : std::nullopt; };
+  t.cell(tr ? tr->per_symbol(tr->search_steps) : std::nullopt, 3);
+  t.cell(per_frame([](const DecodeTraffic& x) { return x.bytes_read(); }), 1);
+  t.cell(per_frame([](const DecodeTraffic& x) { return x.bytes_written(); }), 1);
+  t.cell(per_frame([](const DecodeTraffic& x) { return x.table_bytes_read; }), 1);
+  t.cell(per_frame([](const DecodeTraffic& x) { return x.bytes_read() + x.bytes_written(); }), 1).cell(d.traffic_source);
   // bus energies: mw, cm, mg, total (modeled), one source
   for (std::size_t k = 0; k < 4; ++k) t.cell(k < d.bus.size() ? d.bus[k].value : std::nullopt, 6);
   t.cell(d.bus.empty() ? std::string("unavailable:not decoded in this run") : d.bus.back().provenance.label());
@@ -299,29 +308,38 @@ CsvTable build_table3(const std::vector<ClipStudy>& clips) {
 }
 
 CsvTable build_samples(const std::vector<ClipStudy>& clips) {
-  CsvTable t({"clip", "codec", "measure", "unit", "meter", "rep", "round", "value"});
+  // Then the machine's state over the interval each sample was timed in (energy/machine_state.h; machine.json
+  // "machine_state" names each column's source): empty where it was not read.
+  std::vector<std::string> header{"clip", "codec", "measure", "unit", "meter", "rep", "round", "value"};
+  for (const auto& sig : machine_state_signals()) header.push_back(sig.column);
+  CsvTable t(header);
   auto rows = [&](const std::string& clip, const std::string& codec, const std::string& measure, const std::string& unit,
-                  const std::string& meter, const std::vector<double>& v, const std::vector<int>& rounds = {}) {
+                  const std::string& meter, const std::vector<double>& v, const std::vector<int>& rounds = {},
+                  const std::vector<MachineState>& state = {}) {
     for (std::size_t r = 0; r < v.size(); ++r) {
       t.cell(clip).cell(codec).cell(measure).cell(unit).cell(meter).cell_int(static_cast<long long>(r + 1));
       t.cell_int(r < rounds.size() ? rounds[r] : 1);
       t.cell(v[r], 4);
+      for (const auto& sig : machine_state_signals())
+        t.cell(r < state.size() && state.size() == v.size() ? state_value(state[r], sig.column) : std::nullopt, 4);
       t.end_row();
     }
   };
   for (const auto& c : clips) {
     for (const DecodeCost* d : {&c.mpeg4_decode, &c.mpeg4_fast_decode, &c.bai8_decode, &c.bai_packed_decode,
                                 &c.bai_closed_decode, &c.bounded_decode})
-      for (const auto& s : d->samples) rows(c.clip, d->codec, s.measure, s.unit, s.meter, s.values, s.rounds);
+      for (const auto& s : d->samples) rows(c.clip, d->codec, s.measure, s.unit, s.meter, s.values, s.rounds, s.state);
     if (c.speed_probe)
       for (const auto& s : c.speed_probe->samples)
-        rows(c.clip, c.speed_probe->codec, s.measure, s.unit, s.meter, s.values, s.rounds);
-    rows(c.clip, "mpeg4", "encode_wall_ms", "ms", c.mpeg4_encode.meter, c.mpeg4_encode.wall_ms, c.mpeg4_encode.rounds);
-    rows(c.clip, "mpeg4", "encode_cpu_ms", "ms", "thread-cputime", c.mpeg4_encode.cpu_ms, c.mpeg4_encode.rounds);
-    rows(c.clip, "bai8", "encode_wall_ms", "ms", c.bai_encode.meter, c.bai_encode.wall_ms, c.bai_encode.rounds);
-    rows(c.clip, "bai8", "encode_cpu_ms", "ms", "thread-cputime", c.bai_encode.cpu_ms, c.bai_encode.rounds);
-    rows(c.clip, "bai8", "qcp_search_ms", "ms", c.qcp_search.meter, c.qcp_search.wall_ms);
-    rows(c.clip, "bai8", "qcp_search_1t_ms", "ms", c.qcp_search_single.meter, c.qcp_search_single.wall_ms);
+        rows(c.clip, c.speed_probe->codec, s.measure, s.unit, s.meter, s.values, s.rounds, s.state);
+    auto timing = [&](const char* codec, const char* measure, const char* meter, const Timing& tm,
+                      const std::vector<double>& v) { rows(c.clip, codec, measure, "ms", meter, v, tm.rounds, tm.state); };
+    timing("mpeg4", "encode_wall_ms", c.mpeg4_encode.meter.c_str(), c.mpeg4_encode, c.mpeg4_encode.wall_ms);
+    timing("mpeg4", "encode_cpu_ms", "thread-cputime", c.mpeg4_encode, c.mpeg4_encode.cpu_ms);
+    timing("bai8", "encode_wall_ms", c.bai_encode.meter.c_str(), c.bai_encode, c.bai_encode.wall_ms);
+    timing("bai8", "encode_cpu_ms", "thread-cputime", c.bai_encode, c.bai_encode.cpu_ms);
+    timing("bai8", "qcp_search_ms", c.qcp_search.meter.c_str(), c.qcp_search, c.qcp_search.wall_ms);
+    timing("bai8", "qcp_search_1t_ms", c.qcp_search_single.meter.c_str(), c.qcp_search_single, c.qcp_search_single.wall_ms);
   }
   return t;
 }
@@ -378,9 +396,20 @@ nlohmann::json energy_json(const std::vector<ClipStudy>& clips) {
     for (const DecodeCost* d : {&c.mpeg4_decode, &c.mpeg4_fast_decode, &c.bai8_decode, &c.bai_packed_decode,
                                 &c.bai_closed_decode}) {
       const Measurement& e = d->energy_per_frame_J;
+      auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+      nlohmann::json whole = nlohmann::json::object();
+      for (auto [name, w] : {std::pair{"hwmon", &d->hwmon_energy}, std::pair{"battery", &d->battery_energy}})
+        whole[name] = {{"energy_per_frame_J", opt(w->per_frame_J.value)},
+                       {"uncertainty_per_frame_J", w->per_frame_J.value ? opt(w->uncertainty_J) : nlohmann::json(nullptr)},
+                       {"source", w->per_frame_J.provenance.label()},
+                       {"work_power_W", opt(w->work_power_W)}, {"idle_power_W", opt(w->idle_power_W)},
+                       {"spread_per_frame_J", opt(w->spread_per_frame_J)},
+                       {"process_cpu_s_per_frame", opt(w->process_cpu_s_per_frame)},
+                       {"window_s", w->window_s}, {"pairs", w->pairs}, {"pairs_used", w->pairs_used}};
       cells.push_back({{"clip", c.clip}, {"codec", d->codec},
                        {"energy_per_frame_J", e.value ? nlohmann::json(*e.value) : nlohmann::json(nullptr)},
-                       {"source", e.provenance.label()}, {"warnings", d->warnings}, {"domains", d->energy_domains}});
+                       {"source", e.provenance.label()}, {"warnings", d->warnings}, {"domains", d->energy_domains},
+                       {"whole_machine", whole}});
     }
   return {{"what", "decode energy per frame and, where RAPL measured it, each package domain's figures"},
           {"cells", cells}};

@@ -7,12 +7,14 @@ target_link_libraries(bap_catch_main PUBLIC Catch2::Catch2)
 target_compile_options(bap_catch_main PRIVATE -O1)
 
 # What each folder's tests link (default: everything, through the runner).
+set(BAP_TEST_LIBS_base bap_base)
 set(BAP_TEST_LIBS_common bap_common)
 set(BAP_TEST_LIBS_motion bap_motion)
 set(BAP_TEST_LIBS_entropy bap_entropy)
 set(BAP_TEST_LIBS_energy bap_energy)
 set(BAP_TEST_LIBS_bapindex bap_bapindex)
 set(BAP_TEST_LIBS_mpeg4 bap_mpeg4)
+set(BAP_TEST_LIBS_bounded_pack bap_bounded_pack)
 
 # One test binary per folder (tests/motion -> test_motion); adding a .cpp needs no CMake edit.
 file(GLOB _areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
@@ -22,6 +24,17 @@ foreach(_dir ${_areas})
     continue()
   endif()
   file(GLOB _src CONFIGURE_DEPENDS ${_dir}/*.cpp)
+  # The NEON paths' tests exist where the NEON paths do: aarch64 builds (build-arm64 runs them
+  # under qemu). Elsewhere they are not registered, and configuring says so.
+  if(NOT BAPBENCH_ARCH STREQUAL "aarch64")
+    set(_neon ${_src})
+    list(FILTER _neon INCLUDE REGEX "neon[^/]*\\.cpp$")
+    list(FILTER _src EXCLUDE REGEX "neon[^/]*\\.cpp$")
+    foreach(_f ${_neon})
+      file(RELATIVE_PATH _rel ${BAPBENCH_ROOT} ${_f})
+      message(STATUS "bapbench: ${_rel} not built: the NEON decoders exist in aarch64 builds only (this one: ${BAPBENCH_ARCH})")
+    endforeach()
+  endif()
   if(NOT _src)
     continue()
   endif()
@@ -46,3 +59,8 @@ foreach(_dir ${_areas})
   catch_discover_tests(test_${_area} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} TEST_PREFIX "${_area}: "
                        PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched")
 endforeach()
+
+# Behaviour kept through refactoring: the deterministic output of the main job and the frontier.
+add_test(NAME "harness: tables and frontier keep their deterministic columns (sizes, QCPs, grids, DEF)"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deterministic_output.sh $<TARGET_FILE:bapbench> ${BAPBENCH_ROOT}
+                 ${CMAKE_CURRENT_BINARY_DIR}/deterministic_output)

@@ -9,4 +9,8 @@ const std::string& build_commit() {
   return c;
 }
 
+report::BuildInfo build_info() {
+  return {BAPBENCH_VERSION, BAPBENCH_COMPILER, BAPBENCH_CXX_FLAGS, BAPBENCH_SOURCE_DIR, build_commit()};
+}
+
 }  // namespace bap::cli

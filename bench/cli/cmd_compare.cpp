@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "bench/cli/command.h"
-#include "codecs/common/atomic_file.h"
+#include "base/atomic_file.h"
 #include "reports/compare.h"
 
 namespace bap::cli {

@@ -2,83 +2,105 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 
 #include "bench/cli/build_info.h"
 #include "bench/cli/command.h"
-#include "bench/cli/length_unit_arg.h"
-#include "bench/cli/run_record.h"
-#include "bench/cli/progress.h"
-#include "bench/cli/time_limit.h"
+#include "bench/cli/run_args.h"
+#include "bench/runner/progress.h"
+#include "bench/runner/run_record.h"
+#include "bench/runner/time_limit.h"
 #include "bench/runner/frontier.h"
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/error.h"
-#include "codecs/common/resources.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
+#include "base/resources.h"
 #include "energy/cpu_model.h"
 #include "energy/machine.h"
 #include "energy/profiles.h"
 #include "reports/csv.h"
 #include "reports/machine_report.h"
+#include "reports/run_manifest.h"
 
 namespace bap::cli {
 namespace {
 namespace fs = std::filesystem;
 
 struct FrontierArgs {
-  std::string data, out = "out/frontier", clips, codecs, meters = "perf,rapl", shard = "1/1";
-  double fps = 33, min_time = 0.02;
+  CorpusArgs corpus;
+  MeterArgs meters;
+  ProfileArgs profiles;
+  std::string out = "out/frontier", codecs;
+  std::string fps = "33";  // "33", "native", "33,native", ...
+  double min_time = 0.02;
   int min_reps = 3;
-  bool reduced = false, json = false, plots = true, keep_going = false;
-  std::string wnic = "paper-eq10", cpu = "auto";
-  LengthUnitArg length_unit;
+  bool reduced = false, json = false, plots = true;
   double time_limit = 0;  // seconds; 0: none
   std::string progress = "auto";
 };
 
+// --fps: rates to resample to, comma-separated; "native" (or 0) is the clip's own.
+std::vector<double> parse_rates(const std::string& text) {
+  std::vector<double> out;
+  for (const std::string& item : bench::split_list(text)) {
+    if (item == "native") {
+      out.push_back(0);
+      continue;
+    }
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(v) || v < 0)
+      throw UsageError("--fps takes rates ≥ 0 or 'native', comma-separated, not '" + item + "'");
+    if (std::find(out.begin(), out.end(), v) == out.end()) out.push_back(v);
+  }
+  if (out.empty()) throw UsageError("--fps names no rate");
+  return out;
+}
+
 void run(const FrontierArgs& a, const report::RunOptions& run_options) {
   const auto t0 = std::chrono::steady_clock::now();
-  const TimeLimit limit(a.time_limit);
-  const fs::path data = a.data.empty() ? resource_path("data") : fs::path(a.data);
+  const bench::TimeLimit limit(a.time_limit);
   const fs::path out = a.out;
   std::error_code ec;
   if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw IoError(out.string(), "exists and is not a folder (--out)");
-  const bench::ClipSelection sel = select_run_clips(data, a.clips, a.shard, a.keep_going, a.length_unit.value());
+  const bench::ClipSelection sel = a.corpus.select();
   bench::FrontierOptions fo;
-  fo.fps = a.fps;
+  fo.rates = parse_rates(a.fps);
+  fo.fps = fo.rates.front();
   fo.reduced = a.reduced;
-  fo.codecs = split_list(a.codecs);
+  fo.codecs = bench::split_list(a.codecs);
   for (const auto& c : fo.codecs) (void)find_codec(c);  // unknown names are usage errors, before any work
-  fo.wnic = a.wnic == "paper-eq10" ? paper_wnic_profile() : load_wnic_profile(find_energy_profile("wnic", a.wnic));
-  const CpuProfileChoice cpu = choose_cpu_profile(probe_machine().model_name, a.cpu, energy_profile_dir() / "cpu");
+  const std::string& wnic = a.profiles.wnic;
+  fo.wnic = wnic == "paper-eq10" ? paper_wnic_profile() : load_wnic_profile(find_energy_profile("wnic", wnic));
+  const CpuProfileChoice cpu = choose_cpu_profile(read_machine_info().model_name, a.profiles.cpu, energy_profile_dir() / "cpu");
   fo.cpu = cpu.profile;
   fo.cpu_unavailable = cpu.why_unavailable;
-  if (a.keep_going)
-    fo.on_skip = [&](const bench::SkippedFile& s) { print_skipped(s.error); };
-  const auto meters = split_list(a.meters);
-  for (const auto& m : meters)
-    if (m != "perf" && m != "rapl" && m != "none") throw UsageError("--meters takes perf, rapl or none, not '" + m + "'");
+  if (a.corpus.keep_going)
+    fo.on_skip = [&](const bench::SkippedFile& s) { bench::print_skipped(s.error); };
   fo.stop = limit.predicate();
   bench::RunnerOptions ro;
-  ro.counters = std::find(meters.begin(), meters.end(), "perf") != meters.end();
-  ro.rapl = std::find(meters.begin(), meters.end(), "rapl") != meters.end();
+  a.meters.apply(ro);
   ro.min_seconds = a.min_time;
   ro.min_reps = a.min_reps;
   ro.warmup_min = 1;
   ro.max_seconds = std::max(ro.min_seconds, 0.05);
   bench::Runner runner(ro);
   const std::string commit = build_commit();
-  nlohmann::json meta = {{"command", command_line()}, {"commit", commit}, {"fps", a.fps}, {"reduced", a.reduced},
-                         {"shard", sel.shard.label()}, {"wnic_profile", a.wnic},
+  nlohmann::json meta = {{"command", command_line()}, {"commit", commit}, {"fps", fo.rates.size() == 1 ? nlohmann::json(fo.fps) : nlohmann::json(fo.rates)}, {"reduced", a.reduced},
+                         {"shard", sel.shard.label()}, {"wnic_profile", wnic},
                          {"cpu_profile", fo.cpu ? fo.cpu->name : "none: " + fo.cpu_unavailable}, {"rapl", runner.rapl_status()},
+                         {"hwmon", runner.hwmon_status()}, {"battery", runner.battery_status()},
                          {"time_limit_s", a.time_limit}};
   // One unit per grid point: the ETA follows the points, which cost alike within a clip.
   std::size_t points = 0;
   if (fo.codecs.empty())
-    for (const auto& e : codec_registry()) points += bench::frontier_grid_of(e, fo.reduced).size();
-  for (const auto& n : fo.codecs) points += bench::frontier_grid_of(find_codec(n), fo.reduced).size();
-  Progress progress(points * sel.clips.size(), a.progress);
+    for (const auto& e : codec_registry()) points += e.frontier_grid(fo.reduced).size();
+  for (const auto& n : fo.codecs) points += find_codec(n).frontier_grid(fo.reduced).size();
+  bench::Progress progress(points * sel.clips.size() * fo.rates.size(), a.progress);
   bool started = false;
   fs::create_directories(out);
   remove_stale_temporaries(out);
@@ -91,12 +113,12 @@ void run(const FrontierArgs& a, const report::RunOptions& run_options) {
   progress.finish();
 
   // machine.json as `tables` writes it, so `bapbench merge` joins frontier shards the same way.
-  report::BuildInfo build{BAPBENCH_VERSION, BAPBENCH_COMPILER, BAPBENCH_CXX_FLAGS, BAPBENCH_SOURCE_DIR, commit};
+  report::BuildInfo build = build_info();
   build.openmp_threads = omp_get_max_threads();
   nlohmann::json mj = report::machine_json(build, run_options);
-  const MeterRecord meters_used = meter_record(runner, ro.counters);
+  const bench::MeterRecord meters_used = bench::meter_record(runner, ro.counters);
   mj["meters"] = meters_used.json;
-  mj["models"] = {{"wnic", report::profile_record(find_energy_profile("wnic", a.wnic))}, {"cpu", cpu_model_record(cpu)}};
+  mj["models"] = {{"wnic", report::profile_record(find_energy_profile("wnic", wnic))}, {"cpu", bench::cpu_model_record(cpu)}};
   mj["models"]["wnic"]["name"] = fo.wnic.name;
   mj["options"].update(nlohmann::json{{"min_time_s", a.min_time}, {"min_reps", a.min_reps}, {"max_time_s", ro.max_seconds},
                                       {"warmup_min", ro.warmup_min}, {"encode_reps", fo.encode_reps},
@@ -113,7 +135,7 @@ void run(const FrontierArgs& a, const report::RunOptions& run_options) {
     if (skipped_paths.count(c.path)) failed.insert(c.clip);
     else measured.push_back(c.clip);
   }
-  mj.update(selection_record(sel, failed, skipped_files, a.keep_going));
+  mj.update(bench::selection_record(sel, failed, skipped_files, a.corpus.keep_going));
   const std::size_t skipped = r.skipped_clips.size() + r.skipped_points.size();
   if (skipped)  // merge refuses a shard cut short
     mj["time_limit"] = {{"seconds", a.time_limit}, {"cut_short", true},
@@ -125,7 +147,7 @@ void run(const FrontierArgs& a, const report::RunOptions& run_options) {
   mj["folders"] = nlohmann::json::array();  // a frontier folder has no frame-rate subfolders
   mj["command"] = command_line();
   mj["elapsed_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_file_atomic(out / "machine.json", mj.dump(2) + "\n");  // marks the folder complete
+  report::write_manifest(out, report::RunManifest::from_json(mj, (out / "machine.json").string()));  // marks the folder complete
 
   // The pictures after the CSV/JSON: a failed plot costs only the pictures.
   bench::FrontierPictures pics;
@@ -170,34 +192,24 @@ const Registration reg(
     "frontier", "every codec over its knob grid: bytes, DEF/max/p99/RMS error, decode cost and energies, Pareto sets",
     [](CLI::App& sub) {
       auto a = std::make_shared<FrontierArgs>();
-      sub.add_option("--data", a->data,
-                     "folder with clips.csv, or with .amc (SS.asf beside) and .bvh files below it (default: the installed or source data/)")
-          ->type_name("DIR");
-      sub.add_option("--shard", a->shard, "measure shard K of N (K/N, 1-based) of the clips, for `bapbench merge`")
-          ->type_name("K/N")
-          ->capture_default_str();
-      sub.add_flag("--keep-going", a->keep_going, "skip a file that fails to read (reported) instead of stopping");
-      sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)")->type_name("LIST");
-      a->length_unit.add(sub);
+      a->corpus.add(sub);
       sub.add_option("--codecs", a->codecs, "only these codecs (comma-separated; default: all)")->type_name("LIST");
-      sub.add_option("-o,--out", a->out, "results folder")->type_name("DIR")->capture_default_str();
-      sub.add_option("--fps", a->fps, "frame rate to resample to; 0 = the clip's own")
-          ->check(non_negative())
+      add_out_option(sub, a->out);
+      sub.add_option("--fps", a->fps,
+                     "frame rates to resample to, comma-separated; native (or 0) = the clip's own, e.g. 33,native")
+          ->type_name("LIST")
           ->capture_default_str();
       sub.add_flag("--reduced", a->reduced, "the coarser grid the main job runs");
       sub.add_flag("--json", a->json, "print frontier.json on stdout");
       sub.add_flag("!--no-plots", a->plots, "skip the pictures (scripts/plot-frontier, gnuplot)");
-      sub.add_option("--meters", a->meters, "perf,rapl | perf | rapl | none")->type_name("LIST")->capture_default_str();
+      a->meters.add(sub);
       sub.add_option("--min-time", a->min_time, "seconds of timed decode repetitions per point")
           ->check(non_negative())
           ->capture_default_str();
       sub.add_option("--min-reps", a->min_reps, "minimum timed decode repetitions per point")
           ->check(positive())
           ->capture_default_str();
-      sub.add_option("--wnic-profile", a->wnic, "WNIC profile (energy/profiles/wnic)")->type_name("NAME")->capture_default_str();
-      sub.add_option("--cpu-profile", a->cpu, "CPU energy profile used when RAPL is missing (auto: matched to this CPU)")
-          ->type_name("NAME|FILE")
-          ->capture_default_str();
+      a->profiles.add(sub);
       add_time_limit_option(sub, a->time_limit);
       add_progress_option(sub, a->progress);
       sub.callback([a, &sub] { run(*a, options_of(sub)); });

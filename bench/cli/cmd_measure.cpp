@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/cli/command.h"
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "energy/counters.h"
 #include "energy/run_counted.h"
 

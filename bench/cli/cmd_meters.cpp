@@ -4,8 +4,8 @@
 #include <memory>
 
 #include "bench/cli/command.h"
-#include "codecs/common/atomic_file.h"
-#include "energy/probe.h"
+#include "base/atomic_file.h"
+#include "energy/meter_survey.h"
 
 namespace bap::cli {
 namespace {
@@ -13,14 +13,16 @@ namespace {
 struct MetersArgs {
   bool json = false;
   std::string root = "/";
+  std::string sysfs_root;  // empty: <root>/sys
   std::string events;
   std::string force_rapl;
   std::string output;
 };
 
 void run_meters(const MetersArgs& a) {
-  MeterProbeOptions opt;
+  MeterSurveyOptions opt;
   opt.root = a.root;
+  opt.sysfs_root = a.sysfs_root;
   if (!a.events.empty()) {
     std::string cur;
     for (char c : a.events + ",") {
@@ -33,7 +35,7 @@ void run_meters(const MetersArgs& a) {
     }
   }
   if (!a.force_rapl.empty()) opt.force_rapl = parse_rapl_source(a.force_rapl);
-  MeterProbe probe = probe_meters(opt);
+  MeterSurvey probe = survey_meters(opt);
   std::string text = a.json ? probe.to_json().dump(2) + "\n" : probe.to_text();
   if (!a.output.empty()) write_file_atomic(a.output, text);
   else fmt::print("{}", text);
@@ -47,6 +49,10 @@ const Registration reg(
       sub.add_option("--root", a->root, "read sysfs/procfs under this root (fixture trees); counters still probe this machine")
           ->type_name("DIR")
           ->capture_default_str();
+      sub.add_option("--sysfs-root", a->sysfs_root,
+                     "read hwmon and power_supply under this sysfs folder (default: <--root>/sys, i.e. /sys)")
+          ->type_name("DIR")
+          ->check(existing_dir());
       sub.add_option("--events", a->events, "comma-separated counter events to probe (default: cycles, instructions, "
                                             "ref-cycles, cache-misses, branch-misses, perf::TASK-CLOCK)")
           ->type_name("LIST");

@@ -3,7 +3,7 @@
 
 #include "bench/cli/command.h"
 #include "bench/cli/motion_args.h"
-#include "codecs/common/atomic_file.h"
+#include "base/atomic_file.h"
 #include "codecs/motion/kinematics.h"
 #include "reports/csv.h"
 

@@ -10,10 +10,10 @@
 #include <sstream>
 
 #include "bench/cli/command.h"
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/error.h"
-#include "codecs/common/resources.h"
-#include "codecs/common/spawn.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
+#include "base/resources.h"
+#include "base/spawn.h"
 #include "reports/csv.h"
 
 namespace bap::cli {

@@ -8,11 +8,12 @@
 
 #include "bench/cli/command.h"
 #include "bench/cli/motion_args.h"
-#include "bench/cli/progress.h"
-#include "bench/cli/time_limit.h"
+#include "bench/cli/run_args.h"
+#include "bench/runner/progress.h"
+#include "bench/runner/time_limit.h"
 #include "codecs/bapindex/qcp_search.h"
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 #include "reports/csv.h"
 
 namespace bap::cli {
@@ -78,7 +79,7 @@ report::CsvTable grid_table(const bapindex::SearchResult& r) {
 }
 
 void run_search(const SearchArgs& a) {
-  const TimeLimit limit(a.time_limit);
+  const bench::TimeLimit limit(a.time_limit);
   bapindex::SearchOptions o;
   o.stop = limit.predicate();
   o.f = a.f;
@@ -99,7 +100,7 @@ void run_search(const SearchArgs& a) {
   o.base.unwrap = a.unwrap;
   Motion m = a.motion.load();
   if (a.threads > 0) omp_set_num_threads(a.threads);
-  Progress progress(0, a.progress);
+  bench::Progress progress(0, a.progress);
   std::size_t last_percent = 0;
   if (progress.enabled())
     o.on_progress = [&](std::size_t done, std::size_t total) {

@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/motion/io.h"
 
 namespace bap::cli {

@@ -8,8 +8,8 @@
 
 #include "bench/cli/build_info.h"
 #include "bench/cli/command.h"
-#include "codecs/common/resources.h"
-#include "codecs/common/error.h"
+#include "base/resources.h"
+#include "base/error.h"
 
 namespace bap::cli {
 namespace {

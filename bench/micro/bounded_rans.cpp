@@ -87,7 +87,7 @@ void BM_HtsRans4x16_Decode(benchmark::State& state, const Case* k, int order, in
 const bool registered = [] {
   for (const auto& k : cases()) {
     using bap::bounded::DecodePath;
-    for (DecodePath p : {DecodePath::automatic, DecodePath::scalar, DecodePath::avx2, DecodePath::avx512})
+    for (DecodePath p : {DecodePath::automatic, DecodePath::scalar, DecodePath::avx2, DecodePath::avx512, DecodePath::neon})
       benchmark::RegisterBenchmark(
           (std::string("BM_BoundedRans_Decode/") + bap::bounded::decode_path_name(p) + "/" + k.name).c_str(),
           BM_BoundedRans_Decode, &k, p);

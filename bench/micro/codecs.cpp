@@ -1,13 +1,16 @@
-// BM_Encode / BM_Decode for every registered codec on every default clip, with a memcpy baseline of
+// BM_Encode / BM_Decode / BM_Sample for every registered codec on every default clip, with a memcpy baseline of
 // the decoded size beside them (as lzbench does). Our meters ride along as user counters, only
 // where they measure something: perf cycles/instructions, TSC reference cycles, RAPL joules.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <random>
 #include <vector>
 
+#include "base/error.h"
 #include "bench/runner/study.h"
 #include "codecs/bapindex/bapindex.h"
 #include "codecs/codec.h"
@@ -101,6 +104,39 @@ void BM_Decode(benchmark::State& state, std::string codec_name, const Clip* clip
   state.counters["compressed_bytes"] = static_cast<double>(enc.bytes.size());
 }
 
+// One pose at a time (Codec::sampler), over a fixed pseudo-random sequence of frame indices. Each pose
+// is timed alone by the TSC (lfence/rdtscp pair, its own overhead included); ns_per_pose_median is the
+// median over every pose of every iteration, and the wall time is the whole sequence.
+void BM_Sample(benchmark::State& state, std::string codec_name, const Clip* clip) {
+  auto codec = bap::find_codec(codec_name).create({});
+  const auto enc = codec->encode(clip->motion);
+  auto sampler = codec->sampler(enc.bytes, codec_name);
+  constexpr int kPoses = 64;
+  std::mt19937 rng(20261224);
+  std::uniform_int_distribution<Eigen::Index> pick(0, clip->motion.frames() - 1);
+  std::vector<Eigen::Index> ts(kPoses);
+  for (auto& t : ts) t = pick(rng);
+  std::vector<float> pose(static_cast<std::size_t>(clip->motion.dofs()));
+  std::vector<double> ticks;
+  const bool tsc = bap::tsc_supported() && bap::tsc_calibration().available;
+  for (auto _ : state) {
+    for (Eigen::Index t : ts) {
+      const std::uint64_t t0 = tsc ? bap::read_tsc_start() : 0;
+      sampler->sample(t, pose);
+      if (tsc) ticks.push_back(static_cast<double>(bap::read_tsc_end() - t0));
+      benchmark::DoNotOptimize(pose.data());
+      benchmark::ClobberMemory();
+    }
+  }
+  if (!ticks.empty()) {
+    std::nth_element(ticks.begin(), ticks.begin() + static_cast<std::ptrdiff_t>(ticks.size() / 2), ticks.end());
+    state.counters["ns_per_pose_median"] = ticks[ticks.size() / 2] / bap::tsc_calibration().hz * 1e9;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * kPoses);
+  state.counters["poses"] = kPoses;
+  state.counters["frames"] = static_cast<double>(clip->motion.frames());
+}
+
 // The floor: copying the decoded floats.
 void BM_Memcpy(benchmark::State& state, const Clip* clip) {
   const bap::MotionMatrix& src = clip->motion.X;
@@ -123,17 +159,31 @@ const bool registered = [] {
     for (const auto& entry : bap::codec_registry()) {
       benchmark::RegisterBenchmark(("BM_Decode/" + entry.name + "/" + clip.name).c_str(), BM_Decode, entry.name, &clip,
                                    bap::CodecOptions{});
+      benchmark::RegisterBenchmark(("BM_Sample/" + entry.name + "/" + clip.name).c_str(), BM_Sample, entry.name, &clip)
+          ->Unit(benchmark::kMicrosecond);
       benchmark::RegisterBenchmark(("BM_Encode/" + entry.name + "/" + clip.name).c_str(), BM_Encode, entry.name, &clip)
           ->Unit(benchmark::kMicrosecond);
     }
-    // BAP-Indexing per decoder loop this CPU runs, with and without the checksum
-    // (BM_Decode/bapindex above is decoder=auto, verify=1).
-    for (const char* path : {"scalar", "avx2", "avx512"}) {
-      if (!bap::bapindex::decoder_path_supported(bap::bapindex::parse_decoder_path(path))) continue;
-      for (const char* verify : {"1", "0"})
-        benchmark::RegisterBenchmark(
-            ("BM_Decode/bapindex:decoder=" + std::string(path) + ",verify=" + verify + "/" + clip.name).c_str(),
-            BM_Decode, "bapindex", &clip, bap::CodecOptions{{"decoder", path}, {"verify", verify}});
+    // Each decoder loop this CPU runs, of every codec that has a choice, and without the checksum
+    // where the codec can skip it (BM_Decode/<codec> above is decoder=auto).
+    for (const auto& entry : bap::codec_registry()) {
+      if (!entry.decoder_choice) continue;
+      const bool verify_option = entry.option("verify") != nullptr;
+      for (const std::string& path : entry.decoder_choice.paths) {
+        try {
+          (void)entry.decoder_choice.resolve(path);
+        } catch (const bap::UsageError&) {
+          continue;  // this CPU lacks it
+        }
+        for (const char* verify : {"1", "0"}) {
+          if (!verify_option && verify[0] == '0') continue;
+          bap::CodecOptions o{{"decoder", path}};
+          std::string label = "decoder=" + path;
+          if (verify_option) o["verify"] = verify, label += std::string(",verify=") + verify;
+          benchmark::RegisterBenchmark(("BM_Decode/" + entry.name + ":" + label + "/" + clip.name).c_str(), BM_Decode,
+                                       entry.name, &clip, o);
+        }
+      }
     }
   }
   return true;

@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "codecs/codec.h"
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/resources.h"
+#include "base/atomic_file.h"
+#include "base/resources.h"
 #include "codecs/motion/io.h"
 #include "energy/counters.h"
 #include "reports/csv.h"

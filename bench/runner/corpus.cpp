@@ -6,9 +6,9 @@
 #include <map>
 #include <set>
 
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/checksum.h"
-#include "codecs/common/error.h"
+#include "base/atomic_file.h"
+#include "base/checksum.h"
+#include "base/error.h"
 #include "codecs/motion/io.h"
 #include "reports/csv.h"
 

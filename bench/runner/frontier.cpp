@@ -8,11 +8,14 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cstring>
+#include <random>
+#include <stdexcept>
 
 #include "codecs/codec.h"
-#include "codecs/common/error.h"
-#include "codecs/common/resources.h"
-#include "codecs/common/spawn.h"
+#include "base/error.h"
+#include "base/resources.h"
+#include "base/spawn.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/kinematics.h"
 #include "codecs/motion/metrics.h"
@@ -26,34 +29,17 @@ std::string settings_label(const CodecOptions& o) {
   return s.empty() ? "default" : s;
 }
 
-std::vector<CodecOptions> frontier_grid_of(const CodecEntry& codec, bool reduced) {
-  if (codec.frontier_grid) {
-    auto g = codec.frontier_grid(reduced);
-    if (!g.empty()) return g;
-  }
-  std::vector<CodecOptions> g;
-  if (codec.name == "bapindex") {
-    // Open and closed loop, b = 3..8, byte and packed indices, FDF 0, 6, 12 (reduced: b 4, 6, 8 bytes; FDF 0).
-    for (int closed = 0; closed <= 1; ++closed)
-      for (int bits = 3; bits <= 8; ++bits)
-        for (int pack = 0; pack <= 1; ++pack)
-          for (int fdf : {0, 6, 12}) {
-            if (reduced && (bits % 2 || pack || fdf)) continue;
-            CodecOptions o{{"bits", std::to_string(bits)}, {"fdf", std::to_string(fdf)}};
-            if (closed) o.emplace("closed-loop", std::string(1, '1'));
-            if (pack) o.emplace("pack", std::string(1, '1'));
-            g.push_back(std::move(o));
-          }
-  } else if (codec.name == "mpeg4" || codec.name == "mpeg4-fast") {
-    for (int s = reduced ? 4 : 1; s <= 4096; s *= reduced ? 4 : 2) g.push_back({{"step", std::to_string(s)}});
-  }
-  return g;
-}
-
 namespace {
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Spread of a per-frame series.
+void spread(const std::vector<double>& v, double& lo, double& hi) {
+  if (v.empty()) return;
+  lo = *std::min_element(v.begin(), v.end());
+  hi = *std::max_element(v.begin(), v.end());
 }
 
 // The one place the frontier reads the runner's decode figures.
@@ -62,7 +48,7 @@ void fill_decode_cost(report::FrontierPoint& p, Runner& runner, const std::strin
   MotionMatrix out(reference.rows(), reference.cols());
   const OpMeasurement op = measure_decode(runner, label, codec, enc.bytes, reference, out);
   p.decode_reps = op.reps;
-  std::vector<double> wall = op.wall.per_frame;
+  std::vector<double> wall = op.wall.values;
   if (!wall.empty()) {
     std::sort(wall.begin(), wall.end());
     p.ns_per_frame_min = wall.front();
@@ -71,10 +57,16 @@ void fill_decode_cost(report::FrontierPoint& p, Runner& runner, const std::strin
   }
   p.cost_per_frame = op.cost_per_frame();
   p.cycles_per_frame = op.cycles_per_frame();
+  p.cpu_ns_per_frame = op.cpu_ns_per_frame();
+  spread(op.cpu.values, p.cpu_ns_per_frame_min, p.cpu_ns_per_frame_max);
   // The CPU energy model counts cycles: perf core cycles where measured, else the TSC's reference ticks.
   const Measurement& core = p.cycles_per_frame;
   const Measurement model_cycles = core.value ? core : op.tsc_ticks_per_frame();
   p.instructions_per_frame = op.instructions_per_frame();
+  p.hwmon_energy_per_frame = op.hwmon_energy_per_frame_J();
+  p.battery_energy_per_frame = op.battery_energy_per_frame_J();
+  if (op.hwmon_energy) p.hwmon_uncertainty_per_frame = op.hwmon_energy->uncertainty_per_frame_J;
+  if (op.battery_energy) p.battery_uncertainty_per_frame = op.battery_energy->uncertainty_per_frame_J;
   const Measurement rapl = op.rapl_energy_per_frame_J();
   if (rapl.value) {
     p.decode_energy_per_frame = rapl;
@@ -89,6 +81,31 @@ void fill_decode_cost(report::FrontierPoint& p, Runner& runner, const std::strin
     p.decode_energy_per_frame = Measurement::unavailable("energy_per_frame", "J",
                                                          "no cycle count to model from; RAPL " + rapl.provenance.detail);
   }
+}
+
+// Single poses through Codec::sampler, over a fixed pseudo-random sequence of frames, under the
+// runner (its frames are the poses); the last pose must equal its row of the full decode.
+void fill_sample_cost(report::FrontierPoint& p, Runner& runner, const std::string& label, const Codec& codec,
+                      const Encoded& enc, const MotionMatrix& decoded, const FrontierOptions& opt) {
+  p.sample_cost = codec.sample_cost();
+  if (opt.sample_poses <= 0) {
+    p.sample_ns_per_pose = Measurement::unavailable("sample_ns_per_pose", "ns", "sampling not measured (no poses)");
+    return;
+  }
+  const auto sampler = codec.sampler(enc.bytes, label);
+  std::mt19937 rng(20261224);
+  std::uniform_int_distribution<Eigen::Index> pick(0, decoded.rows() - 1);
+  std::vector<Eigen::Index> ts(static_cast<std::size_t>(opt.sample_poses));
+  for (auto& t : ts) t = pick(rng);
+  std::vector<float> pose(static_cast<std::size_t>(decoded.cols()));
+  const OpMeasurement op = runner.run(
+      label + " sample", [&] { for (Eigen::Index t : ts) sampler->sample(t, pose); }, ts.size(), ts.size() * pose.size());
+  if (std::memcmp(pose.data(), decoded.row(ts.back()).data(), pose.size() * sizeof(float)) != 0)
+    throw std::runtime_error("sampled pose of " + label + " differs from its row of the full decode");
+  p.sample_ns_per_pose = op.cpu_ns_per_frame();
+  p.sample_ns_per_pose.name = "sample_ns_per_pose";
+  p.sample_reps = op.reps;
+  spread(op.cpu.values, p.sample_ns_min, p.sample_ns_max);
 }
 
 }  // namespace
@@ -108,7 +125,7 @@ std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const Fro
   }
   std::vector<report::FrontierPoint> out;
   for (const CodecEntry* e : entries) {
-    const auto grid = frontier_grid_of(*e, opt.reduced);
+    const auto grid = e->frontier_grid(opt.reduced);
     for (const auto& o : grid) {
       if (opt.stop && opt.stop()) {  // --time-limit: no new point; the ones measured stay
         if (skipped) skipped->push_back(fmt::format("{} {} {}", spec.clip, e->name, settings_label(o)));
@@ -155,6 +172,7 @@ std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const Fro
         p.wnic.push_back(std::move(f));
       }
       fill_decode_cost(p, runner, label, *codec, enc, decoded, opt);
+      fill_sample_cost(p, runner, label, *codec, enc, decoded, opt);
       p.callgrind_instructions_per_frame =
           Measurement::unavailable("instructions_per_frame", "instructions", "callgrind not run (--instructions)");
       out.push_back(std::move(p));
@@ -174,7 +192,12 @@ FrontierRun run_frontier(const std::vector<ClipSpec>& clips, const FrontierOptio
     }
     std::vector<report::FrontierPoint> pts;
     try {
-      pts = frontier_clip(c, opt, runner, progress, &r.skipped_points);
+      for (double rate : opt.rates.empty() ? std::vector<double>{opt.fps} : opt.rates) {
+        FrontierOptions at = opt;
+        at.fps = rate;
+        std::vector<report::FrontierPoint> more = frontier_clip(c, at, runner, progress, &r.skipped_points);
+        pts.insert(pts.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+      }
     } catch (const InputError& e) {
       if (!opt.on_skip) throw;
       r.skipped.push_back({c.path, e.what()});

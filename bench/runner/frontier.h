@@ -18,6 +18,8 @@ namespace bap::bench {
 
 struct FrontierOptions {
   double fps = 33;                   // 0: the clip's own rate
+  std::vector<double> rates;         // several rates in one run (0: native); empty: just `fps`
+  int sample_poses = 16;             // poses a sampling repetition decodes (0: sampling not measured)
   bool reduced = false;              // the coarser grid `tables` runs
   std::vector<std::string> codecs;   // empty: every registered codec with a grid
   int encode_reps = 3;
@@ -30,9 +32,6 @@ struct FrontierOptions {
   std::function<bool()> stop = {};
 };
 
-// The grid swept for `codec`: its CodecEntry::frontier_grid, or, while bapindex/mpeg4 define none,
-// the grid documented in the README (bapindex: open/closed loop × b 3..8 × byte/packed × FDF 0,6,12).
-std::vector<CodecOptions> frontier_grid_of(const CodecEntry& codec, bool reduced);
 // "bits=8;closed-loop=1;fdf=0"
 std::string settings_label(const CodecOptions& o);
 

@@ -12,6 +12,8 @@
 #include <stdexcept>
 
 #include "energy/clock.h"
+#include "energy/battery.h"
+#include "energy/hwmon.h"
 #include "energy/rapl_package.h"
 #include "reports/stats.h"
 
@@ -72,6 +74,7 @@ struct OpState {
   double warm_s = 0;
   bool warm_done = false, warmed = false;
   std::vector<double> wall, cpu_thread, cpu_task, tsc;  // per frame
+  std::vector<MachineState> switches;                   // per repetition: the thread's switches only
   std::vector<std::vector<double>> ev;                   // per event, per frame
   std::vector<double> running_min;
   std::vector<bool> ev_complete;                         // a value in every repetition
@@ -140,7 +143,27 @@ Runner::Runner(RunnerOptions options) : options_(std::move(options)) {
   } else {
     rapl_why_ = "RAPL not requested (--meters)";
   }
+  if (options_.hwmon) {
+    HwmonScan scan = scan_hwmon(options_.sysfs_root);
+    auto totals = hwmon_total_channels(scan.channels);
+    if (totals.empty()) hwmon_why_ = "no hwmon meter: " + scan.why_none;
+    else hwmon_ = std::make_unique<HwmonMeter>(std::move(totals));
+  }
+  if (options_.battery) {
+    BatteryScan scan = scan_batteries(options_.sysfs_root);
+    if (const Battery* b = scan.first_available()) {
+      const auto window = std::chrono::nanoseconds(static_cast<long long>(options_.energy_window_s * 1e9));
+      battery_ = std::make_unique<BatteryMeter>(*b, battery_poll_period(window));
+    } else {
+      std::string why = scan.why_none;
+      for (const auto& b : scan.batteries) why += (why.empty() ? "" : "; ") + b.why;
+      battery_why_ = "no battery meter: " + why;
+    }
+  }
 }
+
+std::string Runner::hwmon_status() const { return hwmon_ ? "available: " + hwmon_->source() : hwmon_why_; }
+std::string Runner::battery_status() const { return battery_ ? "available: " + battery_->source() : battery_why_; }
 
 Runner::~Runner() = default;
 
@@ -225,13 +248,20 @@ GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops, cons
     if (want > 2 * have || want < have / 2) s.calls = static_cast<std::size_t>(want);
   }
 
-  // Timed repetitions, interleaved, until each operation's median is tight enough or capped.
+  // Timed repetitions, interleaved, until each operation's median is tight enough or capped. The machine's
+  // state is read around them, and the thread's switches around each, outside the meters' bracket.
   ClockMeter clock;
+  const SchedulerEvents& scheduler = thread_scheduler_events();
+  const StateSnapshot state_before = read_state(options_.state_root, g.cpu);
+  double running_sum = 0;
+  int running_reads = 0;
   for (bool any = true; any;) {
     any = false;
     for (OpState& s : st) {
       if (s.done) continue;
       any = true;
+      const auto events0 = scheduler.read();
+      const auto switches0 = thread_switches();
       if (have_counters) counters_->start();
       const std::uint64_t c0 = thread_cpu_now_ns();
       clock.start();
@@ -239,6 +269,9 @@ GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops, cons
       clock.stop();
       const std::uint64_t c1 = thread_cpu_now_ns();
       if (have_counters) counters_->stop();
+      MachineState rep;
+      add_switches(rep, switches0, thread_switches(), events0, scheduler.read());
+      s.switches.push_back(std::move(rep));
       s.wall.push_back(s.per_frame(static_cast<double>(clock.elapsed_ns())));
       s.cpu_thread.push_back(s.per_frame(static_cast<double>(c1 - c0)));
       if (tsc_supported()) s.tsc.push_back(s.per_frame(static_cast<double>(clock.elapsed_tsc())));
@@ -263,8 +296,12 @@ GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops, cons
       s.stop = stop_rule(headline, s.timed_s, timing);
       s.done = !s.stop.empty();
     }
+    // The tasks wanting a CPU, once per pass over the operations: their mean is the round's figure.
+    if (auto n = read_running_tasks(options_.state_root)) running_sum += *n, ++running_reads;
   }
 
+  g.state = state_between(state_before, read_state(options_.state_root, g.cpu));
+  if (running_reads > 0) g.state.running_tasks = running_sum / running_reads;
   const double tsc_hz = tsc_supported() ? tsc_calibration().hz : 0;
   for (std::size_t i = 0; i < ops.size(); ++i) {
     OpState& s = st[i];
@@ -274,6 +311,15 @@ GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops, cons
     r.values_per_call = ops[i].values;
     r.reps = s.wall.size();
     r.rounds.assign(r.reps, 1);
+    for (MachineState& rep : s.switches) {
+      MachineState m = g.state;
+      m.why.clear();  // the group's reasons stay on g.state
+      m.involuntary_switches = rep.involuntary_switches;
+      m.voluntary_switches = rep.voluntary_switches;
+      m.context_switches = rep.context_switches;
+      m.cpu_migrations = rep.cpu_migrations;
+      r.state.push_back(std::move(m));
+    }
     r.calls_per_rep = s.calls;
     r.warmup_reps = s.warm.size();
     r.warmed = s.warmed;
@@ -286,7 +332,7 @@ GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops, cons
       r.cpu = {"decode_cpu_ns_per_frame", "ns", "task-clock", std::move(s.cpu_task)};
     else
       r.cpu = {"decode_cpu_ns_per_frame", "ns", "thread-cputime", std::move(s.cpu_thread)};
-    if (!s.tsc.empty()) r.tsc = Samples{"decode_tsc_ticks_per_frame", "ticks", "tsc", std::move(s.tsc)};
+    if (!s.tsc.empty()) r.tsc = report::SampleSeries{"decode_tsc_ticks_per_frame", "ticks", "tsc", std::move(s.tsc)};
     if (counters_) {
       const auto& events = counters_->events();
       for (std::size_t e = 0; e < nev; ++e) {
@@ -319,6 +365,21 @@ GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops, cons
   } else {
     for (auto& r : g.ops) r.energy_unavailable = rapl_reader_ ? "RAPL read in another round" : rapl_why_;
   }
+  std::vector<WindowMeter*> window_meters;
+  for (WindowMeter* m : {hwmon_.get(), battery_.get()})
+    if (m) window_meters.push_back(m);
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    OpMeasurement& r = g.ops[i];
+    r.hwmon_unavailable = hwmon_ ? "hwmon read in another round" : hwmon_why_;
+    r.battery_unavailable = battery_ ? "battery read in another round" : battery_why_;
+    if (window_meters.empty() || !round.energy || !ops[i].window_energy) continue;
+    WindowOptions wo;
+    wo.window = std::chrono::nanoseconds(static_cast<long long>(options_.energy_window_s * 1e9));
+    wo.pairs = options_.energy_window_pairs;
+    wo.max_repetitions = options_.rapl_max_repetitions;
+    auto results = measure_window_energy(window_meters, ops[i].op, ops[i].frames, wo);
+    for (auto& w : results) (w.meter == "hwmon" ? r.hwmon_energy : r.battery_energy) = std::move(w);
+  }
   g.load_after = load_average_1min();
   g.seconds = static_cast<double>(steady_now_ns() - g0) * 1e-9;
   return g;
@@ -335,12 +396,16 @@ void append_round(OpMeasurement& into, OpMeasurement&& round) {
     into.stop += ", " + round.stop;
   into.timed_seconds += round.timed_seconds;
   into.calls_per_rep = std::max(into.calls_per_rep, round.calls_per_rep);
-  append(into.wall.per_frame, round.wall.per_frame);
+  append(into.wall.values, round.wall.values);
+  if (into.state.size() + round.reps == into.reps && round.state.size() == round.reps)
+    into.state.insert(into.state.end(), round.state.begin(), round.state.end());
+  else
+    into.state.clear();  // a round without state: none, rather than misaligned rows
   // Both CPU-time meters read the thread's CPU time; where a round fell back, the label names both.
   if (into.cpu.meter != round.cpu.meter && into.cpu.meter.find(round.cpu.meter) == std::string::npos)
     into.cpu.meter += " and " + round.cpu.meter;
-  append(into.cpu.per_frame, round.cpu.per_frame);
-  if (into.tsc && round.tsc) append(into.tsc->per_frame, round.tsc->per_frame);
+  append(into.cpu.values, round.cpu.values);
+  if (into.tsc && round.tsc) append(into.tsc->values, round.tsc->values);
   else into.tsc.reset();
   for (CounterFigure& f : into.counters) {
     const CounterFigure* r = round.counter(f.event);
@@ -362,20 +427,20 @@ const CounterFigure* OpMeasurement::counter(const std::string& event) const {
 }
 
 namespace {
-std::optional<Samples> counter_samples(const OpMeasurement& m, const std::string& event, const std::string& measure) {
+std::optional<report::SampleSeries> counter_samples(const OpMeasurement& m, const std::string& event, const std::string& measure) {
   const CounterFigure* c = m.counter(event);
   if (!c || c->per_frame.empty()) return std::nullopt;
-  return Samples{measure, c->unit.empty() ? event : c->unit, "perf:" + event, c->per_frame};
+  return report::SampleSeries{measure, c->unit.empty() ? event : c->unit, "perf:" + event, c->per_frame};
 }
 }  // namespace
 
-std::optional<Samples> OpMeasurement::cycles() const { return counter_samples(*this, "cycles", "decode_cycles_per_frame"); }
+std::optional<report::SampleSeries> OpMeasurement::cycles() const { return counter_samples(*this, "cycles", "decode_cycles_per_frame"); }
 
-std::optional<Samples> OpMeasurement::instructions() const {
+std::optional<report::SampleSeries> OpMeasurement::instructions() const {
   return counter_samples(*this, "instructions", "decode_instructions_per_frame");
 }
 
-Samples OpMeasurement::cost() const {
+report::SampleSeries OpMeasurement::cost() const {
   if (auto c = cycles()) return std::move(*c);
   return cpu;
 }
@@ -398,8 +463,8 @@ Measurement OpMeasurement::instructions_per_frame() const {
 }
 
 Measurement OpMeasurement::cpu_ns_per_frame() const {
-  if (cpu.per_frame.empty()) return Measurement::unavailable("decode_cpu_ns_per_frame", "ns", "not timed");
-  return {"decode_cpu_ns_per_frame", stats::median(cpu.per_frame), "ns",
+  if (cpu.values.empty()) return Measurement::unavailable("decode_cpu_ns_per_frame", "ns", "not timed");
+  return {"decode_cpu_ns_per_frame", stats::median(cpu.values), "ns",
           Provenance::measured(cpu.meter == "task-clock" ? "perf:task-clock (thread CPU time)"
                                                          : "thread-cputime (CLOCK_THREAD_CPUTIME_ID)"),
           1.0};
@@ -413,14 +478,15 @@ Measurement OpMeasurement::cost_per_frame() const {
 }
 
 Measurement OpMeasurement::wall_ns_per_frame() const {
-  if (wall.per_frame.empty()) return Measurement::unavailable("decode_wall_ns_per_frame", "ns", "not timed");
-  return {"decode_wall_ns_per_frame", stats::median(wall.per_frame), "ns", Provenance::measured("steady_clock"), 1.0};
+  if (wall.values.empty()) return Measurement::unavailable("decode_wall_ns_per_frame", "ns", "not timed");
+  return {"decode_wall_ns_per_frame", stats::median(wall.values), "ns", Provenance::measured("steady_clock"), 1.0};
 }
 
 Measurement OpMeasurement::tsc_ticks_per_frame() const {
-  if (!tsc) return Measurement::unavailable("decode_tsc_ticks_per_frame", "ticks", "no TSC on this CPU");
-  return {"decode_tsc_ticks_per_frame", stats::median(tsc->per_frame), "ticks",
-          Provenance::measured(fmt::format("tsc reference ticks at {:.0f} Hz, wall time, not core cycles", tsc_hz)), 1.0};
+  if (!tsc) return Measurement::unavailable("decode_tsc_ticks_per_frame", "ticks", "no TSC or generic timer on this CPU");
+  return {"decode_tsc_ticks_per_frame", stats::median(tsc->values), "ticks",
+          Provenance::measured(fmt::format("{} reference ticks at {:.0f} Hz, wall time, not core cycles",
+                                           reference_counter_label(), tsc_hz)), 1.0};
 }
 
 Measurement OpMeasurement::rapl_energy_per_frame_J() const {
@@ -432,8 +498,16 @@ Measurement OpMeasurement::rapl_energy_per_frame_J() const {
   return m;
 }
 
-std::vector<Samples> OpMeasurement::all_samples() const {
-  std::vector<Samples> out{cpu, wall};
+Measurement OpMeasurement::hwmon_energy_per_frame_J() const {
+  return hwmon_energy ? hwmon_energy->per_frame() : Measurement::unavailable("energy_per_frame", "J", hwmon_unavailable);
+}
+
+Measurement OpMeasurement::battery_energy_per_frame_J() const {
+  return battery_energy ? battery_energy->per_frame() : Measurement::unavailable("energy_per_frame", "J", battery_unavailable);
+}
+
+std::vector<report::SampleSeries> OpMeasurement::all_samples() const {
+  std::vector<report::SampleSeries> out{cpu, wall};
   if (auto c = cycles()) out.push_back(std::move(*c));
   if (auto i = instructions()) out.push_back(std::move(*i));
   if (tsc) out.push_back(*tsc);

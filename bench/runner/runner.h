@@ -15,9 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "reports/study.h"
+
 #include "codecs/codec.h"
 #include "energy/counters.h"
 #include "energy/energy_interval.h"
+#include "energy/energy_window.h"
+#include "energy/machine_state.h"
 #include "energy/measurement.h"
 #include "energy/rapl.h"
 
@@ -47,14 +51,13 @@ struct RunnerOptions {
   std::uint64_t rapl_max_repetitions = 1'000'000'000;  // cap on the RAPL interval's repetitions (warns when hit)
   std::filesystem::path rapl_root = "/";               // where /sys and /dev are (tests: fixture trees)
   std::function<void(std::chrono::nanoseconds)> rapl_idle_wait;  // tests: drive a fixture while "idle"
-};
-
-// Per-repetition samples of one meter, each normalised per frame.
-struct Samples {
-  std::string measure;  // samples.csv names: decode_cpu_ns_per_frame, decode_wall_ns_per_frame, ...
-  std::string unit;     // "ns", "cycles", "instructions", "ticks"
-  std::string meter;    // "task-clock", "thread-cputime", "steady_clock", "tsc", "perf:cycles"
-  std::vector<double> per_frame;
+  // Whole-machine meters (--meters hwmon,battery): read over interleaved work/idle windows of
+  // energy_window_s each, energy_window_pairs times per operation, in the energy round.
+  bool hwmon = false, battery = false;
+  std::filesystem::path sysfs_root = "/sys";  // --sysfs-root
+  double energy_window_s = 60;
+  int energy_window_pairs = 2;
+  std::filesystem::path state_root = "/";  // where /proc and /sys are for the machine state (tests: fixtures)
 };
 
 struct CounterFigure {
@@ -72,20 +75,25 @@ struct OpMeasurement {
   std::string stop;          // "ci" (target met), "time cap", "rep cap"
   std::size_t frames_per_call = 0, values_per_call = 0;
   double timed_seconds = 0;  // wall time of the timed repetitions
-  Samples wall, cpu;         // always
-  std::optional<Samples> tsc;
+  report::SampleSeries wall, cpu;         // always
+  std::optional<report::SampleSeries> tsc;
   double tsc_hz = 0;
   std::vector<CounterFigure> counters;
   std::optional<EnergyInterval> energy;  // RAPL, when a reader is present
   std::string energy_unavailable;        // why not, otherwise
+  std::optional<WindowEnergy> hwmon_energy, battery_energy;  // whole-machine windows, when requested and present
+  std::string hwmon_unavailable, battery_unavailable;        // why not, otherwise
   int cpu_pinned = -1;
   std::vector<int> rounds;  // per repetition: the round it was timed in (1, 2, ...; append_round)
+  // Per repetition: the machine over its round's timed repetitions (steal, load, running processes,
+  // frequency) and the timed thread's switches over the repetition itself, outside the clocks' bracket.
+  std::vector<MachineState> state;
 
   const CounterFigure* counter(const std::string& event) const;
   // The headline: perf `cycles` where measured in every repetition, else CPU time in ns.
-  Samples cost() const;
-  std::optional<Samples> cycles() const;        // perf cycles, when measured
-  std::optional<Samples> instructions() const;  // perf instructions, when measured
+  report::SampleSeries cost() const;
+  std::optional<report::SampleSeries> cycles() const;        // perf cycles, when measured
+  std::optional<report::SampleSeries> instructions() const;  // perf instructions, when measured
   // Medians per frame, with provenance.
   Measurement cost_per_frame() const;
   Measurement cycles_per_frame() const;        // perf cycles only; unavailable otherwise, with why
@@ -96,8 +104,11 @@ struct OpMeasurement {
   // Net package energy per frame from RAPL, or unavailable with the reason; every interval warning
   // is part of its provenance.
   Measurement rapl_energy_per_frame_J() const;
+  // The whole-machine meters' net energy per frame and its ± bound, or unavailable with why.
+  Measurement hwmon_energy_per_frame_J() const;
+  Measurement battery_energy_per_frame_J() const;
   // Every sample series, for samples.csv (prefix "decode_" already in the names).
-  std::vector<Samples> all_samples() const;
+  std::vector<report::SampleSeries> all_samples() const;
 };
 
 // One operation of an interleaved group: `op` handles `frames` frames of `values` values.
@@ -105,6 +116,7 @@ struct Candidate {
   std::string label;
   std::function<void()> op;
   std::size_t frames = 0, values = 0;
+  bool window_energy = true;  // read the whole-machine meters over windows of it (not for the speed probe)
 };
 
 struct GroupMeasurement {
@@ -112,6 +124,7 @@ struct GroupMeasurement {
   int cpu = -1;                     // where the timed thread was pinned; -1 when not
   std::string pinning;              // "pinned to CPU 1" or why not
   double load_before = -1, load_after = -1;  // 1-minute load average; -1 when unreadable
+  MachineState state;               // over the timed repetitions (warm-up and calibration left out)
   double seconds = 0;               // wall time of the whole group, warm-up and calibration included
 };
 
@@ -139,12 +152,17 @@ class Runner {
   std::string cpu_time_meter() const;  // "task-clock" or "thread-cputime"
   std::string rapl_status() const;
   bool rapl_available() const { return rapl_reader_ != nullptr; }
+  // "available: <source>" or why not, per whole-machine meter.
+  std::string hwmon_status() const;
+  std::string battery_status() const;
 
  private:
   RunnerOptions options_;
   std::unique_ptr<CounterGroup> counters_;
   std::unique_ptr<RaplReader> rapl_reader_;
   std::string rapl_why_;
+  std::unique_ptr<WindowMeter> hwmon_, battery_;
+  std::string hwmon_why_ = "hwmon not requested (--meters)", battery_why_ = "battery not requested (--meters)";
   int task_clock_ = -1;  // index of perf::TASK-CLOCK among the events, when opened
 };
 

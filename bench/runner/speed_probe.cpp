@@ -43,6 +43,6 @@ void speed_probe_pass() {
 
 }  // namespace
 
-Candidate speed_probe() { return {report::kSpeedProbe, speed_probe_pass, 1, 1}; }
+Candidate speed_probe() { return {report::kSpeedProbe, speed_probe_pass, 1, 1, false}; }
 
 }  // namespace bap::bench

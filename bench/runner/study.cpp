@@ -14,13 +14,12 @@
 #include "codecs/bapindex/bapindex.h"
 #include "codecs/bapindex/qcp_search.h"
 #include "codecs/codec.h"
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/motion/euler.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/metrics.h"
 #include "codecs/motion/resample.h"
 #include "bench/runner/equal_size.h"
-#include "bench/runner/traffic.h"
 #include "energy/rapl_package.h"
 #include "energy/clock.h"
 #include "reports/csv.h"
@@ -55,21 +54,29 @@ report::Timing timing_of(std::vector<double> ms, std::vector<double> cpu_ms = {}
 
 // Times `op` with warm-up and at least min_reps / min_seconds (compression times, Table 3), wall and
 // thread CPU time per call.
+// The machine's state is read around each call, outside the clocks.
 template <class F>
 report::Timing time_op(F&& op, int min_reps, double min_seconds) {
   op();  // warm-up
   std::vector<double> ms, cpu;
+  std::vector<MachineState> state;
+  StateMeter meter;
   double total = 0;
   while (static_cast<int>(ms.size()) < min_reps || total < min_seconds * 1e3) {
+    meter.start();
     const std::uint64_t c0 = thread_cpu_now_ns();
     auto t0 = std::chrono::steady_clock::now();
     op();
     ms.push_back(ms_since(t0));
     cpu.push_back(static_cast<double>(thread_cpu_now_ns() - c0) * 1e-6);
+    state.push_back(meter.stop());
+    state.back().why.clear();
     total += ms.back();
     if (ms.size() >= 10000) break;
   }
-  return timing_of(std::move(ms), std::move(cpu));
+  report::Timing t = timing_of(std::move(ms), std::move(cpu));
+  t.state = std::move(state);
+  return t;
 }
 
 // Pools one round's timing into `into` (its samples labelled with the round), and updates the statistics.
@@ -77,6 +84,7 @@ void append_timing(report::Timing& into, report::Timing&& round, int round_numbe
   into.wall_ms.insert(into.wall_ms.end(), round.wall_ms.begin(), round.wall_ms.end());
   into.cpu_ms.insert(into.cpu_ms.end(), round.cpu_ms.begin(), round.cpu_ms.end());
   into.rounds.insert(into.rounds.end(), round.wall_ms.size(), round_number);
+  into.state.insert(into.state.end(), round.state.begin(), round.state.end());
   stats::Summary s = stats::summarize(into.wall_ms);
   into.median_ms = s.median;
   into.min_ms = s.min;
@@ -145,10 +153,11 @@ report::QcpChoice choice_of(const bapindex::SearchResult& r, const report::Strea
   return q;
 }
 
-report::SampleSeries series_of(const Samples& s, const OpMeasurement& op) {
-  report::SampleSeries out{s.measure, s.unit, s.meter, s.per_frame, {}};
-  if (op.rounds.size() == s.per_frame.size()) out.rounds = op.rounds;
-  return out;
+// A meter's samples with the round and machine state each was timed in.
+report::SampleSeries series_of(report::SampleSeries s, const OpMeasurement& op) {
+  if (op.rounds.size() == s.values.size()) s.rounds = op.rounds;
+  if (op.state.size() == s.values.size()) s.state = op.state;
+  return s;
 }
 
 // What every timed operation reports: its repetitions, meters and samples.
@@ -163,7 +172,7 @@ report::DecodeCost timed_cost(const OpMeasurement& op, const std::string& codec_
   c.values_per_call = op.values_per_call;
   c.frames_per_call = op.frames_per_call;
   c.cost_per_frame = op.cost_per_frame();
-  const Samples cost = op.cost();
+  const report::SampleSeries cost = op.cost();
   c.cost_unit = cost.unit;
   c.cost_meter = cost.meter;
   c.cost_measure = cost.measure;
@@ -173,13 +182,30 @@ report::DecodeCost timed_cost(const OpMeasurement& op, const std::string& codec_
   c.cpu_ns_per_frame = op.cpu_ns_per_frame();
   c.ns_per_frame = op.wall_ns_per_frame();
   c.tsc_per_frame = op.tsc_ticks_per_frame();
-  for (const Samples& x : op.all_samples()) c.samples.push_back(series_of(x, op));
+  for (const report::SampleSeries& x : op.all_samples()) c.samples.push_back(series_of(x, op));
   return c;
+}
+
+report::WindowEnergyFigure window_figure(const std::optional<WindowEnergy>& w, const Measurement& per_frame) {
+  report::WindowEnergyFigure f;
+  f.per_frame_J = per_frame;
+  if (!w) return f;
+  f.uncertainty_J = w->uncertainty_per_frame_J;
+  f.work_power_W = w->work_power_W;
+  f.idle_power_W = w->idle_power_W;
+  f.spread_per_frame_J = w->spread_per_frame_J;
+  f.process_cpu_s_per_frame = w->process_cpu_s_per_frame;
+  f.pairs = w->pairs.size();
+  f.pairs_used = w->pairs_used;
+  if (!w->pairs.empty()) f.window_s = w->pairs.front().work_s;
+  return f;
 }
 
 report::DecodeCost decode_cost(const OpMeasurement& op, const std::string& codec_label, const Stream& s,
                                const Motion& m, const StudyOptions& opt) {
   report::DecodeCost c = timed_cost(op, codec_label);
+  c.hwmon_energy = window_figure(op.hwmon_energy, op.hwmon_energy_per_frame_J());
+  c.battery_energy = window_figure(op.battery_energy, op.battery_energy_per_frame_J());
   if (op.energy) c.warnings = op.energy->warnings, c.energy_domains = package_energy(*op.energy).domains;
   Measurement rapl = op.rapl_energy_per_frame_J();
   if (rapl.value) {
@@ -200,35 +226,17 @@ report::DecodeCost decode_cost(const OpMeasurement& op, const std::string& codec
   }
   // The bus model counts what the counting decoder says this decode reads and writes.
   MotionMatrix scratch(s.decoded.rows(), s.decoded.cols());
-  std::optional<DecodeTraffic> t = count_decode_traffic(s.codec->name(), s.enc.bytes, scratch, codec_label);
-  const auto frames = static_cast<double>(std::max<Eigen::Index>(1, m.frames()));
+  const TrafficCounter& count = find_codec(s.codec->name()).count_traffic;
+  std::optional<DecodeTraffic> t;
+  if (count) t = count(s.enc.bytes, scratch, codec_label);
   if (t) {
-    DecoderTraffic traffic;
-    traffic.stream_bytes_read = t->stream_bytes_read;
-    traffic.index_bytes_read = t->index_bytes_read;
-    traffic.table_bytes_read = t->table_bytes_read;
-    traffic.table_bytes_written = t->table_bytes_written;
-    traffic.other_bytes_read = t->state_bytes_read;
-    traffic.other_bytes_written = t->state_bytes_written;
-    traffic.bytes_written = t->output_bytes_written;
-    traffic.counted_by = t->method;
-    BusEnergy bus = bus_energy(bus_bytes(s.enc.bytes.size(), traffic, static_cast<std::uint64_t>(m.frames() * m.dofs())),
+    BusEnergy bus = bus_energy(bus_bytes(s.enc.bytes.size(), *t, static_cast<std::uint64_t>(m.frames() * m.dofs())),
                                opt.bus);
     c.bus = bus.measurements();
-    c.traffic.counted = true;
-    c.traffic.source = Provenance::measured(t->method).label();
-    c.traffic.read_bytes_per_frame = static_cast<double>(t->bytes_read()) / frames;
-    c.traffic.written_bytes_per_frame = static_cast<double>(t->bytes_written()) / frames;
-    c.traffic.table_bytes_read_per_frame = static_cast<double>(t->table_bytes_read) / frames;
-    c.traffic.index_bytes_read_per_frame = static_cast<double>(t->index_bytes_read) / frames;
-    const double values = static_cast<double>(std::max<std::uint64_t>(1, t->values));
-    c.traffic.symbols_per_value = static_cast<double>(t->symbols) / values;
-    if (t->symbols > 0) {
-      c.traffic.search_steps_per_value = static_cast<double>(t->search_steps) / static_cast<double>(t->symbols);
-      c.traffic.mean_alphabet = static_cast<double>(t->alphabet_sum) / static_cast<double>(t->symbols);
-    }
+    c.traffic_source = Provenance::measured(t->method).label();
+    c.traffic = std::move(t);
   } else {
-    c.traffic.source = Provenance::unavailable("no counting decoder for codec " + s.codec->name()).label();
+    c.traffic_source = Provenance::unavailable("no counting decoder for codec " + s.codec->name()).label();
     const std::string why = "bus model: no counting decoder for codec " + s.codec->name();
     for (const char* n : {"bus_mw_energy", "bus_cm_energy", "bus_mg_energy", "bus_energy"})
       c.bus.push_back(Measurement::unavailable(n, "mJ", why));
@@ -254,7 +262,8 @@ report::DecodeCost not_decoded(const std::string& codec, const std::string& why)
   c.ns_per_frame = Measurement::unavailable("decode_wall_ns_per_frame", "ns", why);
   c.tsc_per_frame = Measurement::unavailable("decode_tsc_ticks_per_frame", "ticks", why);
   c.energy_per_frame_J = Measurement::unavailable("energy_per_frame", "J", why);
-  c.traffic.source = Provenance::unavailable(why).label();
+  c.hwmon_energy.per_frame_J = c.battery_energy.per_frame_J = Measurement::unavailable("energy_per_frame", "J", why);
+  c.traffic_source = Provenance::unavailable(why).label();
   return c;
 }
 
@@ -316,20 +325,30 @@ PreparedClip prepare_clip(const ClipSpec& spec, const StudyOptions& opt, const P
   // Table 3 times the search on one thread and on all of them, interleaved.
   bapindex::SearchResult r8;
   std::vector<double> search_ms, search_ms_single;
+  std::vector<MachineState> search_state, search_state_single;  // the switches: of this (the calling) thread
+  StateMeter state_meter;
   const int all_threads = omp_get_max_threads();
   for (int rep = 0; rep < std::max(1, opt.search_reps); ++rep) {
     omp_set_num_threads(1);
+    state_meter.start();
     auto t0 = std::chrono::steady_clock::now();
     r8 = bapindex::qcp_search(m, so);
     search_ms_single.push_back(ms_since(t0));
+    search_state_single.push_back(state_meter.stop());
     omp_set_num_threads(all_threads);
+    state_meter.start();
     t0 = std::chrono::steady_clock::now();
     r8 = bapindex::qcp_search(m, so);
     search_ms.push_back(ms_since(t0));
+    search_state.push_back(state_meter.stop());
   }
+  for (auto* v : {&search_state, &search_state_single})
+    for (MachineState& x : *v) x.why.clear();
   c.qcp_search = timing_of(search_ms);
+  c.qcp_search.state = std::move(search_state);
   c.qcp_search.threads = all_threads;
   c.qcp_search_single = timing_of(search_ms_single);
+  c.qcp_search_single.state = std::move(search_state_single);
   c.qcp_search_single.threads = 1;
   auto cells_of = [](const bapindex::SearchResult& r, std::vector<report::GridCell>& out) {
     for (const auto& g : r.grid) {
@@ -499,11 +518,13 @@ void measure_decode_rounds(std::vector<PreparedClip>& clips, const StudyOptions&
         c.decode_pinning = g.pinning;
         c.load_before = g.load_before;
         c.decode_seconds = 0;
+        c.decode_states.clear();
       } else {
         for (std::size_t k = 0; k < g.ops.size(); ++k) append_round(acc[i][k], std::move(g.ops[k]));
         if (g.cpu != c.decode_cpu) c.decode_pinning += fmt::format("; round {} pinned to CPU {}", r + 1, g.cpu);
       }
       c.load_after = g.load_after;
+      c.decode_states.push_back(g.state);
       c.decode_seconds += g.seconds;
     }
   }

@@ -34,14 +34,15 @@ TableMode parse_table_mode(const std::string& s);  // throws UsageError
 // Which columns the first FDF are: `file` takes them in ASF file order (the paper's "first FDF
 // columns"); `level` sorts the columns by level, stable, root first, and stores that order.
 enum class FdfOrder : std::uint8_t { file, level };
-FdfOrder parse_fdf_order(const std::string& s);  // throws UsageError
 // The stream's column order for a motion: order[j] = the motion column stream column j carries.
 std::vector<std::uint16_t> column_order(const Motion& m, FdfOrder o);
 
-// The decoder loop (impl/decode_kernels.h): all give bit-identical X̂.
-enum class DecoderPath : std::uint8_t { automatic, scalar, avx2, avx512 };
+// The decoder loop (impl/decode_kernels.h): all give bit-identical X̂. avx2/avx512 exist in x86-64
+// builds, neon in aarch64 builds.
+enum class DecoderPath : std::uint8_t { automatic, scalar, avx2, avx512, neon };
 const char* decoder_path_name(DecoderPath p);
 DecoderPath parse_decoder_path(const std::string& s);  // throws UsageError
+std::vector<std::string> decoder_path_names();          // the loops this build has, scalar first
 bool decoder_path_supported(DecoderPath p);            // this CPU runs it
 DecoderPath resolve_decoder_path(DecoderPath p);       // auto → the widest supported; UsageError if unsupported
 struct DecodeOptions {
@@ -66,8 +67,10 @@ struct Params {
 
 // Throws UsageError for an impossible QCP (FDF > m, nd < 0, b outside 1..16, rqt or alpha out of range).
 void validate(const Params& p, std::size_t m);
-// Parses the codec options (fdf, bits, nd, lut, alpha, rqt, closed-loop, unwrap, pack, fdf-order, decoder,
-// verify); unknown keys throw.
+// The codec's options, declared once (the registry entry, `bapbench codecs` and the CLI read them).
+const std::vector<OptionSpec>& option_specs();
+Params params_from(const OptionValues& options);
+// params_from over option_specs(): unknown names and bad values throw UsageError.
 Params parse_options(const CodecOptions& opt);
 Shape shape_of(const Params& p, std::size_t n, std::size_t m);
 
@@ -93,7 +96,7 @@ struct Header {
 // does not match the header, a column order that is not a permutation, or a checksum mismatch
 // (`verify` = false skips only the checksum).
 Header read_header(std::span<const std::byte> bytes, const std::string& file, bool verify = true);
-StreamInfo probe(std::span<const std::byte> bytes, const std::string& file);
+StreamInfo stream_info(std::span<const std::byte> bytes, const std::string& file);
 
 // X̂ into X (n × m, preallocated). Allocates nothing. Throws InputError on corrupt input,
 // UsageError when X has the wrong shape.

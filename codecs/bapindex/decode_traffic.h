@@ -4,7 +4,7 @@
 #include <span>
 #include <string>
 
-#include "codecs/common/decode_traffic.h"
+#include "base/decode_traffic.h"
 
 namespace bap::bapindex {
 

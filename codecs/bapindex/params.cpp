@@ -5,8 +5,7 @@
 #include <cmath>
 
 #include "codecs/bapindex/bapindex.h"
-#include "codecs/common/error.h"
-#include "codecs/common/option_value.h"
+#include "base/error.h"
 
 namespace bap::bapindex {
 
@@ -24,12 +23,6 @@ TableMode parse_table_mode(const std::string& s) {
   if (s == "mean") return TableMode::mean;
   if (s == "weighted") return TableMode::weighted;
   throw UsageError(fmt::format("bapindex: unknown lut '{}' (selective, mean or weighted)", s));
-}
-
-FdfOrder parse_fdf_order(const std::string& s) {
-  if (s == "file") return FdfOrder::file;
-  if (s == "level") return FdfOrder::level;
-  throw UsageError(fmt::format("bapindex: unknown fdf-order '{}' (file or level)", s));
 }
 
 std::vector<std::uint16_t> column_order(const Motion& mo, FdfOrder o) {
@@ -68,35 +61,57 @@ void validate(const Params& p, std::size_t m) {
     throw UsageError(fmt::format("bapindex: alpha must be in [0, {}], got {}", kMaxAlpha, p.alpha));
 }
 
-Params parse_options(const CodecOptions& opt) {
+const std::vector<OptionSpec>& option_specs() {
+  static const std::vector<OptionSpec> specs = [] {
+    std::vector<std::string> decoders = {"auto"};
+    for (const std::string& p : decoder_path_names()) decoders.push_back(p);
+    OptionSpec decoder = choice_option("decoder", decoders, "auto",
+                                       "decoder loop (all bit-identical); auto: the widest this CPU runs");
+    decoder.decode = true;
+    OptionSpec verify = flag_option("verify", true, "check the trailer checksum on decode (0: time the loop alone)");
+    verify.decode = true;
+    return std::vector<OptionSpec>{
+        int_option("fdf", "0", 0, kMaxDofs, "leading columns kept as float32 (FDF), 0..m"),
+        int_option("bits", "8", kMinBits, kMaxBits, "index bits b"),
+        int_option("nd", "n-1", 1, static_cast<double>(kMaxFrames - 1), "rows of d per segment"),
+        choice_option("lut", {"selective", "mean", "weighted"}, "selective", "table entry of a bucket (sec. 3.2, eq. 1)"),
+        number_option("alpha", "FLOAT", "1", 0, kMaxAlpha, "eq. 1 weight exponent (lut weighted only)"),
+        number_option("rqt", "FLOAT", "10000", 1e-6, 1e12,
+                      "resolution term M: values scaled by M and rounded before bucketing"),
+        flag_option("closed-loop", false, "index against the reconstructed previous row"),
+        flag_option("unwrap", false, "unwrap Euler angles across ±180° before differencing"),
+        flag_option("pack", false, "bit-packed b-bit indices"),
+        choice_option("fdf-order", {"file", "level"}, "file",
+                      "first FDF columns in ASF file order, or sorted by level (stored)"),
+        decoder,
+        verify,
+    };
+  }();
+  return specs;
+}
+
+Params params_from(const OptionValues& o) {
   Params p;
-  bool alpha_given = false;
-  for (const auto& [k, v] : opt) {
-    if (k == "fdf") p.fdf = static_cast<int>(parse_int_option("bapindex", k, v));
-    else if (k == "bits") p.bits = static_cast<int>(parse_int_option("bapindex", k, v));
-    else if (k == "nd") {
-      p.nd = static_cast<int>(parse_int_option("bapindex", k, v));
-      if (p.nd < 1) throw UsageError(fmt::format("bapindex: impossible QCP: nd={} (nd must be ≥ 1)", v));
-    } else if (k == "lut") p.lut = parse_table_mode(v);
-    else if (k == "alpha") p.alpha = parse_double_option("bapindex", k, v), alpha_given = true;
-    else if (k == "rqt") p.rqt = parse_double_option("bapindex", k, v);
-    else if (k == "closed-loop") p.closed_loop = parse_flag_option("bapindex", k, v);
-    else if (k == "unwrap") p.unwrap = parse_flag_option("bapindex", k, v);
-    else if (k == "pack") p.pack = parse_flag_option("bapindex", k, v);
-    else if (k == "fdf-order") p.fdf_order = parse_fdf_order(v);
-    else if (k == "decoder") p.decode.path = parse_decoder_path(v);
-    else if (k == "verify") p.decode.verify = parse_flag_option("bapindex", k, v);
-    else
-      throw UsageError(fmt::format("bapindex: unknown option '{}' (known: fdf, bits, nd, lut, alpha, rqt, closed-loop, "
-                                   "unwrap, pack, fdf-order, decoder, verify)",
-                                   k));
-  }
-  if (alpha_given && p.lut != TableMode::weighted)
+  p.fdf = o.integer("fdf");
+  p.bits = o.integer("bits");
+  if (o.given("nd")) p.nd = o.integer("nd");
+  p.lut = parse_table_mode(o.text("lut"));
+  p.alpha = o.number("alpha");
+  p.rqt = o.number("rqt");
+  p.closed_loop = o.flag("closed-loop");
+  p.unwrap = o.flag("unwrap");
+  p.pack = o.flag("pack");
+  p.fdf_order = o.text("fdf-order") == "level" ? FdfOrder::level : FdfOrder::file;
+  p.decode.path = parse_decoder_path(o.text("decoder"));
+  p.decode.verify = o.flag("verify");
+  if (o.given("alpha") && p.lut != TableMode::weighted)
     throw UsageError("bapindex: --alpha applies only to --lut weighted");
   // FDF ≤ m is checked at encode time, when m is known.
-  validate(p, static_cast<std::size_t>(p.fdf < 0 ? 0 : p.fdf));
+  validate(p, static_cast<std::size_t>(p.fdf));
   return p;
 }
+
+Params parse_options(const CodecOptions& opt) { return params_from(OptionValues("bapindex", option_specs(), opt)); }
 
 Shape shape_of(const Params& p, std::size_t n, std::size_t m) {
   Shape s;

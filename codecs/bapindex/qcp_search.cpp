@@ -18,7 +18,7 @@
 #include "codecs/bapindex/impl/prepare.h"
 #include "codecs/bapindex/impl/reconstruct.h"
 #include "codecs/bapindex/impl/segment_lists.h"
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/motion/kinematics.h"
 
 namespace bap::bapindex {
@@ -62,9 +62,10 @@ DecoderPath resolve_bucket_path(DecoderPath p) {
     case DecoderPath::avx512:
       if (!lanes) throw UsageError("search: the avx512 bucketing needs AVX-512 F/BW/DQ/VL, which this CPU lacks");
       return p;
-    case DecoderPath::avx2: break;
+    case DecoderPath::avx2:
+    case DecoderPath::neon: break;
   }
-  throw UsageError("search: there is no avx2 bucketing (scalar, avx512 or auto)");
+  throw UsageError(fmt::format("search: there is no {} bucketing (scalar, avx512 or auto)", decoder_path_name(p)));
 }
 
 // eq. 8 (Σ ‖p − p̂‖ / n) and the largest single distance, in one pass over the joints listed.

@@ -1,6 +1,7 @@
 // The decoder: per segment, the first row from varints, then a table walk of 8 interleaved rANS states.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstring>
 #include <memory>
 
@@ -9,7 +10,8 @@
 #include "codecs/bounded/impl/decoder.h"
 #include "codecs/bounded/impl/models.h"
 #include "codecs/bounded/impl/steps.h"
-#include "codecs/common/error.h"
+#include "base/arch.h"
+#include "base/error.h"
 
 namespace bap::bounded {
 namespace {
@@ -60,8 +62,12 @@ void decode_symbols(const std::byte* rans, std::size_t rans_bytes, std::size_t c
   const auto m = static_cast<std::uint32_t>(col.size());
   std::uint32_t c = 0;
   std::size_t i = 0;
+#if BAP_ARCH_X86_64
   if (path == DecodePath::avx512) i = decode_groups_avx512(x, words.w, words.end, 0, count, c, m, lanes, z, raw);
   else if (path == DecodePath::avx2) i = decode_groups_avx2(x, words.w, words.end, 0, count, c, m, lanes, z, raw);
+#elif BAP_ARCH_AARCH64
+  if (path == DecodePath::neon) i = decode_groups_neon(x, words.w, words.end, 0, count, c, m, lanes, z, raw);
+#endif
   // Groups of kLanes values, one a lane: every high part (table walk), then every low part (uniform).
   for (; i < count; i += kLanes) {
     const int n_g = static_cast<int>(std::min<std::size_t>(kLanes, count - i));
@@ -100,8 +106,13 @@ void decode_symbols(const std::byte* rans, std::size_t rans_bytes, std::size_t c
 }
 
 // k = k1 + (o & (k1 − k2)) + unzigzag(z) per column (o all ones for order 2), then float(k · step):
-// no aliasing and no multiply, so it vectorises (an AVX2 clone where the CPU has it).
-__attribute__((target_clones("avx2", "default"))) void reconstruct_rows(std::uint32_t* __restrict hist, const double* __restrict step, const std::uint32_t* __restrict z,
+// no aliasing and no multiply, so it vectorises (an AVX2 clone where the CPU has it; NEON on aarch64).
+#if BAP_ARCH_X86_64
+#define BAP_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
+#else
+#define BAP_AVX2_CLONE
+#endif
+BAP_AVX2_CLONE void reconstruct_rows(std::uint32_t* __restrict hist, const double* __restrict step, const std::uint32_t* __restrict z,
                       float* __restrict out, std::uint32_t m, std::uint32_t rows) {
   std::uint32_t* __restrict k1 = hist;
   std::uint32_t* __restrict k2 = hist + m;
@@ -120,7 +131,7 @@ __attribute__((target_clones("avx2", "default"))) void reconstruct_rows(std::uin
 
 void decode_segment(const Header& h, std::span<const std::byte> bytes, std::uint32_t s, std::vector<Col>& col,
                     std::uint32_t* z, std::vector<std::uint32_t>& hist, const std::vector<double>& steps,
-                    DecodePath path, LaneColumns& lanes, MotionMatrix& out, const std::string& file) {
+                    DecodePath path, LaneColumns& lanes, float* row, const std::string& file) {
   const std::uint32_t m = h.dofs;
   const std::byte* at = bytes.data() + h.segment_at[s];
   const auto& all = models();
@@ -135,7 +146,7 @@ void decode_segment(const Header& h, std::span<const std::byte> bytes, std::uint
     col[c].shift = static_cast<std::uint32_t>(kProbBits) - b;
     col[c].order2 = v >> 15;
   }
-  if (path == DecodePath::avx2 || path == DecodePath::avx512) {
+  if (path != DecodePath::scalar) {  // the SIMD paths read lanes
     const auto table0 = reinterpret_cast<std::uintptr_t>(all[0].table.data());
     for (std::uint32_t j = 0; j < m + kLanes; ++j) {
       const Col& cc = col[j % m];
@@ -147,7 +158,6 @@ void decode_segment(const Header& h, std::span<const std::byte> bytes, std::uint
   const std::byte* raw_begin = at + 2 * m;
   Raw raw{raw_begin, raw_begin + h.raw_bytes[s], h.segment_at[s] + 2 * m, raw_begin, &file};
   const std::uint32_t first = h.first_frame(s), end = h.end_frame(s);
-  float* row = out.data() + std::size_t{first} * m;
   for (std::uint32_t c = 0; c < m; ++c) {
     const auto k = static_cast<std::uint32_t>(unzigzag(raw.varint()));
     hist[c] = hist[m + c] = k;
@@ -166,30 +176,59 @@ void decode_segment(const Header& h, std::span<const std::byte> bytes, std::uint
     throw InputError::at_byte(file, raw.base, fmt::format("segment {}: raw stream has bytes left over", s));
 }
 
+// What decoding one segment needs besides the stream, sized once per stream.
+struct SegmentDecoder {
+  Header h;
+  DecodePath path;
+  std::vector<Col> col;
+  std::unique_ptr<std::uint32_t[]> z;  // the longest segment's residuals (pass 1 writes each before pass 2 reads it)
+  std::vector<double> steps;
+  std::vector<std::uint32_t> hist;  // k1, k2, predictor per column
+  LaneColumns lanes;
+  SegmentDecoder(std::span<const std::byte> bytes, const std::string& file, DecodePath p)
+      : h(parse_header(bytes, file)), path(p), col(h.dofs),
+        z(std::make_unique_for_overwrite<std::uint32_t[]>(std::size_t{std::min(h.nd, h.frames)} * h.dofs)),
+        steps(h.dofs), hist(3 * std::size_t{h.dofs}) {
+    for (std::uint32_t c = 0; c < h.dofs; ++c) steps[c] = step_of(h.step_base, h.step_code[c]);
+    if (path != DecodePath::scalar) {  // the SIMD paths read lanes
+      lanes.table.resize(h.dofs + kLanes);
+      lanes.shift.resize(h.dofs + kLanes);
+      lanes.escape.resize(h.dofs + kLanes);
+    }
+  }
+  // Segment s into rows (its first row first).
+  void run(std::span<const std::byte> bytes, std::uint32_t s, float* rows, const std::string& file) {
+    decode_segment(h, bytes, s, col, z.get(), hist, steps, path, lanes, rows, file);
+  }
+};
+
 void decode_all(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file, DecodePath path) {
-  const bool simd = path == DecodePath::avx2 || path == DecodePath::avx512;
-  const Header h = parse_header(bytes, file);
+  SegmentDecoder d(bytes, file, path);
+  const Header& h = d.h;
   if (out.rows() != static_cast<Eigen::Index>(h.frames) || out.cols() != static_cast<Eigen::Index>(h.dofs))
     throw UsageError(fmt::format("bounded-rans: output is {}×{} but {} holds {}×{}", out.rows(), out.cols(), file,
                                  h.frames, h.dofs));
-  std::vector<Col> col(h.dofs);
-  // The longest segment's residuals, uninitialised (pass 1 writes every one before pass 2 reads it).
-  const auto z = std::make_unique_for_overwrite<std::uint32_t[]>(std::size_t{std::min(h.nd, h.frames)} * h.dofs);
-  std::vector<double> steps(h.dofs);
-  for (std::uint32_t c = 0; c < h.dofs; ++c) steps[c] = step_of(h.step_base, h.step_code[c]);
-  std::vector<std::uint32_t> hist(3 * std::size_t{h.dofs});  // k1, k2, predictor per column
-  LaneColumns lanes;
-  if (simd) {
-    lanes.table.resize(h.dofs + kLanes);
-    lanes.shift.resize(h.dofs + kLanes);
-    lanes.escape.resize(h.dofs + kLanes);
-  }
-  for (std::uint32_t s = 0; s < h.segments; ++s) decode_segment(h, bytes, s, col, z.get(), hist, steps, path, lanes, out, file);
+  for (std::uint32_t s = 0; s < h.segments; ++s) d.run(bytes, s, out.data() + std::size_t{h.first_frame(s)} * h.dofs, file);
+}
+
+DecodePath checked_path(DecodePath path) {
+  if (!decode_path_supported(path))
+    throw UsageError(fmt::format("bounded-rans: decoder={} needs an instruction set this CPU lacks", decode_path_name(path)));
+  return path == DecodePath::automatic ? best_decode_path() : path;
 }
 
 }  // namespace
 
-StreamInfo probe(std::span<const std::byte> bytes, const std::string& file) {
+namespace impl {
+// have_avx2/have_avx512 live beside their loops on x86-64 (rans_avx2.cpp, rans_avx512.cpp).
+#if !BAP_ARCH_X86_64
+bool have_avx2() { return false; }
+bool have_avx512() { return false; }
+#endif
+bool have_neon() { return BAP_ARCH_AARCH64 != 0; }
+}  // namespace impl
+
+StreamInfo stream_info(std::span<const std::byte> bytes, const std::string& file) {
   const Header h = parse_header(bytes, file);
   StreamInfo info;
   info.codec = "bounded-rans";
@@ -201,6 +240,7 @@ StreamInfo probe(std::span<const std::byte> bytes, const std::string& file) {
 }
 
 DecodePath best_decode_path() {
+  if (have_neon()) return DecodePath::neon;
   return have_avx512() ? DecodePath::avx512 : have_avx2() ? DecodePath::avx2 : DecodePath::scalar;
 }
 
@@ -210,6 +250,7 @@ bool decode_path_supported(DecodePath p) {
     case DecodePath::scalar: return true;
     case DecodePath::avx2: return have_avx2();
     case DecodePath::avx512: return have_avx512();
+    case DecodePath::neon: return have_neon();
   }
   return false;
 }
@@ -220,14 +261,40 @@ const char* decode_path_name(DecodePath p) {
     case DecodePath::scalar: return "scalar";
     case DecodePath::avx2: return "avx2";
     case DecodePath::avx512: return "avx512";
+    case DecodePath::neon: return "neon";
   }
   return "?";
 }
 
 void decode(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file, DecodePath path) {
-  if (!decode_path_supported(path))
-    throw UsageError(fmt::format("bounded-rans: decoder={} needs an instruction set this CPU lacks", decode_path_name(path)));
-  decode_all(bytes, out, file, path == DecodePath::automatic ? best_decode_path() : path);
+  decode_all(bytes, out, file, checked_path(path));
+}
+
+struct SegmentSampler::State {
+  std::span<const std::byte> bytes;
+  std::string file;
+  SegmentDecoder d;
+  std::vector<float> rows;  // the segment last decoded
+  std::uint32_t held = ~0u;
+  State(std::span<const std::byte> b, const std::string& f, DecodePath p) : bytes(b), file(f), d(b, f, checked_path(p)) {
+    rows.resize(std::size_t{std::min(d.h.nd, d.h.frames)} * d.h.dofs);
+  }
+};
+
+SegmentSampler::SegmentSampler(std::span<const std::byte> bytes, const std::string& file, DecodePath path)
+    : s_(std::make_unique<State>(bytes, file, path)) {}
+SegmentSampler::~SegmentSampler() = default;
+Eigen::Index SegmentSampler::frames() const { return s_->d.h.frames; }
+Eigen::Index SegmentSampler::dofs() const { return s_->d.h.dofs; }
+
+void SegmentSampler::sample(Eigen::Index t, std::span<float> pose) {
+  check_sample_args(t, pose, frames(), dofs());
+  const Header& h = s_->d.h;
+  const auto seg = static_cast<std::uint32_t>(t) / h.nd;
+  // Every sample decodes its whole segment (no cache: a player's next pose is usually in another one).
+  s_->d.run(s_->bytes, seg, s_->rows.data(), s_->file);
+  const std::size_t at = std::size_t{static_cast<std::uint32_t>(t) - h.first_frame(seg)} * h.dofs;
+  std::copy_n(s_->rows.data() + at, h.dofs, pose.data());
 }
 void decode_scalar(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file) {
   decode_all(bytes, out, file, DecodePath::scalar);

@@ -12,8 +12,8 @@
 #include "codecs/bounded/impl/models.h"
 #include "codecs/bounded/impl/rans.h"
 #include "codecs/bounded/impl/steps.h"
-#include "codecs/common/error.h"
-#include "codecs/motion/metrics.h"
+#include "codecs/bounded/impl/verified_steps.h"
+#include "base/error.h"
 
 namespace bap::bounded {
 namespace {
@@ -21,83 +21,25 @@ namespace {
 using impl::ColumnModel;
 
 void check_motion(const Motion& m) {
-  if (static_cast<std::size_t>(m.dofs()) != m.columns.size() || static_cast<std::size_t>(m.dofs()) != m.skeleton.dof_count())
-    throw UsageError(fmt::format("bounded-rans: motion {} has {} columns, {} described, skeleton {} dofs", m.source,
-                                 m.dofs(), m.columns.size(), m.skeleton.dof_count()));
-  if (m.frames() == 0 || m.dofs() == 0) throw InputError::whole_file(m.source, "motion is empty: nothing to encode");
-  if (static_cast<std::uint64_t>(m.frames()) > impl::kMaxFrames || static_cast<std::uint64_t>(m.dofs()) > impl::kMaxDofs ||
-      static_cast<std::uint64_t>(m.frames()) * static_cast<std::uint64_t>(m.dofs()) > impl::kMaxValues)
-    throw UsageError(fmt::format("bounded-rans: {} frames × {} dofs is more than the container holds", m.frames(), m.dofs()));
-  for (Eigen::Index t = 0; t < m.frames(); ++t)
-    for (Eigen::Index c = 0; c < m.dofs(); ++c)
-      if (!std::isfinite(m.X(t, c)))
-        throw InputError::whole_file(m.source, fmt::format("frame {} column {}: value is not a finite number",
-                                                           t + m.first_frame, c));
+  impl::check_motion(m, "bounded-rans", impl::kMaxFrames, impl::kMaxDofs, impl::kMaxValues);
 }
 
 void check_params(const Params& p) {
-  if (!std::isfinite(p.max_error_cm) || p.max_error_cm < 1e-4 || p.max_error_cm > 1000)
-    throw UsageError(fmt::format("bounded-rans: max-error {} cm must be in [0.0001, 1000]", p.max_error_cm));
+  impl::check_max_error(p.max_error_cm, "bounded-rans");
   if (p.nd < 2 || p.nd > static_cast<int>(impl::kMaxFrames))
     throw UsageError(fmt::format("bounded-rans: nd {} must be ≥ 2", p.nd));
 }
 
-struct Search {
-  impl::Steps steps;
-  MotionMatrix recon;
-  double max_units = 0;
-};
-
-// The allocation, scaled until the measured max error just meets the target.
-Search choose_steps(const Motion& m, const Params& p, EncodeReport& rep) {
-  ForwardKinematics fk(m.skeleton);
-  const JointPositions P = fk.positions(m.X);
-  const impl::Allocation a = impl::lever_arm_allocation(m, P);
-  const double mpu = m.skeleton.metres_per_unit;
-  const double target = p.max_error_cm / 100 / mpu * (1 - 1e-9);  // length units
-  // g0: the analytic bound alone meets the target (steps_for only rounds steps down).
-  std::vector<double> unit(a.shape);
-  const double g0 = target / impl::bound_of(a, unit);
-  rep.bound_scale = g0;
-  JointPositions Q;
-  auto evaluate = [&](double g) {
-    Search s;
-    s.steps = impl::steps_for(a, g, m.X);
-    impl::quantize(m.X, s.steps.step, s.recon);
-    fk.positions(s.recon, Q);
-    s.max_units = distortion(P, Q, mpu).max_error;
-    ++rep.search_steps;
-    return s;
-  };
-  Search best = evaluate(g0);
-  double lo = g0;
-  for (int i = 0; i < 40 && best.max_units > target; ++i) best = evaluate(lo /= 2);  // float rounding only
-  if (best.max_units > target)
-    throw UsageError(fmt::format("bounded-rans: max-error {} cm cannot be met on {}", p.max_error_cm, m.source));
-  if (p.verify) {
-    double hi = lo * 2;
-    for (int i = 0; i < 12; ++i) {
-      Search s = evaluate(hi);
-      if (s.max_units > target) break;
-      best = std::move(s);
-      lo = hi;
-      hi *= 2;
-    }
-    for (int i = 0; i < 10; ++i) {
-      const double mid = std::sqrt(lo * hi);
-      Search s = evaluate(mid);
-      if (s.max_units <= target) {
-        best = std::move(s);
-        lo = mid;
-      } else {
-        hi = mid;
-      }
-    }
-  }
-  rep.final_scale = lo;
-  rep.bound_cm = impl::bound_of(a, best.steps.step) * mpu * 100;
-  rep.measured_max_cm = best.max_units * mpu * 100;
-  return best;
+// The shared verified scale, its figures copied into the report.
+impl::VerifiedSteps choose_steps(const Motion& m, const Params& p, EncodeReport& rep) {
+  impl::ScaleReport sr;
+  impl::VerifiedSteps s = impl::verified_steps(m, p.max_error_cm, p.verify, "bounded-rans", sr);
+  rep.bound_scale = sr.bound_scale;
+  rep.final_scale = sr.final_scale;
+  rep.bound_cm = sr.bound_cm;
+  rep.measured_max_cm = sr.measured_max_cm;
+  rep.search_steps = sr.search_steps;
+  return s;
 }
 
 // Cost in bits of coding these zigzagged residuals with model `mi` and b low bits.
@@ -170,19 +112,14 @@ Encoded encode(const Motion& m, const Params& p, EncodeReport* report) {
   check_motion(m);
   EncodeReport rep;
   if (report) rep.keep_residuals = report->keep_residuals;
-  const Search s = choose_steps(m, p, rep);
+  const impl::VerifiedSteps s = choose_steps(m, p, rep);
   const auto n = static_cast<std::uint32_t>(m.frames()), cols = static_cast<std::uint32_t>(m.dofs());
   std::vector<std::int32_t> k;
   MotionMatrix recon;
   impl::quantize(m.X, s.steps.step, recon, &k);
 
   impl::Header h;
-  h.frames = n;
-  h.dofs = cols;
-  h.fps = m.fps;
-  h.skeleton_hash = m.skeleton.layout_hash();
-  h.max_error_cm = static_cast<float>(p.max_error_cm);
-  h.step_base = s.steps.base;
+  static_cast<impl::StreamHead&>(h) = impl::head_of(m, p.max_error_cm, s.steps.base);
   h.nd = static_cast<std::uint32_t>(std::min<std::int64_t>(p.nd, n));
   h.segments = impl::segment_count(n, h.nd);
   h.step_code = s.steps.code;

@@ -5,7 +5,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 
 namespace bap {
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cstring>
 
-#include "codecs/common/checksum.h"
+#include "base/checksum.h"
 
 #define XXH_INLINE_ALL
 #include <xxhash.h>

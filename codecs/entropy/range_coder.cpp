@@ -5,7 +5,7 @@
 #include <bit>
 #include <cmath>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 
 namespace bap::rc {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <set>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/motion/impl/text.h"
 #include "codecs/motion/io.h"
 

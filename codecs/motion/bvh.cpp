@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/motion/impl/text.h"
 #include "codecs/motion/io.h"
 

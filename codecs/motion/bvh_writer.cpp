@@ -2,7 +2,7 @@
 // with enough digits that reading it back gives the same floats and offsets within 1e-15.
 #include <fmt/format.h>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/motion/io.h"
 
 namespace bap {

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 
 namespace bap {
 namespace fs = std::filesystem;

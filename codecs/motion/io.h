@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "codecs/common/atomic_file.h"
+#include "base/atomic_file.h"
 #include "codecs/motion/motion.h"
 
 namespace bap {

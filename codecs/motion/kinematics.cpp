@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 
 namespace bap {
 namespace {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 
 namespace bap {
 

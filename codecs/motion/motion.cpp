@@ -26,11 +26,4 @@ std::vector<int> Motion::levels() const {
   return l;
 }
 
-std::vector<std::string> Motion::column_names() const {
-  std::vector<std::string> n;
-  n.reserve(columns.size());
-  for (const auto& c : columns) n.push_back(c.name);
-  return n;
-}
-
 }  // namespace bap

@@ -31,7 +31,6 @@ struct Motion {
   Eigen::Index dofs() const { return X.cols(); }
   double duration_s() const { return fps > 0 ? static_cast<double>(X.rows()) / fps : 0.0; }
   std::vector<int> levels() const;
-  std::vector<std::string> column_names() const;
 };
 
 // Builds the column list for a skeleton (the order above) with levels from `levels`.

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <string>
 
-#include "codecs/common/checksum.h"
-#include "codecs/common/error.h"
+#include "base/checksum.h"
+#include "base/error.h"
 #include "codecs/motion/impl/text.h"
 
 namespace bap {

@@ -3,7 +3,7 @@
 
 #include <cstring>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/entropy/fba_coder.h"
 #include "codecs/entropy/range_coder.h"
 #include "codecs/mpeg4/impl/container.h"
@@ -52,7 +52,7 @@ struct Plain {
 
 }  // namespace
 
-StreamInfo probe(std::span<const std::byte> bytes, const std::string& file) {
+StreamInfo stream_info(std::span<const std::byte> bytes, const std::string& file) {
   const impl::Header h = impl::parse_header(bytes, file);
   StreamInfo info;
   info.codec = impl::codec_name_of(h.backend);

@@ -5,7 +5,7 @@
 #include <bit>
 #include <cstring>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/entropy/fba_coder.h"
 #include "codecs/entropy/range_coder.h"
 #include "codecs/mpeg4/impl/container.h"

@@ -5,12 +5,12 @@
 #include <span>
 #include <string>
 
-#include "codecs/common/decode_traffic.h"
+#include "base/decode_traffic.h"
 #include "codecs/motion/motion.h"
 
 namespace bap::mpeg4 {
 
-// out must be frames × dofs (see probe). Throws like decode().
+// out must be frames × dofs (see stream_info). Throws like decode().
 DecodeTraffic count_decode_traffic(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file);
 
 }  // namespace bap::mpeg4

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 
 #include "codecs/entropy/entropy_stats.h"
 #include "codecs/entropy/fba_coder.h"

@@ -5,8 +5,9 @@
 #include <cmath>
 
 #include "codecs/codec.h"
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/common/option_value.h"
+#include "codecs/mpeg4/decode_traffic.h"
 #include "codecs/mpeg4/mpeg4.h"
 
 namespace bap {
@@ -28,21 +29,13 @@ void parse_bqp(const std::string& text, mpeg4::Params& p) {
   }
 }
 
-mpeg4::Params parse_options(const CodecOptions& opt, mpeg4::Backend backend) {
+mpeg4::Params params_from(const OptionValues& o, mpeg4::Backend backend) {
   mpeg4::Params p;
   p.backend = backend;
-  for (const auto& [key, value] : opt) {
-    if (key == "step")
-      p.step = parse_int_option("mpeg4", key, value);
-    else if (key == "iframe")
-      p.iframe_interval = parse_int_option("mpeg4", key, value);
-    else if (key == "bqp")
-      parse_bqp(value, p);
-    else if (key == "translation-unit")
-      p.translation_unit = parse_double_option("mpeg4", key, value);
-    else
-      throw UsageError(fmt::format("mpeg4: unknown option '{}' (known: step, iframe, bqp, translation-unit)", key));
-  }
+  p.step = o.integer("step");
+  p.iframe_interval = o.integer("iframe");
+  if (o.given("bqp")) parse_bqp(o.text("bqp"), p);
+  p.translation_unit = o.number("translation-unit");
   mpeg4::column_steps(p, p.scale_index.size() > 1 ? p.scale_index.size() : 1);  // validates early
   return p;
 }
@@ -79,8 +72,8 @@ class Mpeg4Codec final : public Codec {
             fmt::format("alphab {} symbols coded, {} escapes, largest column alphabet {}", st.symbols, st.escapes,
                         st.max_alphabet)};
   }
-  StreamInfo probe(std::span<const std::byte> bytes, const std::string& file) const override {
-    return mpeg4::probe(bytes, file);
+  StreamInfo stream_info(std::span<const std::byte> bytes, const std::string& file) const override {
+    return mpeg4::stream_info(bytes, file);
   }
   void decode(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file) const override {
     mpeg4::decode(bytes, out, file);
@@ -93,42 +86,43 @@ class Mpeg4Codec final : public Codec {
   mpeg4::Params p_;
 };
 
-std::vector<OptionDoc> mpeg4_options() {
-  return {{"step", "INT", "16", "uniform quantizer step q in units (1e-5 rad; translation units), 1..65535"},
-          {"iframe", "INT", "0", "an I-frame every K frames; 0 = only the first"},
-          {"bqp", "B[:I[,I...]]", "", "MPEG-4 step: BQP × bap_pred_scale[I] (one index for all columns, or one per column)"},
-          {"translation-unit", "FLOAT", "1e-05", "integer unit of root translations, in length units"}};
+std::vector<OptionSpec> mpeg4_options() {
+  return {int_option("step", "16", 1, 65535, "uniform quantizer step q in units (1e-5 rad; translation units)"),
+          int_option("iframe", "0", 0, 1 << 30, "an I-frame every K frames; 0 = only the first"),
+          text_option("bqp", "B[:I[,I...]]", "",
+                      "MPEG-4 step: BQP × bap_pred_scale[I] (one index for all columns, or one per column)"),
+          number_option("translation-unit", "FLOAT", "1e-05", 1e-12, 1,
+                        "integer unit of root translations, in length units")};
 }
 
 // The frontier sweeps the quantizer step: 1, 2, 4, … 4096; the main job's reduced grid every fourth power of 2.
-std::vector<CodecOptions> mpeg4_frontier_grid(bool reduced) {
-  std::vector<CodecOptions> g;
-  if (reduced) {
-    for (int step : {4, 16, 64, 256, 1024}) g.push_back({{"step", std::to_string(step)}});
-  } else {
-    for (int step = 1; step <= 4096; step *= 2) g.push_back({{"step", std::to_string(step)}});
-  }
-  return g;
+std::vector<SweepDimension> mpeg4_sweep() {
+  return {{"step", geometric_values(1, 4096, 2), geometric_values(4, 1024, 4)}};
+}
+
+CodecEntry mpeg4_entry(std::string name, std::string summary, std::string extension, std::uint32_t magic,
+                       mpeg4::Backend backend) {
+  CodecEntry e{std::move(name), std::move(summary), std::move(extension), magic, mpeg4_options(),
+               [backend](const OptionValues& o) -> std::unique_ptr<Codec> {
+                 return std::make_unique<Mpeg4Codec>(params_from(o, backend));
+               }};
+  e.frontier_sweep = mpeg4_sweep();
+  e.count_traffic = [](std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file) {
+    return mpeg4::count_decode_traffic(bytes, out, file);
+  };
+  return e;
 }
 
 }  // namespace
 
 CodecEntry mpeg4_codec_entry() {
-  return {"mpeg4", "MPEG-4-style baseline: 1e-5 rad units, closed-loop prediction, step 16, FBA arithmetic coder",
-          ".m4b", mpeg4::kMagicFba,
-          [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
-            return std::make_unique<Mpeg4Codec>(parse_options(opt, mpeg4::Backend::fba));
-          },
-          mpeg4_options(), mpeg4_frontier_grid};
+  return mpeg4_entry("mpeg4", "MPEG-4-style baseline: 1e-5 rad units, closed-loop prediction, step 16, FBA arithmetic coder",
+                     ".m4b", mpeg4::kMagicFba, mpeg4::Backend::fba);
 }
 
 CodecEntry mpeg4_fast_codec_entry() {
-  return {"mpeg4-fast", "the mpeg4 pipeline with a 32-bit range coder and Fenwick-tree models", ".m4f",
-          mpeg4::kMagicRange,
-          [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
-            return std::make_unique<Mpeg4Codec>(parse_options(opt, mpeg4::Backend::range));
-          },
-          mpeg4_options(), mpeg4_frontier_grid};
+  return mpeg4_entry("mpeg4-fast", "the mpeg4 pipeline with a 32-bit range coder and Fenwick-tree models", ".m4f",
+                     mpeg4::kMagicRange, mpeg4::Backend::range);
 }
 
 }  // namespace bap

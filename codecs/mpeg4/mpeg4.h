@@ -65,7 +65,7 @@ struct CodingStats {
 
 Encoded encode(const Motion& m, const Params& p, CodingStats* stats = nullptr);
 // Reads and checks the header (sizes, checksum) without decoding.
-StreamInfo probe(std::span<const std::byte> bytes, const std::string& file);
+StreamInfo stream_info(std::span<const std::byte> bytes, const std::string& file);
 // Decodes into out (frames × dofs, see probe); allocates only the models, once per call.
 void decode(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file);
 // Bytes of the models and tables the decoder reads and writes, from the header.

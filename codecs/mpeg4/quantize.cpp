@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/mpeg4/impl/units.h"
 #include "codecs/mpeg4/mpeg4.h"
 

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <bit>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/peers/peers.h"
 #include "codecs/peers/quantized.h"
 
@@ -65,21 +65,12 @@ CodecEntry quant_brotli_codec_entry() {
   e.summary = "peer: mpeg4's closed-loop quantised differences, column-major int16/int32, brotli quality 11";
   e.extension = ".qbr";
   e.magic = kMagicQuantBrotli;
-  e.create = [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
-    int step = 16, quality = BROTLI_MAX_QUALITY;
-    for (const auto& [k, v] : opt) {
-      if (k == "step")
-        step = parse_int_option("quant-brotli", k, v, 1, 65535);
-      else if (k == "quality")
-        quality = parse_int_option("quant-brotli", k, v, BROTLI_MIN_QUALITY, BROTLI_MAX_QUALITY);
-      else
-        throw UsageError(fmt::format("quant-brotli: unknown option '{}' (known: step, quality)", k));
-    }
-    return std::make_unique<QuantBrotli>(step, quality);
+  e.build = [](const OptionValues& o) -> std::unique_ptr<Codec> {
+    return std::make_unique<QuantBrotli>(o.integer("step"), o.integer("quality"));
   };
-  e.options = {{"step", "INT", "16", "quantiser step in 1e-5 rad (and 1e-5 length) units, as mpeg4"},
-               {"quality", "INT", "11", "brotli quality 0..11"}};
-  e.frontier_grid = [](bool reduced) { return step_grid(reduced); };
+  e.options = {step_option(), int_option("quality", std::to_string(BROTLI_MAX_QUALITY), BROTLI_MIN_QUALITY,
+                                         BROTLI_MAX_QUALITY, "brotli quality")};
+  e.frontier_sweep = {step_sweep()};
   return e;
 }
 

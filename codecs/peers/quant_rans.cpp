@@ -6,7 +6,7 @@
 
 #include <cstring>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/peers/peers.h"
 #include "codecs/peers/quantized.h"
 
@@ -92,32 +92,14 @@ CodecEntry quant_rans_codec_entry() {
   e.summary = "peer: mpeg4's closed-loop quantised differences, zig-zagged, htscodecs rANS 4x16 (order 0/1, SIMD decode)";
   e.extension = ".qra";
   e.magic = kMagicQuantRans;
-  e.create = [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
-    int step = 16, order = 1;
-    bool planes = true;
-    for (const auto& [k, v] : opt) {
-      if (k == "step")
-        step = parse_int_option("quant-rans", k, v, 1, 65535);
-      else if (k == "order")
-        order = parse_int_option("quant-rans", k, v, 0, 1);
-      else if (k == "layout") {
-        if (v != "planes" && v != "bytes")
-          throw UsageError(fmt::format("quant-rans: option layout: '{}' is not planes or bytes", v));
-        planes = v == "planes";
-      } else
-        throw UsageError(fmt::format("quant-rans: unknown option '{}' (known: step, order, layout)", k));
-    }
-    return std::make_unique<QuantRans>(step, order, planes);
+  e.build = [](const OptionValues& o) -> std::unique_ptr<Codec> {
+    return std::make_unique<QuantRans>(o.integer("step"), o.integer("order"), o.text("layout") == "planes");
   };
-  e.options = {{"step", "INT", "16", "quantiser step in 1e-5 rad (and 1e-5 length) units, as mpeg4"},
-               {"order", "0|1", "1", "rANS context order"},
-               {"layout", "planes|bytes", "planes", "byte planes (htscodecs STRIPE) or the little-endian bytes"}};
-  e.frontier_grid = [](bool reduced) {
-    std::vector<CodecOptions> g = step_grid(reduced, {{"order", "1"}});
-    if (!reduced)
-      for (auto& o : step_grid(false, {{"order", "0"}})) g.push_back(std::move(o));
-    return g;
-  };
+  e.options = {step_option(), int_option("order", "1", 0, 1, "rANS context order"),
+               choice_option("layout", {"planes", "bytes"}, "planes",
+                             "byte planes (htscodecs STRIPE) or the little-endian bytes")};
+  // Order 1 over the steps, then order 0 (reduced: order 1 only).
+  e.frontier_sweep = {{"order", {"1", "0"}, {"1"}}, step_sweep()};
   return e;
 }
 

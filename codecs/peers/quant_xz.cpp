@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 #include <lzma.h>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/peers/peers.h"
 #include "codecs/peers/quantized.h"
 
@@ -75,25 +75,18 @@ CodecEntry quant_xz_codec_entry() {
   e.summary = "peer: mpeg4's closed-loop quantised differences, column-major int16/int32, LZMA2 preset 9e";
   e.extension = ".qxz";
   e.magic = kMagicQuantXz;
-  e.create = [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
-    int step = 16, preset = 9;
-    bool extreme = true;
-    for (const auto& [k, v] : opt) {
-      if (k == "step")
-        step = parse_int_option("quant-xz", k, v, 1, 65535);
-      else if (k == "preset") {
-        std::string digits = v;
-        extreme = !digits.empty() && digits.back() == 'e';
-        if (extreme) digits.pop_back();
-        preset = parse_int_option("quant-xz", k, digits, 0, 9);
-      } else
-        throw UsageError(fmt::format("quant-xz: unknown option '{}' (known: step, preset)", k));
-    }
-    return std::make_unique<QuantXz>(step, preset, extreme);
+  e.build = [](const OptionValues& o) -> std::unique_ptr<Codec> {
+    std::string digits = o.text("preset");
+    const bool extreme = digits.back() == 'e';
+    if (extreme) digits.pop_back();
+    return std::make_unique<QuantXz>(o.integer("step"), std::stoi(digits), extreme);
   };
-  e.options = {{"step", "INT", "16", "quantiser step in 1e-5 rad (and 1e-5 length) units, as mpeg4"},
-               {"preset", "0..9[e]", "9e", "xz preset; a trailing e is --extreme"}};
-  e.frontier_grid = [](bool reduced) { return step_grid(reduced); };
+  std::vector<std::string> presets;
+  for (int p = 0; p <= 9; ++p) presets.insert(presets.end(), {std::to_string(p), std::to_string(p) + "e"});
+  OptionSpec preset = choice_option("preset", presets, "9e", "xz preset; a trailing e is --extreme");
+  preset.value_name = "0..9[e]";
+  e.options = {step_option(), preset};
+  e.frontier_sweep = {step_sweep()};
   return e;
 }
 

@@ -2,7 +2,7 @@
 #include <fmt/format.h>
 #include <zstd.h>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/peers/peers.h"
 #include "codecs/peers/quantized.h"
 
@@ -54,21 +54,12 @@ CodecEntry quant_zstd_codec_entry() {
   e.summary = "peer: mpeg4's closed-loop quantised differences, column-major int16/int32, zstd level 22";
   e.extension = ".qzs";
   e.magic = kMagicQuantZstd;
-  e.create = [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
-    int step = 16, level = ZSTD_maxCLevel();
-    for (const auto& [k, v] : opt) {
-      if (k == "step")
-        step = parse_int_option("quant-zstd", k, v, 1, 65535);
-      else if (k == "level")
-        level = parse_int_option("quant-zstd", k, v, 1, ZSTD_maxCLevel());
-      else
-        throw UsageError(fmt::format("quant-zstd: unknown option '{}' (known: step, level)", k));
-    }
-    return std::make_unique<QuantZstd>(step, level);
+  e.build = [](const OptionValues& o) -> std::unique_ptr<Codec> {
+    return std::make_unique<QuantZstd>(o.integer("step"), o.integer("level"));
   };
-  e.options = {{"step", "INT", "16", "quantiser step in 1e-5 rad (and 1e-5 length) units, as mpeg4"},
-               {"level", "INT", "22", "zstd level 1..22 (22 = --ultra -22)"}};
-  e.frontier_grid = [](bool reduced) { return step_grid(reduced); };
+  e.options = {step_option(), int_option("level", std::to_string(ZSTD_maxCLevel()), 1, ZSTD_maxCLevel(),
+                                         "zstd level (22 = --ultra -22)")};
+  e.frontier_sweep = {step_sweep()};
   return e;
 }
 

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <limits>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/mpeg4/impl/units.h"
 #include "codecs/mpeg4/mpeg4.h"
 
@@ -99,7 +99,7 @@ Header QuantCodec::parse(std::span<const std::byte> bytes, const std::string& fi
   return h;
 }
 
-StreamInfo QuantCodec::probe(std::span<const std::byte> bytes, const std::string& file) const {
+StreamInfo QuantCodec::stream_info(std::span<const std::byte> bytes, const std::string& file) const {
   return info_of(parse(bytes, file), name_);
 }
 
@@ -113,18 +113,11 @@ void QuantCodec::decode(std::span<const std::byte> bytes, MotionMatrix& out, con
   reconstruct(h, raw, out);
 }
 
-// Up to 16384 (beyond mpeg4's 4096) so the peers reach the 5 cm level of the equal-error table.
-constexpr int kMaxGridStep = 16384;
-
-std::vector<CodecOptions> step_grid(bool reduced, const CodecOptions& extra) {
-  std::vector<CodecOptions> out;
-  for (int s = 1; s <= kMaxGridStep; s *= reduced ? 4 : 2) {
-    if (reduced && s < 4) continue;
-    CodecOptions o = extra;
-    o["step"] = std::to_string(s);
-    out.push_back(std::move(o));
-  }
-  return out;
+OptionSpec step_option() {
+  return int_option("step", "16", 1, 65535, "quantiser step in 1e-5 rad (and 1e-5 length) units, as mpeg4");
 }
+
+// Up to 16384 (beyond mpeg4's 4096) so the peers reach the 5 cm level of the equal-error table.
+SweepDimension step_sweep() { return {"step", geometric_values(1, 16384, 2), geometric_values(4, 16384, 4)}; }
 
 }  // namespace bap::peers

@@ -28,7 +28,7 @@ class QuantCodec : public Codec {
   QuantCodec(std::string name, std::uint32_t magic, int step) : name_(std::move(name)), magic_(magic), step_(step) {}
   std::string name() const override { return name_; }
   Encoded encode(const Motion& m) const override;
-  StreamInfo probe(std::span<const std::byte> bytes, const std::string& file) const override;
+  StreamInfo stream_info(std::span<const std::byte> bytes, const std::string& file) const override;
   void decode(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file) const override;
 
  protected:
@@ -51,6 +51,8 @@ class QuantCodec : public Codec {
 
 // Option parsing shared by the peers: throws UsageError naming the codec and the option.
 // The step grid every quantised peer sweeps: 1..16384 doubling (reduced: 4, 16, ..., 16384).
-std::vector<CodecOptions> step_grid(bool reduced, const CodecOptions& extra = {});
+// The quantiser step every quant-* peer takes, and its frontier sweep.
+OptionSpec step_option();
+SweepDimension step_sweep();
 
 }  // namespace bap::peers

@@ -8,7 +8,7 @@
 #include <limits>
 #include <memory>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/mpeg4/impl/units.h"
 #include "codecs/mpeg4/mpeg4.h"
 #include "codecs/peers/container.h"
@@ -92,7 +92,7 @@ class ZfpCodec final : public Codec {
       throw InputError::at_byte(file, 60, fmt::format("{} zfp blocks cannot fit in {} payload bytes", blocks, h.payload_bytes));
     return h;
   }
-  StreamInfo probe(std::span<const std::byte> bytes, const std::string& file) const override {
+  StreamInfo stream_info(std::span<const std::byte> bytes, const std::string& file) const override {
     return info_of(parse(bytes, file), "zfp");
   }
 
@@ -140,22 +140,12 @@ CodecEntry zfp_codec_entry() {
   e.summary = "peer: zfp fixed-accuracy over the n×m matrix in mpeg4's units (1e-5 rad), tolerance in units";
   e.extension = ".zfp";
   e.magic = kMagicZfp;
-  e.create = [](const CodecOptions& opt) -> std::unique_ptr<Codec> {
-    double tol = 8;
-    for (const auto& [k, v] : opt) {
-      if (k == "tolerance")
-        tol = parse_double_option("zfp", k, v, kMinTolerance, kMaxTolerance);
-      else
-        throw UsageError(fmt::format("zfp: unknown option '{}' (known: tolerance)", k));
-    }
-    return std::make_unique<ZfpCodec>(tol);
+  e.build = [](const OptionValues& o) -> std::unique_ptr<Codec> {
+    return std::make_unique<ZfpCodec>(o.number("tolerance"));
   };
-  e.options = {{"tolerance", "FLOAT", "8", "largest error per value, in 1e-5 rad (and 1e-5 length) units (mpeg4 step q ↔ q/2)"}};
-  e.frontier_grid = [](bool reduced) {
-    std::vector<CodecOptions> g;
-    for (int s = reduced ? 4 : 1; s <= 16384; s *= reduced ? 4 : 2) g.push_back({{"tolerance", fmt::format("{:g}", s / 2.0)}});
-    return g;
-  };
+  e.options = {number_option("tolerance", "FLOAT", "8", kMinTolerance, kMaxTolerance,
+                             "largest error per value, in 1e-5 rad (and 1e-5 length) units (mpeg4 step q ↔ q/2)")};
+  e.frontier_sweep = {{"tolerance", geometric_values(0.5, 8192, 2), geometric_values(2, 8192, 4)}};
   return e;
 }
 

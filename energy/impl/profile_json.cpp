@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 
 namespace bap::energy_impl {
 

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "codecs/bounded/bounded.h"
-#include "codecs/common/checksum.h"
-#include "codecs/common/error.h"
+#include "base/checksum.h"
+#include "base/error.h"
 #include "codecs/motion/kinematics.h"
 #include "codecs/motion/io.h"
 #include "test_data.h"
@@ -24,7 +24,7 @@ inline const Motion& bounded_clip(const std::string& name) {
 }
 
 inline MotionMatrix bounded_decode(const std::vector<std::byte>& bytes, const std::string& file = "test.bra") {
-  const StreamInfo info = bounded::probe(bytes, file);
+  const StreamInfo info = bounded::stream_info(bytes, file);
   MotionMatrix X(info.frames, info.dofs);
   bounded::decode(bytes, X, file);
   return X;

@@ -110,7 +110,7 @@ TEST_CASE("bounded-rans rejects models outside the family and wrong magic", "[bo
   CHECK(reason_of(bad).find("bad model") != std::string::npos);
   bad = good_stream();
   bad[0] = std::byte{'X'};
-  CHECK(reason_of(bad).find("bad magic") != std::string::npos);
+  CHECK(reason_of(bad).find("is not a bounded-rans stream") != std::string::npos);
 }
 
 TEST_CASE("bounded-rans: bad motions and options are refused by the encoder", "[bounded][bad-input]") {

@@ -72,15 +72,15 @@ TEST_CASE("a one-frame and a two-frame motion round-trip", "[bounded][stream][co
 TEST_CASE("the registry lists bounded-rans with its options and a frontier grid", "[bounded][registry]") {
   const CodecEntry& e = find_codec("bounded-rans");
   CHECK(e.extension == ".bra");
-  REQUIRE(e.frontier_grid);
+  REQUIRE(!e.frontier_sweep.empty());
   const auto grid = e.frontier_grid(false);
   REQUIRE(grid.size() >= 4);
   CHECK(e.frontier_grid(true).size() < grid.size());
   for (const auto& o : grid) CHECK_NOTHROW(e.create(o));
   std::set<std::string> names;
   for (const auto& o : e.options) names.insert(o.name);
-  CHECK(names == std::set<std::string>{"max-error", "nd", "predictor", "verify", "decoder"});
-  CHECK_NOTHROW(e.create({{"max-error", "0.3"}, {"nd", "100"}, {"predictor", "2"}, {"verify", "0"}}));
+  CHECK(names == std::set<std::string>{"max-error", "nd", "predictor", "verify-bound", "decoder"});
+  CHECK_NOTHROW(e.create({{"max-error", "0.3"}, {"nd", "100"}, {"predictor", "2"}, {"verify-bound", "0"}}));
   CHECK_THROWS_AS(e.create({{"max-error", "0"}}), UsageError);
   CHECK_THROWS_AS(e.create({{"max-error", "abc"}}), UsageError);
   CHECK_THROWS_AS(e.create({{"nd", "1"}}), UsageError);
@@ -98,7 +98,7 @@ TEST_CASE("the registry lists bounded-rans with its options and a frontier grid"
 TEST_CASE("every decoder path gives the scalar reference's bits — a path the CPU lacks is a usage error",
           "[bounded][stream][simd]") {
   const bounded::DecodePath paths[] = {bounded::DecodePath::scalar, bounded::DecodePath::avx2,
-                                       bounded::DecodePath::avx512};
+                                       bounded::DecodePath::avx512, bounded::DecodePath::neon};
   int compared = 0;
   for (const char* name : {"02_01", "02_03", "05_02", "16_01", "16_05"}) {
     const Motion& m = bounded_clip(name);

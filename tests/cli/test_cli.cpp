@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <sys/wait.h>
 
-#include "codecs/common/atomic_file.h"
+#include "base/atomic_file.h"
 #include "codecs/motion/io.h"
 #include "test_data.h"
 #include "tests/cli/cli_run.h"

@@ -1,4 +1,4 @@
-// `--decoder scalar|avx2|avx512|auto` on `decode` and `tables`: every loop this CPU runs gives the
+// `--decoder scalar|avx2|avx512|neon|auto` on `decode` and `tables`: every loop this CPU runs gives the
 // same AMC, the choice is reported, and one that does not apply or is unknown is a usage error.
 #include <catch2/catch.hpp>
 #include <cstdio>
@@ -6,7 +6,7 @@
 #include <sys/wait.h>
 
 #include "codecs/bapindex/bapindex.h"
-#include "codecs/common/atomic_file.h"
+#include "base/atomic_file.h"
 #include "test_data.h"
 #include "tests/cli/cli_run.h"
 
@@ -34,11 +34,11 @@ TEST_CASE("decode --decoder: every loop this CPU runs writes the same AMC and sa
   REQUIRE(s.code == 0);
   CHECK(s.out.find("(bapindex, decoder scalar)") != std::string::npos);
   const std::string reference = read_text_file(dir / "scalar.amc", 1 << 24);
-  for (const char* path : {"avx2", "avx512"}) {
+  for (const char* path : {"avx2", "avx512", "neon"}) {
     if (!bapindex::decoder_path_supported(bapindex::parse_decoder_path(path))) {
       Result r = run("decode " + bai + asf + " --decoder " + path + " -o " + (dir / "x.amc").string());
-      CHECK(r.code == 2);  // asked for a loop this CPU lacks
-      CHECK(r.out.find("which this CPU lacks") != std::string::npos);
+      CHECK(r.code == 2);  // asked for a loop this CPU lacks, or this build (another architecture's)
+      CHECK((r.out.find("which this CPU lacks") != std::string::npos || r.out.find("is not a choice") != std::string::npos));
       continue;
     }
     const auto out = dir / (std::string(path) + ".amc");
@@ -64,11 +64,11 @@ TEST_CASE("decode --decoder: unknown loops and non-bapindex streams are usage er
   const std::string asf = " --asf " + data("02.asf");
   Result u = run("decode " + bai + asf + " --decoder sse9 -o " + (dir / "u.amc").string());
   CHECK(u.code == 2);
-  CHECK(u.out.find("unknown decoder 'sse9'") != std::string::npos);
+  CHECK(u.out.find("--decoder: 'sse9' is not a choice; allowed: one of: auto, scalar") != std::string::npos);
   CHECK(!std::filesystem::exists(dir / "u.amc"));
   Result m = run("decode " + m4b + asf + " --decoder scalar -o " + (dir / "m.amc").string());
   CHECK(m.code == 2);
-  CHECK(m.out.find("only bapindex and bounded-rans streams") != std::string::npos);
+  CHECK(m.out.find("--decoder: mpeg4 streams have no such option") != std::string::npos);
   CHECK(!std::filesystem::exists(dir / "m.amc"));
   // bounded-rans streams take the choice too: the scalar loop writes what auto writes.
   const std::string bra = (dir / "jog.bra").string();

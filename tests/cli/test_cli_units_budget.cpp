@@ -8,8 +8,8 @@
 #include <string>
 
 #include "bench/runner/corpus.h"
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/kinematics.h"
 #include "test_data.h"

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "codecs/common/atomic_file.h"
+#include "base/atomic_file.h"
 #include "reports/csv.h"
 #include "shell_command.h"
 #include "test_data.h"
@@ -276,7 +276,8 @@ namespace {
 // (mpeg4_decode_cost_per_frame with mpeg4_decode_cost_unit). Count nouns are units too.
 const std::set<std::string> kUnitTokens = {
     "cm", "units", "bytes", "ns", "ms", "s", "mJ", "uJ", "mW", "fps", "frames", "cycles", "instructions", "ticks",
-    "bits", "pct", "reps", "values", "points", "threads", "cpus", "calls", "steps",
+    "bits", "pct", "reps", "values", "points", "threads", "cpus", "calls", "steps", "tasks", "switches", "migrations",
+    "mhz",
     "ratio", "over", "cv", "n"};  // dimensionless: a ratio (a_over_b), a coefficient of variation, a count
 // Numeric columns without a unit, each for a reason.
 const std::set<std::string> kDimensionless = {
@@ -285,7 +286,7 @@ const std::set<std::string> kDimensionless = {
     "merit",                     // M = T^gamma * DEF^delta (eq. 9)
     "frame", "rep", "round",     // an index
     "decode_cpu",                // a CPU number
-    "load_before", "load_after", // the 1-minute load average
+    "load_before", "load_after", "load_1min",  // the 1-minute load average
     "value"};                    // samples.csv: the row's `unit` cell names it
 const std::vector<std::string> kDimensionlessSuffixes = {"_fdf", "_nd"};  // a QCP choice's FDF and nd (table2)
 // Text columns, by name or by the suffix of generated names; the test checks they hold no number.
@@ -293,7 +294,7 @@ const std::vector<std::string> kTextSuffixes = {"_source", "_meter", "_unit", "_
                                                 "_pinning"};
 const std::set<std::string> kText = {"motion", "clip", "codec", "settings", "params", "series", "note", "code", "kind",
                                      "text", "measure", "unit", "meter", "decode_pinning", "bai_params",
-                                     "mpeg4_params", "energy_source", "time_source", "wnic_source"};
+                                     "mpeg4_params", "energy_source", "time_source", "wnic_source", "sample_cost"};
 
 std::vector<std::string> tokens(const std::string& h) {
   std::vector<std::string> t;

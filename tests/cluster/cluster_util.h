@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "codecs/common/atomic_file.h"
+#include "base/atomic_file.h"
 #include "reports/csv.h"
 #include "shell_command.h"
 #include "test_data.h"
@@ -77,13 +77,17 @@ inline nlohmann::json read_json(const std::filesystem::path& p) {
   return nlohmann::json::parse(read_text_file(p, 1 << 26));
 }
 
+// A frontier's single-pose timings (sample_ns_per_pose…, sample_reps); sample_cost is the codec's text.
+inline bool sample_timing_column(const std::string& col) { return col.rfind("sample_", 0) == 0 && col != "sample_cost"; }
+
 // Timing columns differ between any two runs; everything else in the tables is deterministic.
 inline bool timing_column(const std::string& table, const std::string& col) {
   if (table == "table3.csv")
     return !(col == "motion" || col == "clip" || col == "frames" || col == "fps" || col == "qcp_search_grid_points");
   // Source cells are legend codes (provenance.csv), numbered per run: compared through the legend, not here.
   if (col.size() >= 7 && col.compare(col.size() - 7, 7, "_source") == 0) return true;
-  return col.find("decode") != std::string::npos || col == "load_before" || col == "load_after" || col == "online_cpus";
+  return col.find("decode") != std::string::npos || col == "load_before" || col == "load_after" || col == "online_cpus" ||
+         sample_timing_column(col);
 }
 
 // Asserts that `merged` holds the single-process run `one`'s tables and figures, cell for cell in the
@@ -129,7 +133,7 @@ inline std::size_t check_same_deterministic(const std::filesystem::path& one, co
 // Decode and encode timings of a frontier, and what is computed from them, differ between any two runs.
 inline bool frontier_timing_column(const std::string& col) {
   return col.find("decode") != std::string::npos || col.find("encode") != std::string::npos ||
-         col.rfind("client_mW_", 0) == 0;
+         col.rfind("client_mW_", 0) == 0 || sample_timing_column(col);
 }
 
 // Asserts that the frontier folder `merged` holds `one`'s frontier.csv and frontier_equal_error.csv

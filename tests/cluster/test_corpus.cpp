@@ -4,7 +4,7 @@
 
 #include "bench/runner/corpus.h"
 #include "cluster_util.h"
-#include "codecs/common/error.h"
+#include "base/error.h"
 
 using namespace bap;
 namespace fs = std::filesystem;

@@ -1,7 +1,7 @@
 // Codec option values: the whole text, finite, in range; every other text is a usage error naming codec and key.
 #include <catch2/catch.hpp>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/common/option_value.h"
 
 using namespace bap;

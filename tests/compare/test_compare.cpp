@@ -11,7 +11,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "reports/compare.h"
 #include "reports/compare_stats.h"
 #include "shell_command.h"
@@ -69,6 +69,7 @@ struct FakeCell {
   std::string clip, codec, measure, unit, meter;
   std::vector<double> values;
   std::vector<int> rounds = {};  // per value; empty: the file has no round column (a run before rounds)
+  std::map<std::string, double> state = {};  // machine-state column -> its value on every row; empty: none
 };
 
 // A `tables` folder as compare reads it: machine.json and <folder>/samples.csv.
@@ -88,12 +89,23 @@ void write_run(const fs::path& dir, const std::string& commit, std::optional<dou
     fs::create_directories(dir / name);
     std::ofstream s(dir / name / "samples.csv");
     const bool rounds = std::any_of(cells.begin(), cells.end(), [](const FakeCell& c) { return !c.rounds.empty(); });
-    s << (rounds ? "clip,codec,measure,unit,meter,rep,round,value\n" : "clip,codec,measure,unit,meter,rep,value\n");
+    std::vector<std::string> state_columns;  // as samples.csv since the machine's state is recorded
+    for (const auto& c : cells)
+      for (const auto& [col, v] : c.state)
+        if (std::find(state_columns.begin(), state_columns.end(), col) == state_columns.end()) state_columns.push_back(col);
+    s << (rounds ? "clip,codec,measure,unit,meter,rep,round,value" : "clip,codec,measure,unit,meter,rep,value");
+    for (const auto& col : state_columns) s << "," << col;
+    s << "\n";
     for (const auto& c : cells)
       for (std::size_t i = 0; i < c.values.size(); ++i) {
         s << c.clip << "," << c.codec << "," << c.measure << "," << c.unit << "," << c.meter << "," << i << ",";
         if (rounds) s << (i < c.rounds.size() ? c.rounds[i] : 1) << ",";
-        s << fmt::format("{:.17g}", c.values[i]) << "\n";
+        s << fmt::format("{:.17g}", c.values[i]);
+        for (const auto& col : state_columns) {
+          auto it = c.state.find(col);
+          s << "," << (it == c.state.end() ? std::string() : fmt::format("{:g}", it->second));
+        }
+        s << "\n";
       }
   }
   std::ofstream(dir / "machine.json") << j.dump(2);
@@ -521,7 +533,11 @@ TEST_CASE("compare: the speed probe divides away the machine's change on one CPU
       CHECK(x.note.find("the machine changed speed") != std::string::npos);
       CHECK(*x.ratio > 1.2);  // the raw ratio stays as measured
     }
-    CHECK(cell_of(c, "02_03", "speed-probe", "probe_cpu_ns_per_pass").verdict == Verdict::slower);  // the machine's
+    // The probe measures the machine: its ratio is reported as state, not given a verdict.
+    const CompareCell& probe = cell_of(c, "02_03", "speed-probe", "probe_cpu_ns_per_pass");
+    CHECK(probe.verdict == Verdict::state);
+    CHECK(*probe.ratio > 1.2);
+    CHECK_THAT(probe.note, Catch::Contains("times the machine, not the code"));
     CHECK(any_note(c, "speed probe"));
   }
   {
@@ -689,4 +705,223 @@ TEST_CASE("compare: with the speed probe, noise runs are learned on the probe-ad
   CHECK(raw.basis == "raw");
   CHECK(*raw.noise_factor > 1.1);
   CHECK(raw.verdict == Verdict::same);
+}
+
+namespace {
+
+// One run's cells of clip 02_03 in one machine state: decodes of mpeg4 and bai8, the speed probe, bai8's
+// encode; `scale` multiplies the decodes (per codec), `encode` the encode, `probe` the probe.
+std::vector<FakeCell> state_cells(Rng& rng, const std::map<std::string, double>& state, double mpeg4, double bai8,
+                                  double encode, double probe = 1) {
+  std::vector<FakeCell> cells = {cpu_cell("02_03", "mpeg4", costs(rng, 24, 20000 * mpeg4, 0.004)),
+                                 cpu_cell("02_03", "bai8", costs(rng, 24, 9 * bai8, 0.004))};
+  cells.push_back({"02_03", "speed-probe", "probe_cpu_ns_per_pass", "ns", "thread-cputime", costs(rng, 24, 70000 * probe, 0.004)});
+  cells.push_back({"02_03", "bai8", "encode_wall_ms", "ms", "steady_clock", costs(rng, 12, 14 * encode, 0.01)});
+  for (auto& c : cells) c.state = state;
+  return cells;
+}
+
+const std::map<std::string, double> kIdle = {{"steal_pct", 0.1}, {"load_1min", 0.9}, {"running_tasks", 1.05},
+                                             {"involuntary_switches", 0.01}, {"context_switches", 0.02},
+                                             {"cpu_migrations", 0}};
+
+}  // namespace
+
+TEST_CASE("compare: cells whose runs were timed in different machine states get unknown, naming the signal and both values",
+          "[compare][runs][state]") {
+  const auto dir = bap::test::scratch_dir("compare-state");
+  Rng rng(29);
+  auto busy = kIdle;
+  busy["running_tasks"] = 2.02;  // one busy loop beside the run
+  auto steal = kIdle;
+  steal["steal_pct"] = 8.5;
+  auto jitter = kIdle;  // idle again, with the small moves of idle runs back to back
+  jitter["running_tasks"] = 1.3;
+  jitter["load_1min"] = 1.2;
+  jitter["involuntary_switches"] = 0.06;
+  write_run(dir / "a", "c1", 2e9, {"02_03"}, {{"fps33", state_cells(rng, kIdle, 1, 1, 1)}});
+  write_run(dir / "a2", "c1", 2e9, {"02_03"}, {{"fps33", state_cells(rng, jitter, 1, 1, 1)}});
+  // Busy: the decodes and probe hardly move, the encode 1.6x (as measured beside a busy loop here).
+  write_run(dir / "busy", "c1", 2e9, {"02_03"}, {{"fps33", state_cells(rng, busy, 1.01, 1.0, 1.6, 0.99)}});
+  write_run(dir / "steal", "c1", 2e9, {"02_03"}, {{"fps33", state_cells(rng, steal, 1.0, 1.0, 1.0)}});
+  write_run(dir / "change", "c1", 2e9, {"02_03"}, {{"fps33", state_cells(rng, jitter, 1.0, 1.5, 1.0)}});
+  write_run(dir / "old", "c1", 2e9, {"02_03"}, {{"fps33", state_cells(rng, {}, 1.0, 1.0, 1.0)}});
+
+  SECTION("one state: verdicts as before") {
+    const Comparison c = compare_runs({dir / "a", dir / "a2"});
+    for (const auto& x : c.cells) {
+      INFO(x.codec << " " << x.measure << ": " << x.note);
+      CHECK(x.state_differs.empty());
+      CHECK(x.verdict == (x.codec == "speed-probe" ? Verdict::state : Verdict::same));
+      CHECK(x.state_a.at("running_tasks") == Approx(1.05));
+      CHECK(x.state_b.at("running_tasks") == Approx(1.3));
+    }
+  }
+  SECTION("running tasks differ: every judged cell unknown, the encode's 1.6x not claimed") {
+    const Comparison c = compare_runs({dir / "a", dir / "busy"});
+    for (const auto& x : c.cells) {
+      INFO(x.codec << " " << x.measure << ": " << x.note);
+      if (x.codec == "speed-probe") {
+        CHECK(x.verdict == Verdict::state);
+        continue;
+      }
+      CHECK(x.verdict == Verdict::unknown);
+      CHECK(x.state_differs == std::vector<std::string>{"running_tasks"});
+      CHECK_THAT(x.note, Catch::Contains("running tasks 1.05 in A, 2.02 in B"));
+    }
+    CHECK(*cell_of(c, "02_03", "bai8", "encode_wall_ms").ratio > 1.5);  // the ratio is still reported
+    CHECK(any_note(c, "running_tasks (3 cells)"));
+    // The same runs judged without the state (as before this rule): the encode is claimed slower.
+    const Comparison without = compare_runs({dir / "a", dir / "old"});
+    CHECK(any_note(without, "no machine state in"));
+  }
+  SECTION("steal differs") {
+    const Comparison c = compare_runs({dir / "a", dir / "steal"});
+    const CompareCell& x = cell_of(c, "02_03", "mpeg4", "decode_cpu_ns_per_frame");
+    CHECK(x.verdict == Verdict::unknown);
+    CHECK_THAT(x.note, Catch::Contains("steal % 0.1 in A, 8.5 in B"));
+  }
+  SECTION("a real change in one state is still found") {
+    const Comparison c = compare_runs({dir / "a", dir / "change"});
+    CHECK(cell_of(c, "02_03", "bai8", "decode_cpu_ns_per_frame").verdict == Verdict::slower);
+    CHECK(cell_of(c, "02_03", "mpeg4", "decode_cpu_ns_per_frame").verdict == Verdict::same);
+  }
+  SECTION("a run without state columns is judged without the rule, and says so") {
+    const Comparison c = compare_runs({dir / "a", dir / "old"});
+    CHECK(cell_of(c, "02_03", "mpeg4", "decode_cpu_ns_per_frame").verdict == Verdict::same);
+    CHECK(any_note(c, "no machine state in"));
+  }
+}
+
+TEST_CASE("compare: the state rule's thresholds", "[compare][state]") {
+  auto diff = [](CellState a, CellState b) {
+    std::vector<std::string> s;
+    for (const auto& d : state_differences(a, b)) s.push_back(d.signal);
+    return s;
+  };
+  CHECK(diff({{"load_1min", 0.2}}, {{"load_1min", 1.3}}) == std::vector<std::string>{"load_1min"});
+  CHECK(diff({{"load_1min", 0.9}}, {{"load_1min", 1.4}}).empty());
+  CHECK(diff({{"running_tasks", 1.05}}, {{"running_tasks", 2.02}}) == std::vector<std::string>{"running_tasks"});
+  CHECK(diff({{"running_tasks", 1.05}}, {{"running_tasks", 1.45}}).empty());
+  // However crowded the machine, a task more is another state (16.5 against 20 here claimed a change that
+  // was not there when a factor rule let them count as one).
+  CHECK(diff({{"running_tasks", 16.5}}, {{"running_tasks", 20.1}}) == std::vector<std::string>{"running_tasks"});
+  CHECK(diff({{"running_tasks", 4}}, {{"running_tasks", 5}}) == std::vector<std::string>{"running_tasks"});
+  CHECK(diff({{"steal_pct", 0.0}}, {{"steal_pct", 1.9}}).empty());
+  CHECK(diff({{"steal_pct", 0.0}}, {{"steal_pct", 2.1}}) == std::vector<std::string>{"steal_pct"});
+  // Switches near zero: a tenth of a switch per sample apart, and one side twice the other.
+  CHECK(diff({{"involuntary_switches", 0.01}}, {{"involuntary_switches", 0.08}}).empty());
+  CHECK(diff({{"involuntary_switches", 0.01}}, {{"involuntary_switches", 0.3}}) ==
+        std::vector<std::string>{"involuntary_switches"});
+  CHECK(diff({{"involuntary_switches", 2.0}}, {{"involuntary_switches", 2.5}}).empty());
+  CHECK(diff({{"cpu_mhz", 2994}}, {{"cpu_mhz", 2400}}) == std::vector<std::string>{"cpu_mhz"});
+  CHECK(diff({{"cpu_mhz", 2994}}, {{"cpu_mhz", 2980}}).empty());
+  CHECK(diff({{"running_tasks", 1.0}}, {}).empty());  // one side lacks it: not compared
+  CHECK(summarize_state({{"steal_pct", {1, 2, 6}}, {"cpu_mhz", {}}}) == CellState{{"steal_pct", 3.0}});
+}
+
+TEST_CASE("compare: the probe may not make a claim the raw ratio does not, and encode gets no verdict where the probe moved",
+          "[compare][runs][state]") {
+  const auto dir = bap::test::scratch_dir("compare-overcorrect");
+  Rng rng(41);
+  auto run = [&](const fs::path& d, double fast, double probe, double encode) {
+    std::vector<FakeCell> cells = {cpu_cell("02_03", "mpeg4-fast", costs(rng, 30, 5000 * fast, 0.001))};
+    cells.push_back({"02_03", "speed-probe", "probe_cpu_ns_per_pass", "ns", "thread-cputime", costs(rng, 30, 70000 * probe, 0.001)});
+    cells.push_back({"02_03", "bai8", "encode_wall_ms", "ms", "steady_clock", costs(rng, 12, 14 * encode, 0.003)});
+    for (auto& c : cells) c.state = kIdle;
+    write_run(d, "c1", 2e9, {"02_03"}, {{"fps33", cells}});
+  };
+  run(dir / "a", 1, 1, 1);
+  run(dir / "b", 0.99, 1.029, 1.0);  // the probe 2.9 % slower, mpeg4-fast unchanged: adjusted 0.962
+  run(dir / "moved", 1.0, 1.10, 1.0);  // the machine 10 % slower by the probe
+  {
+    const Comparison c = compare_runs({dir / "a", dir / "b"});
+    const CompareCell& x = cell_of(c, "02_03", "mpeg4-fast", "decode_cpu_ns_per_frame");
+    REQUIRE(x.adjusted_ratio);
+    CHECK(*x.adjusted_ratio < 0.97);
+    CHECK(*x.adjusted_ci_high < 1 / 1.03);  // the adjusted interval alone would say `faster`
+    CHECK(x.verdict == Verdict::unknown);
+    CHECK_THAT(x.note, Catch::Contains("would rest on dividing by the speed probe"));
+    CompareOptions never;
+    never.adjust = ProbeAdjust::never;
+    CHECK(cell_of(compare_runs({dir / "a", dir / "b"}, never), "02_03", "mpeg4-fast", "decode_cpu_ns_per_frame").verdict ==
+          Verdict::same);
+  }
+  {
+    const Comparison c = compare_runs({dir / "a", dir / "moved"});
+    const CompareCell& e = cell_of(c, "02_03", "bai8", "encode_wall_ms");
+    CHECK(e.verdict == Verdict::unknown);
+    CHECK_THAT(e.note, Catch::Contains("no probe of their own kind"));
+    // Where the probe stayed, the encode is judged on its raw ratio.
+    CHECK(cell_of(compare_runs({dir / "a", dir / "a"}), "02_03", "bai8", "encode_wall_ms").verdict == Verdict::same);
+  }
+}
+
+TEST_CASE("compare CLI: two stored tables runs whose recorded state differs come out unknown, with why",
+          "[compare][cli][state]") {
+  const auto dir = test::scratch_dir("compare-cli-state");
+  const std::string bin = std::string(BAPBENCH_BINARY_DIR) + "/bench/bapbench ";
+  REQUIRE(test::run_command(bin + "tables --clips jog --no-native --max-nd-values 3 --min-time 0.01 --min-reps 2 "
+                                  "--no-frontier --no-closed-loop --codecs bai8,mpeg4 --out " +
+                            (dir / "a").string() + " >/dev/null 2>&1")
+              .code == 0);
+  // The second run: the first, stored again with another machine state on every row (one more running
+  // task, as a busy loop beside it adds), so the test does not hang on this machine's load.
+  fs::copy(dir / "a", dir / "busy", fs::copy_options::recursive);
+  {
+    CsvTable t = read_csv(dir / "a" / "fps33" / "samples.csv");
+    CsvTable out(t.header());
+    for (std::size_t r = 0; r < t.rows().size(); ++r) {
+      for (const auto& col : t.header()) {
+        if (col == "running_tasks") out.cell(std::stod(t.at(r, col)) + 1.0);
+        else if (col == "load_1min") out.cell(std::stod(t.at(r, col)) + 1.0);
+        else out.cell(t.at(r, col));
+      }
+      out.end_row();
+    }
+    out.write(dir / "busy" / "fps33" / "samples.csv");
+  }
+  const test::ShellResult r = test::run_command(bin + "compare --json -o " + (dir / "cmp.csv").string() + " " +
+                                                (dir / "a").string() + " " + (dir / "busy").string() + " 2>/dev/null");
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["cells"].size() > 10);
+  CHECK(j["state_sources"]["running_tasks"]["source"].get<std::string>().find("/proc/loadavg") != std::string::npos);
+  std::size_t timed = 0;
+  for (const auto& x : j["cells"]) {
+    INFO(x["codec"] << " " << x["measure"] << ": " << x["note"]);
+    if (x["codec"] == "speed-probe") {
+      CHECK(x["verdict"] == "state");
+      continue;
+    }
+    ++timed;
+    CHECK(x["verdict"] == "unknown");
+    CHECK(std::find(x["state_differs"].begin(), x["state_differs"].end(), "running_tasks") != x["state_differs"].end());
+    CHECK_THAT(x["note"].get<std::string>(), Catch::Contains("running tasks") && Catch::Contains("in A,") &&
+                                                 Catch::Contains("in B"));
+    CHECK(x["state_b"]["running_tasks"].get<double>() == Approx(x["state_a"]["running_tasks"].get<double>() + 1));
+  }
+  CHECK(timed > 10);  // decodes, encodes and searches alike
+  // The same run against itself: one state, nothing unknown for its sake.
+  const auto self = nlohmann::json::parse(test::run_command(bin + "compare --json -o " + (dir / "self.csv").string() +
+                                                            " " + (dir / "a").string() + " " + (dir / "a").string() +
+                                                            " 2>/dev/null")
+                                              .out);
+  for (const auto& x : self["cells"]) CHECK(x["state_differs"].empty());
+}
+
+TEST_CASE("compare runs: the ARM generic timer's ticks are reference ticks like the TSC's, never core cycles",
+          "[compare][runs]") {
+  // An old-format table2 from an aarch64 run: its reference ticks go where the TSC's go.
+  auto dir = test::scratch_dir("compare-generic-timer");
+  Rng rng(6);
+  write_run(dir / "new", "c1", 62.5e6, {"02_03"}, {{"fps33", {cpu_cell("02_03", "mpeg4", costs(rng, 9, 5000, 0.01))}}});
+  write_run(dir / "old", "c0", 62.5e6, {"02_03"}, {{"fps33", {}}});
+  fs::remove(dir / "old" / "fps33" / "samples.csv");
+  std::ofstream(dir / "old" / "fps33" / "table2.csv")
+      << "motion,clip,frames,bai8_nd,mpeg4_decode_cycles_per_frame,mpeg4_decode_cycles_source\n"
+         "jog,02_03,48,12,300,measured:arm generic timer cntvct_el0 reference ticks at 62500000 Hz\n";
+  Comparison c = compare_runs({dir / "old", dir / "new"});
+  CHECK(any_note(c, "decode_tsc_ticks_per_frame"));  // only in the old run: named as left out
+  CHECK_FALSE(any_note(c, "decode_cycles_per_frame"));
 }

@@ -3,8 +3,9 @@
 
 #include <limits>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "energy/bus_model.h"
+#include "energy/clock.h"
 #include "energy/cpu_model.h"
 #include "energy/profiles.h"
 #include "tests/energy/energy_test_util.h"
@@ -14,11 +15,11 @@ using namespace bap;
 TEST_CASE("Bus byte counts for a known stream", "[bus]") {
   // A BAP stream of the paper's minimum size for n = 136, m = 62 (9,642 bytes), of which the lookup
   // tables are 2 segments × 2^8 floats = 2048 bytes, decoded into 136·62 floats.
-  DecoderTraffic t;
+  DecodeTraffic t;
   t.stream_bytes_read = 9642 - 2048;
   t.table_bytes_read = 136 * 58 * 4;  // one 4-byte table entry read per indexed value (m − FDF = 58 columns)
-  t.other_bytes_read = 0;
-  t.bytes_written = 136 * 62 * 4;
+  t.state_bytes_read = 0;
+  t.output_bytes_written = 136 * 62 * 4;
   BusBytes b = bus_bytes(9642, t, 136 * 62);
   CHECK(b.mw == 9642);
   CHECK(b.mg == 33728);
@@ -41,9 +42,9 @@ TEST_CASE("Bus byte counts for a known stream", "[bus]") {
 }
 
 TEST_CASE("Bus byte counts refuse to overflow", "[bus]") {
-  DecoderTraffic t;
+  DecodeTraffic t;
   t.stream_bytes_read = std::numeric_limits<std::uint64_t>::max();
-  t.bytes_written = 1;
+  t.output_bytes_written = 1;
   CHECK_THROWS_AS(bus_bytes(1, t, 1), UsageError);
   CHECK_THROWS_AS(bus_bytes(1, {}, std::numeric_limits<std::uint64_t>::max() / 2), UsageError);
 }
@@ -60,7 +61,9 @@ TEST_CASE("CPU model: cycles × J/cycle from a TDP-derived profile", "[cpu-model
 
   Measurement ref = cpu_energy(p, 2e9, CycleKind::tsc_reference, "tsc");
   CHECK(*ref.value == Approx(3.125));
-  CHECK_THAT(ref.provenance.detail, Catch::Contains("TSC reference cycles"));
+  // The reference counter by name: the TSC on x86-64, the ARM generic timer on aarch64.
+  CHECK_THAT(ref.provenance.detail, Catch::Contains(tsc_is_x86() ? "TSC reference cycles"
+                                                                 : "arm generic timer cntvct_el0 reference ticks"));
 
   Measurement none = cpu_energy(p, std::nullopt, CycleKind::core, "perf:cycles");
   CHECK_FALSE(none.value);

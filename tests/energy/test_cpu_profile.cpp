@@ -1,7 +1,7 @@
 // CPU energy profile choice: matched to the CPU model, named, or none (then modeled CPU energy is unavailable).
 #include <catch2/catch.hpp>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "energy/cpu_model.h"
 #include "energy/profiles.h"
 #include "tests/energy/energy_test_util.h"

@@ -4,7 +4,7 @@
 #include <fstream>
 #include <thread>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "energy/energy_interval.h"
 #include "tests/energy/energy_test_util.h"
 

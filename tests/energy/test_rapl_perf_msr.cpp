@@ -3,7 +3,7 @@
 
 #include <map>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "energy/rapl.h"
 #include "tests/energy/energy_test_util.h"
 

@@ -4,7 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "energy/rapl.h"
 #include "tests/energy/energy_test_util.h"
 

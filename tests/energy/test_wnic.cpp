@@ -1,7 +1,7 @@
 // WNIC model, eq. 10: E = E_R·S/B + E_S·(T − S/B).
 #include <catch2/catch.hpp>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include <fstream>
 #include "energy/profiles.h"
 #include "energy/wnic_model.h"

@@ -5,7 +5,7 @@
 #include <random>
 #include <vector>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/entropy/fba_coder.h"
 
 using namespace bap;

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/entropy/fba_coder.h"
 
 using namespace bap;

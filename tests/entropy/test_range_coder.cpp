@@ -4,7 +4,7 @@
 #include <random>
 #include <vector>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/entropy/entropy_stats.h"
 #include "codecs/entropy/fba_coder.h"
 #include "codecs/entropy/range_coder.h"

@@ -91,7 +91,7 @@ TEST_CASE("a reduced frontier of the jog clip: every codec's grid, consistent Pa
   const bool plots = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
   const auto r = bench::run_frontier(jog, fo, runner, dir, "{}");
   std::size_t expected = 0;
-  for (const auto& c : fo.codecs) expected += bench::frontier_grid_of(find_codec(c), true).size();
+  for (const auto& c : fo.codecs) expected += find_codec(c).frontier_grid(true).size();
   REQUIRE(r.points.size() == expected);
 
   std::set<std::string> on_front;
@@ -166,7 +166,7 @@ TEST_CASE("a frontier whose stop predicate fires keeps the points measured and l
   fo.codecs = {"mpeg4-fast"};
   fo.wnic = paper_wnic_profile();
   int asked = 0;
-  const std::size_t per_clip = bench::frontier_grid_of(find_codec("mpeg4-fast"), true).size();
+  const std::size_t per_clip = find_codec("mpeg4-fast").frontier_grid(true).size();
   REQUIRE(per_clip >= 3);
   fo.stop = [&] { return ++asked > 3; };  // 1 clip check + 2 points, then stop
   bench::RunnerOptions ro;

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "codecs/codec.h"
-#include "codecs/common/checksum.h"
-#include "codecs/common/error.h"
+#include "base/checksum.h"
+#include "base/error.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/kinematics.h"
 #include "codecs/motion/motion.h"
@@ -145,6 +145,8 @@ inline std::uint64_t max_cells_per_byte(const std::string& codec) {
   if (codec == "mpeg4-fast") return std::uint64_t{1} << 17;
   // bounded-rans (FORMAT.md): ≤ 6000 values a rANS byte plus 2^18 a segment of ≥ 67 bytes, < 10,000 a byte.
   if (codec == "bounded-rans") return 16384;
+  // bounded-pack (FORMAT.md): a block of K ≤ 64 frames costs at least its ⌈m/2⌉ width bytes, ≤ 128 cells a byte.
+  if (codec == "bounded-pack") return 128;
   // Peers (codecs/peers/FORMAT.md): zstd's RLE blocks give 128 KiB from 4 bytes (≤ 2^15 int16 cells a
   // byte); LZMA2 stays under 8,192 raw bytes a byte; zfp spends ≥ 1 bit per 4×4 block (128 cells a
   // byte); a one-symbol rANS stream costs no bits and brotli repeats a match for megabytes, so only the container's 2^24-cell cap bounds it.
@@ -163,7 +165,7 @@ inline constexpr std::uint64_t kMaxFuzzDecodeCells = std::uint64_t{1} << 22;
 // A usage error here would mean the decoder blames its caller for what is in the stream.
 inline void decode_once(const Codec& codec, std::span<const std::byte> bytes) try {
   const std::string name = codec.name();
-  const StreamInfo info = codec.probe(bytes, "fuzz.bin");
+  const StreamInfo info = codec.stream_info(bytes, "fuzz.bin");
   require(info.frames >= 1 && info.dofs >= 1, "probe accepted a stream with no frames or no dofs");
   require(std::isfinite(info.fps) && info.fps > 0, "probe accepted a bad fps");
   const auto frames = static_cast<std::uint64_t>(info.frames), dofs = static_cast<std::uint64_t>(info.dofs);
@@ -222,6 +224,7 @@ inline const std::vector<Target>& targets() {
       {"mpeg4", [](Bytes in) { fuzz_decoder("mpeg4", in); }, [] { return codec_unavailable("mpeg4"); }},
       {"mpeg4-fast", [](Bytes in) { fuzz_decoder("mpeg4-fast", in); }, [] { return codec_unavailable("mpeg4-fast"); }},
       {"bounded-rans", [](Bytes in) { fuzz_decoder("bounded-rans", in); }, [] { return codec_unavailable("bounded-rans"); }},
+      {"bounded-pack", [](Bytes in) { fuzz_decoder("bounded-pack", in); }, [] { return codec_unavailable("bounded-pack"); }},
       {"quant-zstd", [](Bytes in) { fuzz_decoder("quant-zstd", in); }, [] { return codec_unavailable("quant-zstd"); }},
       {"quant-xz", [](Bytes in) { fuzz_decoder("quant-xz", in); }, [] { return codec_unavailable("quant-xz"); }},
       {"quant-rans", [](Bytes in) { fuzz_decoder("quant-rans", in); }, [] { return codec_unavailable("quant-rans"); }},

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "codecs/codec.h"
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/checksum.h"
-#include "codecs/common/error.h"
+#include "base/atomic_file.h"
+#include "base/checksum.h"
+#include "base/error.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/resample.h"
 
@@ -61,7 +61,9 @@ std::vector<CodecOptions> option_sets(const std::string& codec) {
             {{"max-error", "0.01"}},
             {{"max-error", "5"}, {"nd", "2"}},
             {{"predictor", "1"}, {"nd", "3"}},
-            {{"verify", "0"}}};
+            {{"verify-bound", "0"}}};
+  if (codec == "bounded-pack")
+    return {{}, {{"max-error", "0.01"}}, {{"max-error", "5"}, {"block", "2"}}, {{"predictor", "1"}, {"block", "5"}}, {{"block", "64"}}};
   if (codec == "quant-zstd" || codec == "quant-xz" || codec == "quant-brotli") return {{}, {{"step", "1"}}, {{"step", "4096"}}};
   if (codec == "quant-rans")
     return {{}, {{"order", "0"}}, {{"layout", "bytes"}}, {{"step", "1"}, {"order", "0"}, {"layout", "bytes"}}};

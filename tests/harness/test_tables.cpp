@@ -11,8 +11,8 @@
 #include "bench/runner/study.h"
 #include "codecs/bapindex/bapindex.h"
 #include "codecs/codec.h"
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/resample.h"
 #include "energy/profiles.h"
@@ -273,7 +273,21 @@ TEST_CASE("tables CLI writes every file, refuses another commit's folder, and co
   {
     // samples.csv: one row per timed repetition; table2's counts and medians agree with it.
     CsvTable smp = report::read_csv(dir / "a" / "fps33" / "samples.csv");
-    CHECK(smp.header() == std::vector<std::string>{"clip", "codec", "measure", "unit", "meter", "rep", "round", "value"});
+    CHECK(smp.header() == std::vector<std::string>{"clip", "codec", "measure", "unit", "meter", "rep", "round", "value",
+                                                   "steal_pct", "load_1min", "running_tasks", "cpu_mhz",
+                                                   "involuntary_switches", "context_switches", "cpu_migrations"});
+    // Every timed row carries the machine's state over its interval: the thread's switches (whole counts)
+    // and the load average on every row, decodes, encodes and searches alike.
+    for (std::size_t r = 0; r < smp.rows().size(); ++r) {
+      INFO(smp.at(r, "codec") << " " << smp.at(r, "measure") << " rep " << smp.at(r, "rep"));
+      const std::string invol = smp.at(r, "involuntary_switches");
+      REQUIRE(!invol.empty());
+      CHECK(std::stod(invol) == std::floor(std::stod(invol)));
+      REQUIRE(!smp.at(r, "load_1min").empty());
+      CHECK(std::stod(smp.at(r, "load_1min")) >= 0);
+      REQUIRE(!smp.at(r, "running_tasks").empty());
+      CHECK(std::stod(smp.at(r, "running_tasks")) >= 1);  // this thread, at least
+    }
     // Decodes, their speed probe and the encodes are timed in 3 rounds (--decode-rounds), each labelled.
     for (const std::string codec : {"mpeg4", "bai8", "bounded-rans", "speed-probe"}) {
       std::set<std::string> rounds;

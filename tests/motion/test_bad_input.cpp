@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 #include <string>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/motion/io.h"
 
 using namespace bap;

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/motion/io.h"
 #include "test_data.h"
 

@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/resample.h"
 #include "test_data.h"

@@ -4,8 +4,8 @@
 #include <map>
 #include <string>
 
-#include "codecs/common/checksum.h"
-#include "codecs/common/error.h"
+#include "base/checksum.h"
+#include "base/error.h"
 #include "codecs/motion/io.h"
 #include "codecs/mpeg4/mpeg4.h"
 #include "test_data.h"
@@ -25,7 +25,7 @@ inline bool bitwise_equal(const MotionMatrix& a, const MotionMatrix& b) {
 }
 
 inline MotionMatrix decode_fresh(const std::vector<std::byte>& bytes, const std::string& file = "test.m4b") {
-  const StreamInfo info = mpeg4::probe(bytes, file);
+  const StreamInfo info = mpeg4::stream_info(bytes, file);
   MotionMatrix X(info.frames, info.dofs);
   mpeg4::decode(bytes, X, file);
   return X;

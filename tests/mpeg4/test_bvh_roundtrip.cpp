@@ -116,7 +116,7 @@ TEST_CASE("an mpeg4 stream of a BVH clip decodes back to BVH — its DEF matches
   p.step = 400;  // coarse, so DEF is well above rounding
   const Encoded e = mpeg4::encode(a, p);
   const MotionMatrix X = [&] {
-    const StreamInfo info = mpeg4::probe(e.bytes, "x.m4b");
+    const StreamInfo info = mpeg4::stream_info(e.bytes, "x.m4b");
     MotionMatrix out(info.frames, info.dofs);
     mpeg4::decode(e.bytes, out, "x.m4b");
     return out;

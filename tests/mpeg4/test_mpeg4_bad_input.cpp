@@ -27,7 +27,7 @@ std::vector<std::byte> encoded(mpeg4::Backend backend, int iframe = 0) {
 }
 
 void decode_bytes(const std::vector<std::byte>& bytes) {
-  const StreamInfo info = mpeg4::probe(bytes, kFile);
+  const StreamInfo info = mpeg4::stream_info(bytes, kFile);
   MotionMatrix X(info.frames, info.dofs);
   mpeg4::decode(bytes, X, kFile);
 }
@@ -115,7 +115,7 @@ TEST_CASE("mpeg4 rejects frame counts the payload cannot hold, for either coder"
     poke(b, 8, std::uint32_t{2000000});  // 2M × 62 values: within the absolute limits
     reseal(b);
     try {
-      mpeg4::probe(b, kFile);
+      mpeg4::stream_info(b, kFile);
       FAIL("probe accepted the forged frame count");
     } catch (const InputError& e) {
       REQUIRE_THAT(e.reason(), Catch::Contains("cannot fit"));

@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 #include <string>
 
-#include "codecs/common/atomic_file.h"
+#include "base/atomic_file.h"
 #include "shell_command.h"
 #include "test_data.h"
 

@@ -99,7 +99,7 @@ TEST_CASE("mpeg4 and mpeg4-fast through their Codec entries", "[mpeg4][data]") {
     std::uint32_t magic;
     std::memcpy(&magic, e.bytes.data(), 4);
     REQUIRE(magic == entry.magic);
-    const StreamInfo info = c->probe(e.bytes, "x" + entry.extension);
+    const StreamInfo info = c->stream_info(e.bytes, "x" + entry.extension);
     REQUIRE(info.codec == entry.name);
     REQUIRE(info.frames == m.frames());
     REQUIRE(info.dofs == m.dofs());
@@ -152,7 +152,7 @@ TEST_CASE("mpeg4 after resampling to 33 fps", "[mpeg4][data]") {
       const Encoded e = mpeg4::encode(r, p);
       const MotionMatrix X = decode_fresh(e.bytes);
       REQUIRE(bitwise_equal(X, mpeg4::closed_loop_reference(r, p)));
-      REQUIRE(mpeg4::probe(e.bytes, "r").fps == 33);
+      REQUIRE(mpeg4::stream_info(e.bytes, "r").fps == 33);
       REQUIRE(distortion(r, X).def <= def_bound(r, 8e-5, 8e-5));
     }
   }

@@ -16,16 +16,16 @@ TEST_CASE("mpeg4 entries document every option create() takes, and sweep step 1.
   for (const CodecEntry& e : {mpeg4_codec_entry(), mpeg4_fast_codec_entry()}) {
     INFO(e.name);
     std::vector<std::string> names;
-    for (const OptionDoc& o : e.options) {
+    for (const OptionSpec& o : e.options) {
       names.push_back(o.name);
-      CHECK(!o.type.empty());
+      CHECK(!o.type_label().empty());
       CHECK(!o.help.empty());
       // Each documented default is accepted as given.
       if (!o.default_value.empty()) CHECK_NOTHROW(e.create({{o.name, o.default_value}}));
     }
     CHECK(names == std::vector<std::string>{"step", "iframe", "bqp", "translation-unit"});
     CHECK_THROWS_AS(e.create({{"stepp", "16"}}), UsageError);
-    REQUIRE(e.frontier_grid);
+    REQUIRE(!e.frontier_sweep.empty());
     const auto full = e.frontier_grid(false), reduced = e.frontier_grid(true);
     REQUIRE(full.size() == 13);
     for (std::size_t k = 0; k < full.size(); ++k) {

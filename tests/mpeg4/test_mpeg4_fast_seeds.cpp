@@ -5,7 +5,7 @@
 
 #include <numbers>
 
-#include "codecs/common/atomic_file.h"
+#include "base/atomic_file.h"
 #include "mpeg4_test_util.h"
 
 using namespace bap;
@@ -15,7 +15,7 @@ namespace {
 MotionMatrix seed(const char* name) {
   const auto path = bap::test::source_dir() / "tests" / "fuzz" / "corpus" / "mpeg4-fast" / name;
   const auto bytes = read_binary_file(path, 1 << 20);
-  REQUIRE(mpeg4::probe(bytes, name).codec == "mpeg4-fast");
+  REQUIRE(mpeg4::stream_info(bytes, name).codec == "mpeg4-fast");
   return bap::test::decode_fresh(bytes, name);
 }
 

@@ -9,8 +9,8 @@
 #include <numbers>
 
 #include "codecs/codec.h"
-#include "codecs/common/checksum.h"
-#include "codecs/common/error.h"
+#include "base/checksum.h"
+#include "base/error.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/metrics.h"
 #include "codecs/motion/resample.h"
@@ -32,7 +32,7 @@ const Motion& clip(const std::string& name) {
 }
 
 MotionMatrix decode_fresh(const Codec& c, std::span<const std::byte> bytes) {
-  const StreamInfo info = c.probe(bytes, "t.bin");
+  const StreamInfo info = c.stream_info(bytes, "t.bin");
   MotionMatrix X(info.frames, info.dofs);
   X.setConstant(std::numeric_limits<float>::quiet_NaN());
   c.decode(bytes, X, "t.bin");
@@ -179,7 +179,7 @@ TEST_CASE("peer streams carry the skeleton hash — decode_motion rejects anothe
     const auto c = find_codec(name).create({});
     const Encoded e = c->encode(jog);
     CHECK(&codec_for_stream(e.bytes, "t.bin") == &find_codec(name));
-    CHECK(c->probe(e.bytes, "t.bin").skeleton_hash == jog.skeleton.layout_hash());
+    CHECK(c->stream_info(e.bytes, "t.bin").skeleton_hash == jog.skeleton.layout_hash());
     if (jump.skeleton.layout_hash() != jog.skeleton.layout_hash())
       CHECK_THROWS_AS(decode_motion(e.bytes, "t.bin", jump.skeleton), InputError);
     const Motion back = decode_motion(e.bytes, "t.bin", jog.skeleton);
@@ -233,7 +233,7 @@ TEST_CASE("peer options: defaults documented, bad values are usage errors, grids
   for (const std::string name : {"quant-zstd", "quant-xz", "quant-rans", "quant-brotli", "zfp"}) {
     const CodecEntry& e = find_codec(name);
     CHECK(!e.options.empty());
-    REQUIRE(e.frontier_grid);
+    REQUIRE(!e.frontier_sweep.empty());
     const auto full = e.frontier_grid(false), reduced = e.frontier_grid(true);
     CHECK(full.size() > reduced.size());
     CHECK(reduced.size() >= 5);

@@ -14,7 +14,7 @@
 #include <new>
 #include <string>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define BAP_TEST_ASAN 1

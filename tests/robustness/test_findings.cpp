@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 #include "codecs/motion/io.h"
 #include "test_data.h"
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "test_data.h"
 #include "tests/fuzz/harness.h"
 

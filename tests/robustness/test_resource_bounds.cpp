@@ -8,9 +8,9 @@
 #include <string>
 
 #include "codecs/codec.h"
-#include "codecs/common/atomic_file.h"
-#include "codecs/common/checksum.h"
-#include "codecs/common/error.h"
+#include "base/atomic_file.h"
+#include "base/checksum.h"
+#include "base/error.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/resample.h"
 #include "memory_limit.h"
@@ -51,7 +51,7 @@ std::vector<std::byte> encode_with(const std::string& codec, const Motion& m, co
 Ended probe_and_decode(const std::vector<std::byte>& bytes, std::size_t cap) {
   return run_with_memory_cap(cap, [&] {
     const auto& e = codec_for_stream(bytes, "claim.bin");
-    (void)e.create({})->probe(bytes, "claim.bin");
+    (void)e.create({})->stream_info(bytes, "claim.bin");
     (void)decode_motion(bytes, "claim.bin", skel02());
   });
 }
@@ -81,7 +81,7 @@ TEST_CASE("every decoder rejects a header claiming n = 2^31 frames before any al
     put_u32(bytes, 8, 1u << 31);
     reseal(bytes);
     const std::string file = "claim" + entry.extension;
-    const std::string msg = input_error_text([&] { (void)entry.create({})->probe(bytes, file); });
+    const std::string msg = input_error_text([&] { (void)entry.create({})->stream_info(bytes, file); });
     INFO(msg);
     CHECK(msg.rfind(file + ":byte 8: ", 0) == 0);
     CHECK(msg.find("2147483648") != std::string::npos);

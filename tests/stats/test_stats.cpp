@@ -119,8 +119,8 @@ TEST_CASE("the runner interleaves the operations' repetitions and pins the threa
   for (std::size_t k = 9; k < order.size(); ++k) CHECK(order[k] == static_cast<int>(k % 3));
   for (const auto& op : g.ops) {
     CHECK(op.reps == 6);
-    CHECK(op.cpu.per_frame.size() == 6);
-    CHECK(op.wall.per_frame.size() == 6);
+    CHECK(op.cpu.values.size() == 6);
+    CHECK(op.wall.values.size() == 6);
     CHECK((op.stop == "time cap" || op.stop == "ci"));  // both stop at min_reps here
     CHECK(op.calls_per_rep == 1);
     CHECK((op.cpu.meter == "thread-cputime"));  // counters off: the clock_gettime fallback
@@ -233,12 +233,12 @@ TEST_CASE("rounds pool into one measurement: samples appended and labelled, repe
   bench::OpMeasurement b = runner.run_interleaved({{"op", op, 2, 2}}, round).ops.front();
   REQUIRE(a.reps == 4);
   REQUIRE(b.reps == 6);
-  const std::vector<double> wall_a = a.wall.per_frame, wall_b = b.wall.per_frame;
+  const std::vector<double> wall_a = a.wall.values, wall_b = b.wall.values;
   bench::append_round(a, std::move(b));
   CHECK(a.reps == 10);
   CHECK(a.rounds == std::vector<int>{1, 1, 1, 1, 2, 2, 2, 2, 2, 2});
-  REQUIRE(a.wall.per_frame.size() == 10);
-  CHECK(std::equal(wall_a.begin(), wall_a.end(), a.wall.per_frame.begin()));
-  CHECK(std::equal(wall_b.begin(), wall_b.end(), a.wall.per_frame.begin() + 4));
-  CHECK(a.cpu.per_frame.size() == 10);
+  REQUIRE(a.wall.values.size() == 10);
+  CHECK(std::equal(wall_a.begin(), wall_a.end(), a.wall.values.begin()));
+  CHECK(std::equal(wall_b.begin(), wall_b.end(), a.wall.values.begin() + 4));
+  CHECK(a.cpu.values.size() == 10);
 }

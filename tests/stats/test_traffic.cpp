@@ -5,7 +5,6 @@
 #include <bit>
 #include <cstring>
 
-#include "bench/runner/traffic.h"
 #include "codecs/bapindex/bapindex.h"
 #include "codecs/bapindex/decode_traffic.h"
 #include "codecs/codec.h"
@@ -115,18 +114,11 @@ TEST_CASE("the bus model's BUS_cm is the counted reads and writes", "[traffic][b
   const Motion m = jog33();
   const Encoded e = find_codec("bapindex").create({{"fdf", "0"}, {"nd", "47"}})->encode(m);
   MotionMatrix out(m.frames(), m.dofs());
-  const auto t = bench::count_decode_traffic("bapindex", e.bytes, out, "jog");
-  REQUIRE(t);
-  CHECK_FALSE(bench::count_decode_traffic("no-such-codec", e.bytes, out, "jog"));
-  DecoderTraffic d;
-  d.stream_bytes_read = t->stream_bytes_read;
-  d.index_bytes_read = t->index_bytes_read;
-  d.table_bytes_read = t->table_bytes_read;
-  d.other_bytes_read = t->state_bytes_read;
-  d.bytes_written = t->output_bytes_written;
-  d.counted_by = t->method;
-  const BusBytes b = bus_bytes(e.bytes.size(), d, static_cast<std::uint64_t>(m.frames() * m.dofs()));
-  CHECK(b.cm == t->bytes_read() + t->bytes_written());
+  REQUIRE(find_codec("bapindex").count_traffic);
+  const DecodeTraffic t = find_codec("bapindex").count_traffic(e.bytes, out, "jog");
+  CHECK_FALSE(find_codec("zfp").count_traffic);  // a codec without a counting decoder says so
+  const BusBytes b = bus_bytes(e.bytes.size(), t, static_cast<std::uint64_t>(m.frames() * m.dofs()));
+  CHECK(b.cm == t.bytes_read() + t.bytes_written());
   CHECK(b.mg == 4 * static_cast<std::uint64_t>(m.frames() * m.dofs()));
   BusProfile prof;
   prof.name = "test";

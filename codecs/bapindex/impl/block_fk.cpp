@@ -2,9 +2,13 @@
 // at run time. Plain loops over kFkLanes frames, which the compiler vectorises per target.
 #include "codecs/bapindex/impl/block_fk.h"
 
+#include "base/arch.h"
+
 // The vector helpers below are always inlined, so the ABI of passing vectors never applies.
 #pragma GCC diagnostic ignored "-Wpsabi"
+#if BAP_ARCH_X86_64
 #include "codecs/common/intrinsics.h"  // before the rest: its pragmas cover this file
+#endif
 
 #include <fmt/format.h>
 
@@ -13,7 +17,7 @@
 #include <cstring>
 
 #include "codecs/bapindex/impl/decode_kernels.h"
-#include "codecs/common/error.h"
+#include "base/error.h"
 
 namespace bap::bapindex::impl {
 
@@ -125,6 +129,13 @@ BAP_INLINE void rotate_vector(V* w, V s, V c) {
 // The AVX-512 loop's X̂ of one block by columns, [column][lane] in doubles: 8 × 8 float tiles
 // transposed in registers, so each angle is one load instead of eight scalar loads and inserts
 // (~15 % of that loop). Columns [first, m); the rows past the last frame repeat it (row[]).
+#if !BAP_ARCH_X86_64
+// Builds without AVX-512 run no 8-wide loop; run<W>'s discarded branch still names this.
+inline void block_columns(const float* xhat, const std::uint32_t* row, std::size_t first, std::size_t m, double* out) {
+  for (std::size_t c = first; c < m; ++c)
+    for (std::size_t l = 0; l < L; ++l) out[c * L + l] = xhat[row[l] + c];
+}
+#else
 __attribute__((target("avx512f,avx512vl"))) inline void block_columns(const float* xhat, const std::uint32_t* row,
                                                                        std::size_t first, std::size_t m, double* out) {
   for (std::size_t c = first; c < m; c += 8) {
@@ -150,6 +161,7 @@ __attribute__((target("avx512f,avx512vl"))) inline void block_columns(const floa
     }
   }
 }
+#endif
 
 // X̂ of a column on lanes [o, o + W): from block_columns' copy in the AVX-512 loop, else gathered.
 template <class V>
@@ -287,9 +299,11 @@ BAP_INLINE FkError run(const FkModel& M, const float* xhat, std::size_t fdf, dou
   return out;
 }
 
+// Two lanes: SSE2 on x86-64, NEON on aarch64 (the baseline ISA of each).
 FkError run_baseline(const FkModel& M, const float* x, std::size_t fdf, double* w, const double** node) {
   return run<2>(M, x, fdf, w, node, nullptr);
 }
+#if BAP_ARCH_X86_64
 __attribute__((target("avx2"))) FkError run_avx2(const FkModel& M, const float* x, std::size_t fdf, double* w,
                                                  const double** node) {
   return run<4>(M, x, fdf, w, node, nullptr);
@@ -310,6 +324,9 @@ bool cpu_has_avx512_fk() {
                           __builtin_cpu_supports("avx512vl") && cpu_has_avx2();
   return yes;
 }
+#else
+bool cpu_has_avx512_fk() { return false; }
+#endif
 
 }  // namespace
 
@@ -317,6 +334,7 @@ bool fk_path_supported(DecoderPath p) {
   switch (p) {
     case DecoderPath::avx2: return cpu_has_avx2();
     case DecoderPath::avx512: return cpu_has_avx512_fk();
+    case DecoderPath::neon: return cpu_has_neon();  // the baseline loop, which is NEON there
     case DecoderPath::scalar:
     case DecoderPath::automatic: break;
   }
@@ -328,7 +346,7 @@ DecoderPath resolve_fk_path(DecoderPath p) {
     return cpu_has_avx512_fk() ? DecoderPath::avx512 : cpu_has_avx2() ? DecoderPath::avx2 : DecoderPath::scalar;
   if (!fk_path_supported(p))
     throw UsageError(fmt::format("bapindex: the {} FK loop needs {}, which this CPU lacks", decoder_path_name(p),
-                                 p == DecoderPath::avx2 ? "AVX2" : "AVX-512 F/DQ/VL"));
+                                 p == DecoderPath::avx2 ? "AVX2" : p == DecoderPath::neon ? "an aarch64 build" : "AVX-512 F/DQ/VL"));
   return p;
 }
 
@@ -339,12 +357,13 @@ FkError block_fk_error(const FkModel& model, const float* xhat, std::size_t fdf,
   double* work = scratch.work.data();
   const double** node = scratch.node.data();
   switch (resolve_fk_path(path)) {
+#if BAP_ARCH_X86_64
     case DecoderPath::avx512:
       scratch.columns.resize(model.m * L);
       return run_avx512(model, xhat, fdf, work, node, scratch.columns.data());
     case DecoderPath::avx2: return run_avx2(model, xhat, fdf, work, node);
-    case DecoderPath::scalar:
-    case DecoderPath::automatic: break;
+#endif
+    default: break;  // scalar and neon: the baseline loop; a path this build lacks was refused above
   }
   return run_baseline(model, xhat, fdf, work, node);
 }

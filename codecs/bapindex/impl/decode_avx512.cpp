@@ -466,7 +466,7 @@ std::uint32_t by_layout(const SegmentArgs& a) {
 
 }  // namespace
 
-// The decoder's test (decoder.cpp, check_table): |x| ≥ 0x7f800000 exactly when |x| + 2^23 reaches
+// The decoder's test (decode.cpp, check_table): |x| ≥ 0x7f800000 exactly when |x| + 2^23 reaches
 // bit 31. Lanes past 2^b (b < 4) load as 0, which never does.
 BAP_AVX512 bool table_has_nonfinite_avx512(const std::byte* table, int bits) {
   const std::size_t entries = std::size_t{1} << bits;

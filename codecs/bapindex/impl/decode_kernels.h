@@ -1,12 +1,12 @@
 #pragma once
-// The decoder's per-segment loops, one per instruction set (scalar reference, AVX2, AVX-512 VBMI),
-// chosen at run time. Every path does the same float additions in the same order, so X̂ is
-// bit-identical whichever runs (tests/bapindex/simd_test.cpp).
+// The decoder's per-segment loops, one per instruction set (scalar reference, AVX2, AVX-512 VBMI on
+// x86-64; NEON on aarch64), chosen at run time. Every path does the same float additions in the same order, so X̂ is
+// bit-identical whichever runs (tests/bapindex/test_simd.cpp).
 #include <cstddef>
 #include <cstdint>
 
 #include "codecs/bapindex/bapindex.h"
-#include "codecs/common/bytes.h"
+#include "base/bytes.h"
 #include "codecs/common/xxh3_stripes.h"
 
 namespace bap::bapindex::impl {
@@ -56,6 +56,9 @@ using SegmentKernel = std::uint32_t (*)(const SegmentArgs&);
 std::uint32_t decode_segment_scalar(const SegmentArgs& a);
 std::uint32_t decode_segment_avx2(const SegmentArgs& a);
 std::uint32_t decode_segment_avx512(const SegmentArgs& a);  // falls back to AVX2 for b > 8
+std::uint32_t decode_segment_neon(const SegmentArgs& a);    // aarch64 builds only (decode_neon.cpp)
+// Whether k is the AVX-512 loop (false on builds without it), so callers name no x86 symbol.
+bool is_avx512_kernel(SegmentKernel k);
 
 // Whether some of the 2^b table entries is NaN or infinite, 16 entries a vector (the decoder's
 // table check where the CPU has AVX-512: the portable loop it replaces vectorises to SSE2 only,
@@ -64,6 +67,8 @@ bool table_has_nonfinite_avx512(const std::byte* table, int bits);
 
 bool cpu_has_avx2();
 bool cpu_has_avx512vbmi();  // AVX-512 F, BW, VL and VBMI, and the OS saves the zmm state
+bool cpu_has_neon();        // an aarch64 build (Advanced SIMD is part of the base architecture)
+const char* decoder_path_needs(DecoderPath p);  // what a path needs, for the error that refuses it
 
 // The path `auto` picks on this CPU; the kernel of a path (UsageError when the CPU lacks it).
 DecoderPath best_decoder_path();

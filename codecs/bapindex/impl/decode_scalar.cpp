@@ -2,7 +2,7 @@
 #include <cstring>
 
 #include "codecs/bapindex/impl/decode_kernels.h"
-#include "codecs/common/bytes.h"
+#include "base/bytes.h"
 
 namespace bap::bapindex::impl {
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 
 namespace bap::bapindex::impl {
 

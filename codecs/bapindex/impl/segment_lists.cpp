@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "base/arch.h"
+
 namespace bap::bapindex::impl {
 
 void SegmentLists::split(std::span<const Entry> all, const std::uint32_t* row_of, const double* d,
@@ -163,3 +165,13 @@ int SegmentLists::build(std::size_t k, std::size_t next_fdf, const Table& t, flo
 }
 
 }  // namespace bap::bapindex::impl
+
+#if !BAP_ARCH_X86_64
+namespace bap::bapindex::impl {
+// The lanes bucketing is AVX-512 (segment_lists_avx512.cpp); other builds bucket one FDF a pass.
+bool SegmentLists::lanes_supported() { return false; }
+void SegmentLists::build_lanes(std::size_t, const std::size_t*, std::size_t, const Table&, float*, std::uint16_t*) {
+  throw std::logic_error("SegmentLists::build_lanes: an x86-64 AVX-512 build only (lanes_supported() is false)");
+}
+}  // namespace bap::bapindex::impl
+#endif

@@ -7,12 +7,11 @@
 #include <numbers>
 
 #include "codecs/bounded/impl/steps.h"
-#include "codecs/common/error.h"
+#include "base/error.h"
 
 namespace bap::bounded::impl {
 namespace {
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-constexpr double kMaxAbsK = double(1 << 28);
 }  // namespace
 
 Allocation lever_arm_allocation(const Motion& m, const JointPositions& P) {
@@ -79,13 +78,12 @@ double bound_of(const Allocation& a, const std::vector<double>& steps) {
   return worst;
 }
 
-Steps steps_for(const Allocation& a, double g, const MotionMatrix& X) {
+Steps steps_for(const Allocation& a, double g, const MotionMatrix& X, double max_abs_k) {
   const std::size_t cols = a.shape.size();
   std::vector<double> want(cols);
   for (std::size_t c = 0; c < cols; ++c) {
-    // A step at least max|x| / 2^28, so every k and every residual fits an int32.
     const double peak = X.col(static_cast<Eigen::Index>(c)).cwiseAbs().maxCoeff();
-    want[c] = std::max(g * a.shape[c], peak / kMaxAbsK);
+    want[c] = std::max(g * a.shape[c], peak / max_abs_k);
   }
   Steps s;
   const double lo = *std::min_element(want.begin(), want.end());
@@ -107,7 +105,8 @@ Steps steps_for(const Allocation& a, double g, const MotionMatrix& X) {
   return s;
 }
 
-void quantize(const MotionMatrix& X, const std::vector<double>& step, MotionMatrix& recon, std::vector<std::int32_t>* k) {
+void quantize(const MotionMatrix& X, const std::vector<double>& step, MotionMatrix& recon, std::vector<std::int32_t>* k,
+              Arithmetic a) {
   const Eigen::Index n = X.rows(), m = X.cols();
   recon.resize(n, m);
   if (k) k->resize(static_cast<std::size_t>(n * m));
@@ -115,7 +114,7 @@ void quantize(const MotionMatrix& X, const std::vector<double>& step, MotionMatr
     for (Eigen::Index c = 0; c < m; ++c) {
       const double s = step[static_cast<std::size_t>(c)];
       const auto q = static_cast<std::int32_t>(std::llround(static_cast<double>(X(t, c)) / s));
-      recon(t, c) = value_of(q, s);
+      recon(t, c) = value_of(q, s, a);
       if (k) (*k)[static_cast<std::size_t>(t * m + c)] = q;
     }
 }

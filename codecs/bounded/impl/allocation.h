@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "codecs/bounded/impl/steps.h"
 #include "codecs/motion/kinematics.h"
 #include "codecs/motion/motion.h"
 
@@ -23,16 +24,18 @@ Allocation lever_arm_allocation(const Motion& m, const JointPositions& original)
 // The analytic bound (length units) of the worst joint for these steps.
 double bound_of(const Allocation& a, const std::vector<double>& steps);
 
-// Steps as stored (base and codes) for a global scale g.
+// Steps as stored (base and codes) for a global scale g; each at least max|x| / max_abs_k, so
+// every k and every residual fits an int32.
+inline constexpr double kDefaultMaxAbsK = double(1 << 28);
 struct Steps {
   float base = 0;
   std::vector<std::uint8_t> code;
   std::vector<double> step;  // step_of(base, code), what the coder uses
 };
-Steps steps_for(const Allocation& a, double g, const MotionMatrix& X);
+Steps steps_for(const Allocation& a, double g, const MotionMatrix& X, double max_abs_k = kDefaultMaxAbsK);
 
 // X on the grid of the steps, in the decoder's arithmetic. k (row-major n × m) when asked for.
 void quantize(const MotionMatrix& X, const std::vector<double>& step, MotionMatrix& recon,
-              std::vector<std::int32_t>* k = nullptr);
+              std::vector<std::int32_t>* k = nullptr, Arithmetic a = Arithmetic::f64_product);
 
 }  // namespace bap::bounded::impl

@@ -5,10 +5,14 @@
 #include <cmath>
 
 #include "codecs/bounded/bounded.h"
-#include "codecs/common/bytes.h"
-#include "codecs/common/checksum.h"
+#include "base/bytes.h"
+#include "base/checksum.h"
 
 namespace bap::bounded::impl {
+namespace {
+std::uint32_t xxh32(std::span<const std::byte> b) { return checksum32(b); }
+const HeadFormat kHead{kMagic, kVersion, "bounded-rans", kMaxFrames, kMaxDofs, kMaxValues, kFixedHeaderBytes + 4, xxh32};
+}  // namespace
 
 std::uint32_t segment_count(std::uint32_t frames, std::uint32_t nd) {
   return nd == 0 ? 0 : static_cast<std::uint32_t>((std::uint64_t{frames} + nd - 1) / nd);
@@ -16,15 +20,7 @@ std::uint32_t segment_count(std::uint32_t frames, std::uint32_t nd) {
 
 Encoded write_container(const Header& h, std::span<const std::byte> payload, std::size_t model_bytes) {
   ByteWriter w;
-  w.put<std::uint32_t>(kMagic);
-  w.put<std::uint16_t>(kVersion);
-  w.put<std::uint16_t>(0);
-  w.put<std::uint32_t>(h.frames);
-  w.put<std::uint32_t>(h.dofs);
-  w.put<double>(h.fps);
-  w.put<std::uint64_t>(h.skeleton_hash);
-  w.put<float>(h.max_error_cm);
-  w.put<float>(h.step_base);
+  write_head(w, kHead, h);
   w.put<std::uint32_t>(h.nd);
   w.put<std::uint32_t>(h.segments);
   w.put<std::uint32_t>(h.payload_bytes);
@@ -33,47 +29,13 @@ Encoded write_container(const Header& h, std::span<const std::byte> payload, std
     w.put<std::uint32_t>(h.raw_bytes[s]);
     w.put<std::uint32_t>(h.rans_bytes[s]);
   }
-  const std::size_t header = w.size();
-  w.put_bytes(payload);
-  w.put<std::uint32_t>(checksum32(w.bytes()));
-  Encoded e;
-  e.codec = "bounded-rans";
-  e.size.header = header;
-  e.size.tables = model_bytes;
-  e.size.payload = payload.size() - model_bytes;
-  e.size.trailer = 4;
-  e.bytes = w.take();
-  return e;
+  return seal(w, kHead, payload, model_bytes);
 }
 
 Header parse_header(std::span<const std::byte> bytes, const std::string& file) {
   ByteReader r(bytes, file);
   Header h;
-  const auto magic = r.get<std::uint32_t>("magic");
-  if (magic != kMagic) r.fail_at(0, fmt::format("bad magic 0x{:08x}: not a bounded-rans stream", magic));
-  const auto version = r.get<std::uint16_t>("version");
-  if (version != kVersion) r.fail_at(4, fmt::format("unsupported version {} (this build reads {})", version, kVersion));
-  if (r.get<std::uint16_t>("flags") != 0) r.fail_at(6, "unknown flags");
-  if (bytes.size() < kFixedHeaderBytes + 4) r.fail_at(bytes.size(), "truncated: shorter than the fixed header");
-  {
-    std::uint32_t stored;
-    std::memcpy(&stored, bytes.data() + bytes.size() - 4, 4);
-    if (stored != checksum32(bytes.first(bytes.size() - 4)))
-      r.fail_at(bytes.size() - 4, "checksum mismatch: the stream is corrupt or truncated");
-  }
-  h.frames = r.get<std::uint32_t>("frame count");
-  h.dofs = r.get<std::uint32_t>("dof count");
-  if (h.frames == 0 || h.frames > kMaxFrames) r.fail_at(8, fmt::format("absurd frame count {}", h.frames));
-  if (h.dofs == 0 || h.dofs > kMaxDofs) r.fail_at(12, fmt::format("absurd dof count {}", h.dofs));
-  if (std::uint64_t{h.frames} * h.dofs > kMaxValues)
-    r.fail_at(8, fmt::format("absurd size: {} frames × {} dofs", h.frames, h.dofs));
-  h.fps = r.get<double>("fps");
-  if (!std::isfinite(h.fps) || h.fps <= 0 || h.fps > 1e6) r.fail_at(16, fmt::format("absurd fps {}", h.fps));
-  h.skeleton_hash = r.get<std::uint64_t>("skeleton hash");
-  h.max_error_cm = r.get<float>("max error");
-  h.step_base = r.get<float>("step base");
-  if (!std::isfinite(h.step_base) || !(h.step_base > 0) || h.step_base > 1e6f)
-    r.fail_at(36, fmt::format("absurd step base {}", h.step_base));
+  static_cast<StreamHead&>(h) = read_head(r, bytes, kHead);
   h.nd = r.get<std::uint32_t>("segment length");
   h.segments = r.get<std::uint32_t>("segment count");
   if (h.nd == 0 || h.segments != segment_count(h.frames, h.nd))

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "codecs/bounded/impl/stream_head.h"
 #include "codecs/codec.h"
 
 namespace bap::bounded::impl {
@@ -32,12 +33,7 @@ struct ColumnModel {
   }
 };
 
-struct Header {
-  std::uint32_t frames = 0, dofs = 0;
-  double fps = 0;
-  std::uint64_t skeleton_hash = 0;
-  float max_error_cm = 0;  // the bound the encoder met (informational)
-  float step_base = 0;
+struct Header : StreamHead {
   std::uint32_t nd = 0, segments = 0, payload_bytes = 0;
   std::vector<std::uint8_t> step_code;               // dofs
   std::vector<std::uint32_t> raw_bytes, rans_bytes;  // segments

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 
 namespace bap::bounded::impl {
 
@@ -35,8 +35,9 @@ struct LaneColumns {
   std::vector<std::int32_t> escape;  // the model's escape symbol
 };
 
-bool have_avx2();
-bool have_avx512();  // AVX-512 F, BW and VL
+bool have_avx2();    // false on builds other than x86-64
+bool have_avx512();  // AVX-512 F, BW and VL; false on builds other than x86-64
+bool have_neon();    // an aarch64 build
 // Decodes whole groups of kLanes symbols from symbol i (a multiple of kLanes; c = i mod m) while 64
 // bytes of words remain; returns the symbol it stopped at, with x, w and c advanced. Output identical to the
 // scalar loop's.
@@ -47,5 +48,9 @@ std::size_t decode_groups_avx2(std::uint32_t* x, const std::byte*& w, const std:
 std::size_t decode_groups_avx512(std::uint32_t* x, const std::byte*& w, const std::byte* end, std::size_t i,
                                  std::size_t count, std::uint32_t& c, std::uint32_t m, const LaneColumns& lc,
                                  std::uint32_t* z, Raw& raw);
+// The same, four registers of four lanes (aarch64 builds only: rans_neon.cpp); identical output again.
+std::size_t decode_groups_neon(std::uint32_t* x, const std::byte*& w, const std::byte* end, std::size_t i,
+                               std::size_t count, std::uint32_t& c, std::uint32_t m, const LaneColumns& lc,
+                               std::uint32_t* z, Raw& raw);
 
 }  // namespace bap::bounded::impl

@@ -2,6 +2,7 @@
 // Quantiser steps as the container stores them: one float32 base for the stream and one byte per
 // column, step = base · 2^(v/16). The decoder and the encoder's verification compute the same
 // doubles (one IEEE multiply and an exact ldexp), so the verified reconstruction is the decoded one.
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -27,11 +28,20 @@ inline constexpr double kSixteenthOctave[16] = {
     1.9152065613971472938726112702958,
 };
 
+// × 2^(code div 16) is exact, as ldexp is, by the power of two's bits (ldexp costs a libm call).
 inline double step_of(float base, std::uint8_t code) {
-  return std::ldexp(static_cast<double>(base) * kSixteenthOctave[code & 15], code >> 4);
+  return static_cast<double>(base) * kSixteenthOctave[code & 15] *
+         std::bit_cast<double>(static_cast<std::uint64_t>(1023 + (code >> 4)) << 52);
 }
 
 // The value a column's integer k reconstructs to: the only float arithmetic of the decoder.
 inline float value_of(std::int32_t k, double step) { return static_cast<float>(static_cast<double>(k) * step); }
+
+// How a codec turns k into a value: bounded-rans as value_of; bounded-pack in single precision,
+// float(k) · float(step) (|k| < 2^24, so float(k) is exact), one IEEE multiply as SIMD does it.
+enum class Arithmetic : std::uint8_t { f64_product, f32_product };
+inline float value_of(std::int32_t k, double step, Arithmetic a) {
+  return a == Arithmetic::f64_product ? value_of(k, step) : static_cast<float>(k) * static_cast<float>(step);
+}
 
 }  // namespace bap::bounded::impl

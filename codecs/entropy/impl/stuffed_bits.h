@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 
 namespace bap::fba::impl {
 

@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 
 namespace bap::impl {
 

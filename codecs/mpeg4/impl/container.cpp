@@ -4,8 +4,9 @@
 
 #include <cmath>
 
-#include "codecs/common/bytes.h"
-#include "codecs/common/checksum.h"
+#include "base/bytes.h"
+#include "base/checksum.h"
+#include "base/stream_header.h"
 #include "codecs/mpeg4/impl/alphabet.h"
 
 namespace bap::mpeg4::impl {
@@ -17,16 +18,9 @@ std::uint32_t segment_count(std::uint32_t frames, std::uint32_t iframe_interval)
 
 Encoded write_container(const Header& h, std::span<const std::int32_t> intra_rows, std::span<const std::byte> payload) {
   ByteWriter w;
-  w.put<std::uint32_t>(magic_of(h.backend));
-  w.put<std::uint16_t>(kVersion);
-  w.put<std::uint8_t>(static_cast<std::uint8_t>(h.backend));
-  w.put<std::uint8_t>(0);
-  w.put<std::uint32_t>(h.frames);
-  w.put<std::uint32_t>(h.dofs);
-  w.put<double>(h.fps);
-  w.put<std::uint64_t>(h.skeleton_hash);
-  w.put<double>(h.angle_unit_rad);
-  w.put<double>(h.translation_unit);
+  stream::write_prefix(w, magic_of(h.backend), kVersion, static_cast<std::uint8_t>(h.backend), 0,
+                       {h.frames, h.dofs, h.fps, h.skeleton_hash});
+  stream::write_units(w, {h.angle_unit_rad, h.translation_unit});
   w.put<std::uint32_t>(h.iframe_interval);
   w.put<std::uint32_t>(h.segments);
   w.put<std::uint32_t>(h.payload_bytes);
@@ -59,29 +53,15 @@ Encoded write_container(const Header& h, std::span<const std::int32_t> intra_row
 Header parse_header(std::span<const std::byte> bytes, const std::string& file) {
   ByteReader r(bytes, file);
   Header h;
-  const auto magic = r.get<std::uint32_t>("magic");
-  if (magic != kMagicFba && magic != kMagicRange)
-    r.fail_at(0, fmt::format("bad magic 0x{:08x}: not an MPEG-4-style bapbench stream", magic));
-  const auto version = r.get<std::uint16_t>("version");
-  if (version != kVersion) r.fail_at(4, fmt::format("unsupported version {} (this build reads {})", version, kVersion));
+  const std::uint32_t magics[] = {kMagicFba, kMagicRange};
+  stream::read_magic_version(r, magics, "MPEG-4-style bapbench", kVersion, kVersion);
+  const auto magic = load_le<std::uint32_t>(bytes.data());
   const auto coder = r.get<std::uint8_t>("coder");
   if (coder > 1 || magic_of(static_cast<Backend>(coder)) != magic)
     r.fail_at(6, fmt::format("coder id {} does not match the magic", coder));
   h.backend = static_cast<Backend>(coder);
   r.get<std::uint8_t>("reserved");
-  h.frames = r.get<std::uint32_t>("frame count");
-  h.dofs = r.get<std::uint32_t>("dof count");
-  if (h.frames == 0 || h.frames > kMaxFrames) r.fail_at(8, fmt::format("absurd frame count {}", h.frames));
-  if (h.dofs == 0 || h.dofs > kMaxDofs) r.fail_at(12, fmt::format("absurd dof count {}", h.dofs));
-  if (std::uint64_t{h.frames} * h.dofs > kMaxValues)
-    r.fail_at(8, fmt::format("absurd size: {} frames × {} dofs", h.frames, h.dofs));
-  h.fps = r.get<double>("fps");
-  if (!std::isfinite(h.fps) || h.fps <= 0 || h.fps > 1e6) r.fail_at(16, fmt::format("absurd fps {}", h.fps));
-  h.skeleton_hash = r.get<std::uint64_t>("skeleton hash");
-  h.angle_unit_rad = r.get<double>("angle unit");
-  h.translation_unit = r.get<double>("translation unit");
-  for (double u : {h.angle_unit_rad, h.translation_unit})
-    if (!std::isfinite(u) || u <= 0 || u > 1) r.fail_at(32, fmt::format("absurd unit {}", u));
+  stream::read_shape_and_units(r, {kMaxFrames, kMaxDofs, kMaxValues}, h);
   h.iframe_interval = r.get<std::uint32_t>("I-frame interval");
   h.segments = r.get<std::uint32_t>("segment count");
   h.payload_bytes = r.get<std::uint32_t>("payload size");
@@ -92,16 +72,8 @@ Header parse_header(std::span<const std::byte> bytes, const std::string& file) {
                                  std::uint64_t{h.dofs} * (kLayoutBytesPerColumn + kRangeBytesPerColumn) +
                                  std::uint64_t{h.segments} * 4 + std::uint64_t{h.segments} * h.dofs * 4 +
                                  h.payload_bytes + 4;
-  if (expected != bytes.size())
-    r.fail_at(bytes.size(), fmt::format("{}: the header describes {} bytes, the stream has {}",
-                                        expected > bytes.size() ? "truncated" : "unexpected trailing data", expected,
-                                        bytes.size()));
-  const auto body = bytes.first(bytes.size() - 4);
-  std::uint32_t stored;
-  std::memcpy(&stored, bytes.data() + body.size(), 4);
-  if (checksum32(body) != stored)
-    r.fail_at(body.size(), fmt::format("checksum mismatch (stored 0x{:08x}, computed 0x{:08x}): corrupt stream",
-                                       stored, checksum32(body)));
+  stream::check_length(r, expected);
+  stream::check_trailer_xxh32(bytes, file);
 
   h.rotation.resize(h.dofs);
   h.step.resize(h.dofs);

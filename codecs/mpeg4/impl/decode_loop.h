@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "codecs/common/error.h"
+#include "base/error.h"
 #include "codecs/entropy/fba_coder.h"
 #include "codecs/entropy/range_coder.h"
 #include "codecs/motion/motion.h"

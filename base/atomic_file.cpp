@@ -1,0 +1,140 @@
+#include "base/atomic_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+
+#include "base/error.h"
+
+namespace bap {
+namespace fs = std::filesystem;
+
+namespace {
+std::string errno_text() { return std::strerror(errno); }
+
+fs::path temp_name(const fs::path& target) {
+  static std::atomic<unsigned> counter{0};
+  fs::path t = target;
+  t += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  return t;
+}
+
+void write_all(int fd, const char* data, std::size_t size, const fs::path& path) {
+  while (size > 0) {
+    ssize_t w = ::write(fd, data, size);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      throw IoError(path.string(), "write failed: " + errno_text());
+    }
+    data += w;
+    size -= static_cast<std::size_t>(w);
+  }
+}
+}  // namespace
+
+AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {}
+
+AtomicFile::~AtomicFile() = default;
+
+void AtomicFile::write(std::span<const std::byte> bytes) {
+  buffer_.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+}
+
+void AtomicFile::commit() {
+  if (committed_) return;
+  const std::string data = buffer_.str();
+  fs::path dir = target_.parent_path();
+  if (!dir.empty() && !fs::is_directory(dir))
+    throw IoError(target_.string(), "the folder " + dir.string() + " does not exist");
+  const fs::path tmp = temp_name(target_);
+  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError(tmp.string(), "cannot create temporary file: " + errno_text());
+  try {
+    write_all(fd, data.data(), data.size(), tmp);
+    if (::fsync(fd) != 0) throw IoError(tmp.string(), "fsync failed: " + errno_text());
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  if (::close(fd) != 0) {
+    ::unlink(tmp.c_str());
+    throw IoError(tmp.string(), "close failed: " + errno_text());
+  }
+  if (const char* hook = std::getenv(kFailBeforeRenameEnv); hook && target_.filename() == hook) {
+    ::raise(SIGKILL);  // test hook: die with the temporary written and the target untouched
+  }
+  if (::rename(tmp.c_str(), target_.c_str()) != 0) {
+    int e = errno;
+    ::unlink(tmp.c_str());
+    throw IoError(target_.string(), std::string("rename failed: ") + std::strerror(e));
+  }
+  committed_ = true;
+}
+
+void write_file_atomic(const fs::path& target, std::span<const std::byte> bytes) {
+  AtomicFile f(target);
+  f.write(bytes);
+  f.commit();
+}
+
+void write_file_atomic(const fs::path& target, std::string_view text) {
+  AtomicFile f(target);
+  f.write(text);
+  f.commit();
+}
+
+std::size_t remove_stale_temporaries(const fs::path& dir) {
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const auto at = name.rfind(".tmp.");
+    if (at == std::string::npos) continue;
+    const std::string rest = name.substr(at + 5);
+    const auto dot = rest.find('.');
+    if (dot == std::string::npos) continue;
+    const std::string pid_text = rest.substr(0, dot);
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    const auto pid = static_cast<pid_t>(std::stol(pid_text));
+    if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;  // its writer may still be at work
+    if (fs::remove(e.path(), ec)) ++removed;
+  }
+  return removed;
+}
+
+namespace {
+template <class Out>
+Out read_file(const fs::path& path, std::size_t max_bytes) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw IoError(path.string(), "no such file");
+  if (fs::is_directory(path, ec)) throw IoError(path.string(), "is a folder, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path.string(), "cannot open: " + errno_text());
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::uint64_t>(in.tellg());
+  if (size > max_bytes)
+    throw InputError::whole_file(path.string(), "file is " + std::to_string(size) + " bytes, above the limit of " +
+                                                    std::to_string(max_bytes) + " bytes");
+  in.seekg(0, std::ios::beg);
+  Out out(static_cast<std::size_t>(size), typename Out::value_type{});
+  in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(size));
+  if (static_cast<std::uint64_t>(in.gcount()) != size) throw IoError(path.string(), "short read");
+  return out;
+}
+}  // namespace
+
+std::string read_text_file(const fs::path& path, std::size_t max_bytes) {
+  return read_file<std::string>(path, max_bytes);
+}
+std::vector<std::byte> read_binary_file(const fs::path& path, std::size_t max_bytes) {
+  return read_file<std::vector<std::byte>>(path, max_bytes);
+}
+
+}  // namespace bap

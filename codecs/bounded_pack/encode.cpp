@@ -1,0 +1,216 @@
+// The encoder: the shared verified steps, then per column a predictor, a
+// first-row range and per block a width; rows packed LSB first, each starting
+// on a byte.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <bit>
+
+#include "codecs/bounded/impl/steps.h"
+#include "codecs/bounded/impl/verified_steps.h"
+#include "codecs/bounded_pack/bounded_pack.h"
+#include "codecs/bounded_pack/impl/format.h"
+#include "base/error.h"
+
+namespace bap::bounded_pack {
+namespace {
+
+using impl::Header;
+
+int bits_of(std::uint32_t v) { return v == 0 ? 0 : 32 - std::countl_zero(v); }
+std::uint32_t zigzag(std::int64_t v) {
+  return static_cast<std::uint32_t>((v << 1) ^ (v >> 63));
+}
+// The residual as stored: r + 2^(w−1), which fits w bits exactly when zigzag(r)
+// does (one subtract to undo).
+std::uint32_t offset_binary(std::uint32_t z, int w) {
+  const std::int64_t r = (z & 1) ? -static_cast<std::int64_t>(z >> 1) - 1
+                                 : static_cast<std::int64_t>(z >> 1);
+  return static_cast<std::uint32_t>(r +
+                                    (w > 0 ? std::int64_t{1} << (w - 1) : 0));
+}
+
+// Appends values LSB first; flush() ends the row on a byte.
+class BitWriter {
+public:
+  explicit BitWriter(std::vector<std::byte> &out) : out_(out) {}
+  void put(std::uint32_t v, int bits) {
+    acc_ |= std::uint64_t{v} << n_;
+    n_ += bits;
+    while (n_ >= 8) {
+      out_.push_back(static_cast<std::byte>(acc_ & 0xff));
+      acc_ >>= 8;
+      n_ -= 8;
+    }
+  }
+  void flush() {
+    if (n_ > 0)
+      out_.push_back(static_cast<std::byte>(acc_ & 0xff));
+    acc_ = 0;
+    n_ = 0;
+  }
+
+private:
+  std::vector<std::byte> &out_;
+  std::uint64_t acc_ = 0;
+  int n_ = 0;
+};
+
+// Column c's zigzagged residuals, row-major per block: z[t] for t the frame
+// (the block's first frame: 0).
+struct ColumnResiduals {
+  std::vector<std::uint32_t> z;    // n
+  std::vector<std::uint8_t> width; // per block: bits of its largest residual
+  std::uint8_t floor = 0; // the stream's width floor (max width − 15, ≥ 0)
+  std::uint64_t bits = 0; // Σ rows × max(width, floor)
+};
+
+ColumnResiduals residuals(const std::vector<std::int32_t> &k, std::uint32_t n,
+                          std::uint32_t m, std::uint32_t c, const Header &h,
+                          bool order2) {
+  ColumnResiduals r;
+  r.z.assign(n, 0);
+  r.width.assign(h.blocks, 0);
+  for (std::uint32_t b = 0; b < h.blocks; ++b) {
+    const std::uint32_t f = h.first_frame(b), e = f + h.rows(b);
+    std::uint32_t top = 0;
+    for (std::uint32_t t = f + 1; t < e; ++t) {
+      const std::int64_t k1 = k[std::size_t{t - 1} * m + c],
+                         k2 = t >= f + 2 ? k[std::size_t{t - 2} * m + c] : k1;
+      const std::int64_t pred = order2 ? 2 * k1 - k2 : k1;
+      r.z[t] = zigzag(std::int64_t{k[std::size_t{t} * m + c]} - pred);
+      top = std::max(top, r.z[t]);
+    }
+    r.width[b] = static_cast<std::uint8_t>(bits_of(top));
+  }
+  const int widest = *std::max_element(r.width.begin(), r.width.end());
+  r.floor = static_cast<std::uint8_t>(std::max(0, widest - 15));
+  for (std::uint32_t b = 0; b < h.blocks; ++b) {
+    r.width[b] = std::max(r.width[b], r.floor);
+    r.bits += std::uint64_t{h.rows(b) - 1} * r.width[b];
+  }
+  return r;
+}
+
+// Bits a PFOR escape would save on one block column: the best narrower width,
+// each value above it costing 8 bits of position plus the full width, and 8
+// bits for the count.
+std::uint64_t escape_saving(const std::uint32_t *z, std::uint32_t rows,
+                            int width) {
+  if (rows <= 2)
+    return 0;
+  const std::uint64_t plain = std::uint64_t{rows - 1} * width;
+  std::uint64_t best = plain;
+  for (int w = 0; w < width; ++w) {
+    std::uint64_t exceptions = 0;
+    for (std::uint32_t t = 1; t < rows; ++t)
+      exceptions += bits_of(z[t]) > w;
+    best = std::min(best,
+                    std::uint64_t{rows - 1} * w + exceptions * (8 + width) + 8);
+  }
+  return plain - best;
+}
+
+} // namespace
+
+Encoded encode(const Motion &m, const Params &p, EncodeReport *report) {
+  bounded::impl::check_max_error(p.max_error_cm, "bounded-pack");
+  if (p.block < 2 || p.block > static_cast<int>(impl::kMaxBlock))
+    throw UsageError(fmt::format("bounded-pack: block {} must be in [2, {}]",
+                                 p.block, impl::kMaxBlock));
+  bounded::impl::check_motion(m, "bounded-pack", impl::kMaxFrames,
+                              impl::kMaxDofs, impl::kMaxValues);
+  bounded::impl::ScaleReport sr;
+  const bounded::impl::VerifiedSteps s = bounded::impl::verified_steps(
+      m, p.max_error_cm, p.verify, "bounded-pack", sr, impl::kMaxAbsK,
+      bounded::impl::Arithmetic::f32_product);
+  const auto n = static_cast<std::uint32_t>(m.frames()),
+             cols = static_cast<std::uint32_t>(m.dofs());
+  std::vector<std::int32_t> k;
+  MotionMatrix recon;
+  bounded::impl::quantize(m.X, s.steps.step, recon, &k,
+                          bounded::impl::Arithmetic::f32_product);
+
+  Header h;
+  static_cast<bounded::impl::StreamHead &>(h) =
+      bounded::impl::head_of(m, p.max_error_cm, s.steps.base);
+  h.block = static_cast<std::uint32_t>(p.block);
+  h.blocks = impl::block_count(n, h.block);
+  h.column.resize(cols);
+  EncodeReport rep;
+  std::vector<ColumnResiduals> res(cols);
+  for (std::uint32_t c = 0; c < cols; ++c) {
+    impl::Column &col = h.column[c];
+    col.step_code = s.steps.code[c];
+    std::int32_t lo = k[c], hi = k[c];
+    for (std::uint32_t t = 0; t < n; ++t) {
+      lo = std::min(lo, k[std::size_t{t} * cols + c]);
+      hi = std::max(hi, k[std::size_t{t} * cols + c]);
+    }
+    col.kmin = lo;
+    col.base_width =
+        static_cast<std::uint8_t>(bits_of(static_cast<std::uint32_t>(hi - lo)));
+    ColumnResiduals r1 = residuals(k, n, cols, c, h, false);
+    ColumnResiduals r2 = residuals(k, n, cols, c, h, true);
+    const bool use2 =
+        p.predictor == Predictor::order2 ||
+        (p.predictor == Predictor::automatic && r2.bits < r1.bits);
+    res[c] = std::move(use2 ? r2 : r1);
+    col.flags = use2 ? impl::kOrder2 : 0;
+    col.width_floor = res[c].floor;
+    rep.order2_columns += use2;
+    ++rep.columns;
+  }
+  std::vector<std::byte> payload;
+  h.block_at.resize(h.blocks);
+  const std::uint32_t base_bytes = h.base_row_bytes();
+  for (std::uint32_t b = 0; b < h.blocks; ++b) {
+    h.block_at[b] = static_cast<std::uint32_t>(payload.size());
+    const std::uint32_t f = h.first_frame(b), rows = h.rows(b);
+    for (std::uint32_t c = 0; c < cols; c += 2) {
+      const auto lo =
+          static_cast<std::uint32_t>(res[c].width[b] - h.column[c].width_floor);
+      const std::uint32_t hi =
+          c + 1 < cols ? res[c + 1].width[b] - h.column[c + 1].width_floor : 0;
+      payload.push_back(static_cast<std::byte>(lo | (hi << 4)));
+    }
+    BitWriter w(payload);
+    for (std::uint32_t c = 0; c < cols; ++c)
+      w.put(static_cast<std::uint32_t>(k[std::size_t{f} * cols + c] -
+                                       h.column[c].kmin),
+            h.column[c].base_width);
+    w.flush();
+    const std::size_t rows_at = payload.size();
+    for (std::uint32_t t = f + 1; t < f + rows; ++t) {
+      for (std::uint32_t c = 0; c < cols; ++c)
+        w.put(offset_binary(res[c].z[t], res[c].width[b]), res[c].width[b]);
+      w.flush();
+    }
+    rep.width_bytes += h.nibble_bytes();
+    rep.base_bytes += base_bytes;
+    rep.residual_bytes += payload.size() - rows_at;
+    for (std::uint32_t c = 0; c < cols; ++c)
+      rep.escape_saving_bytes +=
+          escape_saving(res[c].z.data() + f, rows, res[c].width[b]);
+  }
+  rep.escape_saving_bytes /= 8;
+  if (payload.size() > 0xFFFFFFF0u)
+    throw UsageError("bounded-pack: payload above 4 GiB");
+  for (const auto &r : res) // kMaxAbsK keeps every width within the decoder's
+                            // u32 load; checked, not assumed
+    if (*std::max_element(r.width.begin(), r.width.end()) > impl::kMaxWidth)
+      throw UsageError(
+          fmt::format("bounded-pack: a residual needs more than {} bits on {}",
+                      impl::kMaxWidth, m.source));
+  h.payload_bytes = static_cast<std::uint32_t>(payload.size());
+  rep.bound_cm = sr.bound_cm;
+  rep.measured_max_cm = sr.measured_max_cm;
+  rep.final_scale = sr.final_scale;
+  rep.bound_scale = sr.bound_scale;
+  rep.search_steps = sr.search_steps;
+  if (report)
+    *report = rep;
+  return impl::write_container(h, payload, rep.width_bytes);
+}
+
+} // namespace bap::bounded_pack

@@ -1,0 +1,90 @@
+// The scalar reference: one u32 load, a shift, a mask and the bias a value.
+#include "codecs/bounded/impl/steps.h"
+#include "codecs/bounded_pack/impl/kernels.h"
+#include "base/bytes.h"
+
+namespace bap::bounded_pack::impl {
+
+void RowUnpack::build(const std::uint32_t *bit, const std::uint32_t *width,
+                      std::uint32_t m, std::uint32_t padded,
+                      std::uint32_t lanes) {
+  window.assign(padded / lanes, 0);
+  bytes.assign(padded, 0x03020100u);
+  shift.assign(padded, 0);
+  mask.assign(padded, 0);
+  for (std::uint32_t c = 0; c < m; ++c) {
+    const std::uint32_t g = c / lanes;
+    if (c % lanes == 0)
+      window[g] = bit[c] >> 3;
+    bytes[c] = 0x03020100u + 0x01010101u * ((bit[c] >> 3) - window[g]);
+    shift[c] = bit[c] & 7;
+    mask[c] = (1u << width[c]) - 1;
+  }
+}
+
+StreamPlan::StreamPlan(const Header &h, std::uint32_t lanes)
+    : m(h.dofs), padded((h.dofs + 15) / 16 * 16) {
+  step.assign(padded, 0.0f);
+  arena.assign(5 * std::size_t{padded}, 0);
+  kmin = arena.data();
+  order2 = kmin + padded;
+  base_bit = order2 + padded;
+  base_width = base_bit + padded;
+  floor = base_width + padded;
+  std::uint32_t bit = 0;
+  for (std::uint32_t c = 0; c < m; ++c) {
+    const Column &col = h.column[c];
+    step[c] =
+        static_cast<float>(bounded::impl::step_of(h.step_base, col.step_code));
+    kmin[c] = static_cast<std::uint32_t>(col.kmin);
+    order2[c] = (col.flags & kOrder2) ? ~0u : 0u;
+    base_bit[c] = bit;
+    base_width[c] = col.base_width;
+    floor[c] = col.width_floor;
+    bit += col.base_width;
+  }
+  nibble_bytes = h.nibble_bytes();
+  base_row_bytes = (bit + 7) / 8;
+  if (lanes)
+    base.build(base_bit, base_width, m, padded, lanes);
+}
+
+namespace {
+inline std::uint32_t field(const std::byte *row, std::uint32_t bit,
+                           std::uint32_t width) {
+  return (load_le<std::uint32_t>(row + (bit >> 3)) >> (bit & 7)) &
+         ((1u << width) - 1);
+}
+} // namespace
+
+void decode_block_scalar(const StreamPlan &p, const std::byte *block,
+                         std::uint32_t last, std::uint32_t from, float *out,
+                         BlockState &st) {
+  const std::uint32_t m = p.m;
+  const std::uint32_t row_bytes = residual_layout(p, block, st);
+  const std::byte *row = block + p.nibble_bytes;
+  std::uint32_t *k1 = st.k1.data();
+  std::uint32_t *k2 = st.k2.data();
+  for (std::uint32_t c = 0; c < m; ++c)
+    k1[c] = k2[c] = p.kmin[c] + field(row, p.base_bit[c], p.base_width[c]);
+  if (from == 0)
+    for (std::uint32_t c = 0; c < m; ++c)
+      out[c] = static_cast<float>(static_cast<std::int32_t>(k1[c])) * p.step[c];
+  row += p.base_row_bytes;
+  for (std::uint32_t i = 1; i <= last; ++i, row += row_bytes) {
+    for (std::uint32_t c = 0; c < m; ++c) {
+      const std::uint32_t r =
+          field(row, st.bit[c], st.width[c]) - ((1u << st.width[c]) >> 1);
+      const std::uint32_t a = k1[c], k = a + (p.order2[c] & (a - k2[c])) + r;
+      k2[c] = a;
+      k1[c] = k;
+    }
+    if (i >= from) {
+      float *o = out + std::size_t{i - from} * m;
+      for (std::uint32_t c = 0; c < m; ++c)
+        o[c] = static_cast<float>(static_cast<std::int32_t>(k1[c])) * p.step[c];
+    }
+  }
+}
+
+} // namespace bap::bounded_pack::impl

@@ -1,0 +1,161 @@
+#include "codecs/bounded_pack/impl/format.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstring>
+#include <type_traits>
+
+#include "codecs/bounded_pack/bounded_pack.h"
+#include "base/bytes.h"
+#include "base/checksum.h"
+
+namespace bap::bounded_pack::impl {
+namespace {
+// XXH3's low 32 bits: several times faster than XXH32 here, and the whole
+// stream is hashed every decode.
+const bounded::impl::HeadFormat kHead{
+    kMagic,   kVersion,   "bounded-pack",        kMaxFrames,
+    kMaxDofs, kMaxValues, kFixedHeaderBytes + 4, checksum_xxh3_32};
+} // namespace
+
+std::uint32_t block_count(std::uint32_t frames, std::uint32_t block) {
+  return block == 0 ? 0
+                    : static_cast<std::uint32_t>(
+                          (std::uint64_t{frames} + block - 1) / block);
+}
+
+std::uint32_t Header::base_row_bytes() const {
+  std::uint32_t bits = 0;
+  for (const Column &c : column)
+    bits += c.base_width;
+  return (bits + 7) / 8;
+}
+
+Encoded write_container(const Header &h, std::span<const std::byte> payload,
+                        std::size_t nibble_bytes) {
+  ByteWriter w;
+  bounded::impl::write_head(w, kHead, h);
+  w.put<std::uint32_t>(h.block);
+  w.put<std::uint32_t>(h.blocks);
+  w.put<std::uint32_t>(h.payload_bytes);
+  for (const Column &c : h.column) {
+    w.put<std::uint8_t>(c.step_code);
+    w.put<std::uint8_t>(c.flags);
+    w.put<std::uint8_t>(c.base_width);
+    w.put<std::uint8_t>(c.width_floor);
+    w.put<std::int32_t>(c.kmin);
+  }
+  for (std::uint32_t at : h.block_at)
+    w.put<std::uint32_t>(at);
+  return bounded::impl::seal(w, kHead, payload, nibble_bytes);
+}
+
+namespace {
+// The reason a block's widths were refused, found again on the slow path.
+[[noreturn]] void fail_widths(const Header &h, const ByteReader &r,
+                              const std::byte *nib, std::uint32_t b,
+                              std::size_t at) {
+  for (std::uint32_t c = 0; c < h.dofs; ++c)
+    if (width_of(h, nib, c) > kMaxWidth)
+      r.fail_at(at + c / 2,
+                fmt::format("block {} column {}: width {} above {} bits", b, c,
+                            width_of(h, nib, c), kMaxWidth));
+  r.fail_at(at + h.dofs / 2,
+            fmt::format("block {}: padding nibble is not zero", b));
+}
+} // namespace
+
+Header parse_header(std::span<const std::byte> bytes, const std::string &file) {
+  Header h;
+  ByteReader r(bytes, file);
+  bounded::impl::StreamHead &head = h;
+  head = bounded::impl::read_head(r, bytes, kHead);
+  h.block = r.get<std::uint32_t>("block length");
+  h.blocks = r.get<std::uint32_t>("block count");
+  if (h.block == 0 || h.block > kMaxBlock ||
+      h.blocks != block_count(h.frames, h.block))
+    r.fail_at(40,
+              fmt::format("block length {} and count {} do not fit {} frames",
+                          h.block, h.blocks, h.frames));
+  h.payload_bytes = r.get<std::uint32_t>("payload size");
+  // Everything below is sized by dofs and blocks: check it fits the file before
+  // reading it.
+  const std::uint64_t tables =
+      std::uint64_t{h.dofs} * kColumnBytes + std::uint64_t{h.blocks} * 4;
+  if (tables + h.payload_bytes + 4 != r.remaining())
+    r.fail_at(r.pos(), fmt::format("sizes disagree with the file: {} bytes of "
+                                   "column table and block offsets and {} "
+                                   "of payload, but {} bytes left",
+                                   tables, h.payload_bytes, r.remaining()));
+  // The column table is the Column structs' own bytes (little-endian, packed):
+  // one copy, then the checks.
+  static_assert(sizeof(Column) == kColumnBytes &&
+                std::is_trivially_copyable_v<Column>);
+  const std::size_t table_at = r.pos();
+  const auto table =
+      r.get_bytes(std::size_t{h.dofs} * kColumnBytes, "column table");
+  h.column.resize(h.dofs);
+  std::memcpy(h.column.data(), table.data(), table.size());
+  for (std::uint32_t c = 0; c < h.dofs; ++c) {
+    const Column &col = h.column[c];
+    const std::size_t where = table_at + kColumnBytes * c;
+    if (col.flags & ~kOrder2)
+      r.fail_at(where + 1,
+                fmt::format("column {}: unknown flags 0x{:02x}", c, col.flags));
+    if (col.base_width > kMaxWidth || col.width_floor > kMaxWidth)
+      r.fail_at(where + 2,
+                fmt::format("column {}: widths {} and {} above {} bits", c,
+                            col.base_width, col.width_floor, kMaxWidth));
+  }
+  h.block_at.resize(h.blocks);
+  const std::size_t offsets_at = r.pos();
+  const auto offsets = r.get_bytes(std::size_t{h.blocks} * 4,
+                                   "block offsets"); // sized by the check above
+  std::memcpy(h.block_at.data(), offsets.data(), offsets.size());
+  h.payload_at = r.pos();
+  const std::byte *payload = bytes.data() + h.payload_at;
+  // The nibble each column's floor leaves below kMaxWidth, per nibble byte (0
+  // for an odd count's padding).
+  std::vector<std::uint8_t> room(2 * std::size_t{h.nibble_bytes()}, 0);
+  std::uint32_t floor_bits = 0;
+  for (std::uint32_t c = 0; c < h.dofs; ++c) {
+    room[c] = static_cast<std::uint8_t>(kMaxWidth - h.column[c].width_floor);
+    floor_bits += h.column[c].width_floor;
+  }
+  const std::uint32_t base_bytes = h.base_row_bytes();
+  std::uint64_t at = 0;
+  for (std::uint32_t b = 0; b < h.blocks; ++b) {
+    if (h.block_at[b] != at)
+      r.fail_at(
+          offsets_at + 4 * std::size_t{b},
+          fmt::format("block {}: offset {} but the blocks before it end at {}",
+                      b, h.block_at[b], at));
+    if (at + h.nibble_bytes() > h.payload_bytes)
+      r.fail_at(h.payload_at + at,
+                fmt::format("block {}: widths run past the payload", b));
+    const std::byte *nib = payload + at;
+    // Every width within kMaxWidth, the padding nibble zero; one pass over the
+    // bytes, the sum on the way.
+    std::uint32_t bits = floor_bits, bad = 0;
+    for (std::uint32_t i = 0; i < h.nibble_bytes(); ++i) {
+      const auto v = static_cast<std::uint8_t>(nib[i]);
+      const std::uint32_t lo = v & 15u, hi = v >> 4;
+      bad |= static_cast<std::uint32_t>(lo > room[2 * i]) |
+             static_cast<std::uint32_t>(hi > room[2 * i + 1]);
+      bits += lo + hi;
+    }
+    if (bad)
+      fail_widths(h, r, nib, b, h.payload_at + at);
+    at += h.nibble_bytes() + base_bytes +
+          std::uint64_t{h.rows(b) - 1} * ((bits + 7) / 8);
+    if (at > h.payload_bytes)
+      r.fail_at(offsets_at + 4 * std::size_t{b},
+                fmt::format("block {} runs past the payload", b));
+  }
+  if (at != h.payload_bytes)
+    r.fail_at(h.payload_at + at, "block sizes do not add up to the payload");
+  return h;
+}
+
+} // namespace bap::bounded_pack::impl

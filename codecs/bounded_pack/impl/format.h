@@ -1,0 +1,65 @@
+#pragma once
+// The .bpk container (codecs/bounded_pack/FORMAT.md): fixed header, column
+// table, block offsets, blocks (width nibbles, the first row, the residual
+// rows), XXH32 trailer.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "codecs/bounded/impl/stream_head.h"
+#include "codecs/codec.h"
+
+namespace bap::bounded_pack::impl {
+
+inline constexpr std::uint16_t kVersion = 1;
+inline constexpr std::size_t kFixedHeaderBytes = 52;
+inline constexpr std::size_t kColumnBytes = 8;
+inline constexpr std::uint32_t kMaxFrames = 1u << 26;
+inline constexpr std::uint32_t kMaxDofs = 1024;
+inline constexpr std::uint64_t kMaxValues = std::uint64_t{1} << 27;
+inline constexpr std::uint32_t kMaxBlock = 64;
+inline constexpr int kMaxWidth =
+    24; // bits of a packed value: with its bit shift (≤ 7) it fits a u32 load
+// Steps round down by < 2^(1/16), so |k| stays below 2^21: first rows fit 22
+// bits, order-2 residuals 24.
+inline constexpr double kMaxAbsK = (1 << 21) / 1.1;
+inline constexpr std::uint8_t kOrder2 = 1; // column flags
+
+struct Column {
+  std::uint8_t step_code = 0, flags = 0, base_width = 0, width_floor = 0;
+  std::int32_t kmin = 0;
+};
+
+struct Header : bounded::impl::StreamHead {
+  std::uint32_t block = 0, blocks = 0, payload_bytes = 0;
+  std::vector<Column> column;
+  std::vector<std::uint32_t> block_at; // payload offset of each block
+  std::size_t payload_at = 0;          // file offset of the payload
+  std::uint32_t first_frame(std::uint32_t b) const { return b * block; }
+  std::uint32_t rows(std::uint32_t b) const {
+    return static_cast<std::uint32_t>(
+               std::min<std::uint64_t>(frames, std::uint64_t{b + 1} * block)) -
+           b * block;
+  }
+  std::uint32_t nibble_bytes() const { return (dofs + 1) / 2; }
+  std::uint32_t base_row_bytes() const; // Σ base widths, whole bytes
+};
+
+std::uint32_t block_count(std::uint32_t frames, std::uint32_t block);
+
+Encoded write_container(const Header &h, std::span<const std::byte> payload,
+                        std::size_t nibble_bytes);
+// Checks the checksum, the column table, every block's widths and size against
+// its offsets, before anything is allocated beyond what the file's own size
+// bounds.
+Header parse_header(std::span<const std::byte> bytes, const std::string &file);
+
+inline std::uint32_t width_of(const Header &h, const std::byte *nibbles,
+                              std::uint32_t c) {
+  const auto b = static_cast<std::uint8_t>(nibbles[c / 2]);
+  return h.column[c].width_floor + ((c & 1) ? b >> 4 : b & 15u);
+}
+
+} // namespace bap::bounded_pack::impl

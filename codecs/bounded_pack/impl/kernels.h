@@ -1,0 +1,88 @@
+#pragma once
+// What the scalar, AVX2 and AVX-512 block decoders share: the stream's
+// per-column constants, padded to whole 16-column groups, and one signature.
+// Every kernel gives the same bits.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "codecs/bounded_pack/impl/format.h"
+
+namespace bap::bounded_pack::impl {
+
+// Where the values of a row of `width`-bit fields starting at `bit` lie, for
+// the SIMD loads: per group of `lanes` columns, the byte its window starts at,
+// and per lane the byte of its value in that window (a byte-permute index: four
+// bytes a lane, 0x03020100 + 0x01010101·at), its shift, its mask.
+struct RowUnpack {
+  std::vector<std::uint32_t> window; // per group
+  std::vector<std::uint32_t> bytes, shift,
+      mask; // padded; bytes: four permute indices a lane
+  void build(const std::uint32_t *bit, const std::uint32_t *width,
+             std::uint32_t m, std::uint32_t padded, std::uint32_t lanes);
+};
+
+struct StreamPlan {
+  std::uint32_t m = 0, padded = 0;  // dofs, rounded up to 16
+  std::vector<float> step;          // padded; 0 past m
+  std::vector<std::uint32_t> arena; // the five arrays below, one allocation
+  std::uint32_t *kmin,
+      *order2; // padded; order2 all ones (linear extrapolation) or 0
+  std::uint32_t *base_bit, *base_width, *floor; // padded; 0 past m
+  RowUnpack base; // the first row's unpack in groups of `lanes` columns (16:
+                  // AVX-512, 4: AVX2; 0: none)
+  std::uint32_t nibble_bytes = 0, base_row_bytes = 0;
+  StreamPlan(const Header &h, std::uint32_t lanes);
+};
+
+// The prediction state of one block's columns, and its residual layout.
+struct BlockState {
+  std::vector<std::uint32_t> k1, k2; // padded
+  std::vector<std::uint32_t> bit,
+      width;       // padded: each residual's bit offset in its row, and width
+  RowUnpack rows4; // the residual rows' unpack in groups of 4 (AVX2)
+  // The AVX-512 kernel keeps its state in registers and needs none of this
+  // (lanes 16).
+  BlockState(const StreamPlan &p, std::uint32_t lanes) {
+    if (lanes == 16)
+      return;
+    k1.resize(p.padded);
+    k2.resize(p.padded);
+    bit.resize(p.padded);
+    width.resize(p.padded);
+  }
+};
+
+// A block's residual widths (floor + nibble) and bit offsets into st; returns a
+// row's bytes.
+inline std::uint32_t residual_layout(const StreamPlan &p,
+                                     const std::byte *nibbles, BlockState &st) {
+  std::uint32_t at = 0;
+  for (std::uint32_t c = 0; c < p.m; ++c) {
+    const auto nib = static_cast<std::uint32_t>(nibbles[c / 2]);
+    st.width[c] = p.floor[c] + ((c & 1) ? nib >> 4 : nib & 15);
+    st.bit[c] = at;
+    at += st.width[c];
+  }
+  return (at + 7) / 8;
+}
+
+// Decodes rows 0..last of the block at `block` (its nibbles), writing row i to
+// out + (i − from)·m for from ≤ i ≤ last. A SIMD kernel may read up to
+// kSimdOverread bytes past the block's last byte.
+using BlockKernel = void (*)(const StreamPlan &p, const std::byte *block,
+                             std::uint32_t last, std::uint32_t from, float *out,
+                             BlockState &st);
+void decode_block_scalar(const StreamPlan &p, const std::byte *block,
+                         std::uint32_t last, std::uint32_t from, float *out,
+                         BlockState &st);
+void decode_block_avx2(const StreamPlan &p, const std::byte *block,
+                       std::uint32_t last, std::uint32_t from, float *out,
+                       BlockState &st);
+void decode_block_avx512(const StreamPlan &p, const std::byte *block,
+                         std::uint32_t last, std::uint32_t from, float *out,
+                         BlockState &st);
+bool have_avx512_vbmi(); // F, BW, VL and VBMI
+inline constexpr std::size_t kSimdOverread = 64;
+
+} // namespace bap::bounded_pack::impl

@@ -1,0 +1,242 @@
+// bounded-pack: the bound by this test's own FK, every decode path bit for bit
+// against the scalar reference and the encoder's reconstruction, single poses
+// against a full decode, and bad input.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include "bounded/bounded_test_util.h"
+#include "codecs/bounded/impl/verified_steps.h"
+#include "codecs/bounded_pack/bounded_pack.h"
+#include "codecs/bounded_pack/impl/format.h"
+
+using namespace bap;
+using namespace bap::test;
+
+namespace {
+
+MotionMatrix pack_decode(const std::vector<std::byte> &bytes,
+                         bounded_pack::DecodePath path) {
+  const StreamInfo info = bounded_pack::stream_info(bytes, "test.bpk");
+  MotionMatrix X(info.frames, info.dofs);
+  bounded_pack::decode(bytes, X, "test.bpk", path);
+  return X;
+}
+
+std::vector<bounded_pack::DecodePath> paths_here() {
+  std::vector<bounded_pack::DecodePath> v;
+  for (auto p :
+       {bounded_pack::DecodePath::scalar, bounded_pack::DecodePath::avx2,
+        bounded_pack::DecodePath::avx512})
+    if (bounded_pack::decode_path_supported(p))
+      v.push_back(p);
+  return v;
+}
+
+bounded_pack::Params at(double cm, int block = 16) {
+  bounded_pack::Params p;
+  p.max_error_cm = cm;
+  p.block = block;
+  return p;
+}
+
+} // namespace
+
+TEST_CASE("bounded-pack: max joint error ≤ the bound, by the test's FK, on "
+          "every default clip at 0.01, 0.1, 1, 5 cm",
+          "[bounded_pack][bound]") {
+  for (const auto &name : default_clips()) {
+    const Motion m = name == "131_01" ? read_bvh(data_file("131_01.bvh"))
+                                      : bounded_clip(name);
+    for (double bound : {0.01, 0.1, 1.0, 5.0}) {
+      const Encoded e = bounded_pack::encode(m, at(bound));
+      const double err = test_max_error_cm(
+          m.skeleton, m.X,
+          pack_decode(e.bytes, bounded_pack::DecodePath::scalar));
+      INFO(name << " at " << bound << " cm: " << e.bytes.size()
+                << " bytes, measured " << err << " cm");
+      CHECK(err <= bound);
+      CHECK(err >= 0.5 * bound); // the verified scale spends the bound
+    }
+  }
+}
+
+TEST_CASE("bounded-pack: every decode path is the encoder's reconstruction, "
+          "bit for bit, on every default clip",
+          "[bounded_pack][simd]") {
+  const auto paths = paths_here();
+  INFO(paths.size() << " decode paths on this CPU");
+  REQUIRE(paths.size() >= 1);
+  for (const auto &name : default_clips()) {
+    const Motion &m = bounded_clip(name);
+    for (double bound : {0.01, 0.5, 5.0})
+      for (int block : {8, 16, 5}) {
+        INFO(name << " at " << bound << " cm, block " << block);
+        const Encoded e = bounded_pack::encode(m, at(bound, block));
+        CHECK(e.size.total() == e.bytes.size());
+        bounded::impl::ScaleReport sr;
+        const MotionMatrix ref =
+            bounded::impl::verified_steps(
+                m, bound, true, "test", sr, bounded_pack::impl::kMaxAbsK,
+                bounded::impl::Arithmetic::f32_product)
+                .recon;
+        for (auto path : paths) {
+          INFO("decoder " << bounded::decode_path_name(path));
+          CHECK(same_bits(pack_decode(e.bytes, path), ref));
+        }
+      }
+  }
+}
+
+TEST_CASE("bounded-pack: paths agree where columns do not fill a register "
+          "(BVH, 1..17 columns kept)",
+          "[bounded_pack][simd]") {
+  const Motion &full = bounded_clip("16_05");
+  // Few columns exercise the partial groups: a skeleton's root only (6 dofs) is
+  // the smallest real case.
+  const Motion bvh = read_bvh(data_file("131_01.bvh"));
+  for (const Motion *m : {&full, &bvh}) {
+    const Encoded e = bounded_pack::encode(*m, at(0.2, 16));
+    const MotionMatrix ref =
+        pack_decode(e.bytes, bounded_pack::DecodePath::scalar);
+    for (auto path : paths_here())
+      CHECK(same_bits(pack_decode(e.bytes, path), ref));
+  }
+}
+
+TEST_CASE("bounded-pack: a sampled pose is the row of a full decode, every "
+          "path, first and last frames too",
+          "[bounded_pack][sample]") {
+  for (const char *name : {"02_01", "05_02", "131_01"}) {
+    const Motion m = std::string(name) == "131_01"
+                         ? read_bvh(data_file("131_01.bvh"))
+                         : bounded_clip(name);
+    for (int block : {16, 8}) {
+      const Encoded e = bounded_pack::encode(m, at(0.3, block));
+      const MotionMatrix full =
+          pack_decode(e.bytes, bounded_pack::DecodePath::scalar);
+      const Eigen::Index n = full.rows();
+      std::vector<Eigen::Index> ts = {0,     1,     block - 1, block,
+                                      n / 2, n - 2, n - 1};
+      std::mt19937 rng(7);
+      for (int i = 0; i < 40; ++i)
+        ts.push_back(
+            std::uniform_int_distribution<Eigen::Index>(0, n - 1)(rng));
+      for (auto path : paths_here()) {
+        const auto s = bounded_pack::open_sampler(e.bytes, "test.bpk", path);
+        std::vector<float> pose(static_cast<std::size_t>(full.cols()));
+        for (Eigen::Index t : ts) {
+          s->sample(t, pose);
+          INFO(name << " block " << block << " t " << t << " decoder "
+                    << bounded::decode_path_name(path));
+          CHECK(std::memcmp(pose.data(), full.row(t).data(), pose.size() * 4) ==
+                0);
+        }
+        CHECK_THROWS_AS(s->sample(n, pose), UsageError);
+        CHECK_THROWS_AS(s->sample(-1, pose), UsageError);
+      }
+    }
+  }
+}
+
+TEST_CASE("bounded-pack: K = 16 costs fewer bytes than K = 8, and order 2 is "
+          "chosen only where it pays",
+          "[bounded_pack][stream]") {
+  const Motion &m = bounded_clip("02_01");
+  const std::size_t k16 = bounded_pack::encode(m, at(0.5, 16)).bytes.size();
+  const std::size_t k8 = bounded_pack::encode(m, at(0.5, 8)).bytes.size();
+  CHECK(k16 < k8);
+  std::map<int, std::size_t> size;
+  for (auto pred : {bounded::Predictor::automatic, bounded::Predictor::order1,
+                    bounded::Predictor::order2}) {
+    bounded_pack::Params p = at(0.5);
+    p.predictor = pred;
+    size[static_cast<int>(pred)] = bounded_pack::encode(m, p).bytes.size();
+  }
+  // Auto picks per column by its packed bits; the rows' byte padding can cost
+  // it a byte a row at most.
+  const auto slack = static_cast<std::size_t>(m.frames());
+  CHECK(size[0] <= size[1] + slack);
+  CHECK(size[0] <= size[2] + slack);
+  CHECK(size[0] < std::max(size[1], size[2]));
+}
+
+TEST_CASE("bounded-pack: corrupt streams fail with InputError naming a byte, "
+          "never a crash",
+          "[bounded_pack][bad_input]") {
+  Motion m = bounded_clip("02_03");
+  m.X.conservativeResize(40, m.X.cols());
+  const Encoded e = bounded_pack::encode(m, at(0.5, 8));
+  MotionMatrix out(40, m.dofs());
+  // Truncated anywhere: the checksum or a size check catches it.
+  for (std::size_t cut = 0; cut < e.bytes.size(); cut += 7) {
+    const std::vector<std::byte> t(
+        e.bytes.begin(), e.bytes.begin() + static_cast<std::ptrdiff_t>(cut));
+    CHECK_THROWS_AS(bounded_pack::decode(t, out, "cut.bpk"), InputError);
+  }
+  // Every header and table byte changed, and the checksum resealed: refused by
+  // the checks, or (where the byte is a value the format allows) decoded in
+  // bounds. Never an allocation the header claims.
+  const std::size_t tables = bounded_pack::impl::kFixedHeaderBytes +
+                             8 * static_cast<std::size_t>(m.dofs()) + 4 * 5 +
+                             40;
+  std::size_t refused = 0;
+  for (std::size_t i = 0; i < tables; ++i) {
+    std::vector<std::byte> b = e.bytes;
+    b[i] ^= std::byte{0xA5};
+    const std::uint32_t sum =
+        container_checksum(std::span(b).first(b.size() - 4));
+    std::memcpy(b.data() + b.size() - 4, &sum, 4);
+    try {
+      const StreamInfo info = bounded_pack::stream_info(b, "flip.bpk");
+      MotionMatrix o(info.frames, info.dofs);
+      bounded_pack::decode(b, o, "flip.bpk");
+    } catch (const InputError &err) {
+      ++refused;
+      CHECK(std::string(err.what()).find("flip.bpk") != std::string::npos);
+    }
+  }
+  CHECK(refused > tables / 3); // flags, widths, sizes and offsets; a changed
+                               // step code or minimum is a valid stream
+  // An unsealed change: the checksum.
+  std::vector<std::byte> b = e.bytes;
+  b[b.size() / 2] ^= std::byte{1};
+  CHECK_THROWS_WITH(bounded_pack::decode(b, out, "x.bpk"),
+                    Catch::Contains("checksum"));
+}
+
+TEST_CASE("bounded-pack: the bound holds on CMU trials no other test reads, at "
+          "0.1 and 1 cm",
+          "[bounded_pack][bound][unseen]") {
+  std::vector<std::filesystem::path> files;
+  const auto dir = unseen_cmu_dir();
+  const std::set<std::string> seen(default_clips().begin(),
+                                   default_clips().end());
+  if (!dir.empty())
+    for (const auto &f : std::filesystem::directory_iterator(dir))
+      if (f.path().extension() == ".amc" &&
+          !seen.count(f.path().stem().string()))
+        files.push_back(f.path());
+  if (files.empty()) {
+    UNSCOPED_INFO("no unseen CMU trials found (looked for "
+                  "/work/shared/data/cmu): checking data/ clips instead");
+    for (const auto &name : default_clips())
+      files.push_back(data_file(name + ".amc"));
+  }
+  std::sort(files.begin(), files.end());
+  REQUIRE(files.size() >= 5);
+  for (const auto &f : files) {
+    const Motion m = read_motion(f);
+    for (double bound : {0.1, 1.0}) {
+      const Encoded e = bounded_pack::encode(m, at(bound));
+      const double err = test_max_error_cm(
+          m.skeleton, m.X,
+          pack_decode(e.bytes, bounded_pack::DecodePath::automatic));
+      INFO(f.string() << " at " << bound << " cm: measured " << err << " cm in "
+                      << e.bytes.size() << " bytes");
+      CHECK(err <= bound);
+    }
+  }
+}
