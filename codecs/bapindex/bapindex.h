@@ -104,6 +104,11 @@ void decode(std::span<const std::byte> bytes, MotionMatrix& X, const std::string
 // "d only": the (n − 1) × m row differences d̂, for callers that integrate themselves.
 void decode_d(std::span<const std::byte> bytes, MotionMatrix& d, const std::string& file);
 
+// Single poses, from the first row: X̂ row t is I plus the differences through t, so a pose costs
+// the segments up to t's (checked once, checksum included, when opened).
+std::unique_ptr<PoseSampler> open_sampler(std::span<const std::byte> bytes, const std::string& file,
+                                          const DecodeOptions& o = {});
+
 // The decoder's working set besides input and output: the current segment's table, 4·2^b bytes.
 std::size_t decode_working_bytes(std::span<const std::byte> bytes);
 

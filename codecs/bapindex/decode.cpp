@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "codecs/bapindex/bapindex.h"
@@ -105,9 +106,11 @@ void check_trailer(std::span<const std::byte> bytes, const Header& h, const std:
   check_checksum(bytes, h.version == 1 ? checksum32(body) : checksum_xxh3_32(body), file);
 }
 
+// Every segment, or (a sampler) only those through X̂ row `through_row`, left in stream column order.
 template <bool DOnly>
 void decode_segments(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file, const Header& h,
-                     impl::SegmentKernel kernel, bool wide_table_check, Xxh3Stripes* hash) {
+                     impl::SegmentKernel kernel, bool wide_table_check, Xxh3Stripes* hash,
+                     std::size_t through_row = SIZE_MAX) {
   const Shape s = h.shape();
   const std::size_t n = h.n, m = h.m, fdf = h.fdf;
   const std::size_t want_rows = DOnly ? n - 1 : n;
@@ -127,6 +130,7 @@ void decode_segments(std::span<const std::byte> bytes, MotionMatrix& out, const 
   const std::byte* file_end = base + bytes.size();
   for (std::size_t k = 0; k < segs; ++k) {
     const std::size_t row0 = k * nd, rows = k + 1 < segs ? nd : rows_total - row0;
+    if (row0 + 1 > through_row) return;
     const std::uint32_t word = load_le<std::uint32_t>(base + off);
     if (word != impl::segment_word(static_cast<std::uint32_t>(rows), h.bits))
       throw InputError::at_byte(file, off,
@@ -157,7 +161,7 @@ void decode_segments(std::span<const std::byte> bytes, MotionMatrix& out, const 
     if (rows > 0) prev_floats = v.floats + (rows - 1) * fdf * 4;
     off += kSegmentOverheadBytes + table_bytes + rows * fdf * 4 + segment_index_bytes(s, rows);
   }
-  if (h.ordered) apply_order(base + h.order_offset, want_rows, m, X);
+  if (h.ordered && through_row == SIZE_MAX) apply_order(base + h.order_offset, want_rows, m, X);
 }
 
 template <bool DOnly>
@@ -183,7 +187,44 @@ void decode_impl(std::span<const std::byte> bytes, MotionMatrix& out, const std:
   if (verify_while_decoding) check_checksum(bytes, static_cast<std::uint32_t>(hash.digest()), file);
 }
 
+// Poses from the first row: X̂ row t is I plus the differences through t, so the segments up to
+// t's are decoded (by the loop decode runs) into a whole-stream scratch matrix, and row t reordered.
+class PrefixSampler final : public PoseSampler {
+ public:
+  PrefixSampler(std::span<const std::byte> bytes, const std::string& file, const DecodeOptions& o)
+      : bytes_(bytes), file_(file), h_(read_header(bytes, file, false)), kernel_(impl::kernel_for(o.path)),
+        scratch_(h_.n, h_.m) {
+    decode_impl<false>(bytes_, scratch_, file_, o);  // every check a decode makes (checksum too), once
+  }
+  Eigen::Index frames() const override { return scratch_.rows(); }
+  Eigen::Index dofs() const override { return scratch_.cols(); }
+  void sample(Eigen::Index t, std::span<float> pose) override {
+    check_sample_args(t, pose, frames(), dofs());
+    decode_segments<false>(bytes_, scratch_, file_, h_, kernel_, impl::is_avx512_kernel(kernel_), nullptr,
+                           static_cast<std::size_t>(t));
+    const float* row = scratch_.row(t).data();
+    if (!h_.ordered) {
+      std::copy_n(row, h_.m, pose.data());
+      return;
+    }
+    const std::byte* order = bytes_.data() + h_.order_offset;
+    for (std::size_t j = 0; j < h_.m; ++j) pose[load_le<std::uint16_t>(order + 2 * j)] = row[j];
+  }
+
+ private:
+  std::span<const std::byte> bytes_;
+  std::string file_;
+  Header h_;
+  impl::SegmentKernel kernel_;
+  MotionMatrix scratch_;
+};
+
 }  // namespace
+
+std::unique_ptr<PoseSampler> open_sampler(std::span<const std::byte> bytes, const std::string& file,
+                                          const DecodeOptions& o) {
+  return std::make_unique<PrefixSampler>(bytes, file, o);
+}
 
 Header read_header(std::span<const std::byte> bytes, const std::string& file, bool verify) {
   ByteReader r(bytes, file);

@@ -22,6 +22,12 @@ class BapIndexCodec final : public Codec {
   std::size_t decode_working_bytes(std::span<const std::byte> bytes) const override {
     return bapindex::decode_working_bytes(bytes);
   }
+  std::unique_ptr<PoseSampler> sampler(std::span<const std::byte> bytes, const std::string& file) const override {
+    return bapindex::open_sampler(bytes, file, p_.decode);
+  }
+  std::string sample_cost() const override {
+    return "O(t): from the first row (X̂ row t is I plus the differences through t; the segments up to t's)";
+  }
 
  private:
   bapindex::Params p_;

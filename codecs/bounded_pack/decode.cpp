@@ -17,11 +17,13 @@ namespace {
 
 using namespace impl;
 
-// The SIMD unpack loops are x86-64 files (CMake leaves them out elsewhere): scalar on other targets.
+// The SIMD unpack loops are built for their architecture only (CMake leaves the others out).
 BlockKernel kernel_for(DecodePath path) {
 #if BAP_ARCH_X86_64
   if (path == DecodePath::avx512) return decode_block_avx512;
   if (path == DecodePath::avx2) return decode_block_avx2;
+#elif BAP_ARCH_AARCH64
+  if (path == DecodePath::neon) return decode_block_neon;
 #else
   (void)path;
 #endif
@@ -57,6 +59,8 @@ void run_block(const Header &h, std::span<const std::byte> bytes,
 std::uint32_t lanes_of(BlockKernel k) {
 #if BAP_ARCH_X86_64
   return k == decode_block_avx512 ? 16 : k == decode_block_avx2 ? 4 : 0;
+#elif BAP_ARCH_AARCH64
+  return k == decode_block_neon ? 4 : 0;
 #else
   (void)k;
   return 0;
@@ -70,8 +74,10 @@ DecodePath best_decode_path() {
   return have_avx512_vbmi()           ? DecodePath::avx512
          : bounded::impl::have_avx2() ? DecodePath::avx2
                                       : DecodePath::scalar;
+#elif BAP_ARCH_AARCH64
+  return DecodePath::neon;
 #else
-  return DecodePath::scalar;  // no NEON unpack loop yet
+  return DecodePath::scalar;
 #endif
 }
 
@@ -79,6 +85,8 @@ bool decode_path_supported(DecodePath p) {
 #if BAP_ARCH_X86_64
   return p == DecodePath::avx512 ? have_avx512_vbmi()
                                  : bounded::decode_path_supported(p);
+#elif BAP_ARCH_AARCH64
+  return p == DecodePath::scalar || p == DecodePath::neon || p == DecodePath::automatic;
 #else
   return p == DecodePath::scalar || p == DecodePath::automatic;
 #endif

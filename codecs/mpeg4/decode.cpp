@@ -50,7 +50,38 @@ struct Plain {
   void p_frame(std::size_t) {}
 };
 
+// Poses from the last I-frame: the segment holding t is decoded from its intra row through t
+// (its models reset there), into the rows of a whole-stream scratch matrix.
+class SegmentSampler final : public PoseSampler {
+ public:
+  SegmentSampler(std::span<const std::byte> bytes, const std::string& file)
+      : bytes_(bytes), file_(file), h_(impl::parse_header(bytes, file)), state_(h_), scratch_(h_.frames, h_.dofs) {
+    impl::decode_stream(bytes_, h_, scratch_, file_, plain_);  // every check a decode makes, once
+  }
+  Eigen::Index frames() const override { return scratch_.rows(); }
+  Eigen::Index dofs() const override { return scratch_.cols(); }
+  void sample(Eigen::Index t, std::span<float> pose) override {
+    check_sample_args(t, pose, frames(), dofs());
+    const auto frame = static_cast<std::uint32_t>(t);
+    const std::uint32_t s = h_.iframe_interval ? frame / h_.iframe_interval : 0;
+    impl::decode_one_segment(bytes_, h_, s, frame + 1, state_, scratch_, file_, plain_);
+    std::copy_n(scratch_.row(t).data(), scratch_.cols(), pose.data());
+  }
+
+ private:
+  std::span<const std::byte> bytes_;
+  std::string file_;
+  impl::Header h_;
+  impl::DecodeState state_;
+  MotionMatrix scratch_;
+  Plain plain_;
+};
+
 }  // namespace
+
+std::unique_ptr<PoseSampler> open_sampler(std::span<const std::byte> bytes, const std::string& file) {
+  return std::make_unique<SegmentSampler>(bytes, file);
+}
 
 StreamInfo stream_info(std::span<const std::byte> bytes, const std::string& file) {
   const impl::Header h = impl::parse_header(bytes, file);

@@ -81,6 +81,12 @@ class Mpeg4Codec final : public Codec {
   std::size_t decode_working_bytes(std::span<const std::byte> bytes) const override {
     return mpeg4::decode_working_bytes(bytes, "<stream>");
   }
+  std::unique_ptr<PoseSampler> sampler(std::span<const std::byte> bytes, const std::string& file) const override {
+    return mpeg4::open_sampler(bytes, file);
+  }
+  std::string sample_cost() const override {
+    return "O(t − I): from the last I-frame I ≤ t (adaptive models reset there); with iframe=0, from frame 0";
+  }
 
  private:
   mpeg4::Params p_;

@@ -3,6 +3,7 @@
 // (an I-frame, then P-frames against the reconstructed previous frame), MPEG-4's quantizer, and
 // the FBA adaptive arithmetic coder (codecs/entropy). Container: codecs/mpeg4/FORMAT.md.
 #include <array>
+#include <memory>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -68,6 +69,8 @@ Encoded encode(const Motion& m, const Params& p, CodingStats* stats = nullptr);
 StreamInfo stream_info(std::span<const std::byte> bytes, const std::string& file);
 // Decodes into out (frames × dofs, see probe); allocates only the models, once per call.
 void decode(std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file);
+// Single poses: each decoded from the last I-frame at or before it (checked once, when opened).
+std::unique_ptr<PoseSampler> open_sampler(std::span<const std::byte> bytes, const std::string& file);
 // Bytes of the models and tables the decoder reads and writes, from the header.
 std::size_t decode_working_bytes(std::span<const std::byte> bytes, const std::string& file);
 

@@ -29,7 +29,7 @@ std::vector<bounded_pack::DecodePath> paths_here() {
   std::vector<bounded_pack::DecodePath> v;
   for (auto p :
        {bounded_pack::DecodePath::scalar, bounded_pack::DecodePath::avx2,
-        bounded_pack::DecodePath::avx512})
+        bounded_pack::DecodePath::avx512, bounded_pack::DecodePath::neon})
     if (bounded_pack::decode_path_supported(p))
       v.push_back(p);
   return v;

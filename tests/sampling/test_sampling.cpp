@@ -55,3 +55,34 @@ TEST_CASE("every codec's sampled pose is the row of its full decode (t = 0, n "
     }
   }
 }
+
+TEST_CASE("bapindex and mpeg4 samplers: segments, float columns, column order, packed, closed loop, I-frames",
+          "[sampling]") {
+  // The prefix sampler stops after t's segment and reorders one row; mpeg4's decodes t's segment only.
+  Motion m = read_motion(data_file("05_02.amc"));
+  m.X.conservativeResize(std::min<Eigen::Index>(m.frames(), 400), m.dofs());
+  const std::vector<std::pair<std::string, CodecOptions>> cases = {
+      {"bapindex", {{"nd", "37"}, {"fdf", "6"}, {"fdf-order", "level"}}},
+      {"bapindex", {{"nd", "50"}, {"bits", "5"}, {"pack", "1"}, {"closed-loop", "1"}}},
+      {"bapindex", {{"nd", "1"}, {"bits", "12"}}},
+      {"mpeg4", {{"iframe", "1"}}},
+      {"mpeg4-fast", {{"iframe", "7"}}},
+      {"mpeg4-fast", {}}};
+  for (const auto& [name, opt] : cases) {
+    const auto codec = find_codec(name).create(opt);
+    const Encoded e = codec->encode(m);
+    MotionMatrix full(m.frames(), m.dofs());
+    codec->decode(e.bytes, full, "s");
+    const auto sampler = codec->sampler(e.bytes, "s");
+    std::vector<float> pose(static_cast<std::size_t>(m.dofs()));
+    // Backwards and forwards, so no state carries from one pose to the next.
+    for (Eigen::Index t : {Eigen::Index{399}, Eigen::Index{0}, Eigen::Index{36}, Eigen::Index{37},
+                           Eigen::Index{38}, Eigen::Index{200}, Eigen::Index{7}, Eigen::Index{6},
+                           Eigen::Index{1}, Eigen::Index{398}}) {
+      std::fill(pose.begin(), pose.end(), -12345.f);
+      sampler->sample(t, pose);
+      INFO(codec->describe() << ", frame " << t);
+      CHECK(std::memcmp(pose.data(), full.row(t).data(), pose.size() * sizeof(float)) == 0);
+    }
+  }
+}

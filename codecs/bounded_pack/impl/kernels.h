@@ -1,5 +1,5 @@
 #pragma once
-// What the scalar, AVX2 and AVX-512 block decoders share: the stream's
+// What the scalar, AVX2, AVX-512 and NEON block decoders share: the stream's
 // per-column constants, padded to whole 16-column groups, and one signature.
 // Every kernel gives the same bits.
 #include <cstddef>
@@ -82,6 +82,9 @@ void decode_block_avx2(const StreamPlan &p, const std::byte *block,
 void decode_block_avx512(const StreamPlan &p, const std::byte *block,
                          std::uint32_t last, std::uint32_t from, float *out,
                          BlockState &st);
+void decode_block_neon(const StreamPlan &p, const std::byte *block,
+                       std::uint32_t last, std::uint32_t from, float *out,
+                       BlockState &st); // aarch64 builds only
 bool have_avx512_vbmi(); // F, BW, VL and VBMI
 inline constexpr std::size_t kSimdOverread = 64;
 
