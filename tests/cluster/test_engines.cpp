@@ -16,9 +16,12 @@ namespace {
 
 // Deterministic columns don't depend on timing: one repetition, a coarse nd grid, 33 fps only. No
 // frontier inside tables (three quarters of a run's time): the frontier's own shards are tested below,
-// and the merge of tables' frontier.csv by the two-shard default-tables test.
-std::string corpus_options() {
-  return " --data " + quote(test::shared_data_dir().string()) +
+// and the merge of tables' frontier.csv by the two-shard default-tables test. The engines are tested on
+// nine clips of the shared corpus (its shorter trials, a BVH file among them, every shard of 4 holding
+// some), not all nineteen: what they orchestrate does not grow with the corpus, their time does.
+std::string corpus_options(const std::string& clips =
+                               "02_01,02_03,02_04,16_01,16_03,16_05,16_09,35_01,131_01-bvh") {
+  return " --data " + quote(test::shared_data_dir().string()) + " --clips " + clips +
          " --fps 33 --no-native --min-reps 1 --min-time 0 --max-nd-values 6 --meters none --no-frontier";
 }
 
@@ -184,7 +187,7 @@ TEST_CASE("GNU parallel: 4 shards on local cores and the merge equal one process
   test::Result s = test::run_shell("BAPBENCH=" + quote(test::bapbench()) + " timeout 600 " +
                                    script("scripts/parallel-tables") + " -n 2 --sshloginfile " +
                                    quote((d / "hosts").string()) + " " + quote((d / "ssh").string()) + " --" +
-                                   corpus_options() + " --clips 02_03,16_05,131_01-bvh");
+                                   corpus_options("02_03,16_05,131_01-bvh"));
   INFO(s.out);
   REQUIRE(s.code == 0);
   CHECK(report::read_csv(d / "ssh" / "merged" / "fps33" / "table2.csv").rows().size() == 3);
