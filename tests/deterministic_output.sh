@@ -7,7 +7,8 @@ set -eu
 bin=$1 src=$2 work=$3
 rm -rf "$work"
 mkdir -p "$work"
-"$bin" tables --progress never --out "$work/tables" > "$work/tables.log"
+# One timed repetition and no meters: the checked columns do not depend on timing.
+"$bin" tables --progress never --min-reps 1 --min-time 0 --meters none --out "$work/tables" > "$work/tables.log"
 "$bin" frontier --no-plots --progress never --min-time 0 --min-reps 1 --out "$work/frontier33" > "$work/frontier33.log"
 status=0
 python3 "$src/scripts/deterministic-columns" "$work/tables" --against "$src/tests/fixtures/deterministic/tables.txt.gz" || status=1
