@@ -49,7 +49,8 @@ struct QcpColumn {
 inline constexpr QcpColumn kQcpColumns[] = {
     {"bai8_fdf", "bai8"},           {"bai8_nd", "bai8"},           {"bai_packed_fdf", "bai_packed"},
     {"bai_packed_nd", "bai_packed"}, {"bai_packed_bits", "bai_packed"}, {"bai_closed_fdf", "bai_closed"},
-    {"bai_closed_nd", "bai_closed"}, {"bounded_rans_max_error_bound_cm", "bounded-rans"}};
+    {"bai_closed_nd", "bai_closed"}, {"bounded_rans_max_error_bound_cm", "bounded-rans"},
+    {"bounded_pack_max_error_bound_cm", "bounded-pack"}};
 
 struct Run {
   std::filesystem::path dir;

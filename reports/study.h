@@ -124,8 +124,9 @@ struct CurveCell {
   double def = 0;
 };
 
-// Table 2's bounded-rans row: its --max-error bisected so that its file is the largest that fits the
-// budget (MPEG-4's file bytes), then encoded, decoded and measured like the others.
+// Table 2's error-bounded rows (bounded-rans, bounded-pack): the codec's --max-error bisected so that
+// its file is the largest that fits the budget (MPEG-4's file bytes), then encoded, decoded and
+// measured like the others.
 struct BoundChoice {
   bool feasible = false;  // a bound in the codec's range gives a file ≤ the budget
   double bound_cm = 0;    // the --max-error chosen (the loosest tried when infeasible)
@@ -152,7 +153,15 @@ struct ClipStudy {
   DecodeCost mpeg4_decode, mpeg4_fast_decode, bai8_decode, bai_packed_decode, bai_closed_decode;
   BoundChoice bounded;        // bounded-rans at the equal-size budget
   DecodeCost bounded_decode;  // timed in the same interleaved group
+  BoundChoice bounded_pack;        // bounded-pack at the equal-size budget
+  DecodeCost bounded_pack_decode;  // timed in the same interleaved group
   std::optional<DecodeCost> speed_probe;  // timed in the same group; its figures are per pass
+  // Every codec's decode cost above, in Table 2's order (the speed probe apart): what samples.csv,
+  // energy.json and the RAPL warnings walk, so that a new stream is listed once.
+  std::vector<const DecodeCost*> decode_costs() const {
+    return {&mpeg4_decode, &mpeg4_fast_decode, &bai8_decode, &bai_packed_decode, &bai_closed_decode, &bounded_decode,
+            &bounded_pack_decode};
+  }
   // The interleaved decode measurement of this clip.
   int decode_cpu = -1;           // the CPU the timed thread was pinned to; -1 when not
   std::string decode_pinning;    // "pinned to CPU 1" or why not

@@ -1,6 +1,7 @@
 #include "reports/summary.h"
 
 #include <algorithm>
+#include <tuple>
 #include <fmt/format.h>
 
 #include "reports/csv.h"
@@ -74,28 +75,30 @@ void table2(std::string& o, const std::vector<ClipStudy>& clips) {
                      c.bai_closed.fdf, c.bai_closed.nd, c.bai_closed.bytes, num(c.bai_closed.def_cm), num(c.bai8.def_cm),
                      cost_cell(c.bai_closed_decode));
 
-  // bounded-rans at the same budget: its bound bisected to MPEG-4's file bytes.
-  o += "\nbounded-rans (our error-bounded codec) at the same budget: its `--max-error` is chosen by bisection over the "
-       "bound so that its file is the largest that fits MPEG-4's file bytes: the chosen bound fits, the bisection's "
-       "tighter end (within 0.1 %) does not. File bytes are not monotone in the bound at the 1 % scale, so this is "
-       "that crossing, not a global optimum (`bounded_rans_*` in `table2.csv`; max error and DEF by the study's own "
-       "FK):\n\n"
-       "| motion | fits | --max-error cm | bytes (MPEG-4 B) | tighter end cm: B | max error cm | DEF cm | MPEG-4 max error cm "
-       "| decode cost/frame | M4 ÷ bounded | M4-fast ÷ bounded | bounded ÷ BAI b=8 |\n"
-       "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  for (const auto& c : clips) {
-    const BoundChoice& b = c.bounded;
-    std::string over_bai = "n/a";
-    if (b.stream.bytes && c.bounded_decode.cost_per_frame.value && c.bai8_decode.cost_per_frame.value &&
-        c.bounded_decode.cost_meter == c.bai8_decode.cost_meter && *c.bai8_decode.cost_per_frame.value > 0)
-      over_bai = num(*c.bounded_decode.cost_per_frame.value / *c.bai8_decode.cost_per_frame.value, 1) + "×";
-    const std::string tighter = b.tighter_cm > 0 ? fmt::format("{}: {}", num(b.tighter_cm, 6), b.tighter_bytes) : "none";
-    o += fmt::format("| {} | {} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {} |\n", c.motion,
-                     b.feasible ? "yes" : "no (loosest bound shown)", num(b.bound_cm, 6), b.stream.bytes, c.budget_bytes,
-                     tighter, num(b.stream.max_error_cm, 4), num(b.stream.def_cm), num(c.mpeg4.max_error_cm, 4),
-                     cost_cell(c.bounded_decode), ratio(c.bounded_decode, c.mpeg4_decode),
-                     ratio(c.bounded_decode, c.mpeg4_fast_decode), over_bai);
-  }
+  // bounded-rans and bounded-pack at the same budget: each one's bound bisected to MPEG-4's file bytes.
+  o += "\nThe error-bounded codecs (bounded-rans, bounded-pack) at the same budget: each one's `--max-error` is "
+       "chosen by bisection over the bound so that its file is the largest that fits MPEG-4's file bytes: the chosen "
+       "bound fits, the bisection's tighter end (within 0.1 %) does not. File bytes are not monotone in the bound at "
+       "the 1 % scale, so this is that crossing, not a global optimum (`bounded_rans_*` and `bounded_pack_*` in "
+       "`table2.csv`; max error and DEF by the study's own FK):\n\n"
+       "| motion | codec | fits | --max-error cm | bytes (MPEG-4 B) | tighter end cm: B | max error cm | DEF cm "
+       "| MPEG-4 max error cm | decode cost/frame | M4 ÷ codec | M4-fast ÷ codec | codec ÷ BAI b=8 |\n"
+       "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& c : clips)
+    for (const auto& [name, b, d] : {std::tuple{"bounded-rans", &c.bounded, &c.bounded_decode},
+                                     std::tuple{"bounded-pack", &c.bounded_pack, &c.bounded_pack_decode}}) {
+      std::string over_bai = "n/a";
+      if (b->stream.bytes && d->cost_per_frame.value && c.bai8_decode.cost_per_frame.value &&
+          d->cost_meter == c.bai8_decode.cost_meter && *c.bai8_decode.cost_per_frame.value > 0)
+        over_bai = num(*d->cost_per_frame.value / *c.bai8_decode.cost_per_frame.value, 1) + "×";
+      const std::string tighter =
+          b->tighter_cm > 0 ? fmt::format("{}: {}", num(b->tighter_cm, 6), b->tighter_bytes) : "none";
+      o += fmt::format("| {} | {} | {} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {} |\n", c.motion, name,
+                       b->feasible ? "yes" : "no (loosest bound shown)", num(b->bound_cm, 6), b->stream.bytes,
+                       c.budget_bytes, tighter, num(b->stream.max_error_cm, 4), num(b->stream.def_cm),
+                       num(c.mpeg4.max_error_cm, 4), cost_cell(*d), ratio(*d, c.mpeg4_decode),
+                       ratio(*d, c.mpeg4_fast_decode), over_bai);
+    }
 
   // Where MPEG-4's decode cost comes from: the linear search over each column's alphabet.
   o += "\nWhere MPEG-4's decode cost comes from. The FBA decoder finds each symbol by a linear search down its "
@@ -129,8 +132,7 @@ void table2(std::string& o, const std::vector<ClipStudy>& clips) {
   // Every RAPL interval warning, with the cells it affects.
   std::string warned;
   for (const auto& c : clips)
-    for (const DecodeCost* d : {&c.mpeg4_decode, &c.mpeg4_fast_decode, &c.bai8_decode, &c.bai_packed_decode,
-                                &c.bai_closed_decode, &c.bounded_decode})
+    for (const DecodeCost* d : c.decode_costs())
       for (const auto& w : d->warnings) warned += fmt::format("- {} {} decode energy: {}\n", c.motion, d->codec, w);
   if (!warned.empty()) o += "\n**RAPL warnings** (the energy cells named are affected; their `*_energy_source` says so too):\n\n" + warned;
 }

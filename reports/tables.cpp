@@ -219,14 +219,15 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
   choice_header(h, "bai_closed");
   decode_header(h, "bai_closed");
   h.push_back("bai_closed_over_mpeg4_decode_cost");
-  // bounded-rans at the equal-size budget: the --max-error bisected to the largest file ≤ MPEG-4's bytes
-  for (const char* c : {"feasible", "max_error_bound_cm", "tighter_bound_cm", "tighter_bound_bytes", "bisection_encode_calls",
-                        "bytes", "def_units", "def_cm", "max_error_cm", "params"})
-    h.push_back(std::string("bounded_rans_") + c);
-  decode_header(h, "bounded_rans");
-  h.push_back("bounded_rans_over_mpeg4_decode_cost");
-  h.push_back("bounded_rans_over_mpeg4_fast_decode_cost");
-  h.push_back("bounded_rans_over_bai8_decode_cost");
+  // bounded-rans and bounded-pack at the equal-size budget: each --max-error bisected to the largest file
+  // ≤ MPEG-4's bytes
+  for (const char* p : {"bounded_rans", "bounded_pack"}) {
+    for (const char* c : {"feasible", "max_error_bound_cm", "tighter_bound_cm", "tighter_bound_bytes",
+                          "bisection_encode_calls", "bytes", "def_units", "def_cm", "max_error_cm", "params"})
+      h.push_back(fmt::format("{}_{}", p, c));
+    decode_header(h, p);
+    for (const char* over : {"mpeg4", "mpeg4_fast", "bai8"}) h.push_back(fmt::format("{}_over_{}_decode_cost", p, over));
+  }
   h.push_back("grid_points");
   h.push_back("nd_step");
   for (const char* c : {"decode_cpu", "decode_pinning", "load_before", "load_after", "online_cpus", "decode_s"})
@@ -254,15 +255,16 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
     choice_cells(t, c.bai_closed);
     decode_cells(t, c.bai_closed_decode);
     t.cell(ratio(c.bai_closed_decode, c.mpeg4_decode), 9);
-    const BoundChoice& b = c.bounded;
-    t.cell_bool(b.feasible).cell(b.bound_cm, 9);
-    if (b.tighter_cm > 0) t.cell(b.tighter_cm, 9).cell_int(static_cast<long long>(b.tighter_bytes));
-    else t.cell("").cell("");  // the smallest bound fits: no tighter end
-    t.cell_int(b.encodes).cell_int(static_cast<long long>(b.stream.bytes));
-    t.cell(b.stream.def).cell(b.stream.def_cm, 4).cell(b.stream.max_error_cm).cell(b.stream.params);
-    decode_cells(t, c.bounded_decode);
-    t.cell(ratio(c.bounded_decode, c.mpeg4_decode), 9).cell(ratio(c.bounded_decode, c.mpeg4_fast_decode), 9);
-    t.cell(ratio(c.bounded_decode, c.bai8_decode), 9);
+    for (const auto& [b, d] :
+         {std::pair{&c.bounded, &c.bounded_decode}, std::pair{&c.bounded_pack, &c.bounded_pack_decode}}) {
+      t.cell_bool(b->feasible).cell(b->bound_cm, 9);
+      if (b->tighter_cm > 0) t.cell(b->tighter_cm, 9).cell_int(static_cast<long long>(b->tighter_bytes));
+      else t.cell("").cell("");  // the smallest bound fits: no tighter end
+      t.cell_int(b->encodes).cell_int(static_cast<long long>(b->stream.bytes));
+      t.cell(b->stream.def).cell(b->stream.def_cm, 4).cell(b->stream.max_error_cm).cell(b->stream.params);
+      decode_cells(t, *d);
+      t.cell(ratio(*d, c.mpeg4_decode), 9).cell(ratio(*d, c.mpeg4_fast_decode), 9).cell(ratio(*d, c.bai8_decode), 9);
+    }
     t.cell_int(static_cast<long long>(c.bai8.grid_points)).cell_int(c.nd_step);
     t.cell_int(c.decode_cpu).cell(c.decode_pinning);
     t.cell(c.load_before >= 0 ? std::optional<double>(c.load_before) : std::nullopt, 2);
@@ -326,8 +328,7 @@ CsvTable build_samples(const std::vector<ClipStudy>& clips) {
     }
   };
   for (const auto& c : clips) {
-    for (const DecodeCost* d : {&c.mpeg4_decode, &c.mpeg4_fast_decode, &c.bai8_decode, &c.bai_packed_decode,
-                                &c.bai_closed_decode, &c.bounded_decode})
+    for (const DecodeCost* d : c.decode_costs())
       for (const auto& s : d->samples) rows(c.clip, d->codec, s.measure, s.unit, s.meter, s.values, s.rounds, s.state);
     if (c.speed_probe)
       for (const auto& s : c.speed_probe->samples)
@@ -393,8 +394,7 @@ CsvTable build_fig5(const ClipStudy& c) {
 nlohmann::json energy_json(const std::vector<ClipStudy>& clips) {
   nlohmann::json cells = nlohmann::json::array();
   for (const auto& c : clips)
-    for (const DecodeCost* d : {&c.mpeg4_decode, &c.mpeg4_fast_decode, &c.bai8_decode, &c.bai_packed_decode,
-                                &c.bai_closed_decode}) {
+    for (const DecodeCost* d : c.decode_costs()) {
       const Measurement& e = d->energy_per_frame_J;
       auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
       nlohmann::json whole = nlohmann::json::object();

@@ -74,7 +74,8 @@ const Registration reg(
       sub.add_flag("!--no-frontier", a->job.frontier, "skip the reduced frontier (bapbench frontier --reduced)");
       sub.add_flag("--force", a->job.force, "write into a folder that holds another commit's results");
       sub.add_option("--codecs", a->codecs, "time the decode of only these codecs or streams (bapindex, mpeg4, mpeg4-fast, "
-                                            "bai8, bai_packed, bai_closed, bounded-rans; comma-separated; default all)")->type_name("LIST");
+                                            "bai8, bai_packed, bai_closed, bounded-rans, bounded-pack; comma-separated; "
+                                            "default all)")->type_name("LIST");
       sub.add_option("--decoder", a->job.decoder,
                      "BAP-Indexing decoder loop of the timed decodes: scalar | avx2 | avx512 (x86-64) | neon (aarch64) | auto (the widest this "
                      "CPU runs); in machine.json and summary.md")

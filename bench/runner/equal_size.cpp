@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "codecs/bapindex/qcp_search.h"
 #include "codecs/codec.h"
@@ -15,7 +16,13 @@ double four_digits(double x) { return std::stod(fmt::format("{:.4g}", x)); }
 
 }  // namespace
 
-EqualSizeBound equal_size_bound(const Motion& m, std::size_t budget_bytes, double start_cm) {
+EqualSizeBound equal_size_bound(const std::string& codec, const Motion& m, std::size_t budget_bytes, double start_cm) {
+  const CodecEntry& entry = find_codec(codec);
+  const OptionSpec* spec = entry.option("max-error");
+  // A caller's mistake, not the user's: the bisection needs a finite range above 0 (log steps).
+  if (!spec || spec->kind != OptionKind::number || !(spec->min > 0) || !std::isfinite(spec->max))
+    throw std::logic_error("equal_size_bound: codec " + codec + " has no bounded number option max-error");
+  const double min_cm = spec->min, max_cm = spec->max;
   int encodes = 0;
   struct Tried {
     double bound = 0;
@@ -23,16 +30,16 @@ EqualSizeBound equal_size_bound(const Motion& m, std::size_t budget_bytes, doubl
   };
   auto encode_at = [&](double bound) {
     ++encodes;
-    return Tried{bound, find_codec("bounded-rans").create({{"max-error", fmt::format("{}", bound)}})->encode(m).bytes.size()};
+    return Tried{bound, entry.create({{"max-error", fmt::format("{}", bound)}})->encode(m).bytes.size()};
   };
   auto fits = [&](const Tried& t) { return bapindex::fits(t.bytes, budget_bytes); };  // Table 2's rule
   Tried lo, hi;  // lo: a bound whose file does not fit (bound 0: none tried); hi: one whose file fits
   bool have_hi = false;
-  Tried t = encode_at(four_digits(std::clamp(start_cm, kMinBoundCm, kMaxBoundCm)));
+  Tried t = encode_at(four_digits(std::clamp(start_cm, min_cm, max_cm)));
   if (fits(t)) {
     hi = t, have_hi = true;
-    while (hi.bound > kMinBoundCm) {
-      const Tried down = encode_at(four_digits(std::max(kMinBoundCm, hi.bound / 2)));
+    while (hi.bound > min_cm) {
+      const Tried down = encode_at(four_digits(std::max(min_cm, hi.bound / 2)));
       if (!fits(down)) {
         lo = down;
         break;
@@ -41,8 +48,8 @@ EqualSizeBound equal_size_bound(const Motion& m, std::size_t budget_bytes, doubl
     }
   } else {
     lo = t;
-    while (lo.bound < kMaxBoundCm) {
-      const Tried up = encode_at(four_digits(std::min(kMaxBoundCm, lo.bound * 2)));
+    while (lo.bound < max_cm) {
+      const Tried up = encode_at(four_digits(std::min(max_cm, lo.bound * 2)));
       if (fits(up)) {
         hi = up, have_hi = true;
         break;
@@ -60,7 +67,7 @@ EqualSizeBound equal_size_bound(const Motion& m, std::size_t budget_bytes, doubl
   }
   EqualSizeBound out;
   out.feasible = have_hi;
-  const Tried& chosen = have_hi ? hi : lo;  // infeasible: the loosest bound tried, 1000 cm
+  const Tried& chosen = have_hi ? hi : lo;  // infeasible: the loosest bound tried, the range's top
   out.bound_cm = chosen.bound;
   out.option = fmt::format("{}", chosen.bound);
   out.bytes = chosen.bytes;

@@ -1,6 +1,7 @@
 #pragma once
-// Table 2's bounded-rans row is at the equal-size budget: the --max-error bound whose file is the
-// largest that fits MPEG-4's file bytes, found by bisection over the bound.
+// Table 2's error-bounded rows (bounded-rans, bounded-pack) are at the equal-size budget: the
+// --max-error bound whose file is the largest that fits MPEG-4's file bytes, found by bisection over
+// the bound.
 #include <cstddef>
 #include <string>
 
@@ -9,7 +10,7 @@
 namespace bap::bench {
 
 struct EqualSizeBound {
-  bool feasible = false;    // some bound in [kMinBoundCm, kMaxBoundCm] gives a file ≤ the budget
+  bool feasible = false;    // some bound in the codec's --max-error range gives a file ≤ the budget
   double bound_cm = 0;      // the chosen --max-error (4 significant digits); the loosest tried when infeasible
   std::string option;       // its text as passed to the codec ("0.2718")
   std::size_t bytes = 0;    // that file's bytes
@@ -18,13 +19,12 @@ struct EqualSizeBound {
   int encodes = 0;          // encodes the search took
 };
 
-inline constexpr double kMinBoundCm = 1e-4, kMaxBoundCm = 1000;  // bounded-rans' --max-error range
-
-// Bracket the budget from `start_cm` by halving or doubling the bound, then bisect in log(bound) on
-// 4-significant-digit bounds until the ends are within 0.1 % (or neighbours): the chosen bound fits and
-// the tighter end, just below it, does not, so its file is the largest that fits there. File bytes are
-// not monotone in the bound at the 1 % scale (the verified step scale lands on other steps), so a
-// bound far tighter may fit again; the search reports this crossing, not a global optimum.
-EqualSizeBound equal_size_bound(const Motion& m, std::size_t budget_bytes, double start_cm);
+// For `codec`, a registry codec with a number option `max-error` in cm (its declared range bounds the
+// search). Bracket the budget from `start_cm` by halving or doubling the bound, then bisect in
+// log(bound) on 4-significant-digit bounds until the ends are within 0.1 % (or neighbours): the chosen
+// bound fits and the tighter end, just below it, does not, so its file is the largest that fits there.
+// File bytes are not monotone in the bound at the 1 % scale (the verified step scale lands on other
+// steps), so a bound far tighter may fit again; the search reports this crossing, not a global optimum.
+EqualSizeBound equal_size_bound(const std::string& codec, const Motion& m, std::size_t budget_bytes, double start_cm);
 
 }  // namespace bap::bench

@@ -434,16 +434,22 @@ PreparedClip prepare_clip(const ClipSpec& spec, const StudyOptions& opt, const P
     }
   }
 
-  stage("bounded-rans at MPEG-4's size");
-  // Bisection over its bound, started at MPEG-4's own max error (bench/runner/equal_size.h).
-  const EqualSizeBound eq = equal_size_bound(m, c.budget_bytes, c.mpeg4.max_error_cm);
-  Stream sbr = encode_with("bounded-rans", {{"max-error", eq.option}}, m);
-  c.bounded.feasible = eq.feasible;
-  c.bounded.bound_cm = eq.bound_cm;
-  c.bounded.tighter_cm = eq.tighter_cm;
-  c.bounded.tighter_bytes = eq.tighter_bytes;
-  c.bounded.encodes = eq.encodes;
-  c.bounded.stream = figures_of(sbr, m, fk, original, opt);
+  // The error-bounded codecs: each one's bound bisected from MPEG-4's own max error to the largest
+  // file that fits (bench/runner/equal_size.h), then encoded at it.
+  auto at_mpeg4_size = [&](const std::string& codec, report::BoundChoice& b) {
+    stage(codec + " at MPEG-4's size");
+    const EqualSizeBound eq = equal_size_bound(codec, m, c.budget_bytes, c.mpeg4.max_error_cm);
+    Stream s = encode_with(codec, {{"max-error", eq.option}}, m);
+    b.feasible = eq.feasible;
+    b.bound_cm = eq.bound_cm;
+    b.tighter_cm = eq.tighter_cm;
+    b.tighter_bytes = eq.tighter_bytes;
+    b.encodes = eq.encodes;
+    b.stream = figures_of(s, m, fk, original, opt);
+    return s;
+  };
+  Stream sbr = at_mpeg4_size("bounded-rans", c.bounded);
+  Stream sbp = at_mpeg4_size("bounded-pack", c.bounded_pack);
 
   // The decodes are timed later, in rounds over a batch of clips (measure_decode_rounds).
   auto d = std::make_unique<ClipDecodes>();
@@ -462,6 +468,7 @@ PreparedClip prepare_clip(const ClipSpec& spec, const StudyOptions& opt, const P
   add("bai8", std::move(s8), &ClipStudy::bai8_decode);
   add("bai_packed", std::move(spk), &ClipStudy::bai_packed_decode);
   add("bounded-rans", std::move(sbr), &ClipStudy::bounded_decode);
+  add("bounded-pack", std::move(sbp), &ClipStudy::bounded_pack_decode);
   if (scl) add("bai_closed", std::move(*scl), &ClipStudy::bai_closed_decode);
   else c.bai_closed_decode = not_decoded("bai_closed", "closed-loop search not run (--no-closed-loop)");
   d->motion = std::move(m);

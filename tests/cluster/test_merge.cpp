@@ -123,12 +123,12 @@ TEST_CASE("merge refuses shards that do not belong together, naming the differen
     test::Result r = merge(s1 + " " + s2);
     INFO(r.out);
     REQUIRE(r.code == 0);
-    // energy.json: every shard's cells, in corpus order (5 decode streams a clip).
+    // energy.json: every shard's cells, in corpus order (7 decode streams a clip: ClipStudy::decode_costs).
     const auto e = test::read_json(d / "out" / "fps33" / "energy.json");
     const auto data = test::read_json(d / "out" / "machine.json")["data"];
     REQUIRE(data.size() == 3);
-    REQUIRE(e["cells"].size() == 15);
-    for (std::size_t i = 0; i < 15; ++i) CHECK(e["cells"][i]["clip"] == data[i / 5]["clip"]);
+    REQUIRE(e["cells"].size() == 21);
+    for (std::size_t i = 0; i < 21; ++i) CHECK(e["cells"][i]["clip"] == data[i / 7]["clip"]);
     CHECK(e["what"] == test::read_json(d / "s1" / "fps33" / "energy.json")["what"]);
   }
   SECTION("samples.csv rows of every shard, in corpus order") {

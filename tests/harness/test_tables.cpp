@@ -155,45 +155,91 @@ TEST_CASE("every point marked feasible has file bytes <= MPEG-4 file bytes (jog 
   }
 }
 
-// Issue 14: bounded-rans at the equal-size budget, its bound bisected to the largest file ≤ MPEG-4's bytes.
-TEST_CASE("bounded-rans row: the file fits MPEG-4's bytes, a tighter bound's does not, the bound holds", "[tables]") {
+// Issue 14 (bounded-rans) and issue 24 §5 (bounded-pack): each error-bounded codec at the equal-size
+// budget, its bound bisected to the largest file ≤ MPEG-4's bytes.
+TEST_CASE("bounded-rans and bounded-pack rows: the file fits MPEG-4's bytes, a tighter bound's does not, the bound holds",
+          "[tables]") {
   const auto& c = jog_study();
   const Motion m = jog33();
-  const report::BoundChoice& b = c.bounded;
-  REQUIRE(b.feasible);
-  REQUIRE(b.encodes >= 2);
-  auto bytes_at = [&](double bound) {
-    return find_codec("bounded-rans").create({{"max-error", fmt::format("{}", bound)}})->encode(m).bytes.size();
-  };
-  // The row's file is the codec's real file at the chosen bound, and fits.
-  CHECK(b.stream.bytes == bytes_at(b.bound_cm));
-  CHECK(b.stream.bytes <= c.mpeg4.bytes);
-  // Largest that fits at the crossing: the bisection's tighter end, within 0.1 % (or the 4-digit
-  // neighbour), gives a file above MPEG-4's bytes. (Bytes are not monotone in the bound at the 1 %
-  // scale, so a much tighter bound may fit again; the row reports this crossing.)
-  REQUIRE(b.tighter_cm > 0);
-  CHECK(b.tighter_cm < b.bound_cm);
-  CHECK((b.bound_cm / b.tighter_cm <= 1.001 + 1e-12 ||
-         std::stod(fmt::format("{:.4g}", std::sqrt(b.bound_cm * b.tighter_cm))) <= b.tighter_cm ||
-         std::stod(fmt::format("{:.4g}", std::sqrt(b.bound_cm * b.tighter_cm))) >= b.bound_cm));
-  CHECK(bytes_at(b.tighter_cm) == b.tighter_bytes);
-  CHECK(b.tighter_bytes > c.mpeg4.bytes);
-  // The guarantee, by the study's FK: measured max error ≤ the bound.
-  CHECK(b.stream.max_error_cm <= b.bound_cm);
-  CHECK(b.stream.max_error_cm > 0);
   CsvTable t2 = report::build_table2({c});
-  CHECK(num(t2, "bounded_rans_bytes") == static_cast<double>(b.stream.bytes));
-  CHECK(num(t2, "bounded_rans_max_error_bound_cm") == Approx(b.bound_cm).epsilon(1e-9));
-  CHECK(num(t2, "bounded_rans_tighter_bound_bytes") == static_cast<double>(b.tighter_bytes));
-  CHECK(t2.at(0, "bounded_rans_feasible") == "true");
-  // Timed in the same group as the others, with the same columns.
-  REQUIRE(c.bounded_decode.cost_per_frame.value);
-  CHECK(c.bounded_decode.codec == "bounded-rans");
-  CHECK(c.bounded_decode.cost_meter == c.mpeg4_decode.cost_meter);
-  CHECK(num(t2, "bounded_rans_decode_reps") == static_cast<double>(c.bounded_decode.reps));
-  CHECK(num(t2, "bounded_rans_over_mpeg4_decode_cost") ==
-        Approx(num(t2, "bounded_rans_decode_cost_per_frame") / num(t2, "mpeg4_decode_cost_per_frame")).epsilon(2e-3));
-  CHECK(t2.at(0, "bounded_rans_bus_energy_source").find("no counting decoder") != std::string::npos);
+  struct Row {
+    std::string codec, prefix;
+    const report::BoundChoice* b;
+    const report::DecodeCost* d;
+  };
+  for (const Row& r : {Row{"bounded-rans", "bounded_rans", &c.bounded, &c.bounded_decode},
+                       Row{"bounded-pack", "bounded_pack", &c.bounded_pack, &c.bounded_pack_decode}}) {
+    INFO(r.codec);
+    const report::BoundChoice& b = *r.b;
+    REQUIRE(b.feasible);
+    REQUIRE(b.encodes >= 2);
+    auto bytes_at = [&](double bound) {
+      return find_codec(r.codec).create({{"max-error", fmt::format("{}", bound)}})->encode(m).bytes.size();
+    };
+    // The row's file is the codec's real file at the chosen bound, and fits.
+    CHECK(b.stream.codec == r.codec);
+    CHECK(b.stream.bytes == bytes_at(b.bound_cm));
+    CHECK(b.stream.bytes <= c.mpeg4.bytes);
+    // Largest that fits at the crossing: the bisection's tighter end, within 0.1 % (or the 4-digit
+    // neighbour), gives a file above MPEG-4's bytes. (Bytes are not monotone in the bound at the 1 %
+    // scale, so a much tighter bound may fit again; the row reports this crossing.)
+    REQUIRE(b.tighter_cm > 0);
+    CHECK(b.tighter_cm < b.bound_cm);
+    CHECK((b.bound_cm / b.tighter_cm <= 1.001 + 1e-12 ||
+           std::stod(fmt::format("{:.4g}", std::sqrt(b.bound_cm * b.tighter_cm))) <= b.tighter_cm ||
+           std::stod(fmt::format("{:.4g}", std::sqrt(b.bound_cm * b.tighter_cm))) >= b.bound_cm));
+    CHECK(bytes_at(b.tighter_cm) == b.tighter_bytes);
+    CHECK(b.tighter_bytes > c.mpeg4.bytes);
+    // The guarantee, by the study's FK: measured max error ≤ the bound.
+    CHECK(b.stream.max_error_cm <= b.bound_cm);
+    CHECK(b.stream.max_error_cm > 0);
+    CHECK(num(t2, r.prefix + "_bytes") == static_cast<double>(b.stream.bytes));
+    CHECK(num(t2, r.prefix + "_max_error_bound_cm") == Approx(b.bound_cm).epsilon(1e-9));
+    CHECK(num(t2, r.prefix + "_tighter_bound_cm") == Approx(b.tighter_cm).epsilon(1e-9));
+    CHECK(num(t2, r.prefix + "_tighter_bound_bytes") == static_cast<double>(b.tighter_bytes));
+    CHECK(num(t2, r.prefix + "_bisection_encode_calls") == b.encodes);
+    CHECK(num(t2, r.prefix + "_max_error_cm") == Approx(b.stream.max_error_cm).margin(1e-6));  // 6 decimals
+    CHECK(t2.at(0, r.prefix + "_feasible") == "true");
+    CHECK(t2.at(0, r.prefix + "_params").find("max-error=") == 0);
+    // Timed in the same group as the others, with the same columns.
+    const report::DecodeCost& d = *r.d;
+    REQUIRE(d.cost_per_frame.value);
+    CHECK(d.codec == r.codec);
+    CHECK(d.cost_meter == c.mpeg4_decode.cost_meter);
+    CHECK(num(t2, r.prefix + "_decode_reps") == static_cast<double>(d.reps));
+    for (const char* over : {"mpeg4", "mpeg4_fast", "bai8"})
+      CHECK(num(t2, r.prefix + "_over_" + over + "_decode_cost") ==
+            Approx(num(t2, r.prefix + "_decode_cost_per_frame") / num(t2, std::string(over) + "_decode_cost_per_frame"))
+                .epsilon(2e-3));
+    CHECK(t2.at(0, r.prefix + "_bus_energy_source").find("no counting decoder") != std::string::npos);
+  }
+  // Two bisections, one per codec: bounded-pack's file is larger at an equal bound (docs/bounded-pack.md:
+  // 1.09–2.41× over the frontier grid), so at equal bytes its bound is the looser (jog: 0.0048 vs 0.0017 cm).
+  CHECK(c.bounded_pack.bound_cm > c.bounded.bound_cm);
+}
+
+TEST_CASE("tables --codecs bounded-pack times bounded-pack's decode alone, and still reports both bounded rows",
+          "[tables][cli]") {
+  auto dir = bap::test::scratch_dir("tables-codecs-bounded-pack");
+  REQUIRE(run(bapbench() + " tables --codecs bounded-pack --clips jog --no-native --no-closed-loop --no-frontier "
+                           "--max-nd-values 2 --min-time 0 --min-reps 2 --meters none --progress never --out " +
+              (dir / "o").string()) == 0);
+  CsvTable smp = report::read_csv(dir / "o" / "fps33" / "samples.csv");
+  std::set<std::string> decoded;
+  for (std::size_t r = 0; r < smp.rows().size(); ++r)
+    if (smp.at(r, "measure").rfind("decode_", 0) == 0) decoded.insert(smp.at(r, "codec"));
+  CHECK(decoded == std::set<std::string>{"bounded-pack"});
+  CsvTable t2 = report::read_csv(dir / "o" / "fps33" / "table2.csv");
+  CHECK(num(t2, "bounded_pack_decode_reps") >= 2);
+  CHECK(!t2.at(0, "bounded_pack_decode_cost_per_frame").empty());
+  CHECK(num(t2, "bounded_rans_decode_reps") == 0);
+  CHECK(t2.at(0, "bounded_rans_decode_cost_per_frame").empty());  // not selected: no figure, its source says why
+  // The bisections run either way: both rows are there and fit.
+  for (const char* p : {"bounded_rans", "bounded_pack"}) {
+    INFO(p);
+    CHECK(t2.at(0, std::string(p) + "_feasible") == "true");
+    CHECK(num(t2, std::string(p) + "_bytes") <= num(t2, "budget_bytes"));
+  }
 }
 
 TEST_CASE("ratio columns equal their quotients", "[tables]") {
@@ -289,7 +335,7 @@ TEST_CASE("tables CLI writes every file, refuses another commit's folder, and co
       CHECK(std::stod(smp.at(r, "running_tasks")) >= 1);  // this thread, at least
     }
     // Decodes, their speed probe and the encodes are timed in 3 rounds (--decode-rounds), each labelled.
-    for (const std::string codec : {"mpeg4", "bai8", "bounded-rans", "speed-probe"}) {
+    for (const std::string codec : {"mpeg4", "bai8", "bounded-rans", "bounded-pack", "speed-probe"}) {
       std::set<std::string> rounds;
       const std::string measure = codec == "speed-probe" ? "probe_cpu_ns_per_pass" : "decode_cpu_ns_per_frame";
       for (std::size_t r = 0; r < smp.rows().size(); ++r)
@@ -300,7 +346,7 @@ TEST_CASE("tables CLI writes every file, refuses another commit's folder, and co
     CsvTable t2a = report::read_csv(dir / "a" / "fps33" / "table2.csv");
     for (const auto& [codec, prefix] : std::vector<std::pair<std::string, std::string>>{
              {"mpeg4", "mpeg4"}, {"mpeg4-fast", "mpeg4_fast"}, {"bai8", "bai8"}, {"bai_packed", "bai_packed"},
-             {"bounded-rans", "bounded_rans"}}) {
+             {"bounded-rans", "bounded_rans"}, {"bounded-pack", "bounded_pack"}}) {
       std::vector<double> v;
       for (std::size_t r = 0; r < smp.rows().size(); ++r)
         if (smp.at(r, "codec") == codec && smp.at(r, "measure") == "decode_cpu_ns_per_frame") v.push_back(std::stod(smp.at(r, "value")));
