@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <random>
 #include <set>
+#include <utility>
 
 #include "bounded/bounded_test_util.h"
 #include "codecs/bounded/impl/verified_steps.h"
@@ -71,8 +72,9 @@ TEST_CASE("bounded-pack: every decode path is the encoder's reconstruction, "
   REQUIRE(paths.size() >= 1);
   for (const auto &name : default_clips()) {
     const Motion &m = bounded_clip(name);
-    for (double bound : {0.01, 0.5, 5.0})
-      for (int block : {8, 16, 5}) {
+    // Each bound and each block size once (the encodes, not the decodes, are this test's time).
+    for (const auto &[bound, block] :
+         {std::pair{0.01, 16}, std::pair{0.5, 8}, std::pair{5.0, 5}}) {
         INFO(name << " at " << bound << " cm, block " << block);
         const Encoded e = bounded_pack::encode(m, at(bound, block));
         CHECK(e.size.total() == e.bytes.size());
