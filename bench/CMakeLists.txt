@@ -16,6 +16,8 @@ target_link_libraries(bapbench PRIVATE bap_runner CLI11::CLI11 OpenMP::OpenMP_CX
 # The CLI is glue (the measured code lives in the libraries): -O1 halves the time spent compiling
 # header-only CLI11 in every subcommand.
 target_compile_options(bapbench PRIVATE -O1)
+# The headers every subcommand parses (CLI11 alone is most of each file's compile time): once a build.
+target_precompile_headers(bapbench PRIVATE <CLI/CLI.hpp> <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core>)
 add_dependencies(bapbench bapbench_commit_stamp)
 target_include_directories(bapbench PRIVATE ${BAPBENCH_GENERATED_DIR})
 target_compile_definitions(bapbench PRIVATE

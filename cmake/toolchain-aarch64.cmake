@@ -23,8 +23,8 @@ set(ENV{PKG_CONFIG_LIBDIR} "/usr/lib/${_bap_triplet}/pkgconfig:/usr/share/pkgcon
 set(ENV{PKG_CONFIG_PATH} "")
 set(ENV{PKG_CONFIG_SYSROOT_DIR} "")
 
-# -L: the cross toolchain's runtime (libstdc++, libgomp, the loader it linked against) from
-# /usr/aarch64-linux-gnu; every other library falls through to the :arm64 packages under
-# /usr/lib/aarch64-linux-gnu.
+# -L /: the :arm64 packages' loader, glibc, libstdc++ and libgomp (/lib/aarch64-linux-gnu), as on an
+# arm64 Debian machine. Not the cross toolchain's copies in /usr/aarch64-linux-gnu: under
+# qemu-user 7.2, a program loaded with that glibc (2.36-8cross1) spins in its first pthread_create.
 find_program(BAP_QEMU_AARCH64 qemu-aarch64-static REQUIRED)
-set(CMAKE_CROSSCOMPILING_EMULATOR ${BAP_QEMU_AARCH64} -L /usr/${_bap_triplet})
+set(CMAKE_CROSSCOMPILING_EMULATOR ${BAP_QEMU_AARCH64} -L /)

@@ -1,5 +1,7 @@
 #include "energy/impl/poller.h"
 
+#include <algorithm>
+
 #include "energy/clock.h"
 
 namespace bap::energy_impl {
@@ -20,24 +22,27 @@ void Poller::start(Read read, std::chrono::nanoseconds period) {
   failed_ = 0;
   sample();
   running_ = true;
+  // Sleeps in slices of at most 2 ms and checks the flag, rather than a condition variable's timed
+  // wait: under qemu-user (where the aarch64 build is tested) that wait spins and starves stop().
   thread_ = std::thread([this] {
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (running_) {
-      if (wake_.wait_for(lock, period_, [this] { return !running_; })) break;
-      lock.unlock();
+    using clock = std::chrono::steady_clock;
+    auto next = clock::now() + period_;
+    while (running_.load(std::memory_order_acquire)) {
+      const auto now = clock::now();
+      if (now < next) {
+        std::this_thread::sleep_for(std::min<clock::duration>(next - now, std::chrono::milliseconds(2)));
+        continue;
+      }
       sample();
-      lock.lock();
+      next += period_;
+      if (next < now) next = now + period_;  // a slow read: no burst of catch-up reads
     }
   });
 }
 
 std::vector<PolledValue> Poller::stop() {
   if (!thread_.joinable()) return std::move(series_);
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    running_ = false;
-  }
-  wake_.notify_all();
+  running_.store(false, std::memory_order_release);
   thread_.join();
   sample();
   return std::move(series_);

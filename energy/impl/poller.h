@@ -1,8 +1,8 @@
 #pragma once
 // A thread that reads a value every `period` and keeps (time, value) pairs: how slow whole-machine sensors
 // (hwmon power, the battery gauge) are watched through a window without the timed thread doing it.
+#include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <mutex>
@@ -38,9 +38,8 @@ class Poller {
   Read read_;
   std::chrono::nanoseconds period_{};
   std::thread thread_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool running_ = false;
+  std::mutex mutex_;  // guards series_ and failed_
+  std::atomic<bool> running_{false};
   std::vector<PolledValue> series_;
   std::size_t failed_ = 0;
 };
