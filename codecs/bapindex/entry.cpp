@@ -26,7 +26,8 @@ class BapIndexCodec final : public Codec {
     return bapindex::open_sampler(bytes, file, p_.decode);
   }
   std::string sample_cost() const override {
-    return "O(t): from the first row (X̂ row t is I plus the differences through t; the segments up to t's)";
+    return "O(t) in segments: from the first row, the segments up to t's, whole (with the default nd = n − 1, "
+           "one segment: the whole stream)";
   }
 
  private:
