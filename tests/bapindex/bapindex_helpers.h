@@ -1,5 +1,6 @@
 #pragma once
 // Shared helpers for the BAP-Indexing tests: the real clips and small synthetic motions.
+#include <cstring>
 #include <map>
 #include <string>
 
@@ -45,6 +46,22 @@ inline MotionMatrix decode_X(const Encoded& e, std::size_t n, std::size_t m) {
   MotionMatrix X(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(m));
   bapindex::decode(e.bytes, X, "test.bai");
   return X;
+}
+
+// A decode by one loop into a matrix pre-filled with −7, so that every value must be written.
+inline MotionMatrix decode_with(const Encoded& e, const Motion& mo, bapindex::DecoderPath path, bool verify = true) {
+  MotionMatrix X(mo.frames(), mo.dofs());
+  X.setConstant(-7.0f);
+  bapindex::DecodeOptions o;
+  o.path = path;
+  o.verify = verify;
+  bapindex::decode(e.bytes, X, "test.bai", o);
+  return X;
+}
+
+inline bool same_bits(const MotionMatrix& a, const MotionMatrix& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(float)) == 0;
 }
 
 }  // namespace bap::test

@@ -14,25 +14,7 @@
 
 using namespace bap;
 using namespace bap::bapindex;
-
-namespace {
-
-MotionMatrix decode_with(const Encoded& e, const Motion& mo, DecoderPath path, bool verify = true) {
-  MotionMatrix X(mo.frames(), mo.dofs());
-  X.setConstant(-7.0f);  // every value must be written
-  DecodeOptions o;
-  o.path = path;
-  o.verify = verify;
-  decode(e.bytes, X, "neon.bai", o);
-  return X;
-}
-
-bool same_bits(const MotionMatrix& a, const MotionMatrix& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(float)) == 0;
-}
-
-}  // namespace
+using namespace bap::test;
 
 TEST_CASE("an aarch64 build decodes with NEON, and auto picks it", "[bapindex][simd][neon]") {
   CHECK(impl::cpu_has_neon());

@@ -11,6 +11,7 @@
 
 using namespace bap;
 using namespace bap::bapindex;
+using namespace bap::test;
 
 namespace {
 
@@ -19,21 +20,6 @@ std::vector<DecoderPath> simd_paths() {
   for (DecoderPath p : {DecoderPath::avx2, DecoderPath::avx512, DecoderPath::neon})
     if (decoder_path_supported(p)) v.push_back(p);
   return v;
-}
-
-MotionMatrix decode_with(const Encoded& e, const Motion& mo, DecoderPath path, bool verify = true) {
-  MotionMatrix X(mo.frames(), mo.dofs());
-  X.setConstant(-7.0f);  // every value must be written
-  DecodeOptions o;
-  o.path = path;
-  o.verify = verify;
-  decode(e.bytes, X, "simd.bai", o);
-  return X;
-}
-
-bool same_bits(const MotionMatrix& a, const MotionMatrix& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(float)) == 0;
 }
 
 // Checks every SIMD path against scalar for one stream; the scalar output is also checked against
