@@ -5,7 +5,6 @@
 #if BAP_ARCH_X86_64
 #include <xxh_x86dispatch.h>  // XXH3's AVX-512, AVX2 or SSE2 loop, chosen at run time
 #endif
-#include <cstring>
 #include <xxhash.h>
 
 namespace bap {
@@ -20,17 +19,6 @@ std::uint64_t xxh3_64(std::span<const std::byte> bytes) {
 #else
   return XXH3_64bits(bytes.data(), bytes.size());  // NEON on aarch64, built into libxxhash
 #endif
-}
-std::uint32_t container_checksum(std::span<const std::byte> body) {
-  const unsigned char bai[4] = {'B', 'A', 'I', '1'};
-  if (body.size() >= 6 && std::memcmp(body.data(), bai, 4) == 0) {
-    std::uint16_t version;
-    std::memcpy(&version, body.data() + 4, 2);
-    if (version >= 2) return checksum_xxh3_32(body);
-  }
-  const unsigned char bpk[4] = {'B', 'P', 'K', '1'};  // bounded-pack, every version
-  if (body.size() >= 4 && std::memcmp(body.data(), bpk, 4) == 0) return checksum_xxh3_32(body);
-  return checksum32(body);
 }
 std::uint64_t hash64(std::span<const std::byte> bytes, std::uint64_t seed) {
   return XXH64(bytes.data(), bytes.size(), seed);

@@ -14,11 +14,6 @@ std::uint32_t checksum32(std::span<const std::byte> bytes, std::uint32_t seed = 
 std::uint32_t checksum_xxh3_32(std::span<const std::byte> bytes);
 // All 64 bits of that XXH3 (seed 0).
 std::uint64_t xxh3_64(std::span<const std::byte> bytes);
-// The trailer checksum a container's reader expects for `body` (everything before the trailer):
-// checksum_xxh3_32 for BAP-Indexing version ≥ 2 (magic "BAI1", u16 version at byte 4) and bounded-pack
-// ("BPK1"), checksum32
-// otherwise. For tools and tests that re-seal crafted streams.
-std::uint32_t container_checksum(std::span<const std::byte> body);
 // XXH64, e.g. for skeleton hashes.
 std::uint64_t hash64(std::span<const std::byte> bytes, std::uint64_t seed = 0);
 std::uint64_t hash64(std::string_view text, std::uint64_t seed = 0);

@@ -14,6 +14,7 @@
 #include "codecs/common/option_spec.h"
 #include "base/error.h"
 #include "codecs/motion/motion.h"
+#include "codecs/study/study.h"
 
 namespace bap {
 
@@ -140,6 +141,17 @@ struct CodecEntry {
   // Capabilities; empty when the codec has none.
   DecoderChoice decoder_choice = {};  // its `decoder` option
   TrafficCounter count_traffic = {};  // the bus model's input
+  // Its rows of the study (Tables 1–3, Figs. 4–6; codecs/study/study.h); empty: not in the tables.
+  std::vector<StudyRow> study_rows = {};
+  // The trailer checksum its reader expects over `body` (every byte before the 4-byte trailer), for
+  // tools and tests that re-seal crafted streams; empty: checksum32 (XXH32).
+  std::function<std::uint32_t(std::span<const std::byte> body)> trailer_checksum = {};
+  // A peer wraps another project's library: its name and version, for machine.json and `codecs`.
+  bool peer = false;
+  std::vector<std::pair<std::string, std::string>> libraries = {};  // {"zstd", "1.5.4 (header)"}
+  // The option sets its fuzz seeds are encoded with (tests/fuzz/make_seeds.cpp): every layout its
+  // decoder reads, at small sizes.
+  std::vector<CodecOptions> seed_options = {{}};
 
   // Checks `given` against `options` (UsageError naming the option and what is allowed), then builds.
   std::unique_ptr<Codec> create(const CodecOptions& given) const { return build(OptionValues(name, options, given)); }
@@ -156,6 +168,10 @@ const std::vector<CodecEntry>& codec_registry();
 const CodecEntry& find_codec(const std::string& name);  // throws UsageError listing the known names
 // The codec whose magic the stream starts with; throws InputError when none matches.
 const CodecEntry& codec_for_stream(std::span<const std::byte> bytes, const std::string& file);
+
+// The trailer checksum the stream's codec expects over `body` (every byte before the trailer), chosen
+// by the magic it starts with: for tools and tests that re-seal crafted streams.
+std::uint32_t container_checksum(std::span<const std::byte> body);
 
 // Decodes a whole stream into a fresh Motion carrying `skeleton` (hash checked; throws InputError on mismatch).
 // `options` go to the stream's codec (e.g. bapindex's decoder=).

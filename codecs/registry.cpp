@@ -3,24 +3,15 @@
 #include <cstring>
 
 #include "codecs/codec.h"
+#include "base/checksum.h"
 #include "base/error.h"
-#include "codecs/peers/peers.h"
+
+#include "codec_entries.inc"  // generated from codecs/CMakeLists.txt's bap_codec() lines
 
 namespace bap {
 
-// Each codec folder provides its entry.
-CodecEntry bapindex_codec_entry();
-CodecEntry mpeg4_codec_entry();
-CodecEntry mpeg4_fast_codec_entry();
-CodecEntry bounded_rans_codec_entry();
-CodecEntry bounded_pack_codec_entry();
-
 const std::vector<CodecEntry>& codec_registry() {
-  static const std::vector<CodecEntry> entries = {
-      bapindex_codec_entry(),          mpeg4_codec_entry(),            mpeg4_fast_codec_entry(),
-      bounded_rans_codec_entry(),      bounded_pack_codec_entry(),
-      peers::quant_zstd_codec_entry(), peers::quant_xz_codec_entry(), peers::quant_rans_codec_entry(),
-      peers::quant_brotli_codec_entry(), peers::zfp_codec_entry()};
+  static const std::vector<CodecEntry> entries = registered_entries();
   return entries;
 }
 
@@ -31,6 +22,16 @@ const CodecEntry& find_codec(const std::string& name) {
     known += (known.empty() ? "" : ", ") + e.name;
   }
   throw UsageError(fmt::format("unknown codec '{}' (known: {})", name, known));
+}
+
+std::uint32_t container_checksum(std::span<const std::byte> body) {
+  if (body.size() >= 4) {
+    std::uint32_t magic;
+    std::memcpy(&magic, body.data(), 4);
+    for (const auto& e : codec_registry())
+      if (e.magic == magic && e.trailer_checksum) return e.trailer_checksum(body);
+  }
+  return checksum32(body);
 }
 
 const CodecEntry& codec_for_stream(std::span<const std::byte> bytes, const std::string& file) {

@@ -111,11 +111,15 @@ std::string fmt_ci(const std::optional<double>& v) { return v ? fmt::format("{:.
 
 std::string short_commit(const std::string& c) { return c.size() > 12 && c.find('-') > 12 ? c.substr(0, 12) : c; }
 
-// The samples.csv stream a QCP column belongs to (kQcpColumns).
-std::string qcp_codec(const std::string& column) {
-  for (const auto& q : compare_load::kQcpColumns)
-    if (column == q.column) return q.stream;
-  return column;
+// The samples.csv stream a <prefix>_settings column belongs to: the codec whose label, '-' as '_', is the prefix.
+std::string qcp_codec(const std::string& column, const compare_load::Folder& f) {
+  std::string prefix = column.substr(0, column.size() - std::string(compare_load::kSettingsSuffix).size());
+  for (const auto& key : f.order) {
+    std::string p = key.codec;
+    std::replace(p.begin(), p.end(), '-', '_');
+    if (p == prefix) return key.codec;
+  }
+  return prefix;
 }
 
 // A shift every codec shares is the machine's (frequency, co-tenants of a VM), not any one codec's: within a
@@ -222,7 +226,7 @@ void compare_pair(const Run& a, const Run& b, const CompareOptions& opt, const N
       for (const auto& [col, va] : qa) {
         auto vb = qb->second.find(col);
         if (vb == qb->second.end() || vb->second == va) continue;
-        std::string& n = qcp_note[{clip, qcp_codec(col)}];
+        std::string& n = qcp_note[{clip, qcp_codec(col, fa)}];
         n += fmt::format("{}{} {} vs {}", n.empty() ? "different QCPs: " : ", ", col, va, vb->second);
       }
     }

@@ -17,8 +17,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* kOldCodecs[] = {"mpeg4", "bai8", "bai_packed", "bai_closed"};
-
 std::optional<double> number(const std::string& s) {
   if (s.empty()) return std::nullopt;
   try {
@@ -96,9 +94,13 @@ void read_samples(const fs::path& file, Folder& f) {
 
 // table2.csv of a run made before samples.csv existed: one median per codec and figure.
 void read_old_table2(const CsvTable& t, Folder& f) {
+  std::vector<std::string> codecs;  // the prefixes of its decode columns (those runs' labels had no '-')
+  const std::string tail = "_decode_ns_per_frame";
+  for (const auto& h : t.header())
+    if (h.ends_with(tail) && h.size() > tail.size()) codecs.push_back(h.substr(0, h.size() - tail.size()));
   for (std::size_t r = 0; r < t.rows().size(); ++r) {
     const std::string clip = t.at(r, "clip");
-    for (const char* codec : kOldCodecs) {
+    for (const std::string& codec : codecs) {
       const std::string p = std::string(codec) + "_decode_";
       if (has_column(t, p + "cycles_per_frame") && has_column(t, p + "cycles_source")) {
         const std::string src = t.at(r, p + "cycles_source");
@@ -146,8 +148,8 @@ Run load_run(const fs::path& dir) {
       for (std::size_t row = 0; row < table2->rows().size(); ++row) {
         const std::string clip = table2->at(row, "clip");
         f.motion_of[clip] = table2->at(row, "motion");
-        for (const QcpColumn& q : kQcpColumns)
-          if (has_column(*table2, q.column)) f.qcp[clip][q.column] = table2->at(row, q.column);
+        for (const auto& col : table2->header())
+          if (col.ends_with(kSettingsSuffix)) f.qcp[clip][col] = table2->at(row, col);
       }
     if (fs::exists(samples)) {
       f.has_samples = true;

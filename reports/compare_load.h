@@ -37,20 +37,12 @@ struct Folder {
   std::vector<CellKey> order;     // first appearance
   std::map<CellKey, CellData> cells;
   std::map<std::string, std::string> motion_of;            // clip -> motion (table2.csv)
-  std::map<std::string, std::map<std::string, std::string>> qcp;  // clip -> QCP column -> value
+  std::map<std::string, std::map<std::string, std::string>> qcp;  // clip -> <prefix>_settings column -> value
 };
 
-// Table 2's QCP columns, each with the samples.csv stream its choice belongs to: a run whose QCP
+// Table 2's <prefix>_settings columns: what each row's rule chose (a QCP, a bound). A run whose choice
 // changed times another stream, which compare notes beside that stream's cells.
-struct QcpColumn {
-  const char* column;
-  const char* stream;
-};
-inline constexpr QcpColumn kQcpColumns[] = {
-    {"bai8_fdf", "bai8"},           {"bai8_nd", "bai8"},           {"bai_packed_fdf", "bai_packed"},
-    {"bai_packed_nd", "bai_packed"}, {"bai_packed_bits", "bai_packed"}, {"bai_closed_fdf", "bai_closed"},
-    {"bai_closed_nd", "bai_closed"}, {"bounded_rans_max_error_bound_cm", "bounded-rans"},
-    {"bounded_pack_max_error_bound_cm", "bounded-pack"}};
+inline constexpr const char* kSettingsSuffix = "_settings";
 
 struct Run {
   std::filesystem::path dir;

@@ -117,37 +117,47 @@ void stream_metrics(Reader& rd, const std::string& p, const std::string& table) 
 
 }  // namespace
 
+// The budget row's column prefix (table2.csv's budget_row, '-' as '_'), or empty for a run made before it.
+std::string budget_prefix(const CsvTable& table2) {
+  if (!has(table2, "budget_row") || table2.rows().empty()) return "";
+  std::string p = table2.at(0, "budget_row");
+  std::replace(p.begin(), p.end(), '-', '_');
+  return p;
+}
+
 FolderFigures folder_figures(const std::string& folder, const CsvTable& table1, const CsvTable& table2) {
   FolderFigures out;
   Reader t2(folder, "table2.csv", table2, out);
   const std::vector<std::string> codecs2 = codecs_of(table2);
+  const std::string b = budget_prefix(table2);
   for (const auto& p : codecs2) {
     stream_metrics(t2, p, "table2.csv");
-    if (p == "mpeg4") continue;
+    if (p == b || b.empty()) continue;
     // Table 2's own ratio: it is only there between figures of one meter and unit.
-    if (has(table2, p + "_over_mpeg4_decode_cost"))
-      t2.metric(p, "decode_cost_over_mpeg4", "ratio", [&](std::size_t r) -> Value {
+    if (has(table2, p + "_over_" + b + "_decode_cost"))
+      t2.metric(p, "decode_cost_over_" + b, "ratio", [&, p](std::size_t r) -> Value {
         std::string meter = has(table2, p + "_decode_cost_meter") ? table2.at(r, p + "_decode_cost_meter") : "";
         if (has(table2, p + "_decode_cost_unit")) meter += " " + table2.at(r, p + "_decode_cost_unit");
-        return {t2.number(r, p + "_over_mpeg4_decode_cost"), "measured:" + meter};
+        return {t2.number(r, p + "_over_" + b + "_decode_cost"), "measured:" + meter};
       });
-    if (has(table2, p + "_decode_energy_uJ_per_frame") && has(table2, "mpeg4_decode_energy_uJ_per_frame"))
-      t2.metric(p, "decode_energy_over_mpeg4", "ratio", [&](std::size_t r) -> Value {
+    if (has(table2, p + "_decode_energy_uJ_per_frame") && has(table2, b + "_decode_energy_uJ_per_frame"))
+      t2.metric(p, "decode_energy_over_" + b, "ratio", [&, p](std::size_t r) -> Value {
         const std::string ka = kind_of(table2.at(r, p + "_decode_energy_source"));
-        const std::string kb = kind_of(table2.at(r, "mpeg4_decode_energy_source"));
-        auto a = t2.number(r, p + "_decode_energy_uJ_per_frame"), b = t2.number(r, "mpeg4_decode_energy_uJ_per_frame");
-        if (!a || !b || *b == 0 || ka != kb) return {std::nullopt, ""};
-        return {*a / *b, ka};
+        const std::string kb = kind_of(table2.at(r, b + "_decode_energy_source"));
+        auto x = t2.number(r, p + "_decode_energy_uJ_per_frame"), y = t2.number(r, b + "_decode_energy_uJ_per_frame");
+        if (!x || !y || *y == 0 || ka != kb) return {std::nullopt, ""};
+        return {*x / *y, ka};
       });
   }
   Reader t1(folder, "table1.csv", table1, out);
   for (const auto& p : codecs_of(table1)) {
     if (std::find(codecs2.begin(), codecs2.end(), p) == codecs2.end()) stream_metrics(t1, p, "table1.csv");
+    if (b.empty()) continue;
     for (const auto& col : table1.header()) {
-      const std::string mid = p + "_over_mpeg4_energy_";
+      const std::string mid = p + "_over_" + b + "_energy_";
       if (col.rfind(mid, 0) != 0) continue;
       const std::string link = col.substr(mid.size());
-      t1.metric(p, "wnic_energy_over_mpeg4_" + link, "ratio", [&](std::size_t r) -> Value {
+      t1.metric(p, "wnic_energy_over_" + b + "_" + link, "ratio", [&, col](std::size_t r) -> Value {
         return {t1.number(r, col), has(table1, "energy_source") ? kind_of(table1.at(r, "energy_source")) : ""};
       });
     }

@@ -18,15 +18,6 @@
 #if __has_include(<xxhash.h>)
 #include <xxhash.h>
 #endif
-#if __has_include(<zstd.h>)
-#include <zstd.h>
-#endif
-#if __has_include(<lzma.h>)
-#include <lzma.h>
-#endif
-#if __has_include(<zfp.h>)
-#include <zfp.h>
-#endif
 #if __has_include(<CLI/Version.hpp>)
 #include <CLI/Version.hpp>
 #endif
@@ -49,7 +40,7 @@ std::string utc_now_iso8601() {
   return buf;
 }
 
-nlohmann::json library_versions() {
+nlohmann::json library_versions(const std::vector<std::pair<std::string, std::string>>& codec_libraries) {
   nlohmann::json v;
   v["fmt"] = fmt::format("{}.{}.{} (header)", FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100);
   v["nlohmann_json"] = fmt::format("{}.{}.{} (header)", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
@@ -60,26 +51,12 @@ nlohmann::json library_versions() {
 #else
   v["xxhash"] = "unavailable: xxhash.h not found at build time";
 #endif
-#ifdef ZSTD_VERSION_STRING
-  v["zstd"] = std::string(ZSTD_VERSION_STRING) + " (header)";
-#else
-  v["zstd"] = "unavailable: zstd.h not found at build time";
-#endif
-#ifdef LZMA_VERSION_STRING
-  v["liblzma"] = std::string(LZMA_VERSION_STRING) + " (header)";
-#else
-  v["liblzma"] = "unavailable: lzma.h not found at build time";
-#endif
-#ifdef ZFP_VERSION_STRING
-  v["zfp"] = std::string(ZFP_VERSION_STRING) + " (header)";
-#else
-  v["zfp"] = "unavailable: zfp.h not found at build time";
-#endif
 #ifdef CLI11_VERSION
   v["cli11"] = std::string(CLI11_VERSION) + " (header)";
 #else
   v["cli11"] = "unavailable: CLI/Version.hpp not found at build time";
 #endif
+  for (const auto& [name, version] : codec_libraries) v[name] = version;
   return v;
 }
 
@@ -115,7 +92,7 @@ nlohmann::json machine_json(const BuildInfo& build, const RunOptions& options) {
   j["build"] = {{"bapbench_version", build.version},
                 {"compiler", build.compiler},
                 {"cxx_flags", build.cxx_flags},
-                {"libraries", library_versions()},
+                {"libraries", library_versions(build.codec_libraries)},
                 {"openmp_threads", build.openmp_threads > 0
                                        ? nlohmann::json(build.openmp_threads)
                                        : nlohmann::json("unavailable: not an OpenMP build")}};

@@ -14,6 +14,8 @@ struct BuildInfo {
   std::string version, compiler, cxx_flags, source_dir;
   std::string commit = {};  // stamped at build time; empty: ask git in source_dir
   int openmp_threads = 0;  // omp_get_max_threads() of the caller; 0 when not an OpenMP build
+  // The libraries the codecs wrap, from their registry entries: {"zstd", "1.5.4 (runtime), ..."}.
+  std::vector<std::pair<std::string, std::string>> codec_libraries = {};
 };
 
 // Every option of the run, by name ("min-time" -> 0.05): filled by the command from its parsed options,
@@ -30,7 +32,8 @@ std::string utc_now_iso8601();
 nlohmann::json machine_json(const BuildInfo& build, const RunOptions& options = {});
 
 // Library versions: runtime where the library reports one, else the header the build was compiled against.
-nlohmann::json library_versions();
+// `codec_libraries` (BuildInfo's) are added as they are.
+nlohmann::json library_versions(const std::vector<std::pair<std::string, std::string>>& codec_libraries = {});
 
 // An energy-model parameter file as machine.json records it: path, xxh64 of its bytes, and its values.
 nlohmann::json profile_record(const std::filesystem::path& file);

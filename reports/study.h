@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/decode_traffic.h"
+#include "base/table_cell.h"
 #include "energy/machine_state.h"
 #include "energy/measurement.h"
 
@@ -23,7 +24,7 @@ struct WnicFigure {
 };
 
 struct StreamFigures {
-  std::string codec;   // "mpeg4", "bapindex"
+  std::string codec;   // the registry's codec name
   std::string params;  // Codec::describe()
   std::size_t bytes = 0;   // the real encoded size
   double def = 0, def_cm = 0, max_error_cm = 0;  // eq. 8, length units and cm
@@ -59,7 +60,7 @@ struct WindowEnergyFigure {
 };
 
 struct DecodeCost {
-  std::string codec;  // the stream label of table2.csv and samples.csv: mpeg4, mpeg4-fast, bai8, ...
+  std::string codec;  // the study row's label: table2.csv's prefix and samples.csv's codec
   // The headline: the best meter present (perf cycles, else CPU time in ns), named by cost_meter.
   Measurement cost_per_frame;
   std::string cost_unit, cost_meter, cost_measure;  // cost_measure: its samples' measure name
@@ -95,45 +96,26 @@ struct Timing {
   int threads = 1;  // OpenMP threads the timed work ran on
 };
 
-struct QcpChoice {
-  bool searched = false;
-  bool feasible = false;   // the chosen file's real bytes fit the budget (MPEG-4's file bytes)
-  int fdf = 0, nd = 0, bits = 8;
-  bool packed = false;
-  std::size_t bytes = 0;   // the real file size at this point
-  double def = 0, def_cm = 0, max_error_cm = 0;
-  std::size_t grid_points = 0;
-};
-
-struct GridCell {
-  int fdf = 0, nd = 0, bits = 8;
-  bool packed = false;
-  std::size_t size_bytes = 0;  // T of eq. 2–4 (with the format's c1), the model the search minimises
-  std::size_t file_bytes = 0;  // the real file size at this point
-  double def = 0, max_error = 0;
-  bool feasible = false;       // file_bytes ≤ the budget (MPEG-4's file bytes)
-};
-
-struct CurveCell {
-  double f = 0;
-  std::size_t budget_bytes = 0;  // file bytes allowed: ⌊f·4mn⌋, or MPEG-4's exact bytes on its own point
-  bool mpeg4_point = false;      // the point at MPEG-4's size
-  bool feasible = false;         // file_bytes ≤ budget_bytes
-  int fdf = 0, nd = 0;
-  std::size_t file_bytes = 0;
-  double def = 0;
-};
-
-// Table 2's error-bounded rows (bounded-rans, bounded-pack): the codec's --max-error bisected so that
-// its file is the largest that fits the budget (MPEG-4's file bytes), then encoded, decoded and
-// measured like the others.
-struct BoundChoice {
-  bool feasible = false;  // a bound in the codec's range gives a file ≤ the budget
-  double bound_cm = 0;    // the --max-error chosen (the loosest tried when infeasible)
-  double tighter_cm = 0;  // the bisection's tighter end, whose file does not fit (0: none)
-  std::size_t tighter_bytes = 0;
-  int encodes = 0;        // encodes the bisection took
-  StreamFigures stream;   // bytes, DEF and max error (the study's FK) of that file
+// One row of the study (codecs/study/study.h) on one clip: its stream's figures, what its rule chose,
+// and its timings.
+struct StudyStream {
+  std::string label;  // column prefix (prefix()) and samples.csv codec: mpeg4, bai8, bounded-rans
+  std::string title;  // summary.md's name
+  bool table1 = false, table2 = false;
+  bool budget = false;       // its file bytes are Table 2's budget
+  bool reference = false;    // Table 2 gives the other rows' decode cost over this one's
+  bool fits_budget = false;  // <label>_feasible: the rule met the budget and the real file fits
+  bool feasible = false;
+  int def_cm_precision = 4;
+  StreamFigures stream;
+  std::vector<NamedCell> settings;  // Table 2's <prefix>_<name> cells, in the rule's order
+  DecodeCost decode;                // Table 2 rows: the decode cost (or why not timed)
+  std::string encode_timing;        // Table 3's <name>_encode_ms, or empty
+  Timing encode;
+  std::string search_timing;        // Table 3's <name>_ms (all threads) and <name>_1t_ms, or empty
+  Timing search, search_single;
+  // "mpeg4-fast" → "mpeg4_fast": the CSV columns' prefix.
+  std::string prefix() const;
 };
 
 struct ClipStudy {
@@ -143,25 +125,14 @@ struct ClipStudy {
   std::size_t raw_bytes = 0;
   double metres_per_unit = 0;
 
-  StreamFigures mpeg4, bai_fdf0, bai_fdf6;  // Table 1 (b = 8, nd = n − 1)
+  double f = 0;                   // the budget row's bytes / raw bytes
+  std::size_t budget_bytes = 0;   // the budget row's file bytes, exactly: a row fits when its file does
+  std::vector<StudyStream> streams;  // the budget row first, then the registry's order
+  std::vector<NamedCell> table2_cells, table3_cells;  // cells the rows name alone (grid_points, ...)
+  std::vector<FigureRows> figures;   // Figs. 4–6 data, in the rows' blocks
+  std::vector<std::string> notes;    // the rows' sentences for summary.md
+  std::optional<DecodeCost> speed_probe;  // timed in the same group as the decodes; its figures are per pass
 
-  double f = 0;                   // MPEG-4 bytes / raw bytes
-  std::size_t budget_bytes = 0;   // MPEG-4's file bytes, exactly: a BAI point is feasible when its file fits
-  QcpChoice bai8, bai_packed, bai_closed;  // Table 2: b = 8; packed b ∈ {4..8}; b = 8 closed-loop
-  StreamFigures bai8_stream, bai_packed_stream, bai_closed_stream;
-  StreamFigures mpeg4_fast;  // the same residuals, range-coded (Table 2's modern decoder column)
-  DecodeCost mpeg4_decode, mpeg4_fast_decode, bai8_decode, bai_packed_decode, bai_closed_decode;
-  BoundChoice bounded;        // bounded-rans at the equal-size budget
-  DecodeCost bounded_decode;  // timed in the same interleaved group
-  BoundChoice bounded_pack;        // bounded-pack at the equal-size budget
-  DecodeCost bounded_pack_decode;  // timed in the same interleaved group
-  std::optional<DecodeCost> speed_probe;  // timed in the same group; its figures are per pass
-  // Every codec's decode cost above, in Table 2's order (the speed probe apart): what samples.csv,
-  // energy.json and the RAPL warnings walk, so that a new stream is listed once.
-  std::vector<const DecodeCost*> decode_costs() const {
-    return {&mpeg4_decode, &mpeg4_fast_decode, &bai8_decode, &bai_packed_decode, &bai_closed_decode, &bounded_decode,
-            &bounded_pack_decode};
-  }
   // The interleaved decode measurement of this clip.
   int decode_cpu = -1;           // the CPU the timed thread was pinned to; -1 when not
   std::string decode_pinning;    // "pinned to CPU 1" or why not
@@ -170,15 +141,14 @@ struct ClipStudy {
   int online_cpus = 0;
   double decode_seconds = 0;
   int decode_rounds = 1;         // rounds whose samples are pooled (bench::measure_decode_rounds)
+  int search_threads = 1;        // OpenMP threads of the timed searches (Table 3)
 
-  Timing bai_encode, qcp_search, mpeg4_encode;  // Table 3; qcp_search on all threads
-  Timing qcp_search_single;                     // the same search on one thread
-
-  int nd_step = 1;
-  std::vector<GridCell> grid8;     // Fig. 4 (DEF) and Fig. 6 (T) over FDF × nd, b = 8
-  std::vector<GridCell> grid8_level;  // the same grid with fdf-order=level (columns sorted by level)
-  std::vector<CurveCell> curve;    // Fig. 5: DEF against T, sweeping f
-  std::vector<CurveCell> curve_closed;  // the same for closed-loop BAP-Indexing (empty: --no-closed-loop)
+  const StudyStream* budget() const;
+  const StudyStream* find(const std::string& label) const;
+  StudyStream* find(const std::string& label);
+  // Every Table 2 row's decode cost, in Table 2's order (the speed probe apart): what samples.csv,
+  // energy.json and the RAPL warnings walk.
+  std::vector<const DecodeCost*> decode_costs() const;
 };
 
 }  // namespace bap::report

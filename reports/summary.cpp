@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "reports/csv.h"
+#include "reports/tables.h"
 #include "reports/stats.h"
 
 namespace bap::report {
@@ -13,16 +14,36 @@ namespace {
 std::string num(double v, int p = 3) { return format_number(v, p); }
 
 void table1(std::string& o, const std::vector<ClipStudy>& clips) {
-  o += "| motion | frames | raw B | MPEG-4 B | BAI FDF=0 B | BAI FDF=6 B | MPEG-4 DEF cm | BAI0 DEF cm | BAI6 DEF cm |"
-       " E 128k M4/BAI0 mJ | E 1M M4/BAI0 mJ | E 4M M4/BAI0 mJ |\n";
-  o += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  if (clips.empty()) return;
+  std::vector<const StudyStream*> rows;
+  for (const auto& s : clips.front().streams)
+    if (s.table1) rows.push_back(&s);
+  std::string titles;
+  for (const auto* r : rows) titles += (titles.empty() ? "" : " / ") + r->title;
+  o += "| motion | frames | raw B |";
+  for (const auto* r : rows) o += " " + r->title + " B |";
+  for (const auto* r : rows) o += " " + r->title + " DEF cm |";
+  for (const auto& w : clips.front().streams.front().stream.wnic) o += fmt::format(" E {} mJ ({}) |", w.bandwidth_label, titles);
+  o += "\n|---|---:|---:|";
+  for (std::size_t k = 0; k < 2 * rows.size() + clips.front().streams.front().stream.wnic.size(); ++k) o += "---:|";
+  o += "\n";
   for (const auto& c : clips) {
-    o += fmt::format("| {} ({}) | {} | {} | {} | {} | {} | {} | {} | {} |", c.motion, c.clip, c.frames, c.raw_bytes,
-                     c.mpeg4.bytes, c.bai_fdf0.bytes, c.bai_fdf6.bytes, num(c.mpeg4.def_cm), num(c.bai_fdf0.def_cm),
-                     num(c.bai_fdf6.def_cm));
-    for (std::size_t k = 0; k < c.mpeg4.wnic.size() && k < c.bai_fdf0.wnic.size(); ++k)
-      o += fmt::format(" {} / {}{} |", num(c.mpeg4.wnic[k].energy_mJ, 1), num(c.bai_fdf0.wnic[k].energy_mJ, 1),
-                       c.mpeg4.wnic[k].realtime && c.bai_fdf0.wnic[k].realtime ? "" : " (not real time)");
+    o += fmt::format("| {} ({}) | {} | {} |", c.motion, c.clip, c.frames, c.raw_bytes);
+    std::vector<const StudyStream*> here;
+    for (const auto* r : rows)
+      if (const StudyStream* s = c.find(r->label)) here.push_back(s);
+    for (const auto* s : here) o += fmt::format(" {} |", s->stream.bytes);
+    for (const auto* s : here) o += fmt::format(" {} |", num(s->stream.def_cm));
+    for (std::size_t k = 0; !here.empty() && k < here.front()->stream.wnic.size(); ++k) {
+      std::string cell;
+      bool realtime = true;
+      for (const auto* s : here)
+        if (k < s->stream.wnic.size()) {
+          cell += (cell.empty() ? "" : " / ") + num(s->stream.wnic[k].energy_mJ, 1);
+          realtime = realtime && s->stream.wnic[k].realtime;
+        }
+      o += " " + cell + (realtime ? "" : " (not real time)") + " |";
+    }
     o += "\n";
   }
 }
@@ -30,7 +51,7 @@ void table1(std::string& o, const std::vector<ClipStudy>& clips) {
 // "12345 ±0.4%": the median and its 95 % half-width relative to it.
 std::string cost_cell(const DecodeCost& d) {
   if (!d.cost_per_frame.value) return "n/a";
-  const double v = *d.cost_per_frame.value;  // three significant digits at least: BAI costs are single-digit ns
+  const double v = *d.cost_per_frame.value;  // three significant digits at least: the fastest cost single-digit ns
   std::string out = num(v, v >= 100 ? 0 : v >= 10 ? 1 : 2);
   if (const SampleSeries* s = d.series(d.cost_measure)) {
     const auto rel = stats::summarize(s->values).median_ci95_relative();
@@ -41,93 +62,55 @@ std::string cost_cell(const DecodeCost& d) {
 
 std::string cost_meter_of(const std::vector<ClipStudy>& clips) {
   for (const auto& c : clips)
-    if (c.mpeg4_decode.cost_per_frame.value) return c.mpeg4_decode.cost_meter + ", " + c.mpeg4_decode.cost_unit;
+    for (const DecodeCost* d : c.decode_costs())
+      if (d->cost_per_frame.value) return d->cost_meter + ", " + d->cost_unit;
   return "unavailable";
 }
 
+// How many times `row`'s decode cost `of` costs (same meter only).
+std::string times(const DecodeCost& of, const DecodeCost& row) {
+  if (!row.cost_per_frame.value || !of.cost_per_frame.value || row.cost_meter != of.cost_meter ||
+      *row.cost_per_frame.value == 0)
+    return "n/a";
+  return num(*of.cost_per_frame.value / *row.cost_per_frame.value, 1) + "×";
+}
+
 void table2(std::string& o, const std::vector<ClipStudy>& clips) {
-  const std::string meter = cost_meter_of(clips);
+  const StudyStream* budget = clips.empty() ? nullptr : clips.front().budget();
+  const std::string budget_title = budget ? budget->title : std::string("the budget row");
   o += fmt::format("Decode cost per frame: median of interleaved repetitions ± the 95 % half-width of the median, "
                    "by {} (the best meter present; perf cycles where the machine has them).\n\n",
-                   meter);
-  o += "| motion | f | b=8 feasible | b=8 FDF/nd | b=8 B | b=8 DEF cm | packed b/FDF/nd | packed B | packed DEF cm |"
-       " MPEG-4 DEF cm | decode M4 (FBA) | M4-fast (range) | BAI b=8 | BAI packed | M4 ÷ BAI | M4-fast ÷ BAI |\n";
-  o += "|---|---:|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  // How many times BAP-Indexing's cost the MPEG-4 decoder costs (same meter only).
-  auto ratio = [](const DecodeCost& bai, const DecodeCost& m4) {
-    if (!bai.cost_per_frame.value || !m4.cost_per_frame.value || bai.cost_meter != m4.cost_meter ||
-        *bai.cost_per_frame.value == 0)
-      return std::string("n/a");
-    return num(*m4.cost_per_frame.value / *bai.cost_per_frame.value, 1) + "×";
-  };
+                   cost_meter_of(clips));
+  o += fmt::format("| motion | row | settings | fits | bytes (budget) | DEF cm | max error cm | decode cost/frame | "
+                   "{} ÷ row |\n|---|---|---|---|---:|---:|---:|---:|---:|\n",
+                   budget_title);
   for (const auto& c : clips) {
-    o += fmt::format("| {} | {} | {} | {}/{} | {} | {} | {}{}/{}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-                     c.motion, num(c.f, 4), c.bai8.feasible ? "yes" : "no (nearest shown)", c.bai8.fdf, c.bai8.nd,
-                     c.bai8.bytes, num(c.bai8.def_cm), c.bai_packed.feasible ? "" : "nearest ", c.bai_packed.bits,
-                     c.bai_packed.fdf, c.bai_packed.nd, c.bai_packed.bytes, num(c.bai_packed.def_cm), num(c.mpeg4.def_cm),
-                     cost_cell(c.mpeg4_decode), cost_cell(c.mpeg4_fast_decode), cost_cell(c.bai8_decode),
-                     cost_cell(c.bai_packed_decode), ratio(c.bai8_decode, c.mpeg4_decode),
-                     ratio(c.bai8_decode, c.mpeg4_fast_decode));
-  }
-  o += "\nClosed-loop BAP-Indexing (b = 8, same budget):\n\n| motion | feasible | FDF/nd | bytes | DEF cm | open-loop DEF cm | decode cost/frame |\n|---|---|---|---:|---:|---:|---:|\n";
-  for (const auto& c : clips)
-    o += fmt::format("| {} | {} | {}/{} | {} | {} | {} | {} |\n", c.motion, c.bai_closed.feasible ? "yes" : "no",
-                     c.bai_closed.fdf, c.bai_closed.nd, c.bai_closed.bytes, num(c.bai_closed.def_cm), num(c.bai8.def_cm),
-                     cost_cell(c.bai_closed_decode));
-
-  // bounded-rans and bounded-pack at the same budget: each one's bound bisected to MPEG-4's file bytes.
-  o += "\nThe error-bounded codecs (bounded-rans, bounded-pack) at the same budget: each one's `--max-error` is "
-       "chosen by bisection over the bound so that its file is the largest that fits MPEG-4's file bytes: the chosen "
-       "bound fits, the bisection's tighter end (within 0.1 %) does not. File bytes are not monotone in the bound at "
-       "the 1 % scale, so this is that crossing, not a global optimum (`bounded_rans_*` and `bounded_pack_*` in "
-       "`table2.csv`; max error and DEF by the study's own FK):\n\n"
-       "| motion | codec | fits | --max-error cm | bytes (MPEG-4 B) | tighter end cm: B | max error cm | DEF cm "
-       "| MPEG-4 max error cm | decode cost/frame | M4 ÷ codec | M4-fast ÷ codec | codec ÷ BAI b=8 |\n"
-       "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  for (const auto& c : clips)
-    for (const auto& [name, b, d] : {std::tuple{"bounded-rans", &c.bounded, &c.bounded_decode},
-                                     std::tuple{"bounded-pack", &c.bounded_pack, &c.bounded_pack_decode}}) {
-      std::string over_bai = "n/a";
-      if (b->stream.bytes && d->cost_per_frame.value && c.bai8_decode.cost_per_frame.value &&
-          d->cost_meter == c.bai8_decode.cost_meter && *c.bai8_decode.cost_per_frame.value > 0)
-        over_bai = num(*d->cost_per_frame.value / *c.bai8_decode.cost_per_frame.value, 1) + "×";
-      const std::string tighter =
-          b->tighter_cm > 0 ? fmt::format("{}: {}", num(b->tighter_cm, 6), b->tighter_bytes) : "none";
-      o += fmt::format("| {} | {} | {} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {} |\n", c.motion, name,
-                       b->feasible ? "yes" : "no (loosest bound shown)", num(b->bound_cm, 6), b->stream.bytes,
-                       c.budget_bytes, tighter, num(b->stream.max_error_cm, 4), num(b->stream.def_cm),
-                       num(c.mpeg4.max_error_cm, 4), cost_cell(*d), ratio(*d, c.mpeg4_decode),
-                       ratio(*d, c.mpeg4_fast_decode), over_bai);
+    const StudyStream* b = c.budget();
+    for (const auto& r : c.streams) {
+      if (!r.table2) continue;
+      const std::string fits = !r.fits_budget ? (r.budget ? "budget" : "—") : r.feasible ? "yes" : "no (nearest)";
+      o += fmt::format("| {} | {} | {} | {} | {} ({}) | {} | {} | {} | {} |\n", c.motion, r.title, settings_text(r).empty() ? std::string("—") : settings_text(r), fits,
+                       r.stream.bytes, c.budget_bytes, num(r.stream.def_cm), num(r.stream.max_error_cm, 4),
+                       cost_cell(r.decode), b ? times(b->decode, r.decode) : std::string("n/a"));
     }
+  }
 
-  // Where MPEG-4's decode cost comes from: the linear search over each column's alphabet.
-  o += "\nWhere MPEG-4's decode cost comes from. The FBA decoder finds each symbol by a linear search down its "
-       "column's cumulative-frequency table, and updates every entry above it, so its work per value grows with the "
-       "alphabet width the symbols reach; `mpeg4-fast` codes the same residuals with a range coder and an O(log K) "
-       "Fenwick-tree search. A column's symbol is its residual minus the column's smallest residual, so a residual "
-       "near 0 sits about |min| entries down a table of K entries: the steps per value follow the alphabet width, not "
-       "the entropy. Counts from the counting decoders (per value: model entries compared by the search; per frame: "
-       "bytes read and written):\n\n";
-  o += "| motion | M4 mean alphabet K | M4 steps/value | M4-fast steps/value | M4 B read+written/frame | M4-fast B/frame | "
-       "BAI b=8 B/frame | M4 cost | M4-fast cost |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  auto steps = [](const DecodeCost& d) {
-    const auto s = d.traffic ? d.traffic->per_symbol(d.traffic->search_steps) : std::nullopt;
-    return s ? num(*s, 2) : std::string("n/a");
-  };
-  auto mean_alphabet = [](const DecodeCost& d) {  // of the models the coded symbols used, escape included
-    const auto k = d.traffic ? d.traffic->per_symbol(d.traffic->alphabet_sum) : std::nullopt;
-    return k ? num(*k, 0) : std::string("n/a");
-  };
-  auto bytes = [](const DecodeCost& d) {
-    return d.traffic ? num(d.traffic->per_frame(d.traffic->bytes_read() + d.traffic->bytes_written()), 0)
-                     : std::string("n/a");
-  };
+  // What each decode reads and writes, from the codecs' counting decoders.
+  std::string traffic;
   for (const auto& c : clips)
-    o += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", c.motion,
-                     mean_alphabet(c.mpeg4_decode),
-                     steps(c.mpeg4_decode),
-                     steps(c.mpeg4_fast_decode), bytes(c.mpeg4_decode), bytes(c.mpeg4_fast_decode), bytes(c.bai8_decode),
-                     cost_cell(c.mpeg4_decode), cost_cell(c.mpeg4_fast_decode));
+    for (const auto& r : c.streams) {
+      const auto& tr = r.decode.traffic;
+      if (!r.table2 || !tr) continue;
+      auto per_symbol = [](std::optional<double> v, int p) { return v ? num(*v, p) : std::string("n/a"); };
+      traffic += fmt::format("| {} | {} | {} | {} | {} | {} |\n", c.motion, r.title, per_symbol(tr->per_symbol(tr->alphabet_sum), 0),
+                             per_symbol(tr->per_symbol(tr->search_steps), 2),
+                             num(tr->per_frame(tr->bytes_read() + tr->bytes_written()), 0), cost_cell(r.decode));
+    }
+  if (!traffic.empty())
+    o += "\nWhat each decode does, from the codecs' counting decoders (an untimed copy of each loop): per value, the "
+         "model's mean alphabet width and the entries its symbol search compared; per frame, the bytes read and "
+         "written (the bus model's input):\n\n| motion | row | mean alphabet K | search steps/value | B read+written/frame "
+         "| decode cost/frame |\n|---|---|---:|---:|---:|---:|\n" + traffic;
 
   // Every RAPL interval warning, with the cells it affects.
   std::string warned;
@@ -138,18 +121,40 @@ void table2(std::string& o, const std::vector<ClipStudy>& clips) {
 }
 
 void table3(std::string& o, const std::vector<ClipStudy>& clips) {
-  const int threads = clips.empty() ? 1 : clips.front().qcp_search.threads;
-  o += fmt::format("| motion | BAI encode ms (median/min) | QCP search ms, 1 thread (median/min) | QCP search ms, {} "
-                   "threads (median/min, points) | MPEG-4 encode ms (median/min) |\n",
-                   threads);
-  o += "|---|---:|---:|---:|---:|\n";
+  if (clips.empty()) return;
+  const int threads = clips.front().search_threads;
+  std::vector<const StudyStream*> encodes, searches;
+  for (const auto& s : clips.front().streams) {
+    if (!s.encode_timing.empty()) encodes.push_back(&s);
+    if (!s.search_timing.empty()) searches.push_back(&s);
+  }
+  o += "| motion |";
+  for (const auto* r : encodes) o += fmt::format(" {} encode ms (median/min) |", r->title);
+  for (const auto* r : searches)
+    o += fmt::format(" {0} {1} ms, 1 thread (median/min) | {0} {1} ms, {2} threads (median/min) |", r->title,
+                     r->search_timing, threads);
+  o += "\n|---|";
+  for (std::size_t k = 0; k < encodes.size() + 2 * searches.size(); ++k) o += "---:|";
+  o += "\n";
+  for (const auto& c : clips) {
+    o += "| " + c.motion + " |";
+    for (const auto* like : encodes)
+      if (const StudyStream* r = c.find(like->label)) o += fmt::format(" {} / {} |", num(r->encode.median_ms), num(r->encode.min_ms));
+    for (const auto* like : searches)
+      if (const StudyStream* r = c.find(like->label))
+        o += fmt::format(" {} / {} | {} / {} |", num(r->search_single.median_ms, 1), num(r->search_single.min_ms, 1),
+                         num(r->search.median_ms, 1), num(r->search.min_ms, 1));
+    o += "\n";
+  }
+  o += "\nEncode times leave out the statistics `bapbench encode` prints (entropy, ideal code length): they are "
+       "computed apart, untimed.\n";
+}
+
+void notes(std::string& o, const std::vector<ClipStudy>& clips) {
+  std::string lines;
   for (const auto& c : clips)
-    o += fmt::format("| {} | {} / {} | {} / {} | {} / {} ({}) | {} / {} |\n", c.motion, num(c.bai_encode.median_ms),
-                     num(c.bai_encode.min_ms), num(c.qcp_search_single.median_ms, 1),
-                     num(c.qcp_search_single.min_ms, 1), num(c.qcp_search.median_ms, 1), num(c.qcp_search.min_ms, 1),
-                     c.grid8.size(), num(c.mpeg4_encode.median_ms), num(c.mpeg4_encode.min_ms));
-  o += "\nThe MPEG-4 encode time leaves out the entropy statistics `bapbench encode` prints (order-0 entropy, ideal "
-       "code length): they are computed apart, untimed.\n";
+    for (const auto& n : c.notes) lines += fmt::format("- {}: {}\n", c.motion, n);
+  if (!lines.empty()) o += "\n" + lines;
 }
 
 // A warning when the machine was busy while decodes were timed: the 1-minute load average, less the
@@ -181,32 +186,6 @@ std::string busy_warning(const std::vector<SummaryRun>& runs) {
 }
 
 }  // namespace
-
-// Issue 12 item 5: Fig. 4 in both FDF orders, compared at equal FDF and nd (equal size but for the
-// level order's 2m-byte column order).
-void fdf_order_sentence(std::string& o, const std::vector<ClipStudy>& clips) {
-  std::string parts;
-  for (const auto& c : clips) {
-    if (c.grid8_level.size() != c.grid8.size() || c.grid8.empty()) continue;
-    std::size_t lower = 0, compared = 0;
-    double sum_file = 0, sum_level = 0;
-    for (std::size_t k = 0; k < c.grid8.size(); ++k) {
-      const GridCell &f = c.grid8[k], &l = c.grid8_level[k];
-      if (f.fdf != l.fdf || f.nd != l.nd || f.fdf == 0) continue;  // FDF 0 is the same stream in both orders
-      ++compared;
-      lower += l.def < f.def;
-      sum_file += f.def, sum_level += l.def;
-    }
-    if (compared == 0) continue;
-    parts += fmt::format("{}{}: level order lower at {} of {} points, mean DEF {} cm (file) vs {} cm (level)",
-                         parts.empty() ? "" : "; ", c.motion, lower, compared,
-                         num(sum_file / double(compared) * c.metres_per_unit * 100, 2),
-                         num(sum_level / double(compared) * c.metres_per_unit * 100, 2));
-  }
-  if (parts.empty()) return;
-  o += "\nFDF order (Fig. 4, `fig4_<motion>.csv` file order, `fig4_<motion>_level.csv` level order), at equal FDF "
-       "and nd, where the level order costs 2m bytes more for its stored column order: " + parts + ".\n";
-}
 
 std::string summary_markdown(const std::vector<SummaryRun>& runs, const std::vector<std::string>& meters,
                              const std::string& command, const std::string& machine_line, double elapsed_s,
@@ -241,12 +220,12 @@ std::string summary_markdown(const std::vector<SummaryRun>& runs, const std::vec
   for (const auto& r : runs) {
     o += fmt::format("\n## {} (`{}/`)\n\n### Table 1: sizes and WNIC energy\n\n", r.title, r.folder);
     table1(o, r.clips);
-    o += "\n### Table 2: equal-size comparison (feasible: the BAP-Indexing file's real bytes ≤ MPEG-4's file bytes; "
-         "f = MPEG-4 bytes / raw bytes)\n\n";
+    o += "\n### Table 2: equal-size comparison (fits: the row's real file bytes ≤ the budget row's file bytes; "
+         "f = the budget row's bytes / raw bytes)\n\n";
     table2(o, r.clips);
     o += "\n### Table 3: compression time (steady_clock)\n\n";
     table3(o, r.clips);
-    fdf_order_sentence(o, r.clips);
+    notes(o, r.clips);
     if (!r.pictures.empty()) {
       o += "\n### Figures\n\n";
       for (const auto& p : r.pictures) o += fmt::format("![{}]({})\n", p, p);
@@ -257,18 +236,18 @@ std::string summary_markdown(const std::vector<SummaryRun>& runs, const std::vec
     for (const auto& c0 : runs[0].clips)
       for (const auto& c1 : runs[1].clips) {
         if (c0.clip != c1.clip) continue;
-        o += fmt::format(
-            "- {}: at {} fps MPEG-4 takes f = {} of raw and b = 8 BAP-Indexing is {} (best {} B against {} B); at {} fps "
-            "f = {} and b = 8 is {} ({} B against {} B); bit-packed b = {} gives {} B.\n",
-            c0.motion, num(c0.fps, 0), num(c0.f, 3), c0.bai8.feasible ? "feasible" : "infeasible", c0.bai8.bytes,
-            c0.budget_bytes, num(c1.fps, 0), num(c1.f, 3), c1.bai8.feasible ? "feasible" : "infeasible", c1.bai8.bytes,
-            c1.budget_bytes, c1.bai_packed.bits, c1.bai_packed.bytes);
+        auto fit = [](const ClipStudy& c) {
+          std::string out;
+          for (const auto& r : c.streams)
+            if (r.fits_budget)
+              out += fmt::format("{}{} {} ({} B)", out.empty() ? "" : ", ", r.title, r.feasible ? "fits" : "does not fit",
+                                 r.stream.bytes);
+          return out;
+        };
+        o += fmt::format("- {}: at {} fps f = {} (budget {} B): {}; at {} fps f = {} (budget {} B): {}.\n", c0.motion,
+                         num(c0.fps, 0), num(c0.f, 3), c0.budget_bytes, fit(c0), num(c1.fps, 0), num(c1.f, 3),
+                         c1.budget_bytes, fit(c1));
       }
-    o += "\nAt the native 120 fps, successive frames differ little, so MPEG-4's closed-loop residuals are mostly small "
-         "integers and its adaptive coder gets far below one byte per value, while b = 8 BAP-Indexing never goes below "
-         "one byte per indexed value (eq. 3). Dropping to 33 fps, as the paper did, makes the differences larger and "
-         "MPEG-4's files relatively bigger, which is where the paper's equal-size comparison is possible. Where b = 8 "
-         "has no point under the budget, the table gives the nearest (smallest) point and the bit-packed search.\n";
   }
   return o;
 }

@@ -2,7 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iterator>
+#include <map>
+#include <stdexcept>
+#include <type_traits>
+#include <variant>
 
 #include "base/atomic_file.h"
 #include "reports/stats.h"
@@ -137,135 +142,212 @@ void decode_cells(CsvTable& t, const DecodeCost& d) {
   t.cell(d.bus.empty() ? std::string("unavailable:not decoded in this run") : d.bus.back().provenance.label());
 }
 
-void choice_header(std::vector<std::string>& h, const std::string& p) {
-  for (const char* c : {"feasible", "fdf", "nd", "bits", "packed", "bytes", "def_units", "def_cm", "max_error_cm"})
-    h.push_back(p + "_" + c);
-}
-
-void choice_cells(CsvTable& t, const QcpChoice& q) {
-  t.cell_bool(q.feasible).cell_int(q.fdf).cell_int(q.nd).cell_int(q.bits).cell_bool(q.packed);
-  t.cell_int(static_cast<long long>(q.bytes)).cell(q.def).cell(q.def_cm).cell(q.max_error_cm);
+void put(CsvTable& t, const TableCell& c) {
+  std::visit(
+      [&](const auto& v) {
+        using V = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<V, std::monostate>) t.cell(std::string());
+        else if constexpr (std::is_same_v<V, bool>) t.cell_bool(v);
+        else if constexpr (std::is_same_v<V, long long>) t.cell_int(v);
+        else if constexpr (std::is_same_v<V, TableCell::Real>) t.cell(v.value, v.precision);
+        else t.cell(v);
+      },
+      c.value);
 }
 
 void id_cells(CsvTable& t, const ClipStudy& c) {
   t.cell(c.motion).cell(c.clip).cell_int(static_cast<long long>(c.frames)).cell(c.fps, 3);
 }
 
+// The rows every clip has, in order (the first clip's): the tables' columns follow them.
+std::vector<const StudyStream*> layout(const std::vector<ClipStudy>& clips, bool StudyStream::*in) {
+  std::vector<const StudyStream*> out;
+  if (clips.empty()) return out;
+  for (const auto& s : clips.front().streams)
+    if (s.*in) out.push_back(&s);
+  for (const auto& c : clips) {
+    std::size_t k = 0;
+    for (const auto& s : c.streams)
+      if (s.*in && (k >= out.size() || out[k++]->label != s.label))
+        throw std::logic_error("clip " + c.clip + " has other study rows than " + clips.front().clip);
+  }
+  return out;
+}
+
+const StudyStream& stream_of(const ClipStudy& c, const StudyStream* like) {
+  const StudyStream* s = c.find(like->label);
+  if (!s) throw std::logic_error("clip " + c.clip + " has no study row " + like->label);
+  return *s;
+}
+
+// Decode cost a over b, only between figures of one meter and unit.
+std::optional<double> cost_ratio(const DecodeCost& a, const DecodeCost& b) {
+  if (a.cost_meter != b.cost_meter || a.cost_unit != b.cost_unit) return std::nullopt;
+  return quotient(a.cost_per_frame.value, b.cost_per_frame.value);
+}
+
+// The cells the rows name alone (grid_points, nd_step), by name, in first-clip order.
+std::vector<std::string> shared_names(const std::vector<ClipStudy>& clips, std::vector<NamedCell> ClipStudy::*cells) {
+  std::vector<std::string> names;
+  if (!clips.empty())
+    for (const auto& n : clips.front().*cells) names.push_back(n.name);
+  return names;
+}
+
+void shared_cells(CsvTable& t, const ClipStudy& c, std::vector<NamedCell> ClipStudy::*cells,
+                  const std::vector<std::string>& names) {
+  for (const auto& name : names) {
+    const NamedCell* found = nullptr;
+    for (const auto& n : c.*cells)
+      if (n.name == name) found = &n;
+    put(t, found ? found->cell : TableCell::empty());
+  }
+}
+
 }  // namespace
 
+// "fdf=6 nd=135 bits=8 packed=false": a row's settings as summary.md shows them.
+std::string settings_text(const StudyStream& r) {
+  std::string out;
+  for (const auto& n : r.settings) {
+    std::string v;
+    std::visit(
+        [&](const auto& x) {
+          using V = std::decay_t<decltype(x)>;
+          if constexpr (std::is_same_v<V, bool>) v = x ? "true" : "false";
+          else if constexpr (std::is_same_v<V, long long>) v = std::to_string(x);
+          else if constexpr (std::is_same_v<V, TableCell::Real>) v = format_number(x.value, 6);
+          else if constexpr (std::is_same_v<V, std::string>) v = x;
+        },
+        n.cell.value);
+    if (!v.empty()) out += (out.empty() ? "" : " ") + n.name + "=" + v;
+  }
+  return out;
+}
+
+std::string StudyStream::prefix() const {
+  std::string p = label;
+  for (char& ch : p)
+    if (ch == '-') ch = '_';
+  return p;
+}
+
+const StudyStream* ClipStudy::budget() const {
+  for (const auto& s : streams)
+    if (s.budget) return &s;
+  return nullptr;
+}
+const StudyStream* ClipStudy::find(const std::string& label) const {
+  for (const auto& s : streams)
+    if (s.label == label) return &s;
+  return nullptr;
+}
+StudyStream* ClipStudy::find(const std::string& label) {
+  for (auto& s : streams)
+    if (s.label == label) return &s;
+  return nullptr;
+}
+std::vector<const DecodeCost*> ClipStudy::decode_costs() const {
+  std::vector<const DecodeCost*> out;
+  for (const auto& s : streams)
+    if (s.table2) out.push_back(&s.decode);
+  return out;
+}
+
 CsvTable build_table1(const std::vector<ClipStudy>& clips) {
-  std::vector<std::string> h = {"motion", "clip", "frames", "fps", "duration_s", "raw_bytes",
-                                "mpeg4_bytes", "bai_fdf0_bytes", "bai_fdf6_bytes",
-                                "mpeg4_compression_ratio", "bai_fdf0_compression_ratio", "bai_fdf6_compression_ratio",
-                                "mpeg4_def_units", "bai_fdf0_def_units", "bai_fdf6_def_units",
-                                "mpeg4_def_cm", "bai_fdf0_def_cm", "bai_fdf6_def_cm"};
+  const auto rows = layout(clips, &StudyStream::table1);
+  const StudyStream* budget = nullptr;
+  for (const auto* r : rows)
+    if (r->budget) budget = r;
+  std::vector<std::string> h = {"motion", "clip", "frames", "fps", "duration_s", "raw_bytes"};
+  for (const char* c : {"bytes", "compression_ratio", "def_units", "def_cm"})
+    for (const auto* r : rows) h.push_back(r->prefix() + "_" + c);
   for (const auto& bw : bandwidth_labels()) {
-    for (const char* c : {"mpeg4", "bai_fdf0", "bai_fdf6"}) h.push_back(fmt::format("{}_energy_mJ_{}", c, bw));
-    h.push_back("bai_fdf0_over_mpeg4_energy_" + bw);
-    h.push_back("bai_fdf6_over_mpeg4_energy_" + bw);
+    for (const auto* r : rows) h.push_back(fmt::format("{}_energy_mJ_{}", r->prefix(), bw));
+    if (budget)
+      for (const auto* r : rows)
+        if (r != budget) h.push_back(fmt::format("{}_over_{}_energy_{}", r->prefix(), budget->prefix(), bw));
     h.push_back("realtime_" + bw);
   }
   h.push_back("energy_source");
-  h.push_back("bai_params");
-  h.push_back("mpeg4_params");
+  for (const auto* r : rows) h.push_back(r->prefix() + "_params");
   CsvTable t(h);
   for (const auto& c : clips) {
     const double raw = static_cast<double>(c.raw_bytes);
     t.cell(c.motion).cell(c.clip).cell_int(static_cast<long long>(c.frames)).cell(c.fps, 3).cell(c.duration_s, 4);
     t.cell_int(static_cast<long long>(c.raw_bytes));
-    for (const auto* s : {&c.mpeg4, &c.bai_fdf0, &c.bai_fdf6}) t.cell_int(static_cast<long long>(s->bytes));
-    for (const auto* s : {&c.mpeg4, &c.bai_fdf0, &c.bai_fdf6}) t.cell(raw / static_cast<double>(s->bytes), 4);
-    for (const auto* s : {&c.mpeg4, &c.bai_fdf0, &c.bai_fdf6}) t.cell(s->def);
-    for (const auto* s : {&c.mpeg4, &c.bai_fdf0, &c.bai_fdf6}) t.cell(s->def_cm, 4);
+    std::vector<const StreamFigures*> s;
+    for (const auto* r : rows) s.push_back(&stream_of(c, r).stream);
+    for (const auto* x : s) t.cell_int(static_cast<long long>(x->bytes));
+    for (const auto* x : s) t.cell(raw / static_cast<double>(x->bytes), 4);
+    for (const auto* x : s) t.cell(x->def);
+    for (const auto* x : s) t.cell(x->def_cm, 4);
     std::string source;
     for (const auto& bw : bandwidth_labels()) {
-      std::optional<double> e[3];
+      std::vector<std::optional<double>> e;
+      std::optional<double> e_budget;
       bool realtime = true;
-      int k = 0;
-      for (const auto* s : {&c.mpeg4, &c.bai_fdf0, &c.bai_fdf6}) {
-        const WnicFigure* w = wnic_at(*s, bw);
+      for (std::size_t k = 0; k < rows.size(); ++k) {
+        const WnicFigure* w = wnic_at(*s[k], bw);
+        e.push_back(w ? std::optional<double>(w->energy_mJ) : std::nullopt);
         if (w) {
-          e[k] = w->energy_mJ;
           realtime = realtime && w->realtime;
           if (source.empty()) source = w->source;
         }
-        t.cell(e[k], 3);
-        ++k;
+        if (rows[k] == budget) e_budget = e.back();
+        t.cell(e.back(), 3);
       }
-      t.cell(quotient(e[1], e[0]), 6).cell(quotient(e[2], e[0]), 6).cell_bool(realtime);
+      if (budget)
+        for (std::size_t k = 0; k < rows.size(); ++k)
+          if (rows[k] != budget) t.cell(quotient(e[k], e_budget), 6);
+      t.cell_bool(realtime);
     }
-    t.cell(source).cell(c.bai_fdf0.params).cell(c.mpeg4.params);
+    t.cell(source);
+    for (const auto* x : s) t.cell(x->params);
     t.end_row();
   }
   return t;
 }
 
 CsvTable build_table2(const std::vector<ClipStudy>& clips) {
-  std::vector<std::string> h = {"motion", "clip", "frames", "fps", "raw_bytes", "mpeg4_bytes", "f", "budget_bytes"};
-  choice_header(h, "bai8");
-  choice_header(h, "bai_packed");
-  h.push_back("mpeg4_def_units");
-  h.push_back("mpeg4_def_cm");
-  h.push_back("mpeg4_max_error_cm");
-  h.push_back("mpeg4_fast_bytes");
-  decode_header(h, "mpeg4");
-  decode_header(h, "mpeg4_fast");
-  decode_header(h, "bai8");
-  decode_header(h, "bai_packed");
-  h.push_back("mpeg4_fast_over_mpeg4_decode_cost");
-  h.push_back("bai8_over_mpeg4_decode_cost");
-  h.push_back("bai_packed_over_mpeg4_decode_cost");
-  h.push_back("bai8_over_mpeg4_fast_decode_cost");
-  choice_header(h, "bai_closed");
-  decode_header(h, "bai_closed");
-  h.push_back("bai_closed_over_mpeg4_decode_cost");
-  // bounded-rans and bounded-pack at the equal-size budget: each --max-error bisected to the largest file
-  // ≤ MPEG-4's bytes
-  for (const char* p : {"bounded_rans", "bounded_pack"}) {
-    for (const char* c : {"feasible", "max_error_bound_cm", "tighter_bound_cm", "tighter_bound_bytes",
-                          "bisection_encode_calls", "bytes", "def_units", "def_cm", "max_error_cm", "params"})
-      h.push_back(fmt::format("{}_{}", p, c));
+  const auto rows = layout(clips, &StudyStream::table2);
+  std::vector<const StudyStream*> references;
+  for (const auto* r : rows)
+    if (r->budget || r->reference) references.push_back(r);
+  const std::vector<std::string> cells2 = shared_names(clips, &ClipStudy::table2_cells);
+  std::vector<std::string> h = {"motion", "clip", "frames", "fps", "raw_bytes", "f", "budget_bytes", "budget_row"};
+  for (const auto* r : rows) {
+    const std::string p = r->prefix();
+    if (r->fits_budget) h.push_back(p + "_feasible");
+    for (const auto& n : r->settings) h.push_back(p + "_" + n.name);
+    if (!r->settings.empty()) h.push_back(p + "_settings");  // the same in one text: compare's QCP check
+    for (const char* c : {"bytes", "def_units", "def_cm", "max_error_cm", "params"}) h.push_back(p + "_" + c);
     decode_header(h, p);
-    for (const char* over : {"mpeg4", "mpeg4_fast", "bai8"}) h.push_back(fmt::format("{}_over_{}_decode_cost", p, over));
+    for (const auto* ref : references)
+      if (ref != r) h.push_back(fmt::format("{}_over_{}_decode_cost", p, ref->prefix()));
   }
-  h.push_back("grid_points");
-  h.push_back("nd_step");
+  h.insert(h.end(), cells2.begin(), cells2.end());
   for (const char* c : {"decode_cpu", "decode_pinning", "load_before", "load_after", "online_cpus", "decode_s"})
     h.push_back(c);
   CsvTable t(h);
   for (const auto& c : clips) {
     id_cells(t, c);
-    t.cell_int(static_cast<long long>(c.raw_bytes)).cell_int(static_cast<long long>(c.mpeg4.bytes)).cell(c.f, 6);
-    t.cell_int(static_cast<long long>(c.budget_bytes));
-    choice_cells(t, c.bai8);
-    choice_cells(t, c.bai_packed);
-    t.cell(c.mpeg4.def).cell(c.mpeg4.def_cm, 4).cell(c.mpeg4.max_error_cm);
-    t.cell_int(static_cast<long long>(c.mpeg4_fast.bytes));
-    decode_cells(t, c.mpeg4_decode);
-    decode_cells(t, c.mpeg4_fast_decode);
-    decode_cells(t, c.bai8_decode);
-    decode_cells(t, c.bai_packed_decode);
-    auto ratio = [](const DecodeCost& a, const DecodeCost& b) {
-      // only between figures of one meter and unit
-      if (a.cost_meter != b.cost_meter || a.cost_unit != b.cost_unit) return std::optional<double>();
-      return quotient(a.cost_per_frame.value, b.cost_per_frame.value);
-    };
-    t.cell(ratio(c.mpeg4_fast_decode, c.mpeg4_decode), 9).cell(ratio(c.bai8_decode, c.mpeg4_decode), 9);
-    t.cell(ratio(c.bai_packed_decode, c.mpeg4_decode), 9).cell(ratio(c.bai8_decode, c.mpeg4_fast_decode), 9);
-    choice_cells(t, c.bai_closed);
-    decode_cells(t, c.bai_closed_decode);
-    t.cell(ratio(c.bai_closed_decode, c.mpeg4_decode), 9);
-    for (const auto& [b, d] :
-         {std::pair{&c.bounded, &c.bounded_decode}, std::pair{&c.bounded_pack, &c.bounded_pack_decode}}) {
-      t.cell_bool(b->feasible).cell(b->bound_cm, 9);
-      if (b->tighter_cm > 0) t.cell(b->tighter_cm, 9).cell_int(static_cast<long long>(b->tighter_bytes));
-      else t.cell("").cell("");  // the smallest bound fits: no tighter end
-      t.cell_int(b->encodes).cell_int(static_cast<long long>(b->stream.bytes));
-      t.cell(b->stream.def).cell(b->stream.def_cm, 4).cell(b->stream.max_error_cm).cell(b->stream.params);
-      decode_cells(t, *d);
-      t.cell(ratio(*d, c.mpeg4_decode), 9).cell(ratio(*d, c.mpeg4_fast_decode), 9).cell(ratio(*d, c.bai8_decode), 9);
+    t.cell_int(static_cast<long long>(c.raw_bytes)).cell(c.f, 6);
+    t.cell_int(static_cast<long long>(c.budget_bytes)).cell(c.budget() ? c.budget()->label : std::string());
+    for (const auto* like : rows) {
+      const StudyStream& r = stream_of(c, like);
+      if (r.fits_budget) t.cell_bool(r.feasible);
+      if (r.settings.size() != like->settings.size())
+        throw std::logic_error("clip " + c.clip + ": row " + r.label + " has other settings than the first clip's");
+      for (const auto& n : r.settings) put(t, n.cell);
+      if (!r.settings.empty()) t.cell(settings_text(r));
+      t.cell_int(static_cast<long long>(r.stream.bytes)).cell(r.stream.def).cell(r.stream.def_cm, r.def_cm_precision);
+      t.cell(r.stream.max_error_cm).cell(r.stream.params);
+      decode_cells(t, r.decode);
+      for (const auto* ref : references)
+        if (ref != like) t.cell(cost_ratio(r.decode, stream_of(c, ref).decode), 9);
     }
-    t.cell_int(static_cast<long long>(c.bai8.grid_points)).cell_int(c.nd_step);
+    shared_cells(t, c, &ClipStudy::table2_cells, cells2);
     t.cell_int(c.decode_cpu).cell(c.decode_pinning);
     t.cell(c.load_before >= 0 ? std::optional<double>(c.load_before) : std::nullopt, 2);
     t.cell(c.load_after >= 0 ? std::optional<double>(c.load_after) : std::nullopt, 2);
@@ -276,34 +358,60 @@ CsvTable build_table2(const std::vector<ClipStudy>& clips) {
 }
 
 CsvTable build_table3(const std::vector<ClipStudy>& clips) {
-  // The QCP search runs on `qcp_search_threads` OpenMP threads, and again on one (the _1t columns).
-  std::vector<std::string> h = {"motion", "clip", "frames", "fps", "bai_encode_ms_median", "bai_encode_ms_min",
-                                "bai_encode_reps", "qcp_search_ms_median", "qcp_search_ms_min", "qcp_search_reps",
-                                "qcp_search_grid_points", "qcp_search_threads", "qcp_search_1t_ms_median",
-                                "qcp_search_1t_ms_min", "qcp_search_1t_reps", "mpeg4_encode_ms_median",
-                                "mpeg4_encode_ms_min", "mpeg4_encode_reps", "time_source"};
+  // The searches run on `<name>_threads` OpenMP threads, and again on one (the _1t columns).
+  std::vector<const StudyStream*> encodes, searches;
+  if (!clips.empty())
+    for (const auto& s : clips.front().streams) {
+      if (!s.encode_timing.empty()) encodes.push_back(&s);
+      if (!s.search_timing.empty()) searches.push_back(&s);
+    }
+  const std::vector<std::string> cells3 = shared_names(clips, &ClipStudy::table3_cells);
+  std::vector<std::string> h = {"motion", "clip", "frames", "fps"};
+  for (const auto* r : encodes)
+    for (const char* c : {"_encode_ms_median", "_encode_ms_min", "_encode_reps"}) h.push_back(r->encode_timing + c);
+  for (const auto* r : searches) {
+    for (const char* c : {"_ms_median", "_ms_min", "_reps", "_threads", "_1t_ms_median", "_1t_ms_min", "_1t_reps"})
+      h.push_back(r->search_timing + c);
+  }
+  h.insert(h.end(), cells3.begin(), cells3.end());
+  h.push_back("time_source");
   // The spread of every timing: wall (steady_clock) and, for the single-threaded encodes, thread CPU time.
-  for (const char* m : {"bai_encode_ms", "bai_encode_cpu_ms", "qcp_search_ms", "qcp_search_1t_ms", "mpeg4_encode_ms",
-                        "mpeg4_encode_cpu_ms"})
-    stat_header(h, m, false, std::string(m).find("cpu") == std::string::npos);
+  for (const auto* r : encodes) {
+    stat_header(h, r->encode_timing + "_encode_ms", false, true);
+    stat_header(h, r->encode_timing + "_encode_cpu_ms", false);
+  }
+  for (const auto* r : searches) {
+    stat_header(h, r->search_timing + "_ms", false, true);
+    stat_header(h, r->search_timing + "_1t_ms", false, true);
+  }
   CsvTable t(h);
   for (const auto& c : clips) {
     id_cells(t, c);
-    t.cell(c.bai_encode.median_ms, 4).cell(c.bai_encode.min_ms, 4).cell_int(static_cast<long long>(c.bai_encode.reps));
-    t.cell(c.qcp_search.median_ms, 4).cell(c.qcp_search.min_ms, 4).cell_int(static_cast<long long>(c.qcp_search.reps));
-    t.cell_int(static_cast<long long>(c.grid8.size())).cell_int(c.qcp_search.threads);
-    const bool single = c.qcp_search_single.reps > 0;
-    t.cell(single ? std::optional<double>(c.qcp_search_single.median_ms) : std::nullopt, 4);
-    t.cell(single ? std::optional<double>(c.qcp_search_single.min_ms) : std::nullopt, 4);
-    t.cell_int(static_cast<long long>(c.qcp_search_single.reps));
-    t.cell(c.mpeg4_encode.median_ms, 4).cell(c.mpeg4_encode.min_ms, 4).cell_int(static_cast<long long>(c.mpeg4_encode.reps));
-    t.cell("measured:" + c.mpeg4_encode.meter);
-    stat_cells(t, &c.bai_encode.wall_ms, false, 4, true);
-    stat_cells(t, &c.bai_encode.cpu_ms, false, 4);
-    stat_cells(t, &c.qcp_search.wall_ms, false, 4, true);
-    stat_cells(t, &c.qcp_search_single.wall_ms, false, 4, true);
-    stat_cells(t, &c.mpeg4_encode.wall_ms, false, 4, true);
-    stat_cells(t, &c.mpeg4_encode.cpu_ms, false, 4);
+    auto timing = [&](const Timing& tm) {
+      const bool timed = tm.reps > 0;
+      t.cell(timed ? std::optional<double>(tm.median_ms) : std::nullopt, 4);
+      t.cell(timed ? std::optional<double>(tm.min_ms) : std::nullopt, 4);
+      t.cell_int(static_cast<long long>(tm.reps));
+    };
+    for (const auto* like : encodes) timing(stream_of(c, like).encode);
+    for (const auto* like : searches) {
+      const StudyStream& r = stream_of(c, like);
+      timing(r.search);
+      t.cell_int(r.search.threads);
+      timing(r.search_single);
+    }
+    shared_cells(t, c, &ClipStudy::table3_cells, cells3);
+    t.cell("measured:steady_clock");
+    for (const auto* like : encodes) {
+      const StudyStream& r = stream_of(c, like);
+      stat_cells(t, &r.encode.wall_ms, false, 4, true);
+      stat_cells(t, &r.encode.cpu_ms, false, 4);
+    }
+    for (const auto* like : searches) {
+      const StudyStream& r = stream_of(c, like);
+      stat_cells(t, &r.search.wall_ms, false, 4, true);
+      stat_cells(t, &r.search_single.wall_ms, false, 4, true);
+    }
     t.end_row();
   }
   return t;
@@ -333,62 +441,40 @@ CsvTable build_samples(const std::vector<ClipStudy>& clips) {
     if (c.speed_probe)
       for (const auto& s : c.speed_probe->samples)
         rows(c.clip, c.speed_probe->codec, s.measure, s.unit, s.meter, s.values, s.rounds, s.state);
-    auto timing = [&](const char* codec, const char* measure, const char* meter, const Timing& tm,
+    auto timing = [&](const std::string& codec, const char* measure, const char* meter, const Timing& tm,
                       const std::vector<double>& v) { rows(c.clip, codec, measure, "ms", meter, v, tm.rounds, tm.state); };
-    timing("mpeg4", "encode_wall_ms", c.mpeg4_encode.meter.c_str(), c.mpeg4_encode, c.mpeg4_encode.wall_ms);
-    timing("mpeg4", "encode_cpu_ms", "thread-cputime", c.mpeg4_encode, c.mpeg4_encode.cpu_ms);
-    timing("bai8", "encode_wall_ms", c.bai_encode.meter.c_str(), c.bai_encode, c.bai_encode.wall_ms);
-    timing("bai8", "encode_cpu_ms", "thread-cputime", c.bai_encode, c.bai_encode.cpu_ms);
-    timing("bai8", "qcp_search_ms", c.qcp_search.meter.c_str(), c.qcp_search, c.qcp_search.wall_ms);
-    timing("bai8", "qcp_search_1t_ms", c.qcp_search_single.meter.c_str(), c.qcp_search_single, c.qcp_search_single.wall_ms);
-  }
-  return t;
-}
-
-CsvTable build_fig4(const ClipStudy& c) {
-  CsvTable t({"fdf", "nd", "bits", "def_units", "def_cm", "max_error_cm"});
-  for (const auto& g : c.grid8) {
-    t.cell_int(g.fdf).cell_int(g.nd).cell_int(g.bits).cell(g.def).cell(g.def * c.metres_per_unit * 100, 4);
-    t.cell(g.max_error * c.metres_per_unit * 100, 4);
-    t.end_row();
-  }
-  return t;
-}
-
-CsvTable build_fig6(const ClipStudy& c) {
-  CsvTable t({"fdf", "nd", "bits", "size_bytes", "file_bytes", "size_over_raw"});
-  for (const auto& g : c.grid8) {
-    t.cell_int(g.fdf).cell_int(g.nd).cell_int(g.bits).cell_int(static_cast<long long>(g.size_bytes));
-    t.cell_int(static_cast<long long>(g.file_bytes)).cell(static_cast<double>(g.file_bytes) / static_cast<double>(c.raw_bytes));
-    t.end_row();
-  }
-  return t;
-}
-
-CsvTable build_fig5(const ClipStudy& c) {
-  // series: bai-open (the paper's curve), bai-closed (closed-loop indexing), mpeg4 (MPEG-4's own file).
-  // budget_bytes is what a whole BAP-Indexing file may take; the mpeg4_point rows are at MPEG-4's exact size.
-  CsvTable t({"series", "f", "budget_bytes", "feasible", "fdf", "nd", "file_bytes", "def_units", "def_cm", "mpeg4_point"});
-  auto curve = [&](const char* series, const std::vector<CurveCell>& cells) {
-    for (const auto& p : cells) {
-      t.cell(std::string(series)).cell(p.f, 6).cell_int(static_cast<long long>(p.budget_bytes)).cell_bool(p.feasible);
-      if (p.feasible) {
-        t.cell_int(p.fdf).cell_int(p.nd).cell_int(static_cast<long long>(p.file_bytes)).cell(p.def);
-        t.cell(p.def * c.metres_per_unit * 100, 4);
-      } else {
-        t.cell("").cell("").cell("").cell("").cell("");
+    for (const auto& r : c.streams) {
+      if (!r.encode_timing.empty()) {
+        timing(r.label, "encode_wall_ms", r.encode.meter.c_str(), r.encode, r.encode.wall_ms);
+        timing(r.label, "encode_cpu_ms", "thread-cputime", r.encode, r.encode.cpu_ms);
       }
-      t.cell_bool(p.mpeg4_point);
-      t.end_row();
+      if (!r.search_timing.empty()) {
+        timing(r.label, (r.search_timing + "_ms").c_str(), r.search.meter.c_str(), r.search, r.search.wall_ms);
+        timing(r.label, (r.search_timing + "_1t_ms").c_str(), r.search_single.meter.c_str(), r.search_single,
+               r.search_single.wall_ms);
+      }
     }
-  };
-  curve("bai-open", c.curve);
-  curve("bai-closed", c.curve_closed);
-  t.cell(std::string("mpeg4")).cell(c.f, 6).cell_int(static_cast<long long>(c.mpeg4.bytes)).cell_bool(true);
-  t.cell("").cell("").cell_int(static_cast<long long>(c.mpeg4.bytes)).cell(c.mpeg4.def).cell(c.mpeg4.def_cm, 4);
-  t.cell_bool(true);
-  t.end_row();
+  }
   return t;
+}
+
+std::map<std::string, CsvTable> build_figures(const ClipStudy& c) {
+  std::vector<const FigureRows*> blocks;
+  for (const auto& f : c.figures) blocks.push_back(&f);
+  std::stable_sort(blocks.begin(), blocks.end(), [](const FigureRows* a, const FigureRows* b) { return a->order < b->order; });
+  std::map<std::string, CsvTable> out;
+  for (const FigureRows* f : blocks) {
+    std::string name = f->file;
+    if (const auto at = name.find("{motion}"); at != std::string::npos) name.replace(at, 8, c.motion);
+    auto it = out.find(name);
+    if (it == out.end()) it = out.emplace(name, CsvTable(f->header)).first;
+    if (it->second.header() != f->header) throw std::logic_error(name + ": blocks with other columns");
+    for (const auto& row : f->rows) {
+      for (const auto& cell : row) put(it->second, cell);
+      it->second.end_row();
+    }
+  }
+  return out;
 }
 
 nlohmann::json energy_json(const std::vector<ClipStudy>& clips) {
@@ -426,16 +512,8 @@ void write_tables(const std::filesystem::path& dir, const std::vector<ClipStudy>
   legend.table().write(dir / "provenance.csv");
   build_samples(clips).write(dir / "samples.csv");
   write_file_atomic(dir / "energy.json", energy_json(clips).dump(2) + "\n");
-  for (const auto& c : clips) {
-    build_fig4(c).write(dir / ("fig4_" + c.motion + ".csv"));
-    if (!c.grid8_level.empty()) {  // Fig. 4 again with fdf-order=level
-      ClipStudy level = c;
-      level.grid8 = c.grid8_level;
-      build_fig4(level).write(dir / ("fig4_" + c.motion + "_level.csv"));
-    }
-    build_fig5(c).write(dir / ("fig5_" + c.motion + ".csv"));
-    build_fig6(c).write(dir / ("fig6_" + c.motion + ".csv"));
-  }
+  for (const auto& c : clips)
+    for (const auto& [name, table] : build_figures(c)) table.write(dir / name);
 }
 
 }  // namespace bap::report

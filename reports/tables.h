@@ -1,6 +1,8 @@
 #pragma once
 // Table 1–3 and the figure grids as CSV, from ClipStudy rows.
 #include <filesystem>
+#include <map>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -18,11 +20,13 @@ CsvTable build_table3(const std::vector<ClipStudy>& clips);  // compression time
 CsvTable build_samples(const std::vector<ClipStudy>& clips);
 // energy.json: per decode, the energy figure, its source, RAPL warnings and per-package-domain values.
 nlohmann::json energy_json(const std::vector<ClipStudy>& clips);
-CsvTable build_fig4(const ClipStudy& c);  // DEF over FDF × nd
-CsvTable build_fig6(const ClipStudy& c);  // T over FDF × nd
-CsvTable build_fig5(const ClipStudy& c);  // DEF against T, sweeping f
+// "fdf=6 nd=135 bits=8 packed=false": a row's settings (Table 2's <prefix>_settings, summary.md).
+std::string settings_text(const StudyStream& r);
 
-// Writes table1..3.csv, samples.csv and fig{4,5,6}_<motion>.csv into `dir` (each atomically).
+// The figures' CSVs of one clip (Figs. 4–6: fig4_<motion>.csv, ...), by file name, from its rows' blocks.
+std::map<std::string, CsvTable> build_figures(const ClipStudy& c);
+
+// Writes table1..3.csv, samples.csv, energy.json and the figures' CSVs into `dir` (each atomically).
 void write_tables(const std::filesystem::path& dir, const std::vector<ClipStudy>& clips);
 
 }  // namespace bap::report

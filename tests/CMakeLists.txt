@@ -12,9 +12,9 @@ set(BAP_TEST_LIBS_common bap_common)
 set(BAP_TEST_LIBS_motion bap_motion)
 set(BAP_TEST_LIBS_entropy bap_entropy)
 set(BAP_TEST_LIBS_energy bap_energy)
-set(BAP_TEST_LIBS_bapindex bap_bapindex)
+set(BAP_TEST_LIBS_bapindex bap_codecs)  # container_checksum: the registry picks a stream's trailer
 set(BAP_TEST_LIBS_mpeg4 bap_mpeg4)
-set(BAP_TEST_LIBS_bounded_pack bap_bounded_pack)
+set(BAP_TEST_LIBS_bounded_pack bap_codecs)
 
 # One test binary per folder (tests/motion -> test_motion); adding a .cpp needs no CMake edit.
 file(GLOB _areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
@@ -64,3 +64,9 @@ endforeach()
 add_test(NAME "harness: tables and frontier keep their deterministic columns (sizes, QCPs, grids, DEF)"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deterministic_output.sh $<TARGET_FILE:bapbench> ${BAPBENCH_ROOT}
                  ${CMAKE_CURRENT_BINARY_DIR}/deterministic_output)
+
+# A codec is its folder and one row: a second tree with the toy codec of tests/fixtures/toy_codec/.
+add_test(NAME "registry: a toy codec from its folder alone is in codecs --json, the frontier, Table 2, the fuzz targets and the profile"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/toy_codec_test.sh ${BAPBENCH_ROOT} ${CMAKE_CURRENT_BINARY_DIR}/toy_codec)
+set_tests_properties("registry: a toy codec from its folder alone is in codecs --json, the frontier, Table 2, the fuzz targets and the profile"
+                     PROPERTIES LABELS long TIMEOUT 1500)

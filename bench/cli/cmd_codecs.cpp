@@ -34,6 +34,11 @@ void run_codecs(const CodecsArgs& a) {
       }
       nlohmann::json sweep = nlohmann::json::array();
       for (const auto& d : e.frontier_sweep) sweep.push_back({{"option", d.option}, {"full", d.full}, {"reduced", d.reduced}});
+      nlohmann::json libraries = nlohmann::json::object(), rows = nlohmann::json::array();
+      for (const auto& [name, version] : e.libraries) libraries[name] = version;
+      for (const auto& r : e.study_rows)
+        rows.push_back({{"label", r.label}, {"title", r.title}, {"table1", r.table1}, {"table2", r.table2},
+                        {"budget", r.budget}, {"fits_budget", r.fits_budget}});
       j.push_back({{"name", e.name},
                    {"summary", e.summary},
                    {"extension", e.extension},
@@ -41,6 +46,11 @@ void run_codecs(const CodecsArgs& a) {
                    {"options", opts},
                    {"frontier_sweep", sweep},
                    {"frontier_points", e.frontier_grid(false).size()},
+                   {"frontier_points_reduced", e.frontier_grid(true).size()},
+                   {"peer", e.peer},
+                   {"libraries", libraries},
+                   {"study_rows", rows},
+                   {"sample_cost", e.create({})->sample_cost()},
                    {"capabilities",
                     {{"decoder_paths", e.decoder_choice ? nlohmann::json(e.decoder_choice.paths) : nlohmann::json(nullptr)},
                      {"traffic_counter", static_cast<bool>(e.count_traffic)}}}});

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "bench/cli/command.h"
+#include "bench/runner/study.h"
 #include "base/atomic_file.h"
 #include "base/error.h"
 #include "base/resources.h"
@@ -201,11 +202,16 @@ void run_profile(const ProfileArgs& a) {
                         change ? fmt::format("{:+.2f}%", *change) : "-", status);
   }
   out.write(a.out);
-  text += "\nBAP-Indexing / MPEG-4 decode instructions per frame:\n";
-  for (const auto& [clip, m] : per_clip)
-    if (m.count("bapindex") && m.count("mpeg4"))
-      text += fmt::format("  {}: {:.5f} (MPEG-4 costs {:.0f}x)\n", clip, m.at("bapindex") / m.at("mpeg4"),
-                          m.at("mpeg4") / m.at("bapindex"));
+  // Every codec against the study's budget codec (the paper's baseline), per clip.
+  const std::string base_codec = bench::study_rows({}).front().entry->name;
+  text += fmt::format("\nDecode instructions per frame over {}'s:\n", base_codec);
+  for (const auto& [clip, m] : per_clip) {
+    if (!m.count(base_codec)) continue;
+    std::string line;
+    for (const auto& [codec, v] : m)
+      if (codec != base_codec) line += fmt::format("{}{} {:.5f}", line.empty() ? "" : ", ", codec, v / m.at(base_codec));
+    text += fmt::format("  {}: {}\n", clip, line);
+  }
   fmt::print("{}", text);
   fmt::print("deterministic over {} callgrind run(s); {}; wrote {}\n", runs.size(), vg_version, a.out);
   if (a.update_baseline) {

@@ -77,8 +77,8 @@ const Registration reg(
                                             "bai8, bai_packed, bai_closed, bounded-rans, bounded-pack; comma-separated; "
                                             "default all)")->type_name("LIST");
       sub.add_option("--decoder", a->job.decoder,
-                     "BAP-Indexing decoder loop of the timed decodes: scalar | avx2 | avx512 (x86-64) | neon (aarch64) | auto (the widest this "
-                     "CPU runs); in machine.json and summary.md")
+                     "decoder loop of the timed decodes, for every codec that has it: scalar | avx2 | avx512 (x86-64) | neon "
+                     "(aarch64) | auto (the widest this CPU runs); in machine.json and summary.md")
           ->capture_default_str();
       sub.add_option("--threads", a->job.threads, "OpenMP threads of the QCP searches (0: every core); in machine.json")
           ->check(non_negative())->capture_default_str();

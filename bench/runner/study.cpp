@@ -6,20 +6,19 @@
 
 #include <chrono>
 #include <cmath>
+#include <algorithm>
+#include <any>
 #include <set>
+#include <stdexcept>
 
 #include <unistd.h>
 
 #include "bench/runner/speed_probe.h"
-#include "codecs/bapindex/bapindex.h"
-#include "codecs/bapindex/qcp_search.h"
 #include "codecs/codec.h"
 #include "base/error.h"
-#include "codecs/motion/euler.h"
 #include "codecs/motion/io.h"
 #include "codecs/motion/metrics.h"
 #include "codecs/motion/resample.h"
-#include "bench/runner/equal_size.h"
 #include "energy/rapl_package.h"
 #include "energy/clock.h"
 #include "reports/csv.h"
@@ -28,12 +27,6 @@
 namespace bap::bench {
 namespace fs = std::filesystem;
 using report::ClipStudy;
-
-int auto_nd_step(std::size_t n, int nd_min, int max_nd_values) {
-  const long long span = static_cast<long long>(n) - nd_min;  // nd runs nd_min..n
-  if (span <= 0 || max_nd_values <= 1) return 1;
-  return static_cast<int>(std::max<long long>(1, (span + max_nd_values - 2) / (max_nd_values - 1)));
-}
 
 namespace {
 
@@ -105,12 +98,12 @@ std::vector<report::WnicFigure> wnic_figures(const WnicProfile& p, std::size_t b
   return out;
 }
 
-Stream encode_with(const std::string& codec_name, const CodecOptions& options, const Motion& m) {
+Stream encode_with(const CodecEntry& entry, const CodecOptions& options, const Motion& m) {
   Stream s;
-  s.codec = find_codec(codec_name).create(options);
+  s.codec = entry.create(options);
   s.enc = s.codec->encode(m);
   s.decoded.resize(m.frames(), m.dofs());
-  s.codec->decode(s.enc.bytes, s.decoded, codec_name + " stream of " + m.source);
+  s.codec->decode(s.enc.bytes, s.decoded, entry.name + " stream of " + m.source);
   return s;
 }
 
@@ -126,31 +119,6 @@ report::StreamFigures figures_of(const Stream& s, const Motion& m, const Forward
   f.max_error_cm = d.max_cm();
   f.wnic = wnic_figures(opt.wnic, f.bytes, m.duration_s());
   return f;
-}
-
-CodecOptions bai_options(int fdf, int bits, int nd, bool packed, bool closed_loop, const std::string& decoder) {
-  CodecOptions o{{"fdf", std::to_string(fdf)}, {"bits", std::to_string(bits)}, {"nd", std::to_string(nd)},
-                 {"decoder", decoder}};
-  // emplace, not operator[] = "1": GCC 12 -O3 raises a false -Wrestrict on the latter here
-  if (packed) o.emplace("pack", "1");
-  if (closed_loop) o.emplace("closed-loop", "1");
-  return o;
-}
-
-report::QcpChoice choice_of(const bapindex::SearchResult& r, const report::StreamFigures& real, std::size_t budget) {
-  report::QcpChoice q;
-  q.searched = true;
-  q.feasible = r.feasible && bapindex::fits(real.bytes, budget);
-  q.fdf = r.best.fdf;
-  q.nd = r.best.nd;
-  q.bits = r.best.bits;
-  q.packed = r.best.packed;
-  q.bytes = real.bytes;
-  q.def = real.def;
-  q.def_cm = real.def_cm;
-  q.max_error_cm = real.max_error_cm;
-  q.grid_points = r.grid.size();
-  return q;
 }
 
 // A meter's samples with the round and machine state each was timed in.
@@ -269,6 +237,70 @@ report::DecodeCost not_decoded(const std::string& codec, const std::string& why)
 
 }  // namespace
 
+std::map<std::string, std::string> study_decoders(const std::string& requested) {
+  std::map<std::string, std::string> out;
+  std::string known;
+  for (const auto& e : codec_registry()) {
+    if (!e.decoder_choice) continue;
+    const auto& paths = e.decoder_choice.paths;
+    for (const auto& p : paths)
+      if (known.find(p) == std::string::npos) known += (known.empty() ? "" : ", ") + p;
+    if (requested == "auto" || std::find(paths.begin(), paths.end(), requested) != paths.end())
+      out[e.name] = e.decoder_choice.resolve(requested);  // UsageError when this CPU lacks it
+  }
+  if (out.empty()) throw UsageError(fmt::format("--decoder: '{}' is no codec's decoder path (allowed: auto, {})", requested, known));
+  return out;
+}
+
+std::vector<StudyRowOf> study_rows(const StudyParams& params) {
+  std::vector<StudyRowOf> rows;
+  for (const auto& e : codec_registry())
+    for (const auto& r : e.study_rows)
+      if (params.closed_loop || !r.closed_loop) rows.push_back({&e, &r});
+  const auto budgets = std::count_if(rows.begin(), rows.end(), [](const StudyRowOf& r) { return r.row->budget; });
+  if (budgets != 1) throw std::logic_error(fmt::format("the study has {} budget rows, not one", budgets));
+  std::stable_partition(rows.begin(), rows.end(), [](const StudyRowOf& r) { return r.row->budget; });
+  return rows;
+}
+
+namespace {
+
+// Table 3's timed search: `search_reps` times on one thread and on all, interleaved; the last result kept.
+std::any timed_search(const StudyRow& row, const StudyContext& ctx, const StudyOptions& opt,
+                      report::StudyStream& out) {
+  std::any result;
+  std::vector<double> ms, ms_single;
+  std::vector<MachineState> state, state_single;  // the switches: of this (the calling) thread
+  StateMeter state_meter;
+  const int all_threads = omp_get_max_threads();
+  for (int rep = 0; rep < std::max(1, opt.search_reps); ++rep) {
+    for (const bool single : {true, false}) {
+      omp_set_num_threads(single ? 1 : all_threads);
+      state_meter.start();
+      const auto t0 = std::chrono::steady_clock::now();
+      result = row.search(ctx);
+      (single ? ms_single : ms).push_back(ms_since(t0));
+      (single ? state_single : state).push_back(state_meter.stop());
+      (single ? state_single : state).back().why.clear();
+    }
+  }
+  omp_set_num_threads(all_threads);
+  out.search = timing_of(std::move(ms));
+  out.search.state = std::move(state);
+  out.search.threads = all_threads;
+  out.search_single = timing_of(std::move(ms_single));
+  out.search_single.state = std::move(state_single);
+  out.search_single.threads = 1;
+  return result;
+}
+
+CodecOptions with_decoder(CodecOptions o, const CodecEntry& entry, const StudyOptions& opt) {
+  if (const auto it = opt.decoders.find(entry.name); it != opt.decoders.end()) o.emplace("decoder", it->second);
+  return o;
+}
+
+}  // namespace
+
 PreparedClip prepare_clip(const ClipSpec& spec, const StudyOptions& opt, const ProgressFn& progress) {
   auto stage = [&](const std::string& s) {
     if (progress) progress(spec.clip, s);
@@ -288,189 +320,59 @@ PreparedClip prepare_clip(const ClipSpec& spec, const StudyOptions& opt, const P
   c.fps = m.fps;
   c.source_fps = source_fps;
   c.duration_s = m.duration_s();
-  c.raw_bytes = bapindex::raw_bytes(c.frames, c.dofs);
+  c.raw_bytes = 4 * c.frames * c.dofs;  // float32 values: the 4mn of eq. 6
   c.metres_per_unit = m.skeleton.metres_per_unit;
+  c.search_threads = omp_get_max_threads();
 
   ForwardKinematics fk(m.skeleton);
   const JointPositions original = fk.positions(m.X);
-
-  stage("mpeg4");
-  Stream mp = encode_with("mpeg4", {}, m);
-  c.mpeg4 = figures_of(mp, m, fk, original, opt);
-  Stream mf = encode_with("mpeg4-fast", {}, m);
-  c.mpeg4_fast = figures_of(mf, m, fk, original, opt);
-
-  stage("bapindex minimum size");
-  const int whole = static_cast<int>(c.frames) - 1;  // nd = n − 1: all of d in one segment
-  Stream b0 = encode_with("bapindex", bai_options(0, 8, whole, false, false, opt.bapindex_decoder), m);
-  Stream b6 = encode_with("bapindex", bai_options(6, 8, whole, false, false, opt.bapindex_decoder), m);
-  c.bai_fdf0 = figures_of(b0, m, fk, original, opt);
-  c.bai_fdf6 = figures_of(b6, m, fk, original, opt);
-
-  // Table 2: the budget is MPEG-4's file, byte for byte (eq. 6 with f = S_mpeg4 / 4mn), and what must
-  // fit is BAP-Indexing's whole file, T + the fixed overhead.
-  c.f = static_cast<double>(c.mpeg4.bytes) / static_cast<double>(c.raw_bytes);
-  c.budget_bytes = c.mpeg4.bytes;
-  const int nd_min = std::min<int>(opt.nd_min, std::max(1, whole));
-  c.nd_step = opt.nd_step > 0 ? opt.nd_step : auto_nd_step(c.frames, nd_min, opt.max_nd_values);
-
-  bapindex::SearchOptions so;
-  so.budget_bytes = c.budget_bytes;  // the search's own rule (bapindex::fits): the whole file fits
-  so.bits = {8};
-  so.packs = {false};
-  so.nd_min = nd_min;
-  so.nd_step = c.nd_step;
-
-  stage("QCP search b=8");
-  // Table 3 times the search on one thread and on all of them, interleaved.
-  bapindex::SearchResult r8;
-  std::vector<double> search_ms, search_ms_single;
-  std::vector<MachineState> search_state, search_state_single;  // the switches: of this (the calling) thread
-  StateMeter state_meter;
-  const int all_threads = omp_get_max_threads();
-  for (int rep = 0; rep < std::max(1, opt.search_reps); ++rep) {
-    omp_set_num_threads(1);
-    state_meter.start();
-    auto t0 = std::chrono::steady_clock::now();
-    r8 = bapindex::qcp_search(m, so);
-    search_ms_single.push_back(ms_since(t0));
-    search_state_single.push_back(state_meter.stop());
-    omp_set_num_threads(all_threads);
-    state_meter.start();
-    t0 = std::chrono::steady_clock::now();
-    r8 = bapindex::qcp_search(m, so);
-    search_ms.push_back(ms_since(t0));
-    search_state.push_back(state_meter.stop());
-  }
-  for (auto* v : {&search_state, &search_state_single})
-    for (MachineState& x : *v) x.why.clear();
-  c.qcp_search = timing_of(search_ms);
-  c.qcp_search.state = std::move(search_state);
-  c.qcp_search.threads = all_threads;
-  c.qcp_search_single = timing_of(search_ms_single);
-  c.qcp_search_single.state = std::move(search_state_single);
-  c.qcp_search_single.threads = 1;
-  auto cells_of = [](const bapindex::SearchResult& r, std::vector<report::GridCell>& out) {
-    for (const auto& g : r.grid) {
-      report::GridCell cell;
-      cell.fdf = g.fdf;
-      cell.nd = g.nd;
-      cell.bits = g.bits;
-      cell.packed = g.packed;
-      cell.size_bytes = g.size_bytes;
-      cell.file_bytes = g.file_bytes;
-      cell.def = g.def;
-      cell.max_error = g.max_error;
-      cell.feasible = g.feasible;  // against the search's budget, MPEG-4's file bytes
-      out.push_back(cell);
-    }
-  };
-  {
-    stage("QCP search b=8 fdf-order=level");
-    bapindex::SearchOptions sl = so;
-    sl.base.fdf_order = bapindex::FdfOrder::level;
-    cells_of(bapindex::qcp_search(m, sl), c.grid8_level);
-  }
-  cells_of(r8, c.grid8);
-  std::vector<double> fs = opt.curve_f;
-  if (fs.empty())
-    for (int k = 2; k <= 60; ++k) fs.push_back(k / 100.0);
-  // Fig. 5: each f allows ⌊f·4mn⌋ file bytes; MPEG-4's own point allows its exact file size.
-  std::vector<std::size_t> budgets;
-  for (double f : fs) budgets.push_back(bapindex::budget_of_fraction(f, c.frames, c.dofs));
-  fs.push_back(c.f);
-  budgets.push_back(c.budget_bytes);
-  const auto curve = bapindex::def_t_curve(r8, budgets);
-  for (std::size_t k = 0; k < curve.size(); ++k) {
-    const auto& p = curve[k];
-    report::CurveCell cc;
-    cc.f = fs[k];
-    cc.budget_bytes = budgets[k];
-    cc.mpeg4_point = k + 1 == curve.size();
-    cc.fdf = p.point.fdf;
-    cc.nd = p.point.nd;
-    cc.file_bytes = p.point.file_bytes;
-    cc.feasible = p.feasible;
-    cc.def = p.point.def;
-    c.curve.push_back(cc);
-  }
-  const CodecOptions bai8_options = bai_options(r8.best.fdf, 8, r8.best.nd, false, false, opt.bapindex_decoder);
-  Stream s8 = encode_with("bapindex", bai8_options, m);
-  c.bai8_stream = figures_of(s8, m, fk, original, opt);
-  c.bai8 = choice_of(r8, c.bai8_stream, c.budget_bytes);
-
-  stage("QCP search packed b=4..8");
-  bapindex::SearchOptions sp = so;
-  sp.bits = opt.packed_bits;
-  sp.packs = {true};
-  bapindex::SearchResult rp = bapindex::qcp_search(m, sp);
-  Stream spk = encode_with("bapindex", bai_options(rp.best.fdf, rp.best.bits, rp.best.nd, true, false, opt.bapindex_decoder), m);
-  c.bai_packed_stream = figures_of(spk, m, fk, original, opt);
-  c.bai_packed = choice_of(rp, c.bai_packed_stream, c.budget_bytes);
-
-  std::optional<Stream> scl;
-  if (opt.closed_loop) {
-    stage("QCP search b=8 closed-loop");
-    bapindex::SearchOptions sc = so;
-    sc.base.closed_loop = true;
-    // Same poses, continuous Euler triples: no 180° flips for the closed loop to chase.
-    const Motion mc = opt.euler_continuity ? euler_continuous(m) : m;
-    bapindex::SearchResult rc = bapindex::qcp_search(mc, sc);
-    scl = encode_with("bapindex", bai_options(rc.best.fdf, 8, rc.best.nd, false, true, opt.bapindex_decoder), mc);
-    c.bai_closed_stream = figures_of(*scl, m, fk, original, opt);
-    c.bai_closed = choice_of(rc, c.bai_closed_stream, c.budget_bytes);
-    const auto closed = bapindex::def_t_curve(rc, budgets);  // Fig. 5's closed-loop curve, same budgets
-    for (std::size_t k = 0; k < closed.size(); ++k) {
-      report::CurveCell cc;
-      cc.f = fs[k];
-      cc.budget_bytes = budgets[k];
-      cc.mpeg4_point = k + 1 == closed.size();
-      cc.fdf = closed[k].point.fdf;
-      cc.nd = closed[k].point.nd;
-      cc.file_bytes = closed[k].point.file_bytes;
-      cc.feasible = closed[k].feasible;
-      cc.def = closed[k].point.def;
-      c.curve_closed.push_back(cc);
-    }
-  }
-
-  // The error-bounded codecs: each one's bound bisected from MPEG-4's own max error to the largest
-  // file that fits (bench/runner/equal_size.h), then encoded at it.
-  auto at_mpeg4_size = [&](const std::string& codec, report::BoundChoice& b) {
-    stage(codec + " at MPEG-4's size");
-    const EqualSizeBound eq = equal_size_bound(codec, m, c.budget_bytes, c.mpeg4.max_error_cm);
-    Stream s = encode_with(codec, {{"max-error", eq.option}}, m);
-    b.feasible = eq.feasible;
-    b.bound_cm = eq.bound_cm;
-    b.tighter_cm = eq.tighter_cm;
-    b.tighter_bytes = eq.tighter_bytes;
-    b.encodes = eq.encodes;
-    b.stream = figures_of(s, m, fk, original, opt);
-    return s;
-  };
-  Stream sbr = at_mpeg4_size("bounded-rans", c.bounded);
-  Stream sbp = at_mpeg4_size("bounded-pack", c.bounded_pack);
-
-  // The decodes are timed later, in rounds over a batch of clips (measure_decode_rounds).
+  StudyContext ctx{m, opt.params};
   auto d = std::make_unique<ClipDecodes>();
   d->clip = spec.clip;
-  // Table 3's encode times are taken in the rounds too: fresh codecs with the timed streams' options.
-  d->mpeg4_encoder = find_codec("mpeg4").create({});
-  d->bai8_encoder = find_codec("bapindex").create(bai8_options);
-  auto add = [&](const char* label, Stream&& stream, report::DecodeCost ClipStudy::*cost) {
-    // --codecs: streams left out are not timed; their cost cells say so.
-    const std::string l = label, codec = l.rfind("bai", 0) == 0 ? "bapindex" : l;
-    if (opt.measures(l, codec)) d->entries.push_back({l, std::move(stream), cost});
-    else c.*cost = not_decoded(l, "not selected (--codecs)");
-  };
-  add("mpeg4", std::move(mp), &ClipStudy::mpeg4_decode);
-  add("mpeg4-fast", std::move(mf), &ClipStudy::mpeg4_fast_decode);
-  add("bai8", std::move(s8), &ClipStudy::bai8_decode);
-  add("bai_packed", std::move(spk), &ClipStudy::bai_packed_decode);
-  add("bounded-rans", std::move(sbr), &ClipStudy::bounded_decode);
-  add("bounded-pack", std::move(sbp), &ClipStudy::bounded_pack_decode);
-  if (scl) add("bai_closed", std::move(*scl), &ClipStudy::bai_closed_decode);
-  else c.bai_closed_decode = not_decoded("bai_closed", "closed-loop search not run (--no-closed-loop)");
+  for (const auto& [entry, row] : study_rows(opt.params)) {
+    stage(row->label);
+    StudyContext rc = ctx;
+    rc.file_bytes = [entry = entry](const Motion& x, const CodecOptions& o) { return entry->create(o)->encode(x).bytes.size(); };
+    report::StudyStream s;
+    s.label = row->label;
+    s.title = row->title;
+    s.table1 = row->table1, s.table2 = row->table2, s.budget = row->budget, s.reference = row->reference;
+    s.fits_budget = row->fits_budget;
+    s.def_cm_precision = row->def_cm_precision;
+    s.encode_timing = row->encode_timing;
+    s.search_timing = row->search ? row->search_timing : std::string();
+    const std::any searched = row->search ? timed_search(*row, rc, opt, s) : std::any();
+    StudyChoice choice = row->choose(rc, searched);
+    std::optional<Motion> input;
+    if (choice.input) input = choice.input(m);
+    const CodecOptions options = with_decoder(choice.options, *entry, opt);
+    Stream st = encode_with(*entry, options, input ? *input : m);
+    s.stream = figures_of(st, m, fk, original, opt);
+    s.settings = std::move(choice.settings);
+    s.feasible = choice.feasible && s.stream.bytes <= c.budget_bytes;  // the real file fits
+    c.table2_cells.insert(c.table2_cells.end(), choice.clip_cells.begin(), choice.clip_cells.end());
+    c.table3_cells.insert(c.table3_cells.end(), choice.table3_cells.begin(), choice.table3_cells.end());
+    c.figures.insert(c.figures.end(), choice.figures.begin(), choice.figures.end());
+    c.notes.insert(c.notes.end(), choice.notes.begin(), choice.notes.end());
+    if (row->budget) {
+      // Table 2: the budget is this row's file, byte for byte (eq. 6 with f = S / 4mn).
+      c.budget_bytes = s.stream.bytes;
+      c.f = static_cast<double>(c.budget_bytes) / static_cast<double>(c.raw_bytes);
+      ctx.budget_label = row->label;
+      ctx.budget_bytes = c.budget_bytes;
+      ctx.budget_fraction = c.f;
+      ctx.budget_def = s.stream.def, ctx.budget_def_cm = s.stream.def_cm;
+      ctx.budget_max_error_cm = s.stream.max_error_cm;
+    }
+    const std::size_t index = c.streams.size();
+    if (!row->encode_timing.empty()) d->encoders.push_back({index, entry->create(options), std::move(input)});
+    if (row->table2) {
+      // --codecs: rows left out are not timed; their cost cells say so.
+      if (opt.measures(row->label, entry->name)) d->entries.push_back({row->label, std::move(st), index});
+      else s.decode = not_decoded(row->label, "not selected (--codecs)");
+    }
+    c.streams.push_back(std::move(s));
+  }
   d->motion = std::move(m);
   return {std::move(c), std::move(d)};
 }
@@ -517,8 +419,11 @@ void measure_decode_rounds(std::vector<PreparedClip>& clips, const StudyOptions&
       GroupMeasurement g = measure_decodes(runner, rj.jobs, {speed_probe()}, round);
       // Table 3: at least 3 encodes and 0.02 s each, shared by the rounds.
       const int encode_reps = std::max(1, (3 + rounds - 1) / rounds);
-      append_timing(c.mpeg4_encode, time_op([&] { (void)d.mpeg4_encoder->encode(d.motion); }, encode_reps, 0.02 / rounds), r + 1);
-      append_timing(c.bai_encode, time_op([&] { (void)d.bai8_encoder->encode(d.motion); }, encode_reps, 0.02 / rounds), r + 1);
+      for (const auto& e : d.encoders) {
+        const Motion& input = e.input ? *e.input : d.motion;
+        append_timing(c.streams[e.row].encode, time_op([&] { (void)e.codec->encode(input); }, encode_reps, 0.02 / rounds),
+                      r + 1);
+      }
       if (r == 0) {
         acc[i] = std::move(g.ops);
         c.decode_cpu = g.cpu;
@@ -539,7 +444,8 @@ void measure_decode_rounds(std::vector<PreparedClip>& clips, const StudyOptions&
     ClipStudy& c = clips[i].study;
     ClipDecodes& d = *clips[i].decodes;
     for (std::size_t k = 0; k < d.entries.size(); ++k)
-      c.*d.entries[k].cost = decode_cost(acc[i][k], d.entries[k].label, d.entries[k].stream, d.motion, opt);
+      c.streams[d.entries[k].row].decode =
+          decode_cost(acc[i][k], d.entries[k].label, d.entries[k].stream, d.motion, opt);
     c.speed_probe = probe_cost(acc[i].back());
     c.decode_rounds = rounds;
     c.online_cpus = static_cast<int>(std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN)));

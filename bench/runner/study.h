@@ -1,8 +1,10 @@
 #pragma once
-// One clip at one frame rate, end to end: both codecs, the QCP searches, decode costs under the
-// runner's meters, and the modeled energies. Fills a report::ClipStudy.
+// One clip at one frame rate, end to end: every study row of the registry (codecs/study/study.h), its
+// search and encode, decode costs under the runner's meters, and the modeled energies. Fills a
+// report::ClipStudy.
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,36 +22,40 @@ namespace bap::bench {
 
 struct StudyOptions {
   double fps = 33;        // 0: the clip's own rate
-  int nd_min = 30;
-  int nd_step = 0;        // 0: auto, so that at most max_nd_values values of nd are searched
-  int max_nd_values = 24;
-  std::vector<int> packed_bits{4, 5, 6, 7, 8};
-  bool closed_loop = true;
-  bool euler_continuity = true;  // the closed-loop search codes euler_continuous(motion) (codecs/motion/euler.h)
-  std::vector<double> curve_f;  // Fig. 5 budgets; default 0.02..0.60
-  int search_reps = 1;
+  StudyParams params;     // the rows' knobs (codecs/study/study.h)
+  int search_reps = 1;    // repetitions of each timed search (Table 3)
   WnicProfile wnic;
   std::optional<CpuProfile> cpu;  // empty: no profile fits this CPU, modeled CPU energy is unavailable
   std::string cpu_unavailable = "no CPU energy profile chosen";
   BusProfile bus;
-  // `tables --decoder`: the BAP-Indexing decoder loop the bai streams are decoded (and timed) with.
-  std::string bapindex_decoder = "auto";
-  // `tables --codecs`: the streams (mpeg4, bai8, ...) or codecs (bapindex, mpeg4) whose decode is
+  // `tables --decoder`: per codec with a decoder choice, the loop its streams are decoded (and timed)
+  // with (study_decoders); a codec not listed decodes with its default.
+  std::map<std::string, std::string> decoders;
+  // `tables --codecs`: the rows (mpeg4, bai8, ...) or codecs (bapindex, mpeg4) whose decode is
   // timed; empty: all.
   std::vector<std::string> codecs;
-  bool measures(const std::string& stream, const std::string& codec) const {
+  bool measures(const std::string& row, const std::string& codec) const {
     if (codecs.empty()) return true;
     for (const auto& c : codecs)
-      if (c == stream || c == codec) return true;
+      if (c == row || c == codec) return true;
     return false;
   }
 };
 
+// `tables --decoder PATH`: PATH resolved for every registered codec whose decoder choice has it ("auto":
+// every codec's best). UsageError when no codec has PATH, or this CPU lacks it.
+std::map<std::string, std::string> study_decoders(const std::string& requested);
+
+// The study's rows: every registry entry's, the budget row first, then in the registry's order
+// (closed-loop rows left out when params.closed_loop is false). logic_error unless one row is the budget.
+struct StudyRowOf {
+  const CodecEntry* entry;
+  const StudyRow* row;
+};
+std::vector<StudyRowOf> study_rows(const StudyParams& params);
+
 // Called at each stage (clip, stage) for progress reporting.
 using ProgressFn = std::function<void(const std::string& clip, const std::string& stage)>;
-
-// The nd step the search uses for n frames (documented in the README).
-int auto_nd_step(std::size_t n, int nd_min, int max_nd_values);
 
 // One encoded stream: its codec, bytes and decoded reference.
 struct Stream {
@@ -61,14 +67,20 @@ struct Stream {
 // The decodes of one clip, kept until they are timed.
 struct ClipDecodes {
   struct Entry {
-    std::string label;  // samples.csv codec: mpeg4, mpeg4-fast, bai8, ...
+    std::string label;  // samples.csv codec: the study row's label
     Stream stream;
-    report::DecodeCost report::ClipStudy::*cost;  // where its figures go
+    std::size_t row;    // its index in ClipStudy::streams, where its figures go
+  };
+  // A row whose encoder Table 3 times: a fresh codec with the row's options, on what the row encoded.
+  struct Encoder {
+    std::size_t row;
+    std::unique_ptr<Codec> codec;
+    std::optional<Motion> input;  // empty: the clip
   };
   std::string clip;
   Motion motion;  // at the study's rate
   std::vector<Entry> entries;
-  std::unique_ptr<Codec> mpeg4_encoder, bai8_encoder;  // Table 3's encode times, taken in the rounds
+  std::vector<Encoder> encoders;  // Table 3's encode times, taken in the rounds
 };
 
 struct PreparedClip {

@@ -75,13 +75,13 @@ TablesOutcome run_tables_job(const TablesJob& a) {
   Runner runner(ro);
 
   StudyOptions so;
-  so.nd_min = a.nd_min;
-  so.nd_step = a.nd_step;
-  so.max_nd_values = a.max_nd_values;
+  so.params.nd_min = a.nd_min;
+  so.params.nd_step = a.nd_step;
+  so.params.max_nd_values = a.max_nd_values;
   so.search_reps = a.search_reps;
-  so.closed_loop = a.closed_loop;
+  so.params.closed_loop = a.closed_loop;
   so.codecs = a.codecs;
-  so.bapindex_decoder = find_codec("bapindex").decoder_choice.resolve(a.decoder);  // UsageError when this CPU lacks it
+  so.decoders = study_decoders(a.decoder);  // UsageError when no codec has it, or this CPU lacks it
   so.wnic = a.wnic == "paper-eq10" ? paper_wnic_profile() : load_wnic_profile(find_energy_profile("wnic", a.wnic));
   const MachineInfo host = read_machine_info();
   CpuProfileChoice cpu_choice = choose_cpu_profile(host.model_name, a.cpu, energy_profile_dir() / "cpu");
@@ -211,7 +211,9 @@ TablesOutcome run_tables_job(const TablesJob& a) {
   nlohmann::json mj = report::machine_json(build, run_options);
   MeterRecord meters_used = meter_record(runner, ro.counters);
   std::vector<std::string> meter_lines = meters_used.lines;
-  meter_lines.push_back(fmt::format("BAP-Indexing decoder loop: {} (--decoder {})", so.bapindex_decoder, a.decoder));
+  std::string loops;
+  for (const auto& [codec, path] : so.decoders) loops += fmt::format("{}{}: {}", loops.empty() ? "" : ", ", codec, path);
+  meter_lines.push_back(fmt::format("Decoder loops: {} (--decoder {})", loops, a.decoder));
   mj["meters"] = meters_used.json;
   const nlohmann::json cpu_model = cpu_model_record(cpu_choice);
   mj["models"] = {{"wnic", report::profile_record(find_energy_profile("wnic", a.wnic))},
@@ -226,7 +228,7 @@ TablesOutcome run_tables_job(const TablesJob& a) {
                    {"decode_rounds", a.decode_rounds},
                    {"target_ci_pct", a.target_ci}, {"pin_cpu", a.pin_cpu}, {"decode_cpu_time_meter", runner.cpu_time_meter()},
                    {"threads", omp_get_max_threads()}, {"codecs", a.codecs.empty() ? std::string("all") : fmt::format("{}", fmt::join(a.codecs, ","))},
-                   {"bapindex_decoder", so.bapindex_decoder}});
+                   {"decoders", so.decoders}});
   mj.update(selection_record(selection, failed, skipped, a.keep_going));
   mj["folders"] = nlohmann::json::array();
   for (const auto& r : runs) mj["folders"].push_back(r.folder);

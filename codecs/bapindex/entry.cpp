@@ -1,6 +1,10 @@
 // Registration of BAP-Indexing in the codec registry (codecs/registry.cpp).
+#include <cstring>
+
 #include "codecs/bapindex/bapindex.h"
 #include "codecs/bapindex/decode_traffic.h"
+#include "codecs/bapindex/study_rows.h"
+#include "base/checksum.h"
 #include "codecs/codec.h"
 
 namespace bap {
@@ -54,6 +58,21 @@ CodecEntry bapindex_codec_entry() {
   e.count_traffic = [](std::span<const std::byte> bytes, MotionMatrix&, const std::string& file) {
     return bapindex::count_decode_traffic(bytes, file);
   };
+  e.study_rows = bapindex::study_rows();
+  e.trailer_checksum = [](std::span<const std::byte> body) {  // version 1: XXH32; 2 and later: XXH3's low 32 bits
+    std::uint16_t version = 0;
+    if (body.size() >= 6) std::memcpy(&version, body.data() + 4, 2);
+    return version >= 2 ? checksum_xxh3_32(body) : checksum32(body);
+  };
+  // Every table mode, layout and flag at small b (the table is 4·2^b bytes).
+  e.seed_options = {{},
+                    {{"bits", "1"}},
+                    {{"bits", "4"}, {"fdf", "6"}, {"nd", "3"}},
+                    {{"bits", "3"}, {"pack", "1"}, {"nd", "2"}},
+                    {{"bits", "10"}, {"fdf", "62"}},
+                    {{"bits", "9"}, {"pack", "1"}, {"lut", "weighted"}, {"alpha", "2"}},
+                    {{"bits", "5"}, {"lut", "mean"}, {"closed-loop", "1"}, {"unwrap", "1"}},
+                    {{"bits", "12"}, {"nd", "4"}}};
   return e;
 }
 

@@ -9,6 +9,7 @@
 #include "base/error.h"
 #include "codecs/bounded/bounded.h"
 #include "codecs/codec.h"
+#include "codecs/study/equal_size.h"
 
 namespace bap {
 
@@ -144,6 +145,9 @@ CodecEntry bounded_rans_codec_entry() {
                }};
   e.frontier_sweep = {bounded::max_error_sweep()};
   e.decoder_choice = bounded::decoder_choice("bounded-rans", bounded::decode_path_supported, bounded::best_decode_path);
+  e.study_rows = {equal_size_row(e.name, e.name, *e.option("max-error"))};
+  e.seed_options = {{}, {{"max-error", "0.01"}}, {{"max-error", "5"}, {"nd", "2"}}, {{"predictor", "1"}, {"nd", "3"}},
+                    {{"verify-bound", "0"}}};
   return e;
 }
 

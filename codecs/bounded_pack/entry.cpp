@@ -2,8 +2,10 @@
 // blocks, SIMD unpack, O(1) poses.
 #include <fmt/format.h>
 
+#include "base/checksum.h"
 #include "codecs/bounded_pack/bounded_pack.h"
 #include "codecs/codec.h"
+#include "codecs/study/equal_size.h"
 #include "base/error.h"
 
 namespace bap {
@@ -90,6 +92,10 @@ CodecEntry bounded_pack_codec_entry() {
   e.frontier_sweep = {bounded::max_error_sweep()};
   e.frontier_sweep[0].full.push_back("10");
   e.decoder_choice = bounded::decoder_choice(kName, bounded_pack::decode_path_supported, bounded_pack::best_decode_path);
+  e.study_rows = {equal_size_row(e.name, e.name, *e.option("max-error"))};
+  e.trailer_checksum = [](std::span<const std::byte> body) { return checksum_xxh3_32(body); };  // every version
+  e.seed_options = {{}, {{"max-error", "0.01"}}, {{"max-error", "5"}, {"block", "2"}}, {{"predictor", "1"}, {"block", "5"}},
+                    {{"block", "64"}}};
   return e;
 }
 

@@ -116,19 +116,38 @@ CodecEntry mpeg4_entry(std::string name, std::string summary, std::string extens
   e.count_traffic = [](std::span<const std::byte> bytes, MotionMatrix& out, const std::string& file) {
     return mpeg4::count_decode_traffic(bytes, out, file);
   };
+  e.seed_options = {{}, {{"iframe", "3"}}, {{"step", "1"}}, {{"step", "2000"}, {"iframe", "2"}}, {{"bqp", "4:2"}},
+                    {{"translation-unit", "0.01"}}};
   return e;
 }
 
 }  // namespace
 
 CodecEntry mpeg4_codec_entry() {
-  return mpeg4_entry("mpeg4", "MPEG-4-style baseline: 1e-5 rad units, closed-loop prediction, step 16, FBA arithmetic coder",
-                     ".m4b", mpeg4::kMagicFba, mpeg4::Backend::fba);
+  CodecEntry e =
+      mpeg4_entry("mpeg4", "MPEG-4-style baseline: 1e-5 rad units, closed-loop prediction, step 16, FBA arithmetic coder",
+                  ".m4b", mpeg4::kMagicFba, mpeg4::Backend::fba);
+  // The paper's baseline: its file bytes are Table 2's budget (eq. 6 with f = S_mpeg4 / 4mn).
+  StudyRow row;
+  row.label = "mpeg4";
+  row.title = "MPEG-4";
+  row.table1 = row.budget = true;
+  row.encode_timing = "mpeg4";
+  row.choose = fixed_options({});
+  e.study_rows = {std::move(row)};
+  return e;
 }
 
 CodecEntry mpeg4_fast_codec_entry() {
-  return mpeg4_entry("mpeg4-fast", "the mpeg4 pipeline with a 32-bit range coder and Fenwick-tree models", ".m4f",
-                     mpeg4::kMagicRange, mpeg4::Backend::range);
+  CodecEntry e = mpeg4_entry("mpeg4-fast", "the mpeg4 pipeline with a 32-bit range coder and Fenwick-tree models",
+                             ".m4f", mpeg4::kMagicRange, mpeg4::Backend::range);
+  StudyRow row;  // the same residuals range-coded: Table 2's modern decoder column
+  row.label = "mpeg4-fast";
+  row.title = "MPEG-4 fast (range coder)";
+  row.reference = true;
+  row.choose = fixed_options({});
+  e.study_rows = {std::move(row)};
+  return e;
 }
 
 }  // namespace bap

@@ -71,6 +71,10 @@ CodecEntry quant_brotli_codec_entry() {
   e.options = {step_option(), int_option("quality", std::to_string(BROTLI_MAX_QUALITY), BROTLI_MIN_QUALITY,
                                          BROTLI_MAX_QUALITY, "brotli quality")};
   e.frontier_sweep = {step_sweep()};
+  e.peer = true;
+  const std::uint32_t v = BrotliEncoderVersion();  // major << 24 | minor << 12 | patch
+  e.libraries = {{"brotli", fmt::format("{}.{}.{} (runtime)", v >> 24, (v >> 12) & 0xfff, v & 0xfff)}};
+  e.seed_options = {{}, {{"step", "1"}}, {{"step", "4096"}}};
   return e;
 }
 

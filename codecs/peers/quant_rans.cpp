@@ -2,6 +2,9 @@
 // rANS 4x16 (order 0 or 1) in its 32-way interleaved form, whose decoder uses AVX2/AVX-512 where the
 // CPU has them; `layout=planes` lets the library split the integers into byte planes (its STRIPE mode).
 #include <fmt/format.h>
+extern "C" {  // its header declares no C linkage
+#include <htscodecs/htscodecs.h>
+}
 #include <htscodecs/rANS_static4x16.h>
 
 #include <cstring>
@@ -100,6 +103,9 @@ CodecEntry quant_rans_codec_entry() {
                              "byte planes (htscodecs STRIPE) or the little-endian bytes")};
   // Order 1 over the steps, then order 0 (reduced: order 1 only).
   e.frontier_sweep = {{"order", {"1", "0"}, {"1"}}, step_sweep()};
+  e.peer = true;
+  e.libraries = {{"htscodecs", std::string(htscodecs_version()) + " (runtime)"}};
+  e.seed_options = {{}, {{"order", "0"}}, {{"layout", "bytes"}}, {{"step", "1"}, {"order", "0"}, {"layout", "bytes"}}};
   return e;
 }
 

@@ -87,6 +87,9 @@ CodecEntry quant_xz_codec_entry() {
   preset.value_name = "0..9[e]";
   e.options = {step_option(), preset};
   e.frontier_sweep = {step_sweep()};
+  e.peer = true;
+  e.libraries = {{"liblzma", fmt::format("{} (runtime), {} (header)", lzma_version_string(), LZMA_VERSION_STRING)}};
+  e.seed_options = {{}, {{"step", "1"}}, {{"step", "4096"}}};
   return e;
 }
 

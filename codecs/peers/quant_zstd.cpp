@@ -60,6 +60,9 @@ CodecEntry quant_zstd_codec_entry() {
   e.options = {step_option(), int_option("level", std::to_string(ZSTD_maxCLevel()), 1, ZSTD_maxCLevel(),
                                          "zstd level (22 = --ultra -22)")};
   e.frontier_sweep = {step_sweep()};
+  e.peer = true;
+  e.libraries = {{"zstd", fmt::format("{} (runtime), {} (header)", ZSTD_versionString(), ZSTD_VERSION_STRING)}};
+  e.seed_options = {{}, {{"step", "1"}}, {{"step", "4096"}}};
   return e;
 }
 

@@ -146,6 +146,9 @@ CodecEntry zfp_codec_entry() {
   e.options = {number_option("tolerance", "FLOAT", "8", kMinTolerance, kMaxTolerance,
                              "largest error per value, in 1e-5 rad (and 1e-5 length) units (mpeg4 step q ↔ q/2)")};
   e.frontier_sweep = {{"tolerance", geometric_values(0.5, 8192, 2), geometric_values(2, 8192, 4)}};
+  e.peer = true;
+  e.libraries = {{"zfp", std::string(ZFP_VERSION_STRING) + " (header)"}};
+  e.seed_options = {{}, {{"tolerance", "0.5"}}, {{"tolerance", "2048"}}};
   return e;
 }
 

@@ -83,7 +83,7 @@ TEST_CASE("decode --decoder: unknown loops and non-bapindex streams are usage er
   CHECK(!std::filesystem::exists(dir / "bu.amc"));
   Result t = run("tables --decoder sse9 --out " + (dir / "o").string());
   CHECK(t.code == 2);
-  CHECK(t.out.find("unknown decoder 'sse9'") != std::string::npos);
+  CHECK(t.out.find("--decoder: 'sse9' is no codec's decoder path") != std::string::npos);
 }
 
 TEST_CASE("tables --decoder scalar: the bapindex decodes run the scalar loop, in machine.json and summary.md",
@@ -96,15 +96,16 @@ TEST_CASE("tables --decoder scalar: the bapindex decodes run the scalar loop, in
   INFO(r.out);
   REQUIRE(r.code == 0);
   const auto mj = nlohmann::json::parse(read_text_file(out / "machine.json", 1 << 24));
-  CHECK(mj["options"]["bapindex_decoder"] == "scalar");
+  CHECK(mj["options"]["decoders"]["bapindex"] == "scalar");
   const std::string summary = read_text_file(out / "summary.md", 1 << 24);
-  CHECK(summary.find("BAP-Indexing decoder loop: scalar (--decoder scalar)") != std::string::npos);
+  CHECK(summary.find("bapindex: scalar") != std::string::npos);
+  CHECK(summary.find("(--decoder scalar)") != std::string::npos);
   // auto resolves to this CPU's widest loop, by name.
   const auto out2 = dir / "o2";
   Result a = run("tables --codecs bai8 --clips jog --no-native --no-closed-loop --no-frontier --max-nd-values 2 "
                  "--min-time 0 --min-reps 2 --meters none --progress never --out " + out2.string());
   REQUIRE(a.code == 0);
   const auto mj2 = nlohmann::json::parse(read_text_file(out2 / "machine.json", 1 << 24));
-  CHECK(mj2["options"]["bapindex_decoder"] ==
+  CHECK(mj2["options"]["decoders"]["bapindex"] ==
         bapindex::decoder_path_name(bapindex::resolve_decoder_path(bapindex::DecoderPath::automatic)));
 }

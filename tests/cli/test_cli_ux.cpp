@@ -291,10 +291,10 @@ const std::set<std::string> kDimensionless = {
 const std::vector<std::string> kDimensionlessSuffixes = {"_fdf", "_nd"};  // a QCP choice's FDF and nd (table2)
 // Text columns, by name or by the suffix of generated names; the test checks they hold no number.
 const std::vector<std::string> kTextSuffixes = {"_source", "_meter", "_unit", "_stop", "_warnings", "_params",
-                                                "_pinning"};
+                                                "_pinning", "_settings"};
 const std::set<std::string> kText = {"motion", "clip", "codec", "settings", "params", "series", "note", "code", "kind",
                                      "text", "measure", "unit", "meter", "decode_pinning", "bai_params",
-                                     "mpeg4_params", "energy_source", "time_source", "wnic_source", "sample_cost"};
+                                     "mpeg4_params", "energy_source", "time_source", "wnic_source", "sample_cost", "budget_row"};
 
 std::vector<std::string> tokens(const std::string& h) {
   std::vector<std::string> t;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cli/cli_run.h"
+#include "shell_command.h"
 
 namespace fs = std::filesystem;
 using bap::test::run_bapbench;
@@ -184,22 +185,25 @@ TEST_CASE("the README's command table names every subcommand") {
   }
 }
 
-TEST_CASE("every registered codec is in the README's codec table and designed in docs/design.md") {
+TEST_CASE("the codec tables of README.md and docs/design.md are the registry's (scripts/gen-docs)") {
+  std::string bin = BAPBENCH_BINARY_DIR;  // += not +: GCC 12 -Warray-bounds misfires on literal + string
+  bin += "/bench/bapbench";
+  const auto r = bap::test::run_command("python3 " + (kRoot / "scripts" / "gen-docs").string() + " --check --bapbench " +
+                                        bin + " 2>&1");
+  INFO(r.out);
+  CHECK(r.code == 0);
+  // And every registered codec is in them: a section the script could not find would fail above.
   const auto list = run_bapbench("codecs", bap::test::Stderr::discarded);
   REQUIRE(list.code == 0);
-  // One heading line per codec: "bapindex (.bai): BAP-Indexing: ...".
   static const std::regex heading(R"(^([a-z0-9-]+) \(\.[a-z0-9]+\): )");
-  std::set<std::string> codecs;
+  const std::string readme = read_text(kRoot / "README.md");
+  std::size_t codecs = 0;
   for (const auto& line : lines_of(list.out)) {
     std::smatch m;
-    if (std::regex_search(line, m, heading)) codecs.insert(m[1]);
+    if (!std::regex_search(line, m, heading)) continue;
+    ++codecs;
+    INFO("codec " << m[1]);
+    CHECK(readme.find("| `" + std::string(m[1]) + "` |") != std::string::npos);
   }
-  REQUIRE(codecs.size() >= 9);
-  const std::string readme = read_text(kRoot / "README.md");
-  const std::string design = read_text(kRoot / "docs/design.md");
-  for (const auto& c : codecs) {
-    INFO("codec " << c);
-    CHECK(readme.find("| `" + c + "` |") != std::string::npos);
-    CHECK(design.find("`" + c + "`") != std::string::npos);
-  }
+  CHECK(codecs >= 10);
 }

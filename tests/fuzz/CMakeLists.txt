@@ -6,23 +6,20 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 if(NOT CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
   # Instrument the code under test even when configured by hand.
-  foreach(_lib bap_base bap_common bap_motion bap_entropy bap_bapindex bap_mpeg4 bap_bounded bap_bounded_pack bap_peers bap_codecs bap_energy bap_reports)
+  foreach(_lib bap_base bap_common bap_motion bap_entropy bap_bapindex bap_mpeg4 bap_study bap_bounded bap_bounded_pack bap_peers bap_codecs bap_energy bap_reports)
     target_compile_options(${_lib} PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   endforeach()
 endif()
 
-set(BAP_FUZZ_TARGETS asf amc bvh csv bapindex mpeg4 mpeg4-fast bounded-rans bounded-pack quant-zstd quant-xz quant-rans quant-brotli zfp)
-add_custom_target(fuzz_all)
-foreach(_t ${BAP_FUZZ_TARGETS})
-  string(REPLACE "-" "_" _exe "fuzz_${_t}")
-  add_executable(${_exe} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_main.cpp)
-  target_include_directories(${_exe} PRIVATE ${BAPBENCH_ROOT})
-  target_link_libraries(${_exe} PRIVATE bap_codecs bap_reports)
-  target_compile_definitions(${_exe} PRIVATE BAPBENCH_FUZZ_TARGET="${_t}" BAPBENCH_SOURCE_DIR="${BAPBENCH_ROOT}")
-  target_compile_options(${_exe} PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
-  target_link_options(${_exe} PRIVATE -fsanitize=fuzzer,address,undefined)
-  add_dependencies(fuzz_all ${_exe})
-endforeach()
+# One binary for every target (the input formats and every registered codec, tests/fuzz/harness.h):
+# BAPBENCH_FUZZ_TARGET=<name> picks one, BAPBENCH_FUZZ_LIST=1 lists them (scripts/fuzz does both).
+add_executable(fuzz_bapbench ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_main.cpp)
+target_include_directories(fuzz_bapbench PRIVATE ${BAPBENCH_ROOT})
+target_link_libraries(fuzz_bapbench PRIVATE bap_codecs bap_reports)
+target_compile_definitions(fuzz_bapbench PRIVATE BAPBENCH_SOURCE_DIR="${BAPBENCH_ROOT}")
+target_compile_options(fuzz_bapbench PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+target_link_options(fuzz_bapbench PRIVATE -fsanitize=fuzzer,address,undefined)
+add_custom_target(fuzz_all DEPENDS fuzz_bapbench)
 
 # Writes the encoder-output seeds (tests/fuzz/corpus/<codec>/) from the clips in data/.
 add_executable(fuzz_make_seeds ${CMAKE_CURRENT_SOURCE_DIR}/make_seeds.cpp)

@@ -4,6 +4,7 @@
 // (the input was accepted and every invariant held), throws InputError/UsageError (a clean rejection),
 // or throws HarnessFailure (a bug: an invariant broke or a decoder believed an absurd header).
 // Anything else escaping, a crash or a sanitizer report, is a bug as well.
+#include <functional>
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -209,28 +210,21 @@ inline std::string codec_unavailable(const std::string& codec_name) {
 }
 
 struct Target {
-  const char* name;  // also the folder under corpus/ and regressions/
-  void (*run)(Bytes);
-  std::string (*unavailable)() = [] { return std::string(); };
+  std::string name;  // also the folder under corpus/ and regressions/
+  std::function<void(Bytes)> run;
+  std::function<std::string()> unavailable = [] { return std::string(); };
 };
 
+// The input formats, then one decoder target per registered codec (its folder's name is the codec's).
 inline const std::vector<Target>& targets() {
-  static const std::vector<Target> t = {
-      {"asf", fuzz_asf},
-      {"amc", fuzz_amc},
-      {"bvh", fuzz_bvh},
-      {"csv", fuzz_csv},
-      {"bapindex", [](Bytes in) { fuzz_decoder("bapindex", in); }, [] { return codec_unavailable("bapindex"); }},
-      {"mpeg4", [](Bytes in) { fuzz_decoder("mpeg4", in); }, [] { return codec_unavailable("mpeg4"); }},
-      {"mpeg4-fast", [](Bytes in) { fuzz_decoder("mpeg4-fast", in); }, [] { return codec_unavailable("mpeg4-fast"); }},
-      {"bounded-rans", [](Bytes in) { fuzz_decoder("bounded-rans", in); }, [] { return codec_unavailable("bounded-rans"); }},
-      {"bounded-pack", [](Bytes in) { fuzz_decoder("bounded-pack", in); }, [] { return codec_unavailable("bounded-pack"); }},
-      {"quant-zstd", [](Bytes in) { fuzz_decoder("quant-zstd", in); }, [] { return codec_unavailable("quant-zstd"); }},
-      {"quant-xz", [](Bytes in) { fuzz_decoder("quant-xz", in); }, [] { return codec_unavailable("quant-xz"); }},
-      {"quant-rans", [](Bytes in) { fuzz_decoder("quant-rans", in); }, [] { return codec_unavailable("quant-rans"); }},
-      {"quant-brotli", [](Bytes in) { fuzz_decoder("quant-brotli", in); }, [] { return codec_unavailable("quant-brotli"); }},
-      {"zfp", [](Bytes in) { fuzz_decoder("zfp", in); }, [] { return codec_unavailable("zfp"); }},
-  };
+  static const std::vector<Target> t = [] {
+    std::vector<Target> out = {{"asf", fuzz_asf}, {"amc", fuzz_amc}, {"bvh", fuzz_bvh}, {"csv", fuzz_csv}};
+    for (const auto& e : codec_registry()) {
+      const std::string name = e.name;
+      out.push_back({name, [name](Bytes in) { fuzz_decoder(name, in); }, [name] { return codec_unavailable(name); }});
+    }
+    return out;
+  }();
   return t;
 }
 

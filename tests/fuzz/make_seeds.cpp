@@ -38,39 +38,6 @@ std::vector<Clip> clips() {
   return out;
 }
 
-// Option sets per codec: every table mode, layout and flag at small b (the table is 4·2^b bytes).
-std::vector<CodecOptions> option_sets(const std::string& codec) {
-  if (codec == "bapindex")
-    return {{},
-            {{"bits", "1"}},
-            {{"bits", "4"}, {"fdf", "6"}, {"nd", "3"}},
-            {{"bits", "3"}, {"pack", "1"}, {"nd", "2"}},
-            {{"bits", "10"}, {"fdf", "62"}},
-            {{"bits", "9"}, {"pack", "1"}, {"lut", "weighted"}, {"alpha", "2"}},
-            {{"bits", "5"}, {"lut", "mean"}, {"closed-loop", "1"}, {"unwrap", "1"}},
-            {{"bits", "12"}, {"nd", "4"}}};
-  if (codec == "mpeg4" || codec == "mpeg4-fast")
-    return {{},
-            {{"iframe", "3"}},
-            {{"step", "1"}},
-            {{"step", "2000"}, {"iframe", "2"}},
-            {{"bqp", "4:2"}},
-            {{"translation-unit", "0.01"}}};
-  if (codec == "bounded-rans")
-    return {{},
-            {{"max-error", "0.01"}},
-            {{"max-error", "5"}, {"nd", "2"}},
-            {{"predictor", "1"}, {"nd", "3"}},
-            {{"verify-bound", "0"}}};
-  if (codec == "bounded-pack")
-    return {{}, {{"max-error", "0.01"}}, {{"max-error", "5"}, {"block", "2"}}, {{"predictor", "1"}, {"block", "5"}}, {{"block", "64"}}};
-  if (codec == "quant-zstd" || codec == "quant-xz" || codec == "quant-brotli") return {{}, {{"step", "1"}}, {{"step", "4096"}}};
-  if (codec == "quant-rans")
-    return {{}, {{"order", "0"}}, {{"layout", "bytes"}}, {{"step", "1"}, {"order", "0"}, {"layout", "bytes"}}};
-  if (codec == "zfp") return {{}, {{"tolerance", "0.5"}}, {{"tolerance", "2048"}}};
-  return {{}};
-}
-
 std::string label(const CodecOptions& o) {
   if (o.empty()) return "default";
   std::string s;
@@ -91,7 +58,7 @@ int main(int argc, char** argv) try {
   const auto cs = clips();
   std::set<std::uint64_t> seen;
   for (const auto& entry : codec_registry()) {
-    for (const auto& opts : option_sets(entry.name)) {
+    for (const auto& opts : entry.seed_options) {  // declared on the codec's entry
       std::unique_ptr<Codec> codec;
       try {
         codec = entry.create(opts);

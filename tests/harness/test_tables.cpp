@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include "bench/runner/study.h"
@@ -43,8 +44,8 @@ const report::ClipStudy& jog_study() {
     bench::Runner runner(ro);
     bench::StudyOptions so;
     so.fps = 33;
-    so.max_nd_values = 4;
-    so.packed_bits = {6, 8};
+    so.params.max_nd_values = 4;
+    so.params.packed_bits = {6, 8};
     so.wnic = paper_wnic_profile();
     so.cpu = load_cpu_profile(find_energy_profile("cpu", "amd-epyc-9654-tdp"));
     so.bus = load_bus_profile(find_energy_profile("bus", "horowitz-2014-dram"));
@@ -109,9 +110,9 @@ TEST_CASE("every point marked feasible has file bytes <= MPEG-4 file bytes (jog 
   bench::Runner runner(ro);
   bench::StudyOptions so;
   so.fps = 33;
-  so.max_nd_values = 6;
-  so.packed_bits = {6, 7, 8};
-  so.closed_loop = false;
+  so.params.max_nd_values = 6;
+  so.params.packed_bits = {6, 7, 8};
+  so.params.closed_loop = false;
   so.wnic = paper_wnic_profile();
   so.cpu = load_cpu_profile(find_energy_profile("cpu", "amd-epyc-9654-tdp"));
   so.bus = load_bus_profile(find_energy_profile("bus", "horowitz-2014-dram"));
@@ -120,35 +121,39 @@ TEST_CASE("every point marked feasible has file bytes <= MPEG-4 file bytes (jog 
     INFO(c->motion);
     const Motion m = resample(read_motion(bap::test::data_file(c->source)), 33);
     const std::size_t mpeg4 = find_codec("mpeg4").create({})->encode(m).bytes.size();
-    REQUIRE(c->mpeg4.bytes == mpeg4);
+    REQUIRE(c->find("mpeg4")->stream.bytes == mpeg4);
+    REQUIRE(c->budget()->label == "mpeg4");
     REQUIRE(c->budget_bytes == mpeg4);
-    for (const report::QcpChoice* q : {&c->bai8, &c->bai_packed})
-      if (q->feasible) CHECK(q->bytes <= mpeg4);
+    for (const char* label : {"bai8", "bai_packed"})
+      if (c->find(label)->feasible) CHECK(c->find(label)->stream.bytes <= mpeg4);
     CsvTable t2 = report::build_table2({*c});
     for (const char* p : {"bai8", "bai_packed"})
       if (t2.at(0, std::string(p) + "_feasible") == "true") CHECK(num(t2, std::string(p) + "_bytes") <= num(t2, "mpeg4_bytes"));
-    // Grid cells near the budget: encode them for real; feasible exactly when the file fits.
+    // Grid cells (Fig. 6) near the budget: encode them for real; the model's file bytes are the real ones.
+    const auto figures = report::build_figures(*c);
+    const CsvTable& grid = figures.at("fig6_" + c->motion + ".csv");
     std::size_t near = 0;
-    for (const auto& g : c->grid8) {
-      CHECK(g.feasible == (g.file_bytes <= mpeg4));
-      if (g.file_bytes + 200 < mpeg4 || g.file_bytes > mpeg4 + 200) continue;
+    for (std::size_t r = 0; r < grid.rows().size(); ++r) {
+      const auto file_bytes = static_cast<std::size_t>(num(grid, "file_bytes", r));
+      if (file_bytes + 200 < mpeg4 || file_bytes > mpeg4 + 200) continue;
       bapindex::Params p;
-      p.fdf = g.fdf;
-      p.nd = g.nd;
-      p.bits = g.bits;
+      p.fdf = static_cast<int>(num(grid, "fdf", r));
+      p.nd = static_cast<int>(num(grid, "nd", r));
+      p.bits = static_cast<int>(num(grid, "bits", r));
       const std::size_t real = bapindex::encode(m, p).bytes.size();
-      INFO("fdf " << g.fdf << " nd " << g.nd << " model file bytes " << g.file_bytes << " real " << real);
-      CHECK(real == g.file_bytes);
-      CHECK(g.feasible == (real <= mpeg4));
+      INFO("fdf " << p.fdf << " nd " << p.nd << " model file bytes " << file_bytes << " real " << real);
+      CHECK(real == file_bytes);
       ++near;
     }
     CHECK(near > 0);
+    // Fig. 5: a feasible point fits its budget; MPEG-4's own point is at its exact bytes.
+    const CsvTable& curve = figures.at("fig5_" + c->motion + ".csv");
     bool mpeg4_point = false;
-    for (const auto& p : c->curve) {
-      if (p.feasible) CHECK(p.file_bytes <= p.budget_bytes);
-      if (p.mpeg4_point) {
+    for (std::size_t r = 0; r < curve.rows().size(); ++r) {
+      if (curve.at(r, "feasible") == "true") CHECK(num(curve, "file_bytes", r) <= num(curve, "budget_bytes", r));
+      if (curve.at(r, "mpeg4_point") == "true") {
         mpeg4_point = true;
-        CHECK(p.budget_bytes == mpeg4);
+        CHECK(num(curve, "budget_bytes", r) == mpeg4);
       }
     }
     CHECK(mpeg4_point);
@@ -162,15 +167,25 @@ TEST_CASE("bounded-rans and bounded-pack rows: the file fits MPEG-4's bytes, a t
   const auto& c = jog_study();
   const Motion m = jog33();
   CsvTable t2 = report::build_table2({c});
+  struct Bound {  // the row's settings, read back from Table 2
+    bool feasible;
+    double bound_cm, tighter_cm;
+    std::size_t tighter_bytes;
+    int encodes;
+    report::StreamFigures stream;
+  };
   struct Row {
     std::string codec, prefix;
-    const report::BoundChoice* b;
-    const report::DecodeCost* d;
   };
-  for (const Row& r : {Row{"bounded-rans", "bounded_rans", &c.bounded, &c.bounded_decode},
-                       Row{"bounded-pack", "bounded_pack", &c.bounded_pack, &c.bounded_pack_decode}}) {
+  const std::size_t mpeg4_bytes = c.find("mpeg4")->stream.bytes;
+  std::map<std::string, double> bound_of;
+  for (const Row& r : {Row{"bounded-rans", "bounded_rans"}, Row{"bounded-pack", "bounded_pack"}}) {
     INFO(r.codec);
-    const report::BoundChoice& b = *r.b;
+    const report::StudyStream& row = *c.find(r.codec);
+    const Bound b{row.feasible, num(t2, r.prefix + "_max_error_bound_cm"), num(t2, r.prefix + "_tighter_bound_cm"),
+                  static_cast<std::size_t>(num(t2, r.prefix + "_tighter_bound_bytes")),
+                  static_cast<int>(num(t2, r.prefix + "_bisection_encode_calls")), row.stream};
+    bound_of[r.codec] = b.bound_cm;
     REQUIRE(b.feasible);
     REQUIRE(b.encodes >= 2);
     auto bytes_at = [&](double bound) {
@@ -179,7 +194,7 @@ TEST_CASE("bounded-rans and bounded-pack rows: the file fits MPEG-4's bytes, a t
     // The row's file is the codec's real file at the chosen bound, and fits.
     CHECK(b.stream.codec == r.codec);
     CHECK(b.stream.bytes == bytes_at(b.bound_cm));
-    CHECK(b.stream.bytes <= c.mpeg4.bytes);
+    CHECK(b.stream.bytes <= mpeg4_bytes);
     // Largest that fits at the crossing: the bisection's tighter end, within 0.1 % (or the 4-digit
     // neighbour), gives a file above MPEG-4's bytes. (Bytes are not monotone in the bound at the 1 %
     // scale, so a much tighter bound may fit again; the row reports this crossing.)
@@ -189,23 +204,19 @@ TEST_CASE("bounded-rans and bounded-pack rows: the file fits MPEG-4's bytes, a t
            std::stod(fmt::format("{:.4g}", std::sqrt(b.bound_cm * b.tighter_cm))) <= b.tighter_cm ||
            std::stod(fmt::format("{:.4g}", std::sqrt(b.bound_cm * b.tighter_cm))) >= b.bound_cm));
     CHECK(bytes_at(b.tighter_cm) == b.tighter_bytes);
-    CHECK(b.tighter_bytes > c.mpeg4.bytes);
+    CHECK(b.tighter_bytes > mpeg4_bytes);
     // The guarantee, by the study's FK: measured max error ≤ the bound.
     CHECK(b.stream.max_error_cm <= b.bound_cm);
     CHECK(b.stream.max_error_cm > 0);
     CHECK(num(t2, r.prefix + "_bytes") == static_cast<double>(b.stream.bytes));
-    CHECK(num(t2, r.prefix + "_max_error_bound_cm") == Approx(b.bound_cm).epsilon(1e-9));
-    CHECK(num(t2, r.prefix + "_tighter_bound_cm") == Approx(b.tighter_cm).epsilon(1e-9));
-    CHECK(num(t2, r.prefix + "_tighter_bound_bytes") == static_cast<double>(b.tighter_bytes));
-    CHECK(num(t2, r.prefix + "_bisection_encode_calls") == b.encodes);
     CHECK(num(t2, r.prefix + "_max_error_cm") == Approx(b.stream.max_error_cm).margin(1e-6));  // 6 decimals
     CHECK(t2.at(0, r.prefix + "_feasible") == "true");
     CHECK(t2.at(0, r.prefix + "_params").find("max-error=") == 0);
     // Timed in the same group as the others, with the same columns.
-    const report::DecodeCost& d = *r.d;
+    const report::DecodeCost& d = row.decode;
     REQUIRE(d.cost_per_frame.value);
     CHECK(d.codec == r.codec);
-    CHECK(d.cost_meter == c.mpeg4_decode.cost_meter);
+    CHECK(d.cost_meter == c.find("mpeg4")->decode.cost_meter);
     CHECK(num(t2, r.prefix + "_decode_reps") == static_cast<double>(d.reps));
     for (const char* over : {"mpeg4", "mpeg4_fast", "bai8"})
       CHECK(num(t2, r.prefix + "_over_" + over + "_decode_cost") ==
@@ -215,7 +226,7 @@ TEST_CASE("bounded-rans and bounded-pack rows: the file fits MPEG-4's bytes, a t
   }
   // Two bisections, one per codec: bounded-pack's file is larger at an equal bound (docs/bounded-pack.md:
   // 1.09–2.41× over the frontier grid), so at equal bytes its bound is the looser (jog: 0.0048 vs 0.0017 cm).
-  CHECK(c.bounded_pack.bound_cm > c.bounded.bound_cm);
+  CHECK(bound_of.at("bounded-pack") > bound_of.at("bounded-rans"));
 }
 
 TEST_CASE("tables --codecs bounded-pack times bounded-pack's decode alone, and still reports both bounded rows",
@@ -296,16 +307,17 @@ TEST_CASE("every cost column has a source, and no figure stands where its meter 
     }
   }
   // Cycles are perf cycles or nothing; without them the headline cost is CPU time in ns, named so.
-  const auto& cyc = c.mpeg4_decode.cycles_per_frame;
+  const report::DecodeCost& mpeg4_decode = c.find("mpeg4")->decode;
+  const auto& cyc = mpeg4_decode.cycles_per_frame;
   if (cyc.value) {
     CHECK(cyc.provenance.detail == "perf:cycles");
-    CHECK(c.mpeg4_decode.cost_meter == "perf:cycles");
+    CHECK(mpeg4_decode.cost_meter == "perf:cycles");
   } else {
-    CHECK((c.mpeg4_decode.cost_meter == "task-clock" || c.mpeg4_decode.cost_meter == "thread-cputime"));
-    CHECK(c.mpeg4_decode.cost_unit == "ns");
+    CHECK((mpeg4_decode.cost_meter == "task-clock" || mpeg4_decode.cost_meter == "thread-cputime"));
+    CHECK(mpeg4_decode.cost_unit == "ns");
   }
-  CHECK(c.mpeg4_decode.tsc_per_frame.provenance.detail.find("not core cycles") != std::string::npos);
-  const auto& ins = c.mpeg4_decode.instructions_per_frame;
+  CHECK(mpeg4_decode.tsc_per_frame.provenance.detail.find("not core cycles") != std::string::npos);
+  const auto& ins = mpeg4_decode.instructions_per_frame;
   if (!ins.value) CHECK(!ins.provenance.detail.empty());
 }
 
@@ -382,10 +394,10 @@ TEST_CASE("tables CLI writes every file, refuses another commit's folder, and co
   std::filesystem::copy(dir / "b", dir / "c", std::filesystem::copy_options::recursive);
   CsvTable t2 = report::read_csv(dir / "c" / "fps33" / "table2.csv");
   std::string text = read_text_file(dir / "c" / "fps33" / "table2.csv", 1 << 20);
-  const std::size_t col = t2.column("bai8_nd");
+  const std::size_t col = t2.column("bai8_settings");
   // rewrite the data row with another nd
   auto rows = t2.rows();
-  rows[0][col] = std::to_string(std::stoi(rows[0][col]) + 1);
+  rows[0][col] += "1";
   CsvTable edited(t2.header());
   for (auto& r : rows) {
     for (auto& cell : r) edited.cell(cell);
@@ -395,7 +407,7 @@ TEST_CASE("tables CLI writes every file, refuses another commit's folder, and co
   report::Comparison qcp = report::compare_runs({dir / "a", dir / "c"});
   bool noted = false;
   for (const auto& c : qcp.cells)
-    if (c.codec == "bai8") noted = noted || c.note.find("different QCPs: bai8_nd") != std::string::npos;
+    if (c.codec == "bai8") noted = noted || c.note.find("different QCPs: bai8_settings") != std::string::npos;
   CHECK(noted);
   CHECK(run(bapbench() + " compare --markdown " + (dir / "a").string() + " " + (dir / "c").string() + " -o " +
             (dir / "cmp2.csv").string()) == 0);

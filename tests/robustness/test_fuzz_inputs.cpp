@@ -11,7 +11,11 @@
 #include <string>
 #include <vector>
 
+#include <algorithm>
+
 #include "base/error.h"
+#include "codecs/motion/io.h"
+#include "codecs/motion/resample.h"
 #include "test_data.h"
 #include "tests/fuzz/harness.h"
 
@@ -41,8 +45,7 @@ struct Result {
   std::string message;
 };
 
-Result replay(const fuzz::Target& t, const fs::path& input) {
-  const auto bytes = slurp(input);
+Result replay_bytes(const fuzz::Target& t, const std::vector<std::uint8_t>& bytes) {
   try {
     t.run(bytes);
     return {Outcome::accepted, ""};
@@ -59,6 +62,8 @@ Result replay(const fuzz::Target& t, const fs::path& input) {
     return {Outcome::other, e.what()};
   }
 }
+
+Result replay(const fuzz::Target& t, const fs::path& input) { return replay_bytes(t, slurp(input)); }
 
 const fs::path kFuzzDir = bap::test::source_dir() / "tests" / "fuzz";
 
@@ -96,13 +101,47 @@ TEST_CASE("every seed of every available target is accepted with its invariants 
       continue;
     }
     INFO("target " << t.name);
-    REQUIRE(!seeds.empty());
+    // A codec's seeds are also encoded from its entry on every run (the test below); the input formats'
+    // exist only as files.
+    const bool codec = std::any_of(codec_registry().begin(), codec_registry().end(),
+                                   [&](const CodecEntry& e) { return e.name == t.name; });
+    if (!codec) REQUIRE(!seeds.empty());
     for (const auto& s : seeds) {
       INFO(s.filename().string());
       const Result r = replay(t, s);
       INFO(r.message);
       CHECK(r.outcome == Outcome::accepted);
     }
+  }
+}
+
+TEST_CASE("every codec's fuzz target accepts the streams of its declared seed options", "[robustness][fuzz]") {
+  // Short real clips, as tests/fuzz/make_seeds.cpp takes them: n = 9 and n = 1 (no d at all).
+  const Skeleton s02 = read_asf(bap::test::data_file("02.asf"));
+  const Motion full = read_amc(bap::test::data_file("02_03.amc"), s02);
+  const std::vector<Motion> clips = {trim(full, 0, 9), trim(full, 0, 1)};
+  for (const auto& e : codec_registry()) {
+    const fuzz::Target* t = fuzz::find_target(e.name);
+    INFO("codec " << e.name);
+    REQUIRE(t);  // every registered codec has a decoder target
+    REQUIRE(!e.seed_options.empty());
+    std::size_t accepted = 0;
+    for (const auto& opts : e.seed_options)
+      for (const auto& clip : clips) {
+        Encoded enc;
+        try {
+          enc = e.create(opts)->encode(clip);
+        } catch (const UsageError&) {
+          continue;  // an option set a clip cannot take (e.g. more float columns than it has)
+        }
+        const Result r = replay_bytes(*t, std::vector<std::uint8_t>(reinterpret_cast<const std::uint8_t*>(enc.bytes.data()),
+                                                                   reinterpret_cast<const std::uint8_t*>(enc.bytes.data()) +
+                                                                       enc.bytes.size()));
+        INFO(r.message);
+        CHECK(r.outcome == Outcome::accepted);
+        ++accepted;
+      }
+    CHECK(accepted > 0);
   }
 }
 

@@ -152,8 +152,21 @@ TEST_CASE("table2 and table3 never repeat a column name", "[stats][tables]") {
   report::ClipStudy c;
   c.motion = "m";
   c.clip = "c";
-  c.bai_encode.wall_ms = {1, 2, 3};
-  c.bai_encode.median_ms = 2;
+  // Two rows as the study gives them: the budget row with its encode timed, and a searched row whose
+  // settings name columns of their own.
+  report::StudyStream budget, searched;
+  budget.label = "m4";
+  budget.table1 = budget.table2 = budget.budget = true;
+  budget.encode_timing = "bai";
+  budget.encode.wall_ms = {1, 2, 3};
+  budget.encode.median_ms = 2;
+  budget.encode.reps = 3;
+  searched.label = "b-8";
+  searched.table2 = searched.fits_budget = true;
+  searched.search_timing = "qcp_search";
+  searched.settings = {{"fdf", TableCell::integer(3)}, {"nd", TableCell::integer(4)}};
+  c.streams = {budget, searched};
+  c.table3_cells = {{"qcp_search_grid_points", TableCell::integer(7)}};
   for (const report::CsvTable& t : {report::build_table2({c}), report::build_table3({c}), report::build_samples({c})}) {
     std::set<std::string> seen;
     for (const auto& h : t.header()) {
@@ -165,6 +178,11 @@ TEST_CASE("table2 and table3 never repeat a column name", "[stats][tables]") {
   CHECK(t3.at(0, "bai_encode_ms_n") == "3");
   CHECK(t3.at(0, "bai_encode_ms_mad") == "1");
   CHECK(t3.at(0, "bai_encode_ms_median") == "2");
+  CHECK(t3.at(0, "qcp_search_grid_points") == "7");
+  const report::CsvTable t2 = report::build_table2({c});
+  CHECK(t2.at(0, "b_8_fdf") == "3");  // the label's '-' is '_' in the column prefix
+  CHECK(t2.at(0, "b_8_settings") == "fdf=3 nd=4");
+  CHECK(t2.at(0, "budget_row") == "m4");
 }
 
 TEST_CASE("calibration ignores a slow first call: repetitions get the calls a warm operation needs", "[stats][runner]") {
