@@ -1,4 +1,5 @@
 #include "bench/runner/runner.h"
+#include "bench/runner/calibrate.h"
 
 #include <fmt/format.h>
 #include <sched.h>
@@ -88,9 +89,8 @@ struct OpState {
   }
 };
 
-// Calls of `op` that make a repetition of about `rep_seconds` CPU time: batches of 1, 2, 4, ... calls
-// until one lasts an eighth of it; each batch size is timed twice and the faster kept, so one preemption
-// or page fault does not set the count.
+}  // namespace
+
 std::size_t calls_for(const std::function<void()>& op, double rep_seconds) {
   double call_s = 1e-9;
   for (std::size_t batch = 1;; batch *= 2) {
@@ -105,8 +105,6 @@ std::size_t calls_for(const std::function<void()>& op, double rep_seconds) {
   }
   return static_cast<std::size_t>(std::clamp(std::ceil(rep_seconds / call_s), 1.0, 65536.0));
 }
-
-}  // namespace
 
 std::string stop_rule(std::span<const double> headline, double timed_seconds, const RunnerOptions& o) {
   const auto n = static_cast<long long>(headline.size());

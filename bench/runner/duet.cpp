@@ -1,0 +1,260 @@
+#include "bench/runner/duet.h"
+
+#include <fmt/format.h>
+#include <sched.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "base/error.h"
+#include "bench/runner/duet_process.h"
+#include "bench/runner/progress.h"
+#include "reports/compare_stats.h"
+
+namespace bap::bench {
+namespace {
+
+struct CellInfo {
+  std::string key, folder, clip, motion, codec, measure, unit, meter;
+};
+
+struct Side {
+  std::string name;  // "A", "B", "A'"
+  std::unique_ptr<WorkerProcess> proc;
+  std::vector<CellInfo> cells;
+  std::string commit;
+};
+
+std::vector<std::string> words(const std::string& line) {
+  std::istringstream s(line);
+  std::vector<std::string> w;
+  for (std::string x; s >> x;) w.push_back(x);
+  return w;
+}
+
+// The greeting and cell list, up to "ready".
+void await_ready(Side& s, double timeout) {
+  const std::string hello = s.proc->receive(timeout, "starting");
+  const auto h = words(hello);
+  if (h.size() < 3 || h[0] != "hello" || h[1] != "bapbench-duet")
+    throw WorkerFailure(fmt::format("duet: worker {} ({}) is not a duet worker: it said '{}'", s.name, s.proc->command(),
+                                    hello.substr(0, 80)),
+                        false);
+  if (h[2] != "1")
+    throw WorkerFailure(fmt::format("duet: worker {} speaks protocol {}, this coordinator 1", s.name, h[2]), false);
+  s.commit = h.size() > 3 ? h[3] : "";
+  for (;;) {
+    const auto w = words(s.proc->receive(timeout, "preparing its clips"));
+    if (w.size() == 2 && w[0] == "ready") break;
+    if (w.size() != 9 || w[0] != "cell")
+      throw WorkerFailure(fmt::format("duet: worker {} ({}) sent an unreadable cell line", s.name, s.proc->command()), false);
+    s.cells.push_back({w[1], w[2], w[3], w[4], w[5], w[6], w[7], w[8]});
+  }
+  s.proc->set_ready();
+}
+
+struct BatchAnswer {
+  double median = 0;
+  std::map<std::string, double> state;
+};
+
+BatchAnswer parse_batch(const Side& s, const std::string& line, const std::string& key) {
+  const auto w = words(line);
+  auto bad = [&] {
+    return WorkerFailure(fmt::format("duet: worker {} ({}) answered '{}' to a batch of {}", s.name, s.proc->command(),
+                                     line.substr(0, 80), key),
+                         false);
+  };
+  if (w.size() < 2 || w[0] != "ok") throw bad();
+  const std::size_t n = std::stoul(w[1]);
+  if (n == 0 || w.size() != 2 + n + 4 || w[2 + n] != "state") throw bad();
+  std::vector<double> v;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = std::strtod(w[2 + i].c_str(), nullptr);
+    if (!(x > 0) || !std::isfinite(x)) throw bad();
+    v.push_back(x);
+  }
+  BatchAnswer a;
+  a.median = report::median_of(std::move(v));
+  const char* names[] = {"running_tasks", "load_1min", "involuntary_switches"};
+  for (int k = 0; k < 3; ++k)
+    a.state[names[k]] = w[3 + n + k] == "-" ? NAN : std::strtod(w[3 + n + k].c_str(), nullptr);
+  return a;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : " ") + x;
+  return s;
+}
+
+}  // namespace
+
+DuetPin parse_duet_pin(const std::string& t) {
+  if (t == "same") return DuetPin::same;
+  if (t == "swap") return DuetPin::swap;
+  if (t == "none") return DuetPin::none;
+  throw UsageError("--pin: '" + t + "' is not one of same, swap, none");
+}
+
+std::vector<std::string> split_args(const std::string& text) { return words(text); }
+
+report::DuetInput run_duet(const DuetOptions& o) {
+  using clock = std::chrono::steady_clock;
+  const auto t_start = clock::now();
+  const int online = static_cast<int>(std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN)));
+  int cpu = o.pin_cpu >= 0 ? o.pin_cpu : ::sched_getcpu();
+  if (cpu < 0) cpu = 0;
+  const int other = online > 1 ? (cpu + 1) % online : cpu;
+  const std::uint64_t seed =
+      o.seed ? o.seed : static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  std::mt19937_64 rng(seed);
+
+  // All workers start at once, so their preparation overlaps; each is pinned only after it.
+  std::vector<Side> sides;
+  auto start = [&](const std::string& name, const std::string& program, const std::vector<std::string>& own, int pin) {
+    std::vector<std::string> argv{program, "worker"};
+    argv.insert(argv.end(), o.worker_args.begin(), o.worker_args.end());
+    if (o.pin != DuetPin::none) {
+      argv.push_back("--pin-cpu");
+      argv.push_back(std::to_string(pin));
+    }
+    argv.insert(argv.end(), own.begin(), own.end());
+    Side s;
+    s.name = name;
+    s.proc = std::make_unique<WorkerProcess>(name, argv);
+    sides.push_back(std::move(s));
+  };
+  start("A", o.program_a, o.args_a, cpu);
+  start("B", o.program_b, o.args_b, o.pin == DuetPin::swap ? other : cpu);
+  if (o.noise) start("A'", o.program_a, o.args_a, cpu);
+  Progress progress(static_cast<std::size_t>(o.max_rounds), o.progress);
+  progress.step("duet", "workers preparing their clips");
+  for (auto& s : sides) await_ready(s, o.ready_timeout);
+  const double prepare_s = std::chrono::duration<double>(clock::now() - t_start).count();
+
+  // The cells both sides have, in A's order; the others are named in a note.
+  report::DuetInput in;
+  std::set<std::string> in_b;
+  for (const auto& c : sides[1].cells) in_b.insert(c.key);
+  std::vector<CellInfo> cells;
+  std::vector<std::string> only_a, only_b;
+  std::set<std::string> in_a;
+  for (const auto& c : sides[0].cells) {
+    in_a.insert(c.key);
+    if (in_b.count(c.key)) cells.push_back(c);
+    else only_a.push_back(c.key);
+  }
+  for (const auto& c : sides[1].cells)
+    if (!in_a.count(c.key)) only_b.push_back(c.key);
+  if (cells.empty()) throw UsageError("duet: A and B have no cell in common (check --clips, --codecs, --cells)");
+  if (!only_a.empty()) in.notes.push_back(fmt::format("only A has {} cell(s): {}", only_a.size(), join(only_a)));
+  if (!only_b.empty()) in.notes.push_back(fmt::format("only B has {} cell(s): {}", only_b.size(), join(only_b)));
+
+  // One calibration per cell, on A: both sides then time the same number of calls, so a batch is the same work.
+  struct Plan {
+    std::size_t calls = 1, reps = 1;
+  };
+  std::vector<Plan> plan(cells.size());
+  in.series.resize(cells.size());
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    progress.step("duet", "calibrating " + cells[i].key);
+    sides[0].proc->send(fmt::format("calibrate {} {}", cells[i].key, o.rep_seconds));
+    const auto w = words(sides[0].proc->receive(o.batch_timeout, "calibrating " + cells[i].key));
+    if (w.size() != 3 || w[0] != "calls")
+      throw WorkerFailure(fmt::format("duet: worker A ({}) answered no call count for {}", sides[0].proc->command(), cells[i].key), false);
+    plan[i].calls = std::max<std::size_t>(1, std::stoul(w[1]));
+    const double rep_s = std::max(1e-9, std::strtod(w[2].c_str(), nullptr));
+    plan[i].reps = static_cast<std::size_t>(std::clamp(std::round(o.batch_seconds / rep_s), 1.0, 25.0));
+    auto& s = in.series[i];
+    s.key = cells[i].key;
+    s.folder = cells[i].folder;
+    s.clip = cells[i].clip;
+    s.motion = cells[i].motion;
+    s.codec = cells[i].codec;
+    s.measure = cells[i].measure;
+    s.unit = cells[i].unit;
+    s.meter = cells[i].meter;
+    s.calls = plan[i].calls;
+    s.reps = plan[i].reps;
+  }
+
+  const auto t_rounds = clock::now();
+  int rounds = 0;
+  std::vector<std::size_t> order(cells.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::vector<std::size_t> who(sides.size());
+  for (std::size_t i = 0; i < who.size(); ++i) who[i] = i;
+  while (rounds < o.max_rounds &&
+         (rounds < 3 || std::chrono::duration<double>(clock::now() - t_rounds).count() < o.max_time)) {
+    if (o.pin == DuetPin::swap && rounds > 0)
+      for (std::size_t k = 0; k < sides.size(); ++k) {
+        // A (and A') and B trade CPUs every round.
+        const bool first = (k == 1) == (rounds % 2 == 0);
+        sides[k].proc->send(fmt::format("pin {}", first ? other : cpu));
+        (void)sides[k].proc->receive(o.batch_timeout, "moving to another CPU");
+      }
+    std::shuffle(order.begin(), order.end(), rng);
+    for (std::size_t i : order) {
+      std::shuffle(who.begin(), who.end(), rng);
+      for (std::size_t k : who) {
+        Side& s = sides[k];
+        const std::string doing = fmt::format("timing {} (round {})", cells[i].key, rounds + 1);
+        s.proc->send(fmt::format("batch {} {} {} {}", cells[i].key, plan[i].calls, plan[i].reps, rounds));
+        const BatchAnswer a = parse_batch(s, s.proc->receive(o.batch_timeout, doing), cells[i].key);
+        auto& ser = in.series[i];
+        if (k == 0) {
+          ser.a.push_back(a.median);
+          ser.state_a.push_back(a.state);
+        } else if (k == 1) {
+          ser.b.push_back(a.median);
+          ser.state_b.push_back(a.state);
+        } else {
+          ser.aa.push_back(a.median);
+        }
+      }
+    }
+    ++rounds;
+    progress.unit_done();
+    progress.step("duet", fmt::format("round {} of at most {} ({} cells)", rounds, o.max_rounds, cells.size()));
+  }
+  const double rounds_s = std::chrono::duration<double>(clock::now() - t_rounds).count();
+  for (auto& s : sides) s.proc->stop();
+  progress.finish();
+
+  in.run_a = "A: " + sides[0].proc->command();
+  in.run_b = "B: " + sides[1].proc->command();
+  in.threshold = o.threshold;
+  in.confidence = o.confidence;
+  in.noise = o.noise;
+  in.min_floor = o.min_floor;
+  if (!sides[0].commit.empty() && sides[0].commit != sides[1].commit)
+    in.notes.push_back(fmt::format("A is commit {}, B commit {}", sides[0].commit, sides[1].commit));
+  const char* pin_name = o.pin == DuetPin::same ? "same" : o.pin == DuetPin::swap ? "swap" : "none";
+  in.meta = {{"rounds", rounds},
+             {"max_rounds", o.max_rounds},
+             {"max_time_s", o.max_time},
+             {"seed", seed},
+             {"pin", pin_name},
+             {"pin_cpus", o.pin == DuetPin::none ? nlohmann::json(nullptr)
+                                                 : o.pin == DuetPin::swap ? nlohmann::json({cpu, other}) : nlohmann::json({cpu})},
+             {"batch_seconds", o.batch_seconds},
+             {"rep_seconds", o.rep_seconds},
+             {"prepare_s", prepare_s},
+             {"rounds_s", rounds_s},
+             {"wall_s", std::chrono::duration<double>(clock::now() - t_start).count()},
+             {"commit_a", sides[0].commit},
+             {"commit_b", sides[1].commit},
+             {"workers", nlohmann::json::array()}};
+  for (const auto& s : sides) in.meta["workers"].push_back({{"name", s.name}, {"command", s.proc->command()}});
+  return in;
+}
+
+}  // namespace bap::bench
