@@ -29,6 +29,16 @@ set_source_files_properties(bapindex/impl/block_fk.cpp PROPERTIES COMPILE_OPTION
 # The lanes bucketing adds w·d as the scalar pass does, never fused.
 set_source_files_properties(bapindex/impl/segment_lists_avx512.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
+# Off except to prove the CI timing gate (scripts/ci-duet --self-test): BAP-Indexing's AVX-512 loop does
+# BAPBENCH_SLOW_DECODE_STEPS dependent multiplies more per decoded frame (1: about +10 % on bai8 here).
+option(BAPBENCH_SLOW_DECODE_FOR_GATE_TEST "slow BAP-Indexing's AVX-512 decoder by fixed work per frame (gate test only)" OFF)
+set(BAPBENCH_SLOW_DECODE_STEPS 1 CACHE STRING "multiplies per frame of BAPBENCH_SLOW_DECODE_FOR_GATE_TEST")
+if(BAPBENCH_SLOW_DECODE_FOR_GATE_TEST)
+  set_source_files_properties(bapindex/impl/decode_avx512.cpp PROPERTIES
+                              COMPILE_DEFINITIONS BAPBENCH_SLOW_DECODE_FOR_GATE_TEST=${BAPBENCH_SLOW_DECODE_STEPS})
+  message(STATUS "bapbench: BAPBENCH_SLOW_DECODE_FOR_GATE_TEST: BAP-Indexing's AVX-512 decoder is slowed on purpose")
+endif()
+
 bap_library(bap_mpeg4 mpeg4)
 target_link_libraries(bap_mpeg4 PUBLIC bap_motion bap_entropy PRIVATE PkgConfig::XXHASH)
 

@@ -73,7 +73,7 @@ DuetOutcome duet_outcome(const DuetInput& in) {
     std::optional<PairedInterval> aa;
     if (in.noise && !s.aa.empty()) {
       aa = paired_interval(log_ratios(s.aa, s.a), in.confidence);
-      floor = noise_floor_of(*aa, std::log1p(in.min_floor));
+      floor = noise_floor_of(*aa, default_floor);  // an A/A series can raise the floor, never lower it
       cell.noise_runs = 1;
       cell.noise_factor = std::exp(floor);
     }
@@ -105,8 +105,8 @@ DuetOutcome duet_outcome(const DuetInput& in) {
       "per round, one batch of A and one of B (and of A', with --noise) of the same cell, back to back in a random "
       "order; ratio = exp(mean over rounds of log(median B batch / median A batch)); its interval Student-t on those "
       "paired log ratios (df = rounds - 1); p_value the paired t test; verdict faster/slower only when the whole "
-      "interval lies beyond the noise floor (noise_factor: the farther end of the A'/A interval of the cell, at "
-      "least the minimum floor; without --noise, threshold); unknown where a CUSUM change-point permutation test "
+      "interval lies beyond the noise floor (threshold; with --noise, per cell the farther end of the A'/A interval "
+      "where that is more: noise_factor); unknown where a CUSUM change-point permutation test "
       "(999 permutations, p < 0.01) finds a step of at least half the floor in the paired series";
   o.json["duet"] = in.meta;
   o.json["duet"]["series"] = series;
@@ -119,7 +119,8 @@ DuetOutcome duet_outcome(const DuetInput& in) {
       "only when the whole interval lies beyond the noise floor ({}); `unknown` where the paired ratio moved during "
       "the run (a change point).\n\n",
       in.confidence * 100,
-      in.noise ? "per cell, the farther end of the A/A worker's interval: `between runs`"
+      in.noise ? fmt::format("{:.1f} %, or per cell the farther end of the A/A worker's interval where that is more: "
+                             "`between runs`", in.threshold * 100)
                : fmt::format("{:.1f} %, the stated default", in.threshold * 100));
   for (const auto& n : in.notes) md += "- " + n + "\n";
   if (!in.notes.empty()) md += "\n";

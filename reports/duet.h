@@ -28,7 +28,6 @@ struct DuetInput {
   double threshold = 0.03;           // the stated default noise floor (without --noise)
   double confidence = 0.95;
   bool noise = false;                // an A/A worker ran in the same rounds: per-cell floors from it
-  double min_floor = 0.01;           // a floor from an A/A series is at least this
   std::vector<std::string> notes;
   nlohmann::json meta;               // rounds, seed, pinning, timings, workers: into duet.json's "duet"
 };

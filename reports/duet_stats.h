@@ -48,7 +48,7 @@ struct DuetVerdict {
 DuetVerdict duet_verdict(const PairedInterval& p, const ChangePoint& cp, double floor_log);
 
 // What an A/A series says two processes of one binary differ by: the farther end of its interval from 1,
-// on the log scale (at least `minimum`). A B/A claim must clear it.
+// on the log scale, or `minimum` (the stated floor) where that is more. A B/A claim must clear it.
 double noise_floor_of(const PairedInterval& aa, double minimum);
 
 // Two-sided p-value of Student's t with `df` degrees of freedom: P(|T| ≥ |t|).

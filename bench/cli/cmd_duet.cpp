@@ -76,9 +76,9 @@ const Registration reg(
                    "also time every decoder loop this CPU runs of each codec that has several (bai8@avx2, ...)");
       add_out_option(sub, a->out);
       sub.add_flag("--noise", a->o.noise,
-                   "run a second worker of A in the same rounds: each cell's noise floor is then the farther end of "
-                   "its A/A interval (at least 1 %), instead of --threshold");
-      sub.add_option("--threshold", a->threshold_pct, "noise floor in % without --noise")
+                   "run a second worker of A in the same rounds: a cell whose A/A interval reaches beyond --threshold "
+                   "gets that as its noise floor");
+      sub.add_option("--threshold", a->threshold_pct, "noise floor in %: `faster`/`slower` need the whole interval beyond it")
           ->capture_default_str()->check(CLI::Range(0.0, 1000.0));
       sub.add_option("--max-time", a->o.max_time, "seconds of rounds at most (the workers' preparation not counted)")
           ->check(positive())->capture_default_str();

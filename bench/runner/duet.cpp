@@ -72,7 +72,8 @@ BatchAnswer parse_batch(const Side& s, const std::string& line, const std::strin
                                      line.substr(0, 80), key),
                          false);
   };
-  if (w.size() < 2 || w[0] != "ok") throw bad();
+  if (w.size() < 2 || w[0] != "ok" || w[1].find_first_not_of("0123456789") != std::string::npos || w[1].size() > 6)
+    throw bad();
   const std::size_t n = std::stoul(w[1]);
   if (n == 0 || w.size() != 2 + n + 4 || w[2 + n] != "state") throw bad();
   std::vector<double> v;
@@ -170,7 +171,7 @@ report::DuetInput run_duet(const DuetOptions& o) {
     const auto w = words(sides[0].proc->receive(o.batch_timeout, "calibrating " + cells[i].key));
     if (w.size() != 3 || w[0] != "calls")
       throw WorkerFailure(fmt::format("duet: worker A ({}) answered no call count for {}", sides[0].proc->command(), cells[i].key), false);
-    plan[i].calls = std::max<std::size_t>(1, std::stoul(w[1]));
+    plan[i].calls = std::max<std::size_t>(1, std::strtoul(w[1].c_str(), nullptr, 10));
     const double rep_s = std::max(1e-9, std::strtod(w[2].c_str(), nullptr));
     plan[i].reps = static_cast<std::size_t>(std::clamp(std::round(o.batch_seconds / rep_s), 1.0, 25.0));
     auto& s = in.series[i];
@@ -234,7 +235,6 @@ report::DuetInput run_duet(const DuetOptions& o) {
   in.threshold = o.threshold;
   in.confidence = o.confidence;
   in.noise = o.noise;
-  in.min_floor = o.min_floor;
   if (!sides[0].commit.empty() && sides[0].commit != sides[1].commit)
     in.notes.push_back(fmt::format("A is commit {}, B commit {}", sides[0].commit, sides[1].commit));
   const char* pin_name = o.pin == DuetPin::same ? "same" : o.pin == DuetPin::swap ? "swap" : "none";

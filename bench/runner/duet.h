@@ -18,7 +18,7 @@ struct DuetOptions {
   std::vector<std::string> args_a, args_b;    // each side's own worker options (--a-args, --b-args)
   std::vector<std::string> worker_args;       // both sides': --clips, --no-native, --codecs, --cells, ...
   bool noise = false;                         // a second worker of A (A') in the same rounds: the A/A floor
-  double threshold = 0.03, confidence = 0.95, min_floor = 0.01;
+  double threshold = 0.03, confidence = 0.95;
   int max_rounds = 40;
   double max_time = 120;                      // seconds of rounds (the workers' preparation not counted)
   double batch_seconds = 0.005;               // of repetitions per batch, about

@@ -137,9 +137,15 @@ DuetWorker::DuetWorker(const DuetWorkerOptions& o, const ProgressFn& progress) :
           }
         }
         if (o.kinds.count("sample") && o.sample_poses > 0) {
-          // As the frontier's sampling cost: a fixed pseudo-random sequence of frames.
-          im.samplers.push_back(e.stream.codec->sampler(e.stream.enc.bytes, spec.clip + " " + e.label));
-          PoseSampler* s = im.samplers.back().get();
+          // As the frontier's sampling cost: a fixed pseudo-random sequence of frames; one sampler per
+          // placement (its own copy of the stream and scratch), as the decodes.
+          im.placed.emplace_back(e.stream.enc.bytes, 1, 1);
+          Placed* pl = &im.placed.back();
+          std::vector<PoseSampler*> samplers;
+          for (std::size_t p = 0; p < kPlacements; ++p) {
+            im.samplers.push_back(e.stream.codec->sampler(pl->bytes[p], spec.clip + " " + e.label));
+            samplers.push_back(im.samplers.back().get());
+          }
           std::mt19937 rng(20261224);
           std::uniform_int_distribution<Eigen::Index> pick(0, frames - 1);
           im.poses.emplace_back(static_cast<std::size_t>(o.sample_poses));
@@ -152,8 +158,8 @@ DuetWorker::DuetWorker(const DuetWorkerOptions& o, const ProgressFn& progress) :
           c.measure = "sample_cpu_ns_per_pose";
           c.unit = "ns";
           c.units_per_call = static_cast<double>(ts->size());
-          c.call = [s, ts, pose](std::size_t) {
-            for (Eigen::Index t : *ts) s->sample(t, *pose);
+          c.call = [samplers, ts, pose](std::size_t p) {
+            for (Eigen::Index t : *ts) samplers[p]->sample(t, *pose);
           };
           const std::string file = spec.clip + " " + e.label;
           c.check = [ts, pose, ref, file](std::size_t) {

@@ -480,7 +480,22 @@ BAP_AVX512 bool table_has_nonfinite_avx512(const std::byte* table, int bits) {
   return _mm512_test_epi32_mask(sums, _mm512_set1_epi32(static_cast<int>(0x80000000u))) != 0;
 }
 
+#ifdef BAPBENCH_SLOW_DECODE_FOR_GATE_TEST
+// Test builds only (CMake -DBAPBENCH_SLOW_DECODE_FOR_GATE_TEST=ON): a fixed chain of dependent multiplies
+// per decoded row, so that scripts/ci-duet can be shown to catch a slowdown of the loop valgrind cannot run.
+[[gnu::noinline]] static void gate_test_work(std::size_t rows) {
+  std::uint64_t x = rows | 1;
+  for (std::size_t r = 0; r < rows * BAPBENCH_SLOW_DECODE_FOR_GATE_TEST; ++r) {
+    x *= 0x9E3779B97F4A7C15ull;
+    asm volatile("" : "+r"(x));
+  }
+}
+#endif
+
 std::uint32_t decode_segment_avx512(const SegmentArgs& a) {
+#ifdef BAPBENCH_SLOW_DECODE_FOR_GATE_TEST
+  gate_test_work(a.rows);
+#endif
   if (a.bits > 8 || a.layout == Layout::u16) return decode_segment_avx2(a);  // leaves a.hash to the caller
   return a.hash ? by_layout<true>(a) : by_layout<false>(a);
 }
