@@ -1,5 +1,6 @@
 #include "reports/compare_load.h"
 
+#include <algorithm>
 #include <fmt/format.h>
 
 #include <charconv>
@@ -95,9 +96,12 @@ void read_samples(const fs::path& file, Folder& f) {
 // table2.csv of a run made before samples.csv existed: one median per codec and figure.
 void read_old_table2(const CsvTable& t, Folder& f) {
   std::vector<std::string> codecs;  // the prefixes of its decode columns (those runs' labels had no '-')
-  const std::string tail = "_decode_ns_per_frame";
   for (const auto& h : t.header())
-    if (h.ends_with(tail) && h.size() > tail.size()) codecs.push_back(h.substr(0, h.size() - tail.size()));
+    for (const std::string tail : {"_decode_cycles_per_frame", "_decode_ns_per_frame", "_decode_energy_uJ_per_frame"})
+      if (h.ends_with(tail) && h.size() > tail.size()) {
+        const std::string p = h.substr(0, h.size() - tail.size());
+        if (std::find(codecs.begin(), codecs.end(), p) == codecs.end()) codecs.push_back(p);
+      }
   for (std::size_t r = 0; r < t.rows().size(); ++r) {
     const std::string clip = t.at(r, "clip");
     for (const std::string& codec : codecs) {
