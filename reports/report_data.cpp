@@ -437,8 +437,10 @@ std::vector<int> source_columns(const std::vector<std::string>& header) {
     for (std::size_t s = 0; s < header.size(); ++s) {
       const std::string& src = header[s];
       if (src.size() <= suffix.size() || src.compare(src.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
-      const std::string word = "_" + src.substr(0, src.size() - suffix.size()) + "_";
-      if (("_" + name + "_").find(word) != std::string::npos && word.size() - 2 > best)
+      std::string word(1, '_'), padded(1, '_');  // (built by append: GCC 12's -Wrestrict misfires on "_" + s + "_")
+      word.append(src, 0, src.size() - suffix.size()).push_back('_');
+      padded.append(name).push_back('_');
+      if (padded.find(word) != std::string::npos && word.size() - 2 > best)
         best = word.size() - 2, out[c] = static_cast<int>(s);
     }
   }
