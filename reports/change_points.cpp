@@ -27,15 +27,14 @@ struct Rng {
   std::size_t below(std::size_t n) { return static_cast<std::size_t>(next() % n); }  // bias < n / 2^64
 };
 
-// Sorted, and thinned to `cap` samples at evenly spaced ranks.
+// Sorted, and thinned to `cap` samples at the quantiles (k + ½) / cap.
 std::vector<double> thin(std::vector<double> v, std::size_t cap) {
   std::sort(v.begin(), v.end());
   if (cap == 0 || v.size() <= cap) return v;
-  if (cap == 1) return {v[v.size() / 2]};
   std::vector<double> out(cap);
+  const double n = static_cast<double>(v.size()), m = static_cast<double>(cap);
   for (std::size_t k = 0; k < cap; ++k)
-    out[k] = v[static_cast<std::size_t>(std::llround(static_cast<double>(k) * static_cast<double>(v.size() - 1) /
-                                                     static_cast<double>(cap - 1)))];
+    out[k] = v[std::min(v.size() - 1, static_cast<std::size_t>((static_cast<double>(k) + 0.5) / m * n))];
   return out;
 }
 
@@ -110,8 +109,10 @@ std::vector<ChangePoint> e_divisive(const std::vector<std::vector<double>>& grou
   if (!(o.alpha > 0 && o.alpha < 2)) throw std::invalid_argument("e_divisive: alpha must lie in (0, 2)");
   for (const auto& g : groups) {
     if (g.empty()) throw std::invalid_argument("e_divisive: an empty group");
-    for (double v : g)
+    for (double v : g) {
       if (!std::isfinite(v)) throw std::invalid_argument("e_divisive: a non-finite value");
+      if (o.log_scale && !(v > 0)) throw std::invalid_argument("e_divisive: a value <= 0 on a log scale");
+    }
   }
   const std::size_t ng = groups.size();
   if (ng < 2) return {};
@@ -124,7 +125,7 @@ std::vector<ChangePoint> e_divisive(const std::vector<std::vector<double>>& grou
   }
   for (const auto& g : groups) {
     s.start.push_back(s.x.size());
-    for (double v : thin(g, cap)) s.x.push_back(v);
+    for (double v : thin(g, cap)) s.x.push_back(o.log_scale ? std::log(v) : v);
   }
   s.start.push_back(s.x.size());
   s.t = s.x.size();

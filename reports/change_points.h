@@ -16,14 +16,17 @@ struct ChangePointOptions {
   std::size_t permutations = 199;  // per candidate; the smallest p it can give is 1/(permutations + 1)
   double max_p = 0.05;             // a split is significant when p ≤ max_p
   std::uint64_t seed = 0x5eed;     // the permutations are pseudo-random but fixed: one page, one answer
-  // A group (a commit) with more samples is thinned to this many at evenly spaced ranks (its shape
-  // kept), so the cost stays O((groups · cap)²) per permutation; 0 keeps every sample.
+  // A group (a commit) with more samples is thinned to this many at evenly spaced quantiles (its
+  // shape kept; the quantiles (k + ½)/m, so not its extremes), so the cost stays O((groups · cap)²) per permutation; 0 keeps every sample.
   std::size_t max_samples_per_group = 16;
   // And to max_samples_total / groups (at least one each): a long history costs no more than a short one.
   std::size_t max_samples_total = 160;
   // A significant change whose medians either side differ by less than this fraction is reported
   // apart (below_floor), not as a change: on a shared VM runs of one binary differ by a few percent.
   double min_magnitude = 0.05;
+  // Search on log values (every value must be positive): a cost's step is a ratio, and one slow
+  // repetition 10× the median (a busy VM's preemption) then weighs as a factor, not as its nanoseconds.
+  bool log_scale = false;
 };
 
 struct ChangePoint {
@@ -43,7 +46,7 @@ double e_divisive_statistic(std::span<const double> x, std::span<const double> y
 
 // The change points of `groups` (each a commit's samples, in commit order; empty groups are not
 // allowed), in group order. A change falls only between groups. Throws std::invalid_argument for an
-// empty group, a non-finite value or alpha outside (0, 2).
+// empty group, a non-finite value, a value ≤ 0 with log_scale, or alpha outside (0, 2).
 std::vector<ChangePoint> e_divisive(const std::vector<std::vector<double>>& groups, const ChangePointOptions& options = {});
 
 }  // namespace bap::report

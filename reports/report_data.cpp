@@ -49,6 +49,13 @@ std::optional<double> number(const std::string& s) {
 
 json num_or_null(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
+// A summary statistic for the page, to 7 significant digits (it shows 4): JSON's 17 digits of a
+// median would be a third of a 20-run page.
+double sig7(double v) {
+  if (v == 0 || !std::isfinite(v)) return v;
+  return std::stod(fmt::format("{:.7g}", v));
+}
+
 json table_json(const CsvTable& t, const std::string& name, const std::string& file) {
   json rows = json::array();
   for (const auto& r : t.rows()) rows.push_back(r);
@@ -74,12 +81,20 @@ json frontier_json(const fs::path& dir, const std::string& rel) {
     if (!has_column(t, c)) throw InputError::at_line(fcsv.string(), 1, std::string("no column ") + c);
   const std::set<std::string> text(std::begin(kFrontierText), std::end(kFrontierText));
   json rows = json::array();
+  // Text cells as indices into `strings`: the same source and cost texts repeat on every row.
+  json strings = json::array();
+  std::map<std::string, std::size_t> string_at;
+  auto intern = [&](const std::string& v) {
+    const auto [it, added] = string_at.emplace(v, strings.size());
+    if (added) strings.push_back(v);
+    return it->second;
+  };
   std::map<std::string, std::size_t> by_settings;  // clip|fps|codec|settings -> row
   for (std::size_t r = 0; r < t.rows().size(); ++r) {
     json row = json::array();
     for (const char* c : kFrontierColumns) {
       const std::string& v = t.at(r, c);
-      if (text.count(c)) row.push_back(v);
+      if (text.count(c)) row.push_back(intern(v));
       else if (std::string(c).rfind("pareto_", 0) == 0) {
         if (v != "true" && v != "false")
           throw InputError::at_line(fcsv.string(), r + 2, fmt::format("{} '{}' is not true or false", c, v));
@@ -96,7 +111,8 @@ json frontier_json(const fs::path& dir, const std::string& rel) {
   }
   json out = {{"path", rel}, {"file", (fs::path(rel) / "frontier.csv").string()},
               {"columns", std::vector<std::string>(std::begin(kFrontierColumns), std::end(kFrontierColumns))},
-              {"rows", rows}, {"equal_error", nullptr}};
+              {"text_columns", std::vector<std::string>(std::begin(kFrontierText), std::end(kFrontierText))},
+              {"strings", strings}, {"rows", rows}, {"equal_error", nullptr}};
   if (!fs::exists(ecsv)) return out;
   const CsvTable e = read_csv(ecsv);
   for (const char* c : {"clip", "fps", "codec", "max_error_cm", "bytes", "note"})
@@ -145,12 +161,12 @@ struct LoadedRun {
 
 json summary_json(const compare_load::CellData& d) {
   const stats::Summary s = stats::summarize(d.samples);
-  json j = {{"n", s.n}, {"median", s.n ? json(s.median) : num_or_null(d.median)}};
+  json j = {{"n", s.n}, {"median", s.n ? json(sig7(s.median)) : (d.median ? json(sig7(*d.median)) : json(nullptr))}};
   if (s.n) {
-    j["min"] = s.min;
-    j["max"] = s.max;
+    j["min"] = sig7(s.min);
+    j["max"] = sig7(s.max);
   }
-  if (s.median_ci95_low) j["lo"] = *s.median_ci95_low, j["hi"] = *s.median_ci95_high;
+  if (s.median_ci95_low) j["lo"] = sig7(*s.median_ci95_low), j["hi"] = sig7(*s.median_ci95_high);
   return j;
 }
 
@@ -354,17 +370,23 @@ json commits_json(const std::vector<LoadedRun>& runs, const std::vector<std::str
           const auto& v = samples[id][k];
           if (v.empty()) continue;
           const stats::Summary s = stats::summarize(v);
-          json p = {{"c", k}, {"n", s.n}, {"runs", nruns[id][k]}, {"median", s.median}, {"min", s.min}, {"max", s.max}};
-          if (s.median_ci95_low) p["lo"] = *s.median_ci95_low, p["hi"] = *s.median_ci95_high;
+          json p = {{"c", k}, {"n", s.n}, {"runs", nruns[id][k]}, {"median", sig7(s.median)}, {"min", sig7(s.min)},
+                    {"max", sig7(s.max)}};
+          if (s.median_ci95_low) p["lo"] = sig7(*s.median_ci95_low), p["hi"] = sig7(*s.median_ci95_high);
           points.push_back(std::move(p));
           groups_present.push_back(v);
           commit_of.push_back(k);
         }
         json cps = json::array();
-        for (const ChangePoint& cp : e_divisive(groups_present, cpo))
+        ChangePointOptions logs = cpo;  // costs per frame: positive, and their steps are ratios
+        logs.log_scale = std::all_of(groups_present.begin(), groups_present.end(), [](const auto& v) {
+          return std::all_of(v.begin(), v.end(), [](double x) { return x > 0; });
+        });
+        for (const ChangePoint& cp : e_divisive(groups_present, logs))
           cps.push_back({{"c", commit_of[cp.group]}, {"commit", commits[commit_of[cp.group]]},
-                         {"after", commits[commit_of[cp.group - 1]]}, {"p", cp.p_value}, {"q", cp.q},
-                         {"ratio", cp.ratio}, {"median_before", cp.median_before}, {"median_after", cp.median_after},
+                         {"after", commits[commit_of[cp.group - 1]]}, {"p", cp.p_value}, {"q", sig7(cp.q)},
+                         {"ratio", sig7(cp.ratio)}, {"median_before", sig7(cp.median_before)},
+                         {"median_after", sig7(cp.median_after)},
                          {"below_floor", cp.below_floor}});
         cell["points"] = std::move(points);
         cell["change_points"] = std::move(cps);
@@ -541,7 +563,7 @@ json report_data(const ReportOptions& o) {
           {"change_point_method",
            {{"name", "E-divisive means (Matteson & James 2014), hierarchical, as MongoDB's and Apache Otava's"},
             {"alpha", cp.alpha}, {"permutations", cp.permutations}, {"max_p", cp.max_p},
-            {"min_magnitude", cp.min_magnitude}, {"max_samples_per_group", cp.max_samples_per_group},
+            {"min_magnitude", cp.min_magnitude}, {"max_samples_per_group", cp.max_samples_per_group}, {"log_scale", true},
             {"max_samples_total", cp.max_samples_total}}},
           {"runs", jr},
           {"machines", machines_json(runs, o.compares)},

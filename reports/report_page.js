@@ -3,7 +3,9 @@
 // folders hold them; where a figure is missing the page says why instead of drawing one.
 (function () {
   'use strict';
+  performance.mark('bap-script');
   const D = JSON.parse(document.getElementById('bap-data').textContent);
+  performance.mark('bap-parsed');
   const SVG = 'http://www.w3.org/2000/svg';
   const COLORS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#17becf', '#8c564b', '#e377c2',
                   '#7f7f7f', '#bcbd22', '#393b79', '#637939', '#843c39', '#7b4173'];
@@ -32,6 +34,21 @@
     const a = Math.abs(v);
     if (a !== 0 && (a >= 1e7 || a < 1e-3)) return v.toExponential(2);
     return Number(v.toPrecision(digits || 4)).toLocaleString('en-US', {maximumFractionDigits: 6});
+  }
+  // Markup is built as text and parsed once (innerHTML): thousands of cells and points cost a
+  // fraction of what one createElement each would. Every value goes through esc().
+  const ESC = {'&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;'};
+  function esc(v) { return String(v).replace(/[&<>"']/g, c => ESC[c]); }
+  function attrs(a) {
+    let out = '';
+    for (const k in a) if (a[k] !== null && a[k] !== undefined) out += ` ${k}="${esc(a[k])}"`;
+    return out;
+  }
+  function tag(name, a, inner) { return `<${name}${attrs(a || {})}>${inner === undefined ? '' : inner}</${name}>`; }
+  function fromMarkup(html) {
+    const t = document.createElement('template');
+    t.innerHTML = html;
+    return t.content.firstElementChild;
   }
   function fmtInt(v) { return v === null || v === undefined || v === '' ? '–' : Math.round(Number(v)).toLocaleString('en-US'); }
   function short(c) { return c && c.length > 12 && c !== 'unknown' ? c.slice(0, 12) : c; }
@@ -95,28 +112,22 @@
     f.lo = lo; f.hi = hi; f.ticks = () => linTicks(lo, hi);
     return f;
   }
-  function axes(g, sx, sy, W, H, M, xlabel, ylabel) {
-    g.append(svg('rect', {x: M.l, y: M.t, width: W - M.l - M.r, height: H - M.t - M.b, class: 'plot'}));
-    for (const v of sx.ticks ? sx.ticks() : []) {
-      const x = sx(v);
-      g.append(svg('line', {x1: x, x2: x, y1: M.t, y2: H - M.b, class: 'grid'}));
-      const t = svg('text', {x: x, y: H - M.b + 13, class: 'tick', 'text-anchor': 'middle'});
-      t.textContent = fmt(v, 3);
-      g.append(t);
+  function axes(sx, sy, W, H, M, xlabel, ylabel) {
+    let o = tag('rect', {x: M.l, y: M.t, width: W - M.l - M.r, height: H - M.t - M.b, class: 'plot'});
+    for (const v of sx.ticks()) {
+      const x = sx(v).toFixed(1);
+      o += tag('line', {x1: x, x2: x, y1: M.t, y2: H - M.b, class: 'grid'});
+      o += tag('text', {x, y: H - M.b + 13, class: 'tick', 'text-anchor': 'middle'}, esc(fmt(v, 3)));
     }
     for (const v of sy.ticks()) {
-      const y = sy(v);
-      g.append(svg('line', {x1: M.l, x2: W - M.r, y1: y, y2: y, class: 'grid'}));
-      const t = svg('text', {x: M.l - 4, y: y + 3, class: 'tick', 'text-anchor': 'end'});
-      t.textContent = fmt(v, 3);
-      g.append(t);
+      const y = sy(v).toFixed(1);
+      o += tag('line', {x1: M.l, x2: W - M.r, y1: y, y2: y, class: 'grid'});
+      o += tag('text', {x: M.l - 4, y: Number(y) + 3, class: 'tick', 'text-anchor': 'end'}, esc(fmt(v, 3)));
     }
-    const xl = svg('text', {x: (M.l + W - M.r) / 2, y: H - 4, class: 'label', 'text-anchor': 'middle'});
-    xl.textContent = xlabel;
-    const yl = svg('text', {x: 12, y: (M.t + H - M.b) / 2, class: 'label', 'text-anchor': 'middle',
-                            transform: `rotate(-90 12 ${(M.t + H - M.b) / 2})`});
-    yl.textContent = ylabel;
-    g.append(xl, yl);
+    const my = (M.t + H - M.b) / 2;
+    o += tag('text', {x: (M.l + W - M.r) / 2, y: H - 4, class: 'label', 'text-anchor': 'middle'}, esc(xlabel));
+    o += tag('text', {x: 12, y: my, class: 'label', 'text-anchor': 'middle', transform: `rotate(-90 12 ${my})`}, esc(ylabel));
+    return o;
   }
 
   // ---- section: Tables 1–3 -------------------------------------------------------------------
@@ -156,17 +167,12 @@
     const wrap = el('div', {class: 'scroll'});
     const table = el('table', {class: 'data sortable', 'data-file': t.file});
     const head = el('tr');
-    t.header.forEach((h, c) => head.append(el('th', {'data-col': c, title: 'sort by ' + h}, h)));
+    head.innerHTML = t.header.map((h, c) => tag('th', {'data-col': c, title: 'sort by ' + h}, esc(h))).join('');
     const tbody = el('tbody');
     let order = t.rows.map((_, i) => i), sortCol = -1, dir = 1;
     function fill() {
-      const frag = document.createDocumentFragment();
-      for (const r of order) {
-        const tr = el('tr', {'data-row': r});
-        t.rows[r].forEach((v, c) => tr.append(el('td', {'data-col': c, class: v === '' ? 'empty' : null}, v)));
-        frag.append(tr);
-      }
-      tbody.replaceChildren(frag);
+      tbody.innerHTML = order.map(r => `<tr data-row="${r}">` + t.rows[r].map((v, c) =>
+        v === '' ? `<td data-col="${c}" class="empty"></td>` : `<td data-col="${c}">${esc(v)}</td>`).join('') + '</tr>').join('');
     }
     head.addEventListener('click', ev => {
       const th = ev.target.closest('th');
@@ -222,7 +228,13 @@
   // ---- section: the frontier -----------------------------------------------------------------
   function frontierSets() {
     const out = [];
-    for (const r of D.runs) for (const f of r.frontiers) out.push({run: r, f});
+    for (const r of D.runs)
+      for (const f of r.frontiers) {
+        // Text cells arrive as indices into f.strings (report_data.cpp interns them).
+        const text = new Set(f.text_columns.map(c => f.columns.indexOf(c)));
+        f.rows = f.rows.map(row => row.map((v, k) => text.has(k) ? f.strings[v] : v));
+        out.push({run: r, f});
+      }
     return out;
   }
   function paretoOf(points) {  // on (x, y), both smaller is better: no other point ≤ in both, < in one
@@ -312,33 +324,36 @@
         all.push({x, y, i, codec: r[col.codec], flag: paretoKey ? r[col[paretoKey]] : false});
       }
       if (!paretoKey) { const on = paretoOf(all); for (const p of all) p.flag = on.has(p); }
-      const s = svg('svg', {class: 'chart', width: W, height: H, viewBox: `0 0 ${W} ${H}`, 'data-kind': kind,
-                            'data-clip': g.clip, 'data-fps': g.fps, 'data-rows': g.rows.length});
+      const svgAttrs = {xmlns: SVG, class: 'chart', width: W, height: H, viewBox: `0 0 ${W} ${H}`, 'data-kind': kind,
+                        'data-clip': g.clip, 'data-fps': g.fps, 'data-rows': g.rows.length};
+      const shown = [];
+      let body;
       if (!all.length) {
-        const t = svg('text', {x: W / 2, y: H / 2, 'text-anchor': 'middle', class: 'label'});
-        t.textContent = 'nothing to draw';
-        s.append(t);
+        body = tag('text', {x: W / 2, y: H / 2, 'text-anchor': 'middle', class: 'label'}, 'nothing to draw');
       } else {
         const xs = all.map(p => p.x), ys = all.map(p => p.y);
         const sx = scale(Math.min(...xs), Math.max(...xs), M.l, W - M.r, true);
         const sy = scale(Math.min(...ys), Math.max(...ys), H - M.b, M.t, true);
-        axes(s, sx, sy, W, H, M, xlabel, ylabel);
-        let drawn = 0;
+        body = axes(sx, sy, W, H, M, xlabel, ylabel);
         for (const p of all) {
           if (hidden.has(p.codec)) continue;
-          const c = svg('circle', {cx: sx(p.x).toFixed(1), cy: sy(p.y).toFixed(1), r: p.flag ? 4.5 : 3,
-                                   fill: color(p.codec), class: 'pt' + (p.flag ? ' pareto' : ''),
-                                   'data-codec': p.codec, 'data-row': p.i});
-          s.append(c);
-          ++drawn;
+          p.px = sx(p.x); p.py = sy(p.y);
+          shown.push(p);
+          body += tag('circle', {cx: p.px.toFixed(1), cy: p.py.toFixed(1), r: p.flag ? 4.5 : 3, fill: color(p.codec),
+                                 class: 'pt' + (p.flag ? ' pareto' : ''), 'data-codec': p.codec, 'data-row': p.i});
         }
-        s.setAttribute('data-drawn', drawn);
-        s.addEventListener('mouseover', ev => {
-          const c = ev.target.closest('circle.pt');
-          if (c) showTip(ev, pointLines(f, col, Number(c.dataset.row)));
-        });
-        s.addEventListener('mouseout', ev => { if (ev.target.closest('circle.pt')) hideTip(); });
+        svgAttrs['data-drawn'] = shown.length;
       }
+      const s = fromMarkup(tag('svg', svgAttrs, body));
+      // Every point under the cursor (within 5 px: codecs often share a spot), not just the top one.
+      s.addEventListener('mouseover', ev => {
+        const c = ev.target.closest('circle.pt');
+        if (!c) return;
+        const at = shown.find(p => p.i === Number(c.dataset.row));
+        const near = shown.filter(p => Math.hypot(p.px - at.px, p.py - at.py) <= 5).slice(0, 6);
+        showTip(ev, near.flatMap((p, k) => (k ? ['—'] : []).concat(pointLines(f, col, p.i))));
+      });
+      s.addEventListener('mouseout', ev => { if (ev.target.closest('circle.pt')) hideTip(); });
       const fig = el('figure', {class: 'chart'}, s);
       const miss = Object.entries(skipped).map(([why, n]) => `${n} not drawn: ${why}`);
       fig.append(el('figcaption', null, `${all.length} of ${g.rows.length} points` + (miss.length ? '; ' + miss.join('; ') : '')));
@@ -391,60 +406,53 @@
   // drawn just before x.
   function intervalChart(points, opts) {
     const W = opts.width || 300, H = opts.height || 180, M = {l: 58, r: 8, t: 16, b: opts.rotate ? 54 : 30};
-    const s = svg('svg', {class: 'cellchart', width: W, height: H, viewBox: `0 0 ${W} ${H}`});
+    const svgAttrs = {xmlns: SVG, class: 'cellchart', width: W, height: H, viewBox: `0 0 ${W} ${H}`};
     const vals = [];
     for (const p of points) for (const k of ['median', 'lo', 'hi']) if (typeof p[k] === 'number') vals.push(p[k]);
-    if (!vals.length) return s;
+    if (!vals.length) return fromMarkup(tag('svg', svgAttrs, ''));
     const n = Math.max(...points.map(p => p.x)) + 1;
     const sy = scale(Math.min(...vals), Math.max(...vals), H - M.b, M.t, false);
     const step = (W - M.l - M.r) / Math.max(1, n);
     const sx = i => M.l + step * (i + 0.5);
-    s.append(svg('rect', {x: M.l, y: M.t, width: W - M.l - M.r, height: H - M.t - M.b, class: 'plot'}));
+    let o = tag('rect', {x: M.l, y: M.t, width: W - M.l - M.r, height: H - M.t - M.b, class: 'plot'});
     for (const v of sy.ticks()) {
-      const y = sy(v);
-      s.append(svg('line', {x1: M.l, x2: W - M.r, y1: y, y2: y, class: 'grid'}));
-      const t = svg('text', {x: M.l - 4, y: y + 3, class: 'tick', 'text-anchor': 'end'});
-      t.textContent = fmt(v, 3);
-      s.append(t);
+      const y = sy(v).toFixed(1);
+      o += tag('line', {x1: M.l, x2: W - M.r, y1: y, y2: y, class: 'grid'});
+      o += tag('text', {x: M.l - 4, y: Number(y) + 3, class: 'tick', 'text-anchor': 'end'}, esc(fmt(v, 3)));
     }
-    const labels = opts.labels || [];
-    labels.forEach((l, i) => {
+    (opts.labels || []).forEach((l, i) => {
       if (n > 12 && i % Math.ceil(n / 12)) return;
-      const t = svg('text', {x: sx(i), y: H - M.b + 12, class: 'tick', 'text-anchor': opts.rotate ? 'end' : 'middle',
-                             transform: opts.rotate ? `rotate(-35 ${sx(i)} ${H - M.b + 12})` : ''});
-      t.textContent = l;
-      s.append(t);
+      const x = sx(i).toFixed(1), y = H - M.b + 12;
+      o += tag('text', {x, y, class: 'tick', 'text-anchor': opts.rotate ? 'end' : 'middle',
+                        transform: opts.rotate ? `rotate(-35 ${x} ${y})` : null}, esc(l));
     });
-    const yl = svg('text', {x: 10, y: (M.t + H - M.b) / 2, class: 'label', 'text-anchor': 'middle',
-                            transform: `rotate(-90 10 ${(M.t + H - M.b) / 2})`});
-    yl.textContent = opts.ylabel || '';
-    s.append(yl);
+    const my = (M.t + H - M.b) / 2;
+    o += tag('text', {x: 10, y: my, class: 'label', 'text-anchor': 'middle', transform: `rotate(-90 10 ${my})`}, esc(opts.ylabel || ''));
     for (const m of opts.marks || []) {
-      const x = sx(m.x) - step / 2;
-      s.append(svg('line', {x1: x, x2: x, y1: M.t, y2: H - M.b, class: 'change' + (m.weak ? ' weak' : '')}));
-      const t = svg('text', {x: x + 2, y: M.t - 4, class: 'change-label'});
-      t.textContent = m.label;
-      s.append(t);
+      const x = (sx(m.x) - step / 2).toFixed(1);
+      o += tag('line', {x1: x, x2: x, y1: M.t, y2: H - M.b, class: 'change' + (m.weak ? ' weak' : '')});
+      o += tag('text', {x: Number(x) + 2, y: M.t - 4, class: 'change-label'}, esc(m.label));
     }
     if (opts.line) {
       const d = points.filter(p => typeof p.median === 'number').map((p, k) => `${k ? 'L' : 'M'}${sx(p.x).toFixed(1)},${sy(p.median).toFixed(1)}`).join('');
-      s.append(svg('path', {d, class: 'series'}));
+      o += tag('path', {d, class: 'series'});
     }
-    for (const p of points) {
-      if (typeof p.median !== 'number') continue;
-      const x = sx(p.x);
-      const g = svg('g', {class: 'ipt', 'data-x': p.x});
-      if (typeof p.lo === 'number') g.append(svg('line', {x1: x, x2: x, y1: sy(p.lo), y2: sy(p.hi), class: 'ci'}));
-      g.append(svg('circle', {cx: x, cy: sy(p.median), r: 3.5, fill: p.color || '#1f77b4'}));
-      if (p.mark) {
-        const t = svg('text', {x: x, y: sy(p.hi !== undefined ? p.hi : p.median) - 5, class: 'verdict ' + p.mark, 'text-anchor': 'middle'});
-        t.textContent = p.mark;
-        g.append(t);
-      }
-      g.addEventListener('mouseover', ev => showTip(ev, p.tip || []));
-      g.addEventListener('mouseout', hideTip);
-      s.append(g);
-    }
+    points.forEach((p, k) => {
+      if (typeof p.median !== 'number') return;
+      const x = sx(p.x).toFixed(1);
+      let g = '';
+      if (typeof p.lo === 'number') g += tag('line', {x1: x, x2: x, y1: sy(p.lo).toFixed(1), y2: sy(p.hi).toFixed(1), class: 'ci'});
+      g += tag('circle', {cx: x, cy: sy(p.median).toFixed(1), r: 3.5, fill: p.color || '#1f77b4'});
+      if (p.mark) g += tag('text', {x, y: (sy(typeof p.hi === 'number' ? p.hi : p.median) - 5).toFixed(1),
+                                    class: 'verdict ' + p.mark, 'text-anchor': 'middle'}, esc(p.mark));
+      o += tag('g', {class: 'ipt', 'data-x': p.x, 'data-k': k}, g);
+    });
+    const s = fromMarkup(tag('svg', svgAttrs, o));
+    s.addEventListener('mouseover', ev => {
+      const g = ev.target.closest('g.ipt');
+      if (g) showTip(ev, points[Number(g.dataset.k)].tip || []);
+    });
+    s.addEventListener('mouseout', ev => { if (ev.target.closest('g.ipt')) hideTip(); });
     return s;
   }
   function intervalText(p, unit) {
@@ -481,7 +489,9 @@
       'Where compare or duet results are given, their verdict and the interval of the ratio B/A stand beside run B.'));
     const runIds = [...new Set(M.cells.flatMap(c => c.runs.map(r => r.run)))].sort((a, b) => a - b);
     const tableBox = el('div', {class: 'scroll'}), charts = el('div', {class: 'charts small'});
+    let det = null;
     function draw(cells) {
+      const withCharts = !det || det.open;
       const head = el('tr', null, el('th', null, 'clip'), el('th', null, 'codec'),
         runIds.map(i => el('th', {'data-run': i}, `${D.runs[i].name}`, el('br'), el('small', null, `${D.runs[i].cpu} · ${D.runs[i].commit_label}`))));
       const tb = el('tbody');
@@ -501,6 +511,7 @@
         const loose = c.compare.filter(v => !runIds.includes(v.run_b));
         if (loose.length) tr.append(el('td', {class: 'note'}, loose.map(v => `${v.a} → ${v.b}: ${v.verdict} ×${fmt(v.ratio)}`).join('; ')));
         tb.append(tr);
+        if (!withCharts) continue;
         const pts = c.runs.map((r, k) => {
           const verdict = c.compare.find(v => v.run_b === r.run);
           return {x: runIds.indexOf(r.run), median: r.median, lo: r.lo, hi: r.hi, color: COLORS[k % COLORS.length],
@@ -518,7 +529,11 @@
       charts.replaceChildren(frag);
     }
     const ctl = filterControls(M.cells, draw, 'machines');
-    sec.append(ctl.box, tableBox, el('h3', null, 'One chart per decode cell'), charts);
+    // With many runs the charts wait for a click, so the page opens quickly; the table is always there.
+    det = el('details', {class: 'machine-charts'}, el('summary', null, 'One chart per decode cell'), charts);
+    det.open = runIds.length <= 6;
+    det.addEventListener('toggle', () => { if (det.open) draw(ctl.get()); });
+    sec.append(ctl.box, tableBox, det);
     draw(ctl.get());
   }
 
@@ -529,7 +544,7 @@
       `alpha = ${method.alpha}, ${method.permutations} permutations, significant at p ≤ ${method.max_p}; ` +
       `a significant change of less than ${method.min_magnitude * 100} % between the medians either side is listed as below the floor. ` +
       `Each commit's samples (at most ${method.max_samples_per_group}, evenly spaced ranks) are the points; a change falls between commits.`));
-    let any = false;
+    let any = false, anyOpen = false;
     for (const g of D.commits) {
       const box = el('div', {class: 'cpu-group', 'data-cpu': g.cpu});
       box.append(el('h3', null, `${g.cpu}: ${g.commits.length} commit${g.commits.length === 1 ? '' : 's'}`));
@@ -569,8 +584,12 @@
         charts.replaceChildren(frag);
       };
       const ctl = filterControls(g.cells, draw, 'commits-' + D.commits.indexOf(g));
-      box.append(ctl.box, charts);
-      draw(ctl.get());
+      // The first CPU's charts at once; the others when opened (a page of many runs opens quickly).
+      const det = el('details', {class: 'commit-charts'}, el('summary', null, 'decode cost per cell, commit by commit'), ctl.box, charts);
+      let drawn = false;
+      det.addEventListener('toggle', () => { if (det.open && !drawn) { drawn = true; draw(ctl.get()); } });
+      box.append(det);
+      if (!anyOpen) { anyOpen = true; det.open = true; drawn = true; draw(ctl.get()); }
       sec.append(box);
     }
     const P = D.profiles;
@@ -635,6 +654,7 @@
     document.body.append(sec);
     try {
       fn(sec);
+      performance.mark('bap-drawn-' + id);  // per section: what a slow page spends its time on
     } catch (e) {
       sec.append(el('p', {class: 'error'}, `This section failed to draw: ${e}`));
       console.error(e);

@@ -64,3 +64,6 @@ endforeach()
 add_test(NAME "harness: tables and frontier keep their deterministic columns (sizes, QCPs, grids, DEF)"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deterministic_output.sh $<TARGET_FILE:bapbench> ${BAPBENCH_ROOT}
                  ${CMAKE_CURRENT_BINARY_DIR}/deterministic_output)
+
+# bapbench report's page in a real browser (label `browser`; run by .ci/run).
+include(${CMAKE_CURRENT_SOURCE_DIR}/report/browser.cmake)

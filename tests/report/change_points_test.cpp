@@ -142,3 +142,20 @@ TEST_CASE("E-divisive rejects what it cannot judge", "[change_points]") {
   o.alpha = 2;
   CHECK_THROWS_AS(e_divisive({{1.0}, {2.0}}, o), std::invalid_argument);
 }
+
+TEST_CASE("E-divisive on a log scale: a step under one huge outlier per commit", "[change_points]") {
+  // A busy VM's wall times: each commit has one repetition ~9× the rest. Step ×1.5 from commit 2 on.
+  std::vector<std::vector<double>> groups;
+  for (int c = 0; c < 5; ++c) {
+    std::vector<double> g = commit(c < 2 ? 100.0 : 150.0, 12, c);
+    g.push_back((c < 2 ? 100.0 : 150.0) * (9 + 0.7 * c));
+    groups.push_back(g);
+  }
+  ChangePointOptions o;
+  o.log_scale = true;
+  const auto cps = e_divisive(groups, o);
+  REQUIRE(cps.size() == 1);
+  CHECK(cps[0].group == 2);
+  CHECK(cps[0].ratio == Approx(1.5).epsilon(0.05));  // from the values, not their logs
+  CHECK_THROWS_AS(e_divisive({{1.0}, {0.0}}, o), std::invalid_argument);
+}

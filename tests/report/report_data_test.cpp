@@ -164,6 +164,9 @@ TEST_CASE("report: a frontier run's rows and equal-error cells as the CSVs hold 
   const json d = report_data(o);
   const json& f = d["runs"][0]["frontiers"][0];
   REQUIRE(f["rows"].size() == 2);
+  CHECK(f["strings"][f["rows"][0][3].get<std::size_t>()] == "zfp");  // text cells are interned
+  CHECK(f["rows"][0][3] == f["rows"][1][3]);
+  CHECK(f["strings"][f["rows"][1][4].get<std::size_t>()] == "tolerance=64");
   CHECK(f["rows"][0][5] == 5000);
   CHECK(f["rows"][1][10].is_null());  // an empty cost stays empty, never a 0
   CHECK(f["rows"][0][16] == true);
