@@ -172,6 +172,19 @@ json summary_json(const compare_load::CellData& d) {
 
 bool timed_measure(const std::string& m) { return m.rfind("decode_", 0) == 0 || m.rfind("probe_", 0) == 0; }
 
+// Every decode (and speed probe) cell of a run, as fn(folder, folder data, key, cell data, cell id).
+template <class Fn>
+void for_each_timed_cell(const compare_load::Run& r, Fn fn) {
+  for (const auto& folder : r.folders) {
+    const auto& f = r.folder.at(folder);
+    for (const auto& key : f.order) {
+      if (!timed_measure(key.measure)) continue;
+      const auto& d = f.cells.at(key);
+      fn(folder, f, key, d, folder + "|" + key.clip + "|" + key.codec + "|" + key.measure + "|" + d.unit);
+    }
+  }
+}
+
 std::string canonical_or(const fs::path& p) {
   std::error_code ec;
   const fs::path c = fs::weakly_canonical(p, ec);
@@ -242,26 +255,21 @@ json machines_json(const std::vector<LoadedRun>& runs, const std::vector<fs::pat
   std::map<std::string, json> cells;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (!runs[i].cells) continue;
-    const auto& r = *runs[i].cells;
-    for (const auto& folder : r.folders) {
-      const auto& f = r.folder.at(folder);
-      for (const auto& key : f.order) {
-        if (!timed_measure(key.measure)) continue;
-        const auto& d = f.cells.at(key);
-        const std::string id = folder + "|" + key.clip + "|" + key.codec + "|" + key.measure + "|" + d.unit;
-        if (!cells.count(id)) {
-          order.push_back(id);
-          const auto m = f.motion_of.find(key.clip);
-          cells[id] = {{"folder", folder}, {"clip", key.clip}, {"motion", m == f.motion_of.end() ? "" : m->second},
-                       {"codec", key.codec}, {"measure", key.measure}, {"unit", d.unit}, {"runs", json::array()},
-                       {"compare", json::array()}};
-        }
-        json s = summary_json(d);
-        s["run"] = i;
-        s["meter"] = d.meter;
-        cells[id]["runs"].push_back(std::move(s));
+    for_each_timed_cell(*runs[i].cells, [&](const std::string& folder, const compare_load::Folder& f,
+                                            const compare_load::CellKey& key, const compare_load::CellData& d,
+                                            const std::string& id) {
+      if (!cells.count(id)) {
+        order.push_back(id);
+        const auto m = f.motion_of.find(key.clip);
+        cells[id] = {{"folder", folder}, {"clip", key.clip}, {"motion", m == f.motion_of.end() ? "" : m->second},
+                     {"codec", key.codec}, {"measure", key.measure}, {"unit", d.unit}, {"runs", json::array()},
+                     {"compare", json::array()}};
       }
-    }
+      json s = summary_json(d);
+      s["run"] = i;
+      s["meter"] = d.meter;
+      cells[id]["runs"].push_back(std::move(s));
+    });
   }
   json files = json::array();
   for (const auto& file : compares) {
@@ -340,26 +348,21 @@ json commits_json(const std::vector<LoadedRun>& runs, const std::vector<std::str
       std::map<std::string, std::vector<std::size_t>> nruns;
       std::map<std::string, json> meta;
       for (std::size_t i : runs_of[key]) {
-        const auto& r = *runs[i].cells;
         const std::size_t k = at[runs[i].manifest.git_commit];
-        for (const auto& folder : r.folders) {
-          const auto& f = r.folder.at(folder);
-          for (const auto& ck : f.order) {
-            if (!timed_measure(ck.measure)) continue;
-            const auto& d = f.cells.at(ck);
-            const std::string id = folder + "|" + ck.clip + "|" + ck.codec + "|" + ck.measure + "|" + d.unit;
-            if (!samples.count(id)) {
-              order.push_back(id);
-              samples[id].resize(commits.size());
-              nruns[id].assign(commits.size(), 0);
-              meta[id] = {{"folder", folder}, {"clip", ck.clip}, {"codec", ck.codec}, {"measure", ck.measure}, {"unit", d.unit}};
-            }
-            auto& dst = samples[id][k];
-            if (!d.samples.empty()) dst.insert(dst.end(), d.samples.begin(), d.samples.end());
-            else if (d.median) dst.push_back(*d.median);  // a run made before samples.csv: its median
-            ++nruns[id][k];
+        for_each_timed_cell(*runs[i].cells, [&](const std::string& folder, const compare_load::Folder&,
+                                                const compare_load::CellKey& ck, const compare_load::CellData& d,
+                                                const std::string& id) {
+          if (!samples.count(id)) {
+            order.push_back(id);
+            samples[id].resize(commits.size());
+            nruns[id].assign(commits.size(), 0);
+            meta[id] = {{"folder", folder}, {"clip", ck.clip}, {"codec", ck.codec}, {"measure", ck.measure}, {"unit", d.unit}};
           }
-        }
+          auto& dst = samples[id][k];
+          if (!d.samples.empty()) dst.insert(dst.end(), d.samples.begin(), d.samples.end());
+          else if (d.median) dst.push_back(*d.median);  // a run made before samples.csv: its median
+          ++nruns[id][k];
+        });
       }
       for (const auto& id : order) {
         json cell = meta[id];

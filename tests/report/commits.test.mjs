@@ -5,7 +5,7 @@ import test from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { skipUnlessEnabled, launch, open, report, readCsv, writeCsv, copyRun, shot, FIXTURE, OUT } from './helpers.mjs';
+import { skipUnlessEnabled, openTested, report, readCsv, writeCsv, copyRun, shot, FIXTURE, OUT } from './helpers.mjs';
 
 skipUnlessEnabled();
 const JOG = path.join(FIXTURE, 'jog');
@@ -26,15 +26,7 @@ const runs = commits.map((c, k) => {
   return dir;
 });
 const file = report(runs, path.join(OUT, 'report'));
-const browser = await launch();
-test.after(() => browser.close());
-const opened = await open(browser, file);
-const { page } = opened;
-
-test('loads offline with no console error', () => {
-  assert.deepEqual(opened.errors, []);
-  assert.deepEqual(opened.blocked, []);
-});
+const { page } = await openTested(test, assert, file);
 
 test('the commits are listed in the order given', async () => {
   const listed = await page.locator('#commits ol.commits li').evaluateAll(ls => ls.map(l => l.dataset.commit));

@@ -99,3 +99,16 @@ export async function shot(page, name) {
     await sec.screenshot({path: path.join(OUT, `${name}-${id}.png`)});
   }
 }
+
+// A browser, the page opened (closed after the file's tests), and the first check every page gets.
+export async function openTested(test, assert, file) {
+  const browser = await launch();
+  test.after(() => browser.close());
+  const opened = await open(browser, file);
+  test('loads offline with no console error and no network request', () => {
+    assert.deepEqual(opened.errors, []);
+    assert.deepEqual(opened.blocked, []);
+    assert.ok(opened.requests.every(u => u.startsWith('file://')), opened.requests.join(' '));
+  });
+  return {browser, opened, page: opened.page};
+}

@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
-import { skipUnlessEnabled, launch, open, report, readCsv, copyRun, shot, BAPBENCH, FIXTURE, OUT } from './helpers.mjs';
+import { skipUnlessEnabled, openTested, report, readCsv, copyRun, shot, BAPBENCH, FIXTURE, OUT } from './helpers.mjs';
 
 skipUnlessEnabled();
 const JOG = path.join(FIXTURE, 'jog');
@@ -21,15 +21,7 @@ const cpuA = JSON.parse(fs.readFileSync(path.join(a1, 'machine.json'), 'utf8')).
 const compareCsv = path.join(OUT, 'compare.csv');
 execFileSync(BAPBENCH, ['compare', a1, b, '-o', compareCsv], {stdio: ['ignore', 'ignore', 'inherit']});
 const file = report([a1, a2, b], path.join(OUT, 'report'), ['--compare', compareCsv]);
-const browser = await launch();
-test.after(() => browser.close());
-const opened = await open(browser, file);
-const { page } = opened;
-
-test('loads offline with no console error', () => {
-  assert.deepEqual(opened.errors, []);
-  assert.deepEqual(opened.blocked, []);
-});
+const { page } = await openTested(test, assert, file);
 
 test('both CPUs are shown, in one table and one chart per decode cell', async () => {
   const cpus = await page.locator('#machines ul.cpus li').allInnerTexts();

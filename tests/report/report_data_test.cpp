@@ -71,7 +71,7 @@ fs::path make_run(const fs::path& dir, const std::string& commit, const std::str
 
 }  // namespace
 
-TEST_CASE("report: each table column's provenance is its *_source column", "[report]") {
+TEST_CASE("each table column's provenance is its *_source column", "[report]") {
   const std::vector<std::string> h = {"clip",                           "mpeg4_decode_cost_per_frame",
                                       "mpeg4_decode_cost_source",       "mpeg4_decode_cost_per_frame_n",
                                       "mpeg4_energy_mJ_128kbps",        "energy_source",
@@ -81,7 +81,7 @@ TEST_CASE("report: each table column's provenance is its *_source column", "[rep
   CHECK(source_columns(h) == expected);
 }
 
-TEST_CASE("report: five commits with one step: one change point, at that commit", "[report]") {
+TEST_CASE("five commits with one step: one change point, at that commit", "[report]") {
   TempDir t;
   ReportOptions o;
   const std::vector<std::string> commits = {"c1", "c2", "c3", "c4", "c5"};
@@ -113,7 +113,7 @@ TEST_CASE("report: five commits with one step: one change point, at that commit"
   }
 }
 
-TEST_CASE("report: runs of two CPUs side by side, with a compare verdict beside run B", "[report]") {
+TEST_CASE("runs of two CPUs side by side, with a compare verdict beside run B", "[report]") {
   TempDir t;
   const fs::path a = make_run(t.path / "a", "c1", "Test CPU A");
   const fs::path b = make_run(t.path / "b", "c1", "Test CPU B", 1.2);
@@ -143,7 +143,7 @@ TEST_CASE("report: runs of two CPUs side by side, with a compare verdict beside 
   CHECK(d["machines"]["compare_files"][0]["matched"] == 1);
 }
 
-TEST_CASE("report: a frontier run's rows and equal-error cells as the CSVs hold them", "[report]") {
+TEST_CASE("a frontier run's rows and equal-error cells as the CSVs hold them", "[report]") {
   TempDir t;
   const fs::path r = t.path / "f";
   write(r / "machine.json",
@@ -188,7 +188,7 @@ TEST_CASE("report: a frontier run's rows and equal-error cells as the CSVs hold 
   }
 }
 
-TEST_CASE("report: a folder that is not a run is refused, naming the file", "[report]") {
+TEST_CASE("a folder that is not a run is refused, naming the file", "[report]") {
   TempDir t;
   ReportOptions o;
   o.runs = {t.path / "missing"};
@@ -213,7 +213,7 @@ TEST_CASE("report: a folder that is not a run is refused, naming the file", "[re
   }
 }
 
-TEST_CASE("report: profile counts per commit, in commit order", "[report]") {
+TEST_CASE("profile counts per commit, in commit order", "[report]") {
   TempDir t;
   ReportOptions o;
   o.runs = {make_run(t.path / "r1", "c1", "Test CPU"), make_run(t.path / "r2", "c2", "Test CPU")};
@@ -229,7 +229,7 @@ TEST_CASE("report: profile counts per commit, in commit order", "[report]") {
   CHECK(p["series"][0]["values"][1] == 1200.5);
 }
 
-TEST_CASE("report: commits ordered by git history; one outside it is refused", "[report]") {
+TEST_CASE("commits ordered by git history, and one outside it refused", "[report]") {
   const std::string list = capture_output({"git", "-C", BAPBENCH_SOURCE_DIR, "rev-list", "--max-count=2", "HEAD"});
   if (list.find('\n') == std::string::npos) {
     WARN("fewer than two commits in " BAPBENCH_SOURCE_DIR ": the ordering is not checked");
@@ -241,7 +241,7 @@ TEST_CASE("report: commits ordered by git history; one outside it is refused", "
   CHECK_THROWS_AS(order_commits({"0000000000000000000000000000000000000000"}, BAPBENCH_SOURCE_DIR), UsageError);
 }
 
-TEST_CASE("report: the page is one file with no way out, and keeps foreign files", "[report]") {
+TEST_CASE("the page is one file with no way out, and keeps foreign files", "[report]") {
   TempDir t;
   // A folder name that would end the data's script element if it were not escaped.
   ReportOptions o;
