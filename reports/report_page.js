@@ -543,7 +543,7 @@
     sec.append(el('p', {class: 'note'}, `Commit order: ${D.commit_order.source}. Change points: ${method.name}; ` +
       `alpha = ${method.alpha}, ${method.permutations} permutations, significant at p ≤ ${method.max_p}; ` +
       `a significant change of less than ${method.min_magnitude * 100} % between the medians either side is listed as below the floor. ` +
-      `Each commit's samples (at most ${method.max_samples_per_group}, evenly spaced ranks) are the points; a change falls between commits.`));
+      `Each commit's samples (on a log scale, at most ${method.max_samples_per_group} at evenly spaced quantiles) are the points; a change falls between commits.`));
     let any = false, anyOpen = false;
     for (const g of D.commits) {
       const box = el('div', {class: 'cpu-group', 'data-cpu': g.cpu});
