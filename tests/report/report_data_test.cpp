@@ -141,6 +141,22 @@ TEST_CASE("runs of two CPUs side by side, with a compare verdict beside run B", 
   CHECK(slow["compare"][0]["verdict"] == "slower");
   CHECK(slow["compare"][0]["lo"].get<double>() == Approx(1.15));
   CHECK(d["machines"]["compare_files"][0]["matched"] == 1);
+
+  // The same verdict from `compare --json`, its run_a at the top and an adjusted basis.
+  write(t.path / "compare.json",
+        json({{"run_a", a.string()},
+              {"cells", {{{"folder", "fps33"}, {"clip", "02_03"}, {"codec", "steady"}, {"measure", "decode_cpu_ns_per_frame"},
+                          {"verdict", "faster"}, {"basis", "adjusted"}, {"ratio", 0.5}, {"adjusted_ratio", 0.8},
+                          {"adjusted_ci_low", 0.75}, {"adjusted_ci_high", 0.85}, {"run_b", b2.string()}}}}})
+            .dump());
+  o.compares = {t.path / "compare.json"};
+  const json j = report_data(o);
+  const json& steady = j["machines"]["cells"][0]["codec"] == "steady" ? j["machines"]["cells"][0] : j["machines"]["cells"][1];
+  REQUIRE(steady["compare"].size() == 1);
+  CHECK(steady["compare"][0]["run_a"] == 0);
+  CHECK(steady["compare"][0]["run_b"] == 2);
+  CHECK(steady["compare"][0]["ratio"] == 0.8);  // the adjusted ratio, which the verdict judged
+  CHECK(steady["compare"][0]["hi"] == 0.85);
 }
 
 TEST_CASE("a frontier run's rows and equal-error cells as the CSVs hold them", "[report]") {
