@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -14,6 +15,7 @@
 #include "base/error.h"
 #include "base/spawn.h"
 #include "reports/report.h"
+#include "shell_command.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -280,4 +282,32 @@ TEST_CASE("the page is one file with no way out, and keeps foreign files", "[rep
   CHECK_THROWS_AS(write_report(t.path / "mine", o), UsageError);
   o.force = true;
   CHECK_NOTHROW(write_report(t.path / "mine", o));
+}
+
+TEST_CASE("bapbench report: one line naming the file, and the documented exit code", "[report][cli]") {
+  TempDir t;
+  std::string bin = BAPBENCH_BINARY_DIR;  // += not +: GCC 12 -Warray-bounds misfires on literal + string
+  bin += "/bench/bapbench report ";
+  const std::string out = " -o '" + (t.path / "out").string() + "' 2>&1";
+  auto run = [&](const std::string& args) { return bap::test::run_command(bin + args + out); };
+  // A folder that does not exist: I/O, 4.
+  auto r = run("'" + (t.path / "nope").string() + "'");
+  CHECK(r.code == 4);
+  CHECK(r.out == "bapbench: " + (t.path / "nope").string() + ": not a folder\n");
+  // A folder that is not a run: bad input, 3, naming its machine.json.
+  fs::create_directories(t.path / "empty");
+  r = run("'" + (t.path / "empty").string() + "'");
+  CHECK(r.code == 3);
+  CHECK(r.out.rfind("bapbench: " + (t.path / "empty" / "machine.json").string() + ": missing", 0) == 0);
+  CHECK(std::count(r.out.begin(), r.out.end(), '\n') == 1);
+  // A malformed option: usage, 2.
+  const fs::path ok = make_run(t.path / "ok", "c1", "Test CPU");
+  r = run("'" + ok.string() + "' --profile nocommit");
+  CHECK(r.code == 2);
+  CHECK(r.out == "bapbench: report: --profile: 'nocommit' is not COMMIT=FILE\n");
+  // A good run: the page, and a line saying where.
+  r = run("'" + ok.string() + "'");
+  CHECK(r.code == 0);
+  CHECK(fs::exists(t.path / "out" / "index.html"));
+  CHECK(r.out.rfind("wrote " + (t.path / "out" / "index.html").string(), 0) == 0);
 }
