@@ -618,11 +618,11 @@
   function sectionProvenance(sec) {
     const gen = D.generator;
     sec.append(el('p', {class: 'note'}, `Made by bapbench ${gen.version} (commit ${gen.commit}): ${gen.command}`));
-    const tb = el('tbody');
+    const tb = el('tbody'), views = [];
     for (const r of D.runs) {
       const pre = el('pre', {class: 'machine-json', 'data-run': r.id, hidden: ''});
       const btn = el('button', {class: 'machine-json', 'data-run': r.id, type: 'button', onclick: () => {
-        if (!pre.textContent) pre.textContent = JSON.stringify(r.machine, null, 2);
+        if (!pre.textContent) pre.textContent = `${r.dir}/machine.json\n` + JSON.stringify(r.machine, null, 2);
         pre.hidden = !pre.hidden;
       }}, 'machine.json');
       const opts = r.machine.options ? Object.entries(r.machine.options).filter(([, v]) => !(v && typeof v === 'object' && v.given === false))
@@ -630,10 +630,11 @@
       tb.append(el('tr', {'data-run': r.id}, el('td', null, r.name), el('td', null, r.kind), el('td', null, r.cpu),
         el('td', null, r.kernel), el('td', null, r.compiler), el('td', null, el('code', {title: r.commit}, r.commit_label)),
         el('td', null, r.date), el('td', {class: 'opts'}, opts), el('td', null, btn)));
-      tb.append(el('tr', {class: 'json-row'}, el('td', {colspan: 9}, pre)));
+      views.push(pre);
     }
     sec.append(el('div', {class: 'scroll'}, el('table', {class: 'data runs'},
       el('thead', null, el('tr', null, ['run', 'kind', 'CPU', 'kernel', 'compiler', 'commit', 'date', 'options given', ''].map(h => el('th', null, h)))), tb)));
+    sec.append(...views);  // below the table, full width, whichever buttons are pressed
     sec.append(el('p', {class: 'note'}, 'Folders as given: ' + D.runs.map(r => r.dir).join(', ')));
   }
 
