@@ -25,7 +25,13 @@ const runs = commits.map((c, k) => {
   }
   return dir;
 });
-const file = report(runs, path.join(OUT, 'report'));
+// callgrind counts of two of the commits, as `bapbench profile` writes them (the columns the page reads).
+const profiles = [[commits[0], 1000.5], [commits[2], 1500.25]].map(([c, v], k) => {
+  const f = path.join(OUT, `profile-${k}.csv`);
+  writeCsv(f, [{codec: 'mpeg4', clip: '02_03', instructions_per_frame: String(v), instructions_source: 'measured:valgrind callgrind Ir'}]);
+  return ['--profile', `${c}=${f}`];
+}).flat();
+const file = report(runs, path.join(OUT, 'report'), profiles);
 const { page } = await openTested(test, assert, file);
 
 test('the commits are listed in the order given', async () => {
@@ -48,4 +54,11 @@ test('one change point per mpeg4 decode cell, at the third commit, and none else
   assert.ok((await fig.locator('text.change-label').textContent()).startsWith(commits[2].slice(0, 8)));
   assert.equal(await page.locator('#commits figure.cellchart:not([data-cell*="|mpeg4|"]) line.change:not(.weak)').count(), 0);
   await shot(page, 'commits');
+});
+
+test('callgrind counts per commit, in commit order', async () => {
+  const heads = await page.locator('#commits table.profile thead th code').allInnerTexts();
+  assert.deepEqual(heads, [commits[0].slice(0, 8), commits[2].slice(0, 8)]);
+  const cells = await page.locator('#commits table.profile tbody tr:first-child td.num').allInnerTexts();
+  assert.deepEqual(cells, ['1,000.5', '1,500.25']);
 });
