@@ -56,17 +56,28 @@ foreach(_dir ${_areas})
     BAPBENCH_BINARY_DIR="${CMAKE_BINARY_DIR}")
   # A test name that ctest cannot pass back to Catch (a ';' splits it) matches no test case and would pass
   # without running: make that a failure.
+  # The areas that run whole sharded or repeated `tables` jobs are the long tests (label long): README
+  # command 2 leaves them out, .ci/run runs them.
+  set(_labels "")
+  if(_area STREQUAL "cluster" OR _area STREQUAL "harness")
+    set(_labels LABELS long)
+  endif()
   catch_discover_tests(test_${_area} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} TEST_PREFIX "${_area}: "
-                       PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched")
+                       PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched" ${_labels})
 endforeach()
 
 # Behaviour kept through refactoring: the deterministic output of the main job and the frontier.
 add_test(NAME "harness: tables and frontier keep their deterministic columns (sizes, QCPs, grids, DEF)"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deterministic_output.sh $<TARGET_FILE:bapbench> ${BAPBENCH_ROOT}
                  ${CMAKE_CURRENT_BINARY_DIR}/deterministic_output)
+set_tests_properties("harness: tables and frontier keep their deterministic columns (sizes, QCPs, grids, DEF)"
+                     PROPERTIES LABELS long)
 
 # A codec is its folder and one row: a second tree with the toy codec of tests/fixtures/toy_codec/.
 add_test(NAME "registry: a toy codec from its folder alone is in codecs --json, the frontier, Table 2, the fuzz targets and the profile"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/toy_codec_test.sh ${BAPBENCH_ROOT} ${CMAKE_CURRENT_BINARY_DIR}/toy_codec)
 set_tests_properties("registry: a toy codec from its folder alone is in codecs --json, the frontier, Table 2, the fuzz targets and the profile"
                      PROPERTIES LABELS long TIMEOUT 1500)
+
+# bapbench report's page in a real browser (label `browser`; run by .ci/run).
+include(${CMAKE_CURRENT_SOURCE_DIR}/report/browser.cmake)

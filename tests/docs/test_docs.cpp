@@ -120,7 +120,7 @@ TEST_CASE("README.md is at most 300 lines and opens with the two commands as CI 
   CHECK(lines.size() <= 300);
   // .ci/run calls command 2 as the README writes it.
   const std::string command1 = "./scripts/setup && ./build/bench/bapbench tables --plots --out out/tables";
-  const std::string command2 = "./scripts/setup && ctest --test-dir build --output-on-failure -j2";
+  const std::string command2 = "./scripts/setup && ctest --test-dir build --output-on-failure -j2 -LE long";
   CHECK(std::find(lines.begin(), lines.begin() + std::min<std::size_t>(20, lines.size()), command1) !=
         lines.begin() + std::min<std::size_t>(20, lines.size()));
   CHECK(std::find(lines.begin(), lines.begin() + std::min<std::size_t>(20, lines.size()), command2) !=
