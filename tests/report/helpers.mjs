@@ -1,6 +1,5 @@
 // Shared by the browser tests: Debian's chromium driven by playwright-core, the network blocked, and
 // the run folders the fixture (make_fixture.sh) made.
-import { chromium } from 'playwright-core';
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -21,6 +20,9 @@ export function skipUnlessEnabled() {
 }
 
 export async function launch() {
+  // Imported here, not at the top: without BAPBENCH_BROWSER_TESTS=1 the tests skip before needing it,
+  // on a machine where scripts/setup has not installed it.
+  const { chromium } = await import('playwright-core');
   // Playwright gives each launch a fresh, empty user-data dir of its own.
   return chromium.launch({
     executablePath: '/usr/bin/chromium',
