@@ -73,9 +73,10 @@ add_test(NAME "harness: tables and frontier keep their deterministic columns (si
 set_tests_properties("harness: tables and frontier keep their deterministic columns (sizes, QCPs, grids, DEF)"
                      PROPERTIES LABELS long)
 
-# A codec is its folder and one row: a second tree with the toy codec of tests/fixtures/toy_codec/.
+# A codec is its folder and one row: a second tree with the toy codec of tests/fixtures/toy_codec/, in
+# build-toy/ beside build/ (at the same depth, so that ccache's base_dir finds build/'s objects).
 add_test(NAME "registry: a toy codec from its folder alone is in codecs --json, the frontier, Table 2, the fuzz targets and the profile"
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/toy_codec_test.sh ${BAPBENCH_ROOT} ${CMAKE_CURRENT_BINARY_DIR}/toy_codec)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/toy_codec_test.sh ${BAPBENCH_ROOT} ${BAPBENCH_ROOT}/build-toy)
 set_tests_properties("registry: a toy codec from its folder alone is in codecs --json, the frontier, Table 2, the fuzz targets and the profile"
                      PROPERTIES LABELS long TIMEOUT 1500)
 

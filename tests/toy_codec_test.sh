@@ -2,21 +2,22 @@
 # The proof that a codec is its folder and one row (docs/adding-a-codec.md): a tree built with the toy
 # codec of tests/fixtures/toy_codec/ (its folder's CMakeLists.txt and bap_codec() line, nothing else)
 # lists it in `codecs --json`, sweeps it in the frontier, gives it a Table 2 row, fuzzes it and profiles it.
-# Usage: toy_codec_test.sh SOURCE_DIR WORK_DIR
+# Usage: toy_codec_test.sh SOURCE_DIR TREE (TREE is the build tree, e.g. build-toy/ beside build/: at build/'s
+# depth, ccache with base_dir set reuses build/'s objects; the test's outputs go to TREE/toy-out/)
 set -euo pipefail
-src=$1 work=$2
-mkdir -p "$work"
-b=$work/build
+src=$1 b=$2
+mkdir -p "$b"
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 if [ ! -f "$b/build.ninja" ]; then
   cmake -S "$src" -B "$b" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBAPBENCH_TESTS=OFF -DBAPBENCH_MICRO=OFF \
     -DBAPBENCH_EXTRA_CODEC_DIRS=tests/fixtures/toy_codec "${launcher[@]}" >/dev/null
 fi
-cmake --build "$b" -j2 --target bapbench bapbench_profile toy_fuzz_targets >/dev/null
+cmake --build "$b" -j2 --target bapbench bapbench_profile toy_fuzz_targets >"$b/build.log" 2>&1 ||
+  { tail -20 "$b/build.log" >&2; exit 1; }
 bin=$b/bench/bapbench
 fail() { echo "toy codec: $*" >&2; exit 1; }
-out=$work/out
+out=$b/toy-out
 rm -rf "$out"
 mkdir -p "$out"
 
@@ -35,7 +36,7 @@ assert [r["label"] for r in toy[0]["study_rows"]] == ["toy"], toy[0]["study_rows
 # The frontier sweeps its grid; Table 2 has its row, its decode timed beside the others'.
 "$bin" frontier --clips jog --fps 33 --codecs toy,mpeg4 --no-plots --progress never --min-reps 1 --min-time 0 \
   --out "$out/frontier" >/dev/null || fail "frontier"
-python3 - "$out/frontier/fps33/frontier.csv" <<'PY' || fail "frontier rows"
+python3 - "$out/frontier/frontier.csv" <<'PY' || fail "frontier rows"
 import csv, sys
 rows = [r for r in csv.DictReader(open(sys.argv[1], newline="")) if r["codec"] == "toy"]
 assert len(rows) == 3, f"{len(rows)} toy rows in the frontier, not 3"
@@ -51,8 +52,7 @@ assert "toy" in codecs, "toy's decode was not timed"
 PY
 
 # The fuzz harness has a target for it; the profile driver decodes it.
-"$b/tests/fixtures/toy_codec/toy_fuzz_targets" 2>/dev/null | grep -qx toy ||
-  "$(find "$b" -name toy_fuzz_targets -type f | head -1)" | grep -qx toy || fail "no fuzz target"
+"$b/extra_codecs/tests_fixtures_toy_codec/toy_fuzz_targets" | grep -qx toy || fail "no fuzz target"
 "$b/bench/bapbench_profile" --data "$src/data" --clips 02_03 --reps 1 --manifest "$out/profile.csv" >/dev/null ||
   fail "bapbench_profile"
 grep -q "^toy,02_03," "$out/profile.csv" || fail "no toy row in the decode profile"

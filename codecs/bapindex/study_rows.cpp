@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <vector>
 
 #include "codecs/bapindex/bapindex.h"
 #include "codecs/bapindex/qcp_search.h"
@@ -87,7 +88,12 @@ FigureRows fig5(const SearchResult& r, const StudyContext& ctx, const std::strin
   budgets.push_back(ctx.budget_bytes);
   const auto curve = def_t_curve(r, budgets);
   FigureRows out{"fig5_{motion}.csv", order, kFig5Header, {}};
-  for (std::size_t k = 0; k < curve.size(); ++k) {
+  // In the order of f, the swept variable: the point at the budget row's size is searched last but
+  // belongs among the others (a curve plotted in search order doubles back to it).
+  std::vector<std::size_t> by_f(curve.size());
+  for (std::size_t k = 0; k < by_f.size(); ++k) by_f[k] = k;
+  std::stable_sort(by_f.begin(), by_f.end(), [&](std::size_t a, std::size_t b) { return fs[a] < fs[b]; });
+  for (const std::size_t k : by_f) {
     const auto& p = curve[k];
     std::vector<TableCell> row = {TableCell::text(series), TableCell::real(fs[k], 6),
                                   TableCell::integer(static_cast<long long>(budgets[k])), TableCell::boolean(p.feasible)};
