@@ -49,9 +49,7 @@ void AtomicFile::write(std::span<const std::byte> bytes) {
 void AtomicFile::commit() {
   if (committed_) return;
   const std::string data = buffer_.str();
-  fs::path dir = target_.parent_path();
-  if (!dir.empty() && !fs::is_directory(dir))
-    throw IoError(target_.string(), "the folder " + dir.string() + " does not exist");
+  check_output_file(target_);
   const fs::path tmp = temp_name(target_);
   int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) throw IoError(tmp.string(), "cannot create temporary file: " + errno_text());
@@ -76,6 +74,35 @@ void AtomicFile::commit() {
     throw IoError(target_.string(), std::string("rename failed: ") + std::strerror(e));
   }
   committed_ = true;
+}
+
+namespace {
+// The nearest ancestor of `p` that exists ("" for the working folder).
+fs::path existing_ancestor(fs::path p) {
+  std::error_code ec;
+  while (!p.empty() && !fs::exists(p, ec)) p = p.parent_path();
+  return p;
+}
+}  // namespace
+
+void check_output_file(const fs::path& target, const std::string& option) {
+  const std::string what = option.empty() ? std::string() : " (" + option + ")";
+  std::error_code ec;
+  if (fs::is_directory(target, ec)) throw IoError(target.string(), "is a folder, not a file" + what);
+  const fs::path dir = target.parent_path();
+  const fs::path found = existing_ancestor(dir);
+  if (!found.empty() && !fs::is_directory(found, ec))
+    throw IoError(target.string(), found.string() + " is a file, not a folder" + what);
+  if (found != dir) throw IoError(target.string(), "the folder " + dir.string() + " does not exist" + what);
+}
+
+void check_output_folder(const fs::path& dir, const std::string& option) {
+  const std::string what = option.empty() ? std::string() : " (" + option + ")";
+  const fs::path found = existing_ancestor(dir);
+  std::error_code ec;
+  if (found.empty() || fs::is_directory(found, ec)) return;
+  if (found == dir) throw IoError(dir.string(), "exists and is not a folder" + what);
+  throw IoError(dir.string(), found.string() + " is a file, not a folder" + what);
 }
 
 void write_file_atomic(const fs::path& target, std::span<const std::byte> bytes) {
@@ -129,6 +156,35 @@ Out read_file(const fs::path& path, std::size_t max_bytes) {
   return out;
 }
 }  // namespace
+
+namespace {
+// stdin may be a pipe: read in chunks, refusing more than max_bytes.
+template <class Out>
+Out read_fd0(std::size_t max_bytes) {
+  Out out;
+  char chunk[1 << 16];
+  while (true) {
+    const ssize_t r = ::read(0, chunk, sizeof chunk);
+    if (r < 0) {
+      if (errno == EINTR) continue;
+      throw IoError("<stdin>", "read failed: " + errno_text());
+    }
+    if (r == 0) break;
+    if (out.size() + static_cast<std::size_t>(r) > max_bytes)
+      throw InputError::whole_file("<stdin>", "more than the limit of " + std::to_string(max_bytes) + " bytes");
+    const auto* p = reinterpret_cast<const typename Out::value_type*>(chunk);
+    out.insert(out.end(), p, p + r);
+  }
+  return out;
+}
+}  // namespace
+
+std::string read_stdin_text(std::size_t max_bytes) { return read_fd0<std::string>(max_bytes); }
+std::vector<std::byte> read_stdin_binary(std::size_t max_bytes) { return read_fd0<std::vector<std::byte>>(max_bytes); }
+
+void write_stdout(std::span<const std::byte> bytes) {
+  write_all(1, reinterpret_cast<const char*>(bytes.data()), bytes.size(), "<stdout>");
+}
 
 std::string read_text_file(const fs::path& path, std::size_t max_bytes) {
   return read_file<std::string>(path, max_bytes);

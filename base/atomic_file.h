@@ -36,6 +36,13 @@ class AtomicFile {
 void write_file_atomic(const std::filesystem::path& target, std::span<const std::byte> bytes);
 void write_file_atomic(const std::filesystem::path& target, std::string_view text);
 
+// The checks a command runs before any work, so that a bad output path fails first, with exit 4:
+// a file's folder must exist and be a folder ("afile is a file, not a folder"); a results folder
+// may be made, unless a file stands where it or one of its ancestors would be. `option` names the
+// flag in the message ("-o"); IoError.
+void check_output_file(const std::filesystem::path& target, const std::string& option = {});
+void check_output_folder(const std::filesystem::path& dir, const std::string& option = {});
+
 // Removes `*.tmp.<pid>.<n>` files left in `dir` by processes that no longer run (a killed run).
 // Returns how many were removed.
 std::size_t remove_stale_temporaries(const std::filesystem::path& dir);
@@ -43,6 +50,11 @@ std::size_t remove_stale_temporaries(const std::filesystem::path& dir);
 // Reads a whole file, refusing files above `max_bytes` before reading them. Throws IoError / InputError.
 std::string read_text_file(const std::filesystem::path& path, std::size_t max_bytes);
 std::vector<std::byte> read_binary_file(const std::filesystem::path& path, std::size_t max_bytes);
+
+// `-` on the command line: the whole of stdin (a pipe too), and bytes to stdout. IoError / InputError.
+std::string read_stdin_text(std::size_t max_bytes);
+std::vector<std::byte> read_stdin_binary(std::size_t max_bytes);
+void write_stdout(std::span<const std::byte> bytes);
 
 // Default ceiling for input files (configurable per reader).
 inline constexpr std::size_t kDefaultMaxFileBytes = std::size_t{1} << 30;

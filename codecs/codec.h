@@ -40,6 +40,16 @@ struct StreamInfo {
   Eigen::Index dofs = 0;
   double fps = 0;
   std::uint64_t skeleton_hash = 0;  // Skeleton::layout_hash() of the encoded motion
+  // Skeleton::geometry_hash() of the skeleton a bound was verified on (the bounded codecs); 0: the
+  // stream carries angles only, and any skeleton of its layout decodes it.
+  std::uint64_t geometry_hash = 0;
+  std::size_t geometry_hash_at = 0;  // its byte offset, for the error
+};
+
+// What decode_motion may accept beyond a matching layout, and what it says about it.
+struct DecodeCheck {
+  bool retarget = false;  // decode onto another geometry anyway (the bound then no longer holds)
+  std::string warning;    // set when a retarget happened
 };
 
 // Single poses of one stream, for players and engines that need the pose at a time, not a clip.
@@ -157,9 +167,10 @@ const CodecEntry& find_codec(const std::string& name);  // throws UsageError lis
 // The codec whose magic the stream starts with; throws InputError when none matches.
 const CodecEntry& codec_for_stream(std::span<const std::byte> bytes, const std::string& file);
 
-// Decodes a whole stream into a fresh Motion carrying `skeleton` (hash checked; throws InputError on mismatch).
-// `options` go to the stream's codec (e.g. bapindex's decoder=).
+// Decodes a whole stream into a fresh Motion carrying `skeleton` (layout hash checked; throws InputError on
+// mismatch). A stream that carries a geometry hash is refused on a skeleton of other bone lengths,
+// directions or axes unless check->retarget. `options` go to the stream's codec (e.g. bapindex's decoder=).
 Motion decode_motion(std::span<const std::byte> bytes, const std::string& file, const Skeleton& skeleton,
-                     const LevelMap& levels = {}, const CodecOptions& options = {});
+                     const LevelMap& levels = {}, const CodecOptions& options = {}, DecodeCheck* check = nullptr);
 
 }  // namespace bap

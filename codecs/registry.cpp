@@ -43,7 +43,7 @@ const CodecEntry& codec_for_stream(std::span<const std::byte> bytes, const std::
 }
 
 Motion decode_motion(std::span<const std::byte> bytes, const std::string& file, const Skeleton& skeleton,
-                     const LevelMap& levels, const CodecOptions& options) {
+                     const LevelMap& levels, const CodecOptions& options, DecodeCheck* check) {
   const auto& entry = codec_for_stream(bytes, file);
   auto codec = entry.create(options);
   StreamInfo info = codec->stream_info(bytes, file);
@@ -54,6 +54,15 @@ Motion decode_motion(std::span<const std::byte> bytes, const std::string& file, 
   if (static_cast<std::size_t>(info.dofs) != skeleton.dof_count())
     throw InputError::at_byte(file, 0, fmt::format("stream has {} dofs, skeleton {} has {}", info.dofs,
                                                    skeleton.source, skeleton.dof_count()));
+  if (info.geometry_hash != 0 && info.geometry_hash != skeleton.geometry_hash()) {
+    const std::string what = fmt::format(
+        "{}'s bound was verified on another skeleton geometry (geometry hash {:016x}; {} has {:016x}): bone "
+        "lengths, directions or axes differ",
+        entry.name, info.geometry_hash, skeleton.source, skeleton.geometry_hash());
+    if (!check || !check->retarget)
+      throw InputError::at_byte(file, info.geometry_hash_at, what + "; --retarget decodes it anyway, without the bound");
+    check->warning = what + "; decoded with --retarget: the max-error bound no longer applies";
+  }
   Motion m;
   m.skeleton = skeleton;
   m.columns = make_columns(skeleton, levels);

@@ -25,7 +25,7 @@ const Registration reg(
       sub.add_option("runs", a->runs, "two or more `tables` output folders; each is compared with the first (A)")
           ->required()
           ->expected(2, -1)
-          ->type_name("DIR")->check(existing_dir());
+          ->type_name("DIR")->check(existing_dir("RUN"));
       sub.add_option("-o,--out,--output", a->out, "CSV to write")->type_name("FILE")->capture_default_str();
       sub.add_option("--threshold", a->threshold_pct,
                      "noise floor in %: `faster`/`slower` need the whole 95 % interval beyond it")
@@ -43,7 +43,7 @@ const Registration reg(
                      "one run cannot see); at least 2, better 4 or more")
           ->delimiter(',')
           ->type_name("DIR,DIR,...")
-          ->check(existing_dir());
+          ->check(existing_dir("--noise-runs"));
       auto* j = sub.add_flag("--json", a->json, "print the comparison as JSON instead of the text table");
       sub.add_flag("--markdown", a->markdown, "print the comparison as a Markdown table")->excludes(j);
       sub.callback([a] {

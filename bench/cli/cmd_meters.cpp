@@ -52,7 +52,7 @@ const Registration reg(
       sub.add_option("--sysfs-root", a->sysfs_root,
                      "read hwmon and power_supply under this sysfs folder (default: <--root>/sys, i.e. /sys)")
           ->type_name("DIR")
-          ->check(existing_dir());
+          ->check(existing_dir("--sysfs-root"));
       sub.add_option("--events", a->events, "comma-separated counter events to probe (default: cycles, instructions, "
                                             "ref-cycles, cache-misses, branch-misses, perf::TASK-CLOCK)")
           ->type_name("LIST");

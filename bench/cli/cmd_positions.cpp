@@ -1,6 +1,9 @@
 // bapbench positions: forward-kinematics joint positions as CSV.
 #include <fmt/format.h>
 
+#include <cstdio>
+#include <span>
+
 #include "bench/cli/command.h"
 #include "bench/cli/motion_args.h"
 #include "base/atomic_file.h"
@@ -16,6 +19,8 @@ struct PositionsArgs {
 };
 
 void run_positions(const PositionsArgs& a) {
+  const bool to_stdout = a.out == "-";
+  if (!to_stdout) check_output_file(a.out, "-o");
   Motion m = a.motion.load();
   ForwardKinematics fk(m.skeleton);
   JointPositions p = fk.positions(m.X);
@@ -29,16 +34,21 @@ void run_positions(const PositionsArgs& a) {
     for (Eigen::Index c = 0; c < p.cols(); ++c) t.cell(static_cast<double>(p(i, c)), 6);
     t.end_row();
   }
-  t.write(a.out);
-  fmt::print("{}: {} frames × {} joints → {} (length units of {}; {:.6f} m per unit)\n", m.source, p.rows(),
+  if (to_stdout) {
+    const std::string csv = t.to_string();
+    write_stdout(std::as_bytes(std::span(csv.data(), csv.size())));
+  } else {
+    t.write(a.out);
+  }
+  fmt::print(to_stdout ? stderr : stdout, "{}: {} frames × {} joints → {} (length units of {}; {:.6f} m per unit)\n", m.source, p.rows(),
              fk.joints(), a.out, m.skeleton.source, m.skeleton.metres_per_unit);
 }
 
 const Registration reg("positions", "write FK joint positions (skeleton length units): frame,<joint>.x_units,<joint>.y_units,<joint>.z_units,...",
                        [](CLI::App& sub) {
                          auto a = std::make_shared<PositionsArgs>();
-                         a->motion.add(sub);
-                         sub.add_option("-o,--out,--output", a->out, "CSV to write")->type_name("FILE")->required();
+                         a->motion.add(sub, true, true);
+                         sub.add_option("-o,--out,--output", a->out, "CSV to write (- writes stdout; the summary then goes to stderr)")->type_name("FILE")->required();
                          sub.callback([a] { run_positions(*a); });
                        }, 20);
 

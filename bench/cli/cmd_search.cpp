@@ -98,6 +98,7 @@ void run_search(const SearchArgs& a) {
   o.base.rqt = a.rqt;
   o.base.closed_loop = a.closed_loop;
   o.base.unwrap = a.unwrap;
+  if (!a.grid.empty()) check_output_file(a.grid, "--grid");  // before the search, not after it
   Motion m = a.motion.load();
   if (a.threads > 0) omp_set_num_threads(a.threads);
   bench::Progress progress(0, a.progress);

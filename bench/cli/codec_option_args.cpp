@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <set>
 #include <vector>
 
 #include "base/error.h"
@@ -45,6 +46,24 @@ void CodecOptionArgs::add(CLI::App& sub, bool decode_options_only) {
                            : sub.add_option("--" + name, values_[name], help)->type_name(type);
     flags_[name] = opt;
   }
+}
+
+void CodecOptionArgs::join_flag_values(std::vector<std::string>& args) {
+  std::set<std::string> flags;
+  for (const auto& e : codec_registry())
+    for (const auto& o : e.options)
+      if (o.kind == OptionKind::flag) flags.insert("--" + o.name);
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& v = i + 1 < args.size() ? args[i + 1] : std::string();
+    if (flags.count(args[i]) && (v == "0" || v == "1" || v == "true" || v == "false")) {
+      out.push_back(args[i] + "=" + v);
+      ++i;
+    } else {
+      out.push_back(args[i]);
+    }
+  }
+  args = std::move(out);
 }
 
 bool CodecOptionArgs::given(const std::string& name) const {

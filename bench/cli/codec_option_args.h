@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "codecs/codec.h"
 
@@ -17,6 +18,9 @@ class CodecOptionArgs {
   CodecOptions for_codec(const CodecEntry& entry) const;
   bool given(const std::string& name) const;
   std::string value(const std::string& name) const;
+  // `--NAME 0|1|true|false` for a codec flag option becomes `--NAME=0` (CLI11 would take the value for
+  // a stray argument), so every command takes the forms `codecs` shows: `--NAME 0`, `--NAME=0`, bare.
+  static void join_flag_values(std::vector<std::string>& args);
 
  private:
   std::map<std::string, std::string> values_;

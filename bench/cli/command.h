@@ -2,8 +2,11 @@
 // Every bench/cli/cmd_*.cpp registers one `bapbench` subcommand with a static Registration.
 #include <CLI/CLI.hpp>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <string>
+
+#include "base/error.h"
 
 namespace bap::cli {
 
@@ -40,17 +43,29 @@ inline CLI::Validator positive() {
       "");
 }
 
-// CLI::ExistingFile / ExistingDirectory without the ":FILE" / ":DIR" they add to --help (the
-// option's type name says it already).
-inline CLI::Validator existing_file() {
-  CLI::Validator v = CLI::ExistingFile;
-  v.description("");
-  return v;
+// Input paths, checked as the command line is read, before any work: a missing file or folder is an
+// I/O failure (exit 4, "bapbench: X: no such file (--asf)"), not a usage error. `-` (stdin) passes
+// where `stdin_ok`. They throw IoError, which CLI11 lets through to main().
+inline CLI::Validator existing_file(std::string option, bool stdin_ok = false) {
+  return CLI::Validator(
+      [option, stdin_ok](std::string& v) -> std::string {
+        if (stdin_ok && v == "-") return {};
+        std::error_code ec;
+        if (!std::filesystem::exists(v, ec)) throw IoError(v, "no such file (" + option + ")");
+        if (std::filesystem::is_directory(v, ec)) throw IoError(v, "is a folder, not a file (" + option + ")");
+        return {};
+      },
+      "");
 }
-inline CLI::Validator existing_dir() {
-  CLI::Validator v = CLI::ExistingDirectory;
-  v.description("");
-  return v;
+inline CLI::Validator existing_dir(std::string option) {
+  return CLI::Validator(
+      [option](std::string& v) -> std::string {
+        std::error_code ec;
+        if (!std::filesystem::exists(v, ec)) throw IoError(v, "no such folder (" + option + ")");
+        if (!std::filesystem::is_directory(v, ec)) throw IoError(v, "is a file, not a folder (" + option + ")");
+        return {};
+      },
+      "");
 }
 
 // The command line as typed ("bapbench tables --out x"), for reports.

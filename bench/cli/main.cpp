@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bench/cli/build_info.h"
+#include "bench/cli/codec_option_args.h"
 #include "bench/cli/command.h"
 #include "base/resources.h"
 #include "base/error.h"
@@ -55,7 +56,10 @@ int main(int argc, char** argv) {
     e.setup(*sub);
   }
   try {
-    app.parse(argc, argv);
+    std::vector<std::string> args(argv + 1, argv + argc);
+    cli::CodecOptionArgs::join_flag_values(args);
+    std::reverse(args.begin(), args.end());  // CLI11 takes a vector last argument first
+    app.parse(args);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

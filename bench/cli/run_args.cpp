@@ -7,6 +7,7 @@
 #include "base/error.h"
 #include "base/resources.h"
 #include "bench/cli/command.h"
+#include "bench/cli/motion_args.h"
 #include "bench/runner/run_record.h"
 
 namespace bap::cli {
@@ -22,13 +23,30 @@ void CorpusArgs::add(CLI::App& sub) {
       ->capture_default_str();
   sub.add_flag("--keep-going", keep_going, "skip a file that fails to read (reported) instead of stopping");
   sub.add_option("--clips", clips, "only these clips or motions (comma-separated)")->type_name("LIST");
+  sub.add_option("--asf", reading.asf, "one ASF skeleton for every AMC clip (default: each clip's SS.asf)")
+      ->type_name("FILE")
+      ->check(existing_file("--asf"));
+  sub.add_option("--source-fps", reading.source_fps,
+                 "capture rate of every AMC clip (AMC stores none; default: clips.csv's, or CMU's 120)")
+      ->check(positive());
+  sub.add_option("--frames", reading.frames,
+                 "keep frames A:B of every clip as read (1-based, inclusive, before any --fps reduction; B past a "
+                 "clip's end stops there)")
+      ->type_name("A:B")
+      ->check(frames_check());
+  sub.add_option("--levels", reading.levels, "hierarchy depth → skeleton level: depth | clamp:K | scale:K (default clamp:6)")
+      ->type_name("MODE")
+      ->check(levels_check());
 }
 
 bench::ClipSelection CorpusArgs::select() const {
   const std::filesystem::path dir = data.empty() ? resource_path("data") : std::filesystem::path(data);
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw IoError(dir.string(), "no such folder (--data)");
-  return bench::select_run_clips(dir, clips, shard, keep_going, length_unit.value());
+  bench::ClipSelection sel = bench::select_run_clips(dir, clips, shard, keep_going, length_unit.value());
+  bench::apply_reading(sel.corpus.clips, reading);
+  bench::apply_reading(sel.clips, reading);
+  return sel;
 }
 
 void MeterArgs::add(CLI::App& sub) {
@@ -60,7 +78,7 @@ void add_sysfs_root_option(CLI::App& sub, std::string& dir) {
                  "read hwmon and power_supply under this sysfs folder instead of /sys (a fixture tree standing in "
                  "for a machine)")
       ->type_name("DIR")
-      ->check(existing_dir())
+      ->check(existing_dir("--sysfs-root"))
       ->capture_default_str();
 }
 

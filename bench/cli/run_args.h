@@ -17,6 +17,7 @@ struct CorpusArgs {
   std::string clips, shard = "1/1";
   bool keep_going = false;
   LengthUnitArg length_unit;
+  bench::ClipReading reading;  // --asf, --source-fps, --frames, --levels, as the motion commands take them
 
   void add(CLI::App& sub);
   // The clips selected, with the files discovery skipped reported on stderr (--keep-going).

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -10,6 +11,7 @@
 #include "base/checksum.h"
 #include "base/error.h"
 #include "codecs/motion/io.h"
+#include "codecs/motion/resample.h"
 #include "reports/csv.h"
 
 namespace bap::bench {
@@ -144,12 +146,36 @@ std::vector<ClipSpec> read_clip_manifest(const fs::path& dir) { return discover_
 
 Motion read_clip(const ClipSpec& spec) {
   ReadOptions ro;
+  ro.levels = spec.levels;
+  Motion m;
   if (spec.bvh()) {
     ro.bvh_length_unit = spec.length_unit;
-    return read_bvh(spec.file, ro);
+    m = read_bvh(spec.file, ro);
+  } else {
+    ro.fps = spec.source_fps;
+    m = read_amc(spec.file, read_asf(spec.asf, ro), ro);
   }
-  ro.fps = spec.source_fps;
-  return read_amc(spec.file, read_asf(spec.asf, ro), ro);
+  if (spec.frames.empty()) return m;
+  // A corpus's clips differ in length: B past a clip's end stops at its end, A past it is refused.
+  const auto [a, b] = parse_frame_range(spec.frames, std::numeric_limits<Eigen::Index>::max() / 2);
+  if (a >= m.frames())
+    throw UsageError(fmt::format("--frames {}: {} has frames 1..{}", spec.frames, spec.clip, m.frames()));
+  return trim(m, a, std::min<Eigen::Index>(b, m.frames()));
+}
+
+void apply_reading(std::vector<ClipSpec>& clips, const ClipReading& reading) {
+  const bool amc = std::any_of(clips.begin(), clips.end(), [](const ClipSpec& c) { return !c.bvh(); });
+  if (!amc && (!reading.asf.empty() || reading.source_fps > 0))
+    throw UsageError(std::string(reading.asf.empty() ? "--source-fps" : "--asf") +
+                     " applies to AMC clips, and no clip here is an AMC (a BVH carries its skeleton and rate)");
+  const LevelMap levels = reading.levels.empty() ? LevelMap{} : LevelMap::parse(reading.levels);
+  for (ClipSpec& c : clips) {
+    c.levels = levels;
+    c.frames = reading.frames;
+    if (c.bvh()) continue;
+    if (!reading.asf.empty()) c.asf = reading.asf;
+    if (reading.source_fps > 0) c.source_fps = reading.source_fps;
+  }
 }
 
 void apply_length_unit(std::vector<ClipSpec>& clips, const std::optional<LengthUnit>& unit) {

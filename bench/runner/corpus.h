@@ -17,6 +17,8 @@ struct ClipSpec {
   std::filesystem::path file, asf;  // asf is empty for BVH
   double source_fps = 120;       // AMC stores none (CMU captured at 120); BVH files carry their own
   std::optional<LengthUnit> length_unit;  // BVH only (--length-unit); empty: assumed
+  LevelMap levels{};             // --levels
+  std::string frames;            // --frames A:B of the clip as read, before any --fps reduction; "" = all
   bool bvh() const;
 };
 
@@ -44,6 +46,18 @@ Motion read_clip(const ClipSpec& spec);
 // --length-unit for a corpus: given to every BVH clip (an ASF states its own unit). A unit given to a
 // corpus without BVH clips is a UsageError: it would change nothing.
 void apply_length_unit(std::vector<ClipSpec>& clips, const std::optional<LengthUnit>& unit);
+
+// `tables` and `frontier` read every clip as the motion commands read one: --asf (one skeleton for
+// every AMC clip), --source-fps (every AMC clip's rate), --frames A:B (of each clip as read; B past a
+// clip's end stops at its end) and --levels. An --asf or --source-fps given to a corpus without AMC
+// clips is a UsageError: it would change nothing.
+struct ClipReading {
+  std::string asf;
+  double source_fps = 0;  // 0: the corpus's (clips.csv, or CMU's 120)
+  std::string frames;
+  std::string levels;     // "": clamp:6
+};
+void apply_reading(std::vector<ClipSpec>& clips, const ClipReading& reading);
 
 // xxh64 of a file's bytes, 16 hex digits.
 std::string file_xxh64(const std::filesystem::path& p);

@@ -35,11 +35,17 @@ std::string seconds(double s) {
 
 std::string Progress::line(const std::string& label, const std::string& what) const {
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-  const std::string eta =
-      done_ ? "ETA " + seconds(el / static_cast<double>(done_) * static_cast<double>(total_ > done_ ? total_ - done_ : 0))
-            : "ETA ?";
-  return fmt::format("[{}/{}] {}{}{} (elapsed {}, {})", std::min(done_ + 1, total_), total_, label,
-                     what.empty() ? "" : ": ", what, seconds(el), eta);
+  // The counter is of finished units, as the callers' own "k of N" are; the ETA is never "0 s" while
+  // a unit is still running (it says "< 1 s"), and once every unit is done what is left is the writing.
+  std::string eta = "ETA ?";
+  if (done_ >= total_ && total_ > 0) {
+    eta = "finishing";
+  } else if (done_ > 0) {
+    const double left = el / static_cast<double>(done_) * static_cast<double>(total_ - done_);
+    eta = left < 1 ? "ETA < 1 s" : "ETA " + seconds(left);
+  }
+  return fmt::format("[{}/{}] {}{}{} (elapsed {}, {})", std::min(done_, total_), total_, label, what.empty() ? "" : ": ",
+                     what, seconds(el), eta);
 }
 
 void Progress::step(const std::string& label, const std::string& what) {

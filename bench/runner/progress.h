@@ -2,8 +2,9 @@
 // Progress on stderr for long commands (tables, search, frontier), `--progress auto|always|never`.
 // auto: on a terminal one line redrawn in place; elsewhere (CI logs) one line per step.
 // always: one line per step wherever stderr goes. never: silent.
-// Each line: "[done/total] label: step (elapsed 12 s, ETA 30 s)"; the ETA is the mean time per
-// finished unit times the units left.
+// Each line: "[done/total] label: step (elapsed 12 s, ETA 30 s)", done counting finished units; the
+// ETA is the mean time per finished unit times the units left, "< 1 s" rather than 0 while work is
+// left, and "finishing" once every unit is done.
 #include <chrono>
 #include <cstddef>
 #include <mutex>

@@ -106,8 +106,7 @@ Params params_from(const OptionValues& o) {
   p.decode.verify = o.flag("verify");
   if (o.given("alpha") && p.lut != TableMode::weighted)
     throw UsageError("bapindex: --alpha applies only to --lut weighted");
-  // FDF ≤ m is checked at encode time, when m is known.
-  validate(p, static_cast<std::size_t>(p.fdf));
+  // The specs checked every range; FDF ≤ m is checked at encode time (validate()), when m is known.
   return p;
 }
 

@@ -100,4 +100,16 @@ std::uint64_t Skeleton::layout_hash() const {
   return hash64(s);
 }
 
+std::uint64_t Skeleton::geometry_hash() const {
+  // Hex floats: the exact doubles, so equal text means equal geometry.
+  auto v3 = [](const Eigen::Vector3d& v) { return fmt::format("{:a},{:a},{:a}", v.x(), v.y(), v.z()); };
+  std::string s = fmt::format("{:016x}|{:a}|{}|{}|", layout_hash(), metres_per_unit,
+                              convention == Convention::asf ? "asf" : "bvh", root_axis_order);
+  for (auto d : root_order) s += dof_name(d, false);
+  s += fmt::format("|{}|{}|", v3(root_position), v3(root_orientation));
+  for (const auto& b : bones)
+    s += fmt::format("{}:{:a}:{}:{}:{};", b.name, b.length, v3(b.direction), v3(b.axis_deg), b.axis_order);
+  return hash64(s);
+}
+
 }  // namespace bap

@@ -81,6 +81,10 @@ struct Skeleton {
   // A hash of the bone names, parents and dof layout (not the lengths, not the End Sites): a decoded
   // file can be matched to a skeleton of the same layout.
   std::uint64_t layout_hash() const;
+  // The layout hash and the geometry FK reads: units, root order and rest pose, each bone's length,
+  // direction, axis and axis order (exact doubles). Two skeletons with equal geometry hashes put every
+  // joint in the same place for the same angles, so a bound verified on one holds on the other.
+  std::uint64_t geometry_hash() const;
 };
 
 }  // namespace bap

@@ -1,29 +1,35 @@
 // Registers "mpeg4" (FBA arithmetic coder, the paper's baseline) and "mpeg4-fast" (range coder).
 #include <fmt/format.h>
 
-#include <charconv>
-#include <cmath>
+#include <string>
 
 #include "codecs/codec.h"
 #include "base/error.h"
-#include "codecs/common/option_value.h"
 #include "codecs/mpeg4/decode_traffic.h"
 #include "codecs/mpeg4/mpeg4.h"
 
 namespace bap {
 namespace {
 
-// "B", "B:I" (one bap_pred_scale index for every column) or "B:I0,I1,…" (one per column).
-void parse_bqp(const std::string& text, mpeg4::Params& p) {
+// "B", "B:I" (one bap_pred_scale index for every column) or "B:I0,I1,…" (one per column); each part is
+// checked as an integer option of its own, so a bad part is refused in the registry's words.
+void parse_bqp(const OptionValues& o, mpeg4::Params& p) {
+  const std::string& text = o.text("bqp");
+  const OptionSpec bqp = int_option("bqp", "", 1, 31, "");
+  const OptionSpec index = int_option("bqp", "", 1, 31, "");
+  auto part = [&](const OptionSpec& spec, const std::string& piece) {
+    spec.check(o.codec(), piece);
+    return std::stoi(piece);
+  };
   const auto colon = text.find(':');
-  p.bqp = parse_int_option("mpeg4", "bqp", text.substr(0, colon));
+  p.bqp = part(bqp, text.substr(0, colon));
   p.scale_index.clear();
   if (colon == std::string::npos) return;
   const std::string rest = text.substr(colon + 1);
   std::size_t start = 0;
   while (true) {
     const auto comma = rest.find(',', start);
-    p.scale_index.push_back(parse_int_option("mpeg4", "bqp", rest.substr(start, comma - start)));
+    p.scale_index.push_back(part(index, rest.substr(start, comma - start)));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -32,11 +38,14 @@ void parse_bqp(const std::string& text, mpeg4::Params& p) {
 mpeg4::Params params_from(const OptionValues& o, mpeg4::Backend backend) {
   mpeg4::Params p;
   p.backend = backend;
+  if (o.given("bqp") && o.given("step"))
+    throw UsageError(fmt::format("{}: --bqp and --step conflict: --bqp B[:I] sets the step (B × bap_pred_scale[I]); "
+                                 "give one of them",
+                                 o.codec()));
   p.step = o.integer("step");
   p.iframe_interval = o.integer("iframe");
-  if (o.given("bqp")) parse_bqp(o.text("bqp"), p);
+  if (o.given("bqp")) parse_bqp(o, p);
   p.translation_unit = o.number("translation-unit");
-  mpeg4::column_steps(p, p.scale_index.size() > 1 ? p.scale_index.size() : 1);  // validates early
   return p;
 }
 
@@ -96,7 +105,8 @@ std::vector<OptionSpec> mpeg4_options() {
   return {int_option("step", "16", 1, 65535, "uniform quantizer step q in units (1e-5 rad; translation units)"),
           int_option("iframe", "0", 0, 1 << 30, "an I-frame every K frames; 0 = only the first"),
           text_option("bqp", "B[:I[,I...]]", "",
-                      "MPEG-4 step: BQP × bap_pred_scale[I] (one index for all columns, or one per column)"),
+                      "MPEG-4 step: BQP × bap_pred_scale[I], B and each I in 1..31 (one index for all columns, or one per "
+                      "column); not with --step"),
           number_option("translation-unit", "FLOAT", "1e-05", 1e-12, 1,
                         "integer unit of root translations, in length units")};
 }

@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "codecs/codec.h"
-#include "codecs/common/option_value.h"
 #include "codecs/peers/container.h"
 
 namespace bap::peers {

@@ -184,7 +184,7 @@ TEST_CASE("progress: --progress always prints one line per step with elapsed tim
   const std::string base = bapbench() + " tables --clips jog --no-native --max-nd-values 3 --min-time 0.01 --min-reps 2";
   Result a = sh(base + " --progress always --out " + q((dir / "a").string()), dir);
   REQUIRE(a.code == 0);
-  CHECK(a.err.find("[1/1] fps33 02_03") != std::string::npos);
+  CHECK(a.err.find("[0/1] fps33 02_03") != std::string::npos);  // finished units, then ETA
   CHECK(a.err.find("elapsed") != std::string::npos);
   CHECK(a.err.find("ETA") != std::string::npos);
   CHECK(lines(a.err) >= 3);
