@@ -65,15 +65,14 @@ void run(const FrontierArgs& a, const report::RunOptions& run_options) {
   const auto t0 = std::chrono::steady_clock::now();
   const bench::TimeLimit limit(a.time_limit);
   const fs::path out = a.out;
-  std::error_code ec;
-  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw IoError(out.string(), "exists and is not a folder (--out)");
-  const bench::ClipSelection sel = a.corpus.select();
+  // Every option before the clips are read, and the output folder before anything is made.
   bench::FrontierOptions fo;
   fo.rates = parse_rates(a.fps);
   fo.fps = fo.rates.front();
   fo.reduced = a.reduced;
-  fo.codecs = bench::split_list(a.codecs);
-  for (const auto& c : fo.codecs) (void)find_codec(c);  // unknown names are usage errors, before any work
+  fo.codecs = bench::parse_codec_list(a.codecs, "--codecs");
+  check_output_folder(out, "--out");
+  const bench::ClipSelection sel = a.corpus.select();
   const std::string& wnic = a.profiles.wnic;
   fo.wnic = wnic == "paper-eq10" ? paper_wnic_profile() : load_wnic_profile(find_energy_profile("wnic", wnic));
   const CpuProfileChoice cpu = choose_cpu_profile(read_machine_info().model_name, a.profiles.cpu, energy_profile_dir() / "cpu");
@@ -99,7 +98,7 @@ void run(const FrontierArgs& a, const report::RunOptions& run_options) {
   std::size_t points = 0;
   if (fo.codecs.empty())
     for (const auto& e : codec_registry()) points += e.frontier_grid(fo.reduced).size();
-  for (const auto& n : fo.codecs) points += find_codec(n).frontier_grid(fo.reduced).size();
+  for (const auto& c : fo.codecs) points += c.grid(fo.reduced).size();
   bench::Progress progress(points * sel.clips.size() * fo.rates.size(), a.progress);
   bool started = false;
   fs::create_directories(out);
@@ -193,7 +192,10 @@ const Registration reg(
     [](CLI::App& sub) {
       auto a = std::make_shared<FrontierArgs>();
       a->corpus.add(sub);
-      sub.add_option("--codecs", a->codecs, "only these codecs (comma-separated; default: all)")->type_name("LIST");
+      sub.add_option("--codecs", a->codecs,
+                     "only these codecs (comma-separated; default: all), each with settings in place of its sweep: "
+                     "quant-zstd:level=1,3,19, bounded-pack:max-error=0.1,1:block=8,16")
+          ->type_name("LIST");
       add_out_option(sub, a->out);
       sub.add_option("--fps", a->fps,
                      "frame rates to resample to, comma-separated; native (or 0) = the clip's own, e.g. 33,native")

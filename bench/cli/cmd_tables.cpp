@@ -1,11 +1,18 @@
 // bapbench tables: the main job's options (bench/runner/tables_job.h runs it).
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "bench/cli/build_info.h"
 #include "bench/cli/command.h"
 #include "bench/cli/run_args.h"
+#include "bench/runner/codec_list.h"
 #include "bench/runner/run_record.h"
 #include "bench/runner/tables_job.h"
+#include "base/atomic_file.h"
 #include "base/error.h"
 
 namespace bap::cli {
@@ -19,13 +26,31 @@ struct TablesArgs {
   std::string out = "out/tables", events, codecs;
 };
 
+// What the study decodes: its codecs, and its BAP-Indexing streams by label.
+// TODO(#29): take these from the study's list once it is data.
+const std::vector<std::string> kStudyStreams = {"bai8", "bai_packed", "bai_closed"};
+const std::vector<std::string> kStudyDecodes = {"bapindex", "mpeg4",      "mpeg4-fast", "bai8",
+                                                "bai_packed", "bai_closed", "bounded-rans", "bounded-pack"};
+
 void run_tables(const TablesArgs& a, CLI::App& sub) {
   bench::TablesJob job = a.job;
+  // Names first (a typo is a usage error, not a run of n/a cells), then the clips.
+  for (const auto& c : bench::parse_codec_list(a.codecs, "--codecs", kStudyStreams)) {
+    if (!c.settings.empty())
+      throw UsageError(fmt::format("--codecs {}: tables times the study's own streams, so settings do not apply "
+                                   "here; `bapbench frontier --codecs {}` sweeps them",
+                                   c.text(), c.text()));
+    if (std::find(kStudyDecodes.begin(), kStudyDecodes.end(), c.name) == kStudyDecodes.end())
+      throw UsageError(fmt::format("--codecs: tables decodes no {} stream (it times: {}); `bapbench frontier --codecs {}` "
+                                   "measures it",
+                                   c.name, fmt::join(kStudyDecodes, ", "), c.name));
+    job.codecs.push_back(c.name);
+  }
+  check_output_folder(a.out, "--out");
   job.selection = a.corpus.select();
   a.meters.apply(job.meters);
   job.meter_list = a.meters.meters;
   job.events = bench::split_list(a.events);
-  job.codecs = bench::split_list(a.codecs);
   job.wnic = a.profiles.wnic;
   job.cpu = a.profiles.cpu;
   job.keep_going = a.corpus.keep_going;

@@ -117,15 +117,13 @@ std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const Fro
   ForwardKinematics fk(m.skeleton);
   const JointPositions original = fk.positions(m.X);
 
-  std::vector<const CodecEntry*> entries;
-  if (opt.codecs.empty()) {
-    for (const auto& e : codec_registry()) entries.push_back(&e);
-  } else {
-    for (const auto& n : opt.codecs) entries.push_back(&find_codec(n));
-  }
+  std::vector<CodecChoice> choices = opt.codecs;
+  if (choices.empty())
+    for (const auto& e : codec_registry()) choices.push_back({e.name, &e, {}});
   std::vector<report::FrontierPoint> out;
-  for (const CodecEntry* e : entries) {
-    const auto grid = e->frontier_grid(opt.reduced);
+  for (const CodecChoice& choice : choices) {
+    const CodecEntry* e = choice.entry;
+    const auto grid = choice.grid(opt.reduced);
     for (const auto& o : grid) {
       if (opt.stop && opt.stop()) {  // --time-limit: no new point; the ones measured stay
         if (skipped) skipped->push_back(fmt::format("{} {} {}", spec.clip, e->name, settings_label(o)));

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/runner/codec_list.h"
 #include "bench/runner/runner.h"
 #include "bench/runner/study.h"
 #include "energy/cpu_model.h"
@@ -21,7 +22,7 @@ struct FrontierOptions {
   std::vector<double> rates;         // several rates in one run (0: native); empty: just `fps`
   int sample_poses = 16;             // poses a sampling repetition decodes (0: sampling not measured)
   bool reduced = false;              // the coarser grid `tables` runs
-  std::vector<std::string> codecs;   // empty: every registered codec with a grid
+  std::vector<CodecChoice> codecs;   // empty: every registered codec with a grid; settings narrow a grid
   int encode_reps = 3;
   WnicProfile wnic;
   std::optional<CpuProfile> cpu;  // empty: modeled decode energy is unavailable, with cpu_unavailable

@@ -39,8 +39,7 @@ TablesOutcome run_tables_job(const TablesJob& a) {
   const TimeLimit limit(a.time_limit);
   std::vector<std::string> cut_short;  // what --time-limit skipped, "fps33 02_03" or "fps33/frontier ..."
   const fs::path out = a.out;
-  std::error_code ec;
-  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw IoError(out.string(), "exists and is not a folder (--out)");
+  check_output_folder(out, "--out");
   if (a.min_reps == 0 && a.min_time == 0)
     throw UsageError("--min-reps 0 with --min-time 0 times nothing; give one of them a positive value");
   const ClipSelection& selection = a.selection;
@@ -54,8 +53,6 @@ TablesOutcome run_tables_job(const TablesJob& a) {
   if (!previous.empty() && previous != commit && !a.force)
     throw UsageError(fmt::format("{} holds results of commit {}, this is {}; use another --out or pass --force",
                                  out.string(), previous, commit));
-  fs::create_directories(out);
-  remove_stale_temporaries(out);
 
   // Meters
   RunnerOptions ro = a.meters;
@@ -95,6 +92,9 @@ TablesOutcome run_tables_job(const TablesJob& a) {
                                  fmt::format("{} fps (the paper's setting)", report::format_number(a.fps, 3)), a.fps});
   if (a.native) runs.push_back({"native", "native rate (120 fps CMU capture)", 0});
   if (runs.empty()) throw UsageError("nothing to run: --fps 0 with --no-native");
+  // Every option is checked: only now is the folder made.
+  fs::create_directories(out);
+  remove_stale_temporaries(out);
 
   // The machine's state before the timed work, once every option has been checked: said now when busy, and
   // kept in machine.json and summary.md.
