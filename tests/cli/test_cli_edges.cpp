@@ -1,0 +1,252 @@
+// Issue #30's table, a row a test: what a new user tried, with the exit code and the one line it now
+// gives, and that nothing is left behind after a usage or input error.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+
+#include "base/atomic_file.h"
+#include "shell_command.h"
+#include "test_data.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string q(const std::string& s) {
+  std::string o = "'";
+  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return o + "'";
+}
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+// `bapbench args` run in `dir`, stdout and stderr apart.
+Result run_in(const fs::path& dir, const std::string& args) {
+  const fs::path err = dir.parent_path() / (dir.filename().string() + ".stderr");
+  std::string cmd = "cd " + q(dir.string()) + " && " + q((fs::path(BAPBENCH_BINARY_DIR) / "bench" / "bapbench").string());
+  cmd += " " + args + " 2>" + q(err.string());
+  const bap::test::ShellResult s = bap::test::run_command(cmd);
+  Result r{s.code, s.out, {}};
+  std::ifstream in(err);
+  r.err.assign(std::istreambuf_iterator<char>(in), {});
+  return r;
+}
+
+std::string data(const std::string& f) { return q(bap::test::data_file(f).string()); }
+
+std::vector<std::string> listing(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// One `bapbench: ` line with the code and every expected piece, and the folder as it was.
+void expect_error(const fs::path& dir, const std::string& args, int code, std::vector<std::string> says) {
+  const auto before = listing(dir);
+  const Result r = run_in(dir, args);
+  INFO(args << "\nstderr: " << r.err << "stdout: " << r.out);
+  CHECK(r.code == code);
+  CHECK(r.err.rfind("bapbench: ", 0) == 0);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  for (const auto& s : says) CHECK(r.err.find(s) != std::string::npos);
+  CHECK(listing(dir) == before);
+}
+
+// A scratch folder holding `afile`, a regular file.
+fs::path scratch(const std::string& name) {
+  const fs::path d = bap::test::scratch_dir(name);
+  std::ofstream(d / "afile") << "not a folder\n";
+  return d;
+}
+
+const std::string kQuick = " --no-native --clips jog --min-reps 1 --min-time 0 --meters none --no-frontier "
+                           "--max-nd-values 3 --search-reps 1 --progress never";
+
+}  // namespace
+
+TEST_CASE("edges: an unknown or untimed codec in tables --codecs is a usage error before any work", "[cli][edges]") {
+  const fs::path d = scratch("edges-codecs");
+  expect_error(d, "tables --no-native --clips jog --codecs nosuchcodec --out X", 2,
+               {"--codecs: unknown codec 'nosuchcodec'", "known: bapindex", "quant-zstd:level=1,3,19"});
+  expect_error(d, "tables --no-native --clips jog --codecs zfp --out X", 2, {"tables decodes no zfp stream", "frontier"});
+  expect_error(d, "tables --no-native --clips jog --codecs mpeg4:step=8 --out X", 2, {"settings do not apply"});
+}
+
+TEST_CASE("edges: the motion flags work on tables and frontier and land in machine.json", "[cli][edges]") {
+  const fs::path d = scratch("edges-motion-flags");
+  const std::string flags = " --frames 1:60 --levels depth --source-fps 120 --asf " + data("02.asf");
+  const Result t = run_in(d, "tables" + kQuick + flags + " --out T");
+  INFO(t.err);
+  REQUIRE(t.code == 0);
+  auto mj = nlohmann::json::parse(bap::read_text_file(d / "T" / "machine.json", 1 << 24));
+  CHECK(mj["options"]["frames"]["value"] == "1:60");
+  CHECK(mj["options"]["levels"]["value"] == "depth");
+  CHECK(mj["options"]["source-fps"]["value"] == 120.0);
+  CHECK(mj["options"]["asf"]["given"] == true);
+  // 60 frames at 120 fps, reduced to 33 fps.
+  const std::string t1 = bap::read_text_file(d / "T" / "fps33" / "table1.csv", 1 << 20);
+  CHECK(t1.find("jog,02_03,17,") != std::string::npos);
+
+  const Result f = run_in(d, "frontier --clips jog --codecs zfp:tolerance=8 --meters none --progress never" + flags + " --out F");
+  INFO(f.err);
+  REQUIRE(f.code == 0);
+  auto fj = nlohmann::json::parse(bap::read_text_file(d / "F" / "machine.json", 1 << 24));
+  CHECK(fj["options"]["frames"]["value"] == "1:60");
+  CHECK(fj["options"]["levels"]["value"] == "depth");
+  CHECK(bap::read_text_file(d / "F" / "frontier.csv", 1 << 20).find("02_03,jog,33,17,zfp") != std::string::npos);
+
+  expect_error(d, "tables --frames 9:3 --out X", 2, {"--frames"});
+  expect_error(d, "frontier --levels median --out X", 2, {"--levels"});
+  expect_error(d, "tables --asf nosuch.asf --out X", 4, {"nosuch.asf: no such file (--asf)"});
+}
+
+TEST_CASE("edges: mpeg4's --bqp is checked by its spec, names the codec in use, and conflicts with --step",
+          "[cli][edges]") {
+  const fs::path d = scratch("edges-bqp");
+  const std::string clip = data("02_03.amc");
+  expect_error(d, "encode " + clip + " --codec mpeg4 --bqp 0 -o x.m4b", 2,
+               {"mpeg4: --bqp: '0' is out of range; allowed: an integer in 1..31"});
+  expect_error(d, "encode " + clip + " --codec mpeg4 --bqp 4 --step 32 -o x.m4b", 2,
+               {"mpeg4: --bqp and --step conflict", "give one of them"});
+  expect_error(d, "encode " + clip + " --codec mpeg4-fast --bqp x -o x.m4f", 2,
+               {"mpeg4-fast: --bqp: 'x' is not an integer; allowed:"});
+  expect_error(d, "encode " + clip + " --codec mpeg4 --bqp 4:32 -o x.m4b", 2, {"mpeg4: --bqp: '32' is out of range"});
+  const Result ok = run_in(d, "encode " + clip + " --codec mpeg4 --bqp 4:2 -o ok.m4b");
+  CHECK(ok.code == 0);
+  CHECK(ok.out.find("bqp=4 scale_index=2") != std::string::npos);
+}
+
+TEST_CASE("edges: a missing input file or folder exits 4, in every command", "[cli][edges]") {
+  const fs::path d = scratch("edges-missing-input");
+  expect_error(d, "encode /nonexistent.amc --codec mpeg4 -o x.m4b", 4, {"/nonexistent.amc: no such file"});
+  expect_error(d, "compare nodir nodir2", 4, {"nodir: no such folder"});
+  expect_error(d, "tables --data nodir --out X", 4, {"nodir"});
+  expect_error(d, "decode nosuch.bra --skeleton " + data("02.asf") + " -o y.amc", 4, {"nosuch.bra: no such file"});
+  expect_error(d, "info nosuch.bvh", 4, {"nosuch.bvh: no such file"});
+}
+
+TEST_CASE("edges: an output under a regular file exits 4 before any work", "[cli][edges]") {
+  const fs::path d = scratch("edges-output-under-file");
+  const std::string clip = data("02_03.amc");
+  expect_error(d, "encode " + clip + " -o afile/x.m4b", 4, {"afile/x.m4b: afile is a file, not a folder (-o)"});
+  expect_error(d, "positions " + clip + " -o afile/p.csv", 4, {"afile is a file, not a folder"});
+  expect_error(d, "encode " + clip + " -o nofolder/x.m4b", 4, {"the folder nofolder does not exist"});
+  // search refuses before its tasks: no progress line, at once.
+  expect_error(d, "search " + clip + " --f 0.35 --grid afile/g.csv --progress always", 4,
+               {"afile is a file, not a folder (--grid)"});
+  expect_error(d, "tables --out afile/t", 4, {"afile is a file, not a folder (--out)"});
+  expect_error(d, "frontier --out afile", 4, {"afile: exists and is not a folder (--out)"});
+}
+
+TEST_CASE("edges: tables --events with an unknown name leaves no folder", "[cli][edges]") {
+  const fs::path d = scratch("edges-events");
+  expect_error(d, "tables --events nosuchevent --out T", 2, {"--events: unknown event 'nosuchevent'"});
+  CHECK_FALSE(fs::exists(d / "T"));
+}
+
+TEST_CASE("edges: '-' is stdin and stdout for encode, decode and positions", "[cli][edges]") {
+  const fs::path d = scratch("edges-stdio");
+  const std::string clip = data("02_03.amc"), asf = data("02.asf");
+  // encode to a file, and to stdout: the same bytes; the summary moves to stderr.
+  REQUIRE(run_in(d, "encode " + clip + " --codec bounded-pack -o file.bpk").code == 0);
+  const Result e = run_in(d, "encode " + clip + " --codec bounded-pack -o - > piped.bpk");
+  CHECK(e.code == 0);
+  CHECK(e.err.find("bounded-pack") != std::string::npos);
+  CHECK(bap::read_text_file(d / "piped.bpk", 1 << 24) == bap::read_text_file(d / "file.bpk", 1 << 24));
+  // decode from stdin to stdout, then positions from stdin to stdout: as the file commands give.
+  REQUIRE(run_in(d, "decode file.bpk --skeleton " + asf + " -o file.amc").code == 0);
+  const Result dd = run_in(d, "decode - --skeleton " + asf + " -o - < file.bpk > piped.amc");
+  CHECK(dd.code == 0);
+  CHECK(bap::read_text_file(d / "piped.amc", 1 << 24) == bap::read_text_file(d / "file.amc", 1 << 24));
+  REQUIRE(run_in(d, "positions file.amc --asf " + asf + " -o file.csv").code == 0);
+  const Result p = run_in(d, "positions - --asf " + asf + " -o - < file.amc");
+  CHECK(p.code == 0);
+  CHECK(p.out == bap::read_text_file(d / "file.csv", 1 << 24));
+  CHECK_FALSE(fs::exists(d / "-"));
+  // The error line is unchanged on a pipe.
+  expect_error(d, "decode - --skeleton " + asf + " -o - < afile", 3, {"<stdin>:byte 0"});
+  expect_error(d, "positions - -o - < file.amc", 2, {"needs its skeleton: pass --asf"});
+}
+
+TEST_CASE("edges: boolean codec options take --opt 0|1, --opt=0|1 and a bare --opt, in encode and decode",
+          "[cli][edges]") {
+  const fs::path d = scratch("edges-bool");
+  const std::string clip = data("02_03.amc"), asf = data("02.asf");
+  for (const char* form : {"--verify-bound 0", "--verify-bound=0", "--verify-bound false"}) {
+    const Result r = run_in(d, "encode " + clip + " --codec bounded-rans " + form + " -o b.bra");
+    INFO(form << ": " << r.err);
+    CHECK(r.code == 0);
+    CHECK(r.out.find("verify-bound=0") != std::string::npos);
+  }
+  const Result bare = run_in(d, "encode " + clip + " --codec bapindex --pack -o p.bai");
+  CHECK(bare.code == 0);
+  CHECK(bare.out.find("packed") != std::string::npos);
+  const Result one = run_in(d, "encode " + clip + " --codec bapindex --pack 1 -o p1.bai");
+  CHECK(one.code == 0);
+  CHECK(bap::read_text_file(d / "p1.bai", 1 << 24) == bap::read_text_file(d / "p.bai", 1 << 24));
+  for (const char* form : {"--verify 0", "--verify=0", "--verify"}) {
+    const Result r = run_in(d, std::string("decode p.bai --skeleton ") + asf + " " + form + " -o p.amc");
+    INFO(form << ": " << r.err);
+    CHECK(r.code == 0);
+  }
+  expect_error(d, "encode " + clip + " --codec bapindex --pack=yes -o q.bai", 2, {"bapindex: --pack: 'yes'", "allowed: 0 or 1"});
+}
+
+TEST_CASE("edges: decode --help names every codec's streams and its decode options", "[cli][edges]") {
+  const fs::path d = scratch("edges-decode-help");
+  const Result r = run_in(d, "decode --help");
+  CHECK(r.code == 0);
+  CHECK(r.out.find("any codec's stream") != std::string::npos);
+  CHECK(r.out.find(".bai / .m4b / .m4f") == std::string::npos);
+  CHECK(r.out.find("--decoder") != std::string::npos);
+  CHECK(r.out.find("--retarget") != std::string::npos);
+}
+
+TEST_CASE("edges: progress counters agree and the ETA is never 0 s with work left", "[cli][edges][progress]") {
+  const fs::path d = scratch("edges-progress");
+  const Result s = run_in(d, "search " + data("02_03.amc") + " --fps 33 --f 0.6 --nd-step 8 --progress always");
+  REQUIRE(s.code == 0);
+  // "[k/N] ...: QCP search, k of N (b, nd) tasks": one count, said twice.
+  const std::regex line(R"(\[(\d+)/(\d+)\] .*QCP search, (\d+) of (\d+) )");
+  int seen = 0;
+  for (std::sregex_iterator it(s.err.begin(), s.err.end(), line), end; it != end; ++it, ++seen) {
+    INFO(it->str());
+    CHECK((*it)[1] == (*it)[3]);
+    CHECK((*it)[2] == (*it)[4]);
+  }
+  CHECK(seen > 0);
+  const Result t = run_in(d, "tables" + std::string(kQuick).replace(kQuick.find("never"), 5, "always") + " --out T");
+  REQUIRE(t.code == 0);
+  CHECK(t.err.find("ETA 0 s") == std::string::npos);
+  CHECK(s.err.find("ETA 0 s") == std::string::npos);
+}
+
+TEST_CASE("edges: frontier --codecs takes settings, checked against the codec's specs", "[cli][edges]") {
+  const fs::path d = scratch("edges-codec-settings");
+  expect_error(d, "frontier --codecs quant-zstd,3 --out F", 2, {"unknown codec '3'", "quant-zstd:level=1,3,19"});
+  expect_error(d, "frontier --codecs quant-zstd:level=1,30 --out F", 2,
+               {"quant-zstd: --level: '30' is out of range; allowed: an integer in 1..22"});
+  expect_error(d, "frontier --codecs quant-zstd:lvl=1 --out F", 2, {"quant-zstd has no option 'lvl'", "level"});
+  expect_error(d, "frontier --codecs bounded-pack:max-error=0.1,x --out F", 2, {"bounded-pack: --max-error: 'x'"});
+  const Result r = run_in(d, "frontier --clips jog --frames 1:40 --codecs quant-zstd:level=1,3:step=64,bounded-pack:max-error=0.5,2 "
+                             "--meters none --progress never --out F");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const std::string csv = bap::read_text_file(d / "F" / "frontier.csv", 1 << 20);
+  CHECK(csv.find("level=1;step=64") != std::string::npos);
+  CHECK(csv.find("level=3;step=64") != std::string::npos);
+  CHECK(csv.find("level=22") == std::string::npos);
+  CHECK(csv.find("max-error=0.5") != std::string::npos);
+  CHECK(csv.find("max-error=2") != std::string::npos);
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 4);
+}
