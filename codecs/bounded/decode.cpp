@@ -236,6 +236,8 @@ StreamInfo stream_info(std::span<const std::byte> bytes, const std::string& file
   info.dofs = h.dofs;
   info.fps = h.fps;
   info.skeleton_hash = h.skeleton_hash;
+  info.geometry_hash = h.geometry_hash;
+  info.geometry_hash_at = impl::kGeometryHashAt;
   return info;
 }
 

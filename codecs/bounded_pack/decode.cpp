@@ -94,7 +94,8 @@ bool decode_path_supported(DecodePath p) {
 
 StreamInfo stream_info(std::span<const std::byte> bytes, const std::string &file) {
   const Header h = parse_header(bytes, file);
-  return {"bounded-pack", h.frames, h.dofs, h.fps, h.skeleton_hash};
+  return {"bounded-pack", h.frames, h.dofs, h.fps, h.skeleton_hash, h.geometry_hash,
+          bounded::impl::kGeometryHashAt};
 }
 
 void decode(std::span<const std::byte> bytes, MotionMatrix &out,

@@ -73,8 +73,8 @@ TEST_CASE("bounded-rans rejects absurd header sizes before allocating", "[bounde
     const char* expect;
   };
   for (const Claim c : {Claim{8, 1u << 31, "absurd frame count"}, Claim{12, 100000, "absurd dof count"},
-                        Claim{8, 1u << 26, "absurd size"}, Claim{40, 1, "segment length"},
-                        Claim{44, 0xFFFFFFFFu, "segment length"}, Claim{48, 0xFFFFFF00u, "sizes disagree"},
+                        Claim{8, 1u << 26, "absurd size"}, Claim{48, 1, "segment length"},
+                        Claim{52, 0xFFFFFFFFu, "segment length"}, Claim{56, 0xFFFFFF00u, "sizes disagree"},
                         Claim{8, 2000000, "do not fit"}, Claim{12, 1, "sizes disagree"}}) {
     auto bad = good;
     put_u32(bad, c.at, c.value);
@@ -85,7 +85,7 @@ TEST_CASE("bounded-rans rejects absurd header sizes before allocating", "[bounde
   }
   // A segment that claims more rANS bytes than the payload holds, and one whose sizes shift.
   auto bad = good;
-  const std::size_t seg_table = 52 + 62;
+  const std::size_t seg_table = 60 + 62;  // the fixed header, then m step codes
   put_u32(bad, seg_table + 4, 0x7FFFFFFFu);
   reseal_bra(bad);
   CHECK(reason_of(bad).find("segment") != std::string::npos);
@@ -100,7 +100,7 @@ TEST_CASE("bounded-rans rejects absurd header sizes before allocating", "[bounde
 
 TEST_CASE("bounded-rans rejects models outside the family and wrong magic", "[bounded][bad-input]") {
   auto bad = good_stream();
-  const std::size_t payload = 52 + 62 + 8 * 3;
+  const std::size_t payload = 60 + 62 + 8 * 3;
   bad[payload + 1] = static_cast<std::byte>(0x0C);  // 12 low bits
   reseal_bra(bad);
   CHECK(reason_of(bad).find("bad model") != std::string::npos);

@@ -250,3 +250,29 @@ TEST_CASE("edges: frontier --codecs takes settings, checked against the codec's 
   CHECK(csv.find("max-error=2") != std::string::npos);
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 4);
 }
+
+TEST_CASE("edges: the bounded codecs refuse another subject's skeleton geometry, unless --retarget",
+          "[cli][edges][geometry]") {
+  const fs::path d = scratch("edges-geometry");
+  const std::string clip = data("02_03.amc"), own = data("02.asf"), other = data("05.asf");
+  for (const char* codec : {"bounded-rans", "bounded-pack"}) {
+    INFO(codec);
+    REQUIRE(run_in(d, std::string("encode ") + clip + " --codec " + codec + " -o s.bin").code == 0);
+    // 05.asf has 02.asf's bones and dofs (the layout), not its lengths.
+    expect_error(d, "decode s.bin --skeleton " + other + " -o x.amc", 3,
+                 {"s.bin:byte 40: ", std::string(codec) + "'s bound was verified on another skeleton geometry",
+                  "bone lengths, directions or axes differ", "--retarget"});
+    CHECK(run_in(d, "decode s.bin --skeleton " + own + " -o own.amc").code == 0);
+    const Result r = run_in(d, "decode s.bin --skeleton " + other + " --retarget -o other.amc");
+    CHECK(r.code == 0);
+    CHECK(r.err.find("the max-error bound no longer applies") != std::string::npos);
+    fs::remove(d / "s.bin");
+    fs::remove(d / "own.amc");
+    fs::remove(d / "other.amc");
+  }
+  // Angles only: any skeleton of the layout decodes them, as before.
+  REQUIRE(run_in(d, "encode " + clip + " --codec mpeg4 -o a.m4b").code == 0);
+  const Result a = run_in(d, "decode a.m4b --skeleton " + other + " -o a.amc");
+  CHECK(a.code == 0);
+  CHECK(a.err.empty());
+}

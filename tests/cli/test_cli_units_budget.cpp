@@ -92,7 +92,7 @@ TEST_CASE("bad --length-unit values and a unit for an ASF are usage errors", "[c
   CHECK(parse_length_unit("0.001").metres_per_unit == 0.001);
   // An AMC's unit is its ASF's: the option would change nothing.
   CHECK(run("info " + data("02_03.amc") + " --length-unit cm").code == 2);
-  CHECK(run("decode x.bai --skeleton " + data("02.asf") + " --length-unit cm -o y.amc").code == 2);
+  CHECK(run("decode " + data("02.asf") + " --skeleton " + data("02.asf") + " --length-unit cm -o y.amc").code == 2);
   // tables and frontier take it too; data/clips.csv lists no BVH, so there it changes nothing: exit 2 before any work.
   auto dir = test::scratch_dir("cli-length-unit");
   CHECK(run("tables --data " + test::data_dir().string() + " --length-unit m --out " + (dir / "t").string()).code == 2);

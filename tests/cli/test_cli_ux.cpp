@@ -83,7 +83,7 @@ TEST_CASE("tables: --out naming a regular file is an I/O failure (exit 4)", "[cl
 
 TEST_CASE("usage errors are one bapbench: line with exit 2", "[cli][errors]") {
   auto dir = bap::test::scratch_dir("ux-usage");
-  expect_error(sh(bapbench() + " info /nonexistent/x.amc", dir), 2, "/nonexistent/x.amc");
+  expect_error(sh(bapbench() + " info /nonexistent/x.amc", dir), 4, "/nonexistent/x.amc: no such file");  // I/O, not usage
   expect_error(sh(bapbench() + " info " + data("02_03.amc") + " --fps abc", dir), 2, "--fps");
   expect_error(sh(bapbench() + " info " + data("02_03.amc") + " --fps -5", dir), 2, "--fps");
   expect_error(sh(bapbench() + " tables --fps -3 --out " + q((dir / "o").string()), dir), 2, "--fps");
@@ -93,7 +93,7 @@ TEST_CASE("usage errors are one bapbench: line with exit 2", "[cli][errors]") {
                2, "nosuch_event_xyz");
   expect_error(sh(bapbench() + " tables --progress sometimes", dir), 2, "--progress");
   expect_error(sh(bapbench() + " nosuchcommand", dir), 2);
-  CHECK(!fs::exists(dir / "o" / "machine.json"));
+  CHECK(!fs::exists(dir / "o"));  // no folder is made before every option is checked
 }
 
 TEST_CASE("bapbench_profile --reps abc is a usage error, not an abort", "[cli][errors]") {

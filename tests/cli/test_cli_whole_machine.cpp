@@ -82,7 +82,7 @@ TEST_CASE("meters --sysfs-root: a hand-made tree's hwmon and battery meters are 
   CHECK(power == 4);
   CHECK(j["hwmon"].get<std::string>().find("Module Power Socket 0") != std::string::npos);
 
-  CHECK(run("meters --sysfs-root " + (dir / "nonexistent").string()).code == 2);
+  CHECK(run("meters --sysfs-root " + (dir / "nonexistent").string()).code == 4);  // a missing input folder: I/O
 }
 
 TEST_CASE("meters --root: an ARM machine's MIDR names the CPU, its PMU says why its events are missing",

@@ -39,7 +39,7 @@ Header parse_header(std::span<const std::byte> bytes, const std::string& file) {
   h.nd = r.get<std::uint32_t>("segment length");
   h.segments = r.get<std::uint32_t>("segment count");
   if (h.nd == 0 || h.segments != segment_count(h.frames, h.nd))
-    r.fail_at(40, fmt::format("segment length {} and count {} do not fit {} frames", h.nd, h.segments, h.frames));
+    r.fail_at(48, fmt::format("segment length {} and count {} do not fit {} frames", h.nd, h.segments, h.frames));
   h.payload_bytes = r.get<std::uint32_t>("payload size");
   // Everything below is sized by dofs and segments: check it fits the file before reading it.
   const std::uint64_t tables = std::uint64_t{h.dofs} + std::uint64_t{h.segments} * 8;

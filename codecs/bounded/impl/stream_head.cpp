@@ -17,6 +17,7 @@ StreamHead head_of(const Motion &m, double max_error_cm, float step_base) {
   h.skeleton_hash = m.skeleton.layout_hash();
   h.max_error_cm = static_cast<float>(max_error_cm);
   h.step_base = step_base;
+  h.geometry_hash = m.skeleton.geometry_hash();
   return h;
 }
 
@@ -24,6 +25,7 @@ void write_head(ByteWriter &w, const HeadFormat &f, const StreamHead &h) {
   stream::write_prefix(w, f.magic, f.version, 0, 0, {h.frames, h.dofs, h.fps, h.skeleton_hash});
   w.put<float>(h.max_error_cm);
   w.put<float>(h.step_base);
+  w.put<std::uint64_t>(h.geometry_hash);
 }
 
 Encoded seal(ByteWriter &w, const HeadFormat &f,
@@ -54,6 +56,7 @@ StreamHead read_head(ByteReader &r, std::span<const std::byte> bytes,
   h.step_base = r.get<float>("step base");
   if (!std::isfinite(h.step_base) || !(h.step_base > 0) || h.step_base > 1e6f)
     r.fail_at(36, fmt::format("absurd step base {}", h.step_base));
+  h.geometry_hash = r.get<std::uint64_t>("geometry hash");
   return h;
 }
 

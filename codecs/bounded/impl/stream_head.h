@@ -1,7 +1,7 @@
 #pragma once
-// The first 40 bytes both bounded containers (.bra, .bpk) share: magic,
-// version, flags (0), frames, dofs, fps, skeleton hash, the max error met and
-// the step base (codecs/bounded/FORMAT.md).
+// The first 48 bytes both bounded containers (.bra, .bpk) share: magic,
+// version, flags (0), frames, dofs, fps, skeleton hash, the max error met, the
+// step base and the geometry hash (codecs/bounded/FORMAT.md).
 #include <cstdint>
 #include <span>
 #include <string>
@@ -18,7 +18,12 @@ struct StreamHead {
   std::uint64_t skeleton_hash = 0;
   float max_error_cm = 0; // the bound the encoder met (informational)
   float step_base = 0;
+  // Skeleton::geometry_hash() of the skeleton the bound was verified on: the guarantee holds on it alone.
+  std::uint64_t geometry_hash = 0;
 };
+
+// The geometry hash's offset, for errors that name it.
+inline constexpr std::size_t kGeometryHashAt = 40;
 
 struct HeadFormat {
   std::uint32_t magic;

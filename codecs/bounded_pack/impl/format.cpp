@@ -75,7 +75,7 @@ Header parse_header(std::span<const std::byte> bytes, const std::string &file) {
   h.blocks = r.get<std::uint32_t>("block count");
   if (h.block == 0 || h.block > kMaxBlock ||
       h.blocks != block_count(h.frames, h.block))
-    r.fail_at(40,
+    r.fail_at(48,
               fmt::format("block length {} and count {} do not fit {} frames",
                           h.block, h.blocks, h.frames));
   h.payload_bytes = r.get<std::uint32_t>("payload size");

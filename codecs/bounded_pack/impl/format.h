@@ -13,8 +13,8 @@
 
 namespace bap::bounded_pack::impl {
 
-inline constexpr std::uint16_t kVersion = 1;
-inline constexpr std::size_t kFixedHeaderBytes = 52;
+inline constexpr std::uint16_t kVersion = 2;  // 2: the geometry hash
+inline constexpr std::size_t kFixedHeaderBytes = 60;
 inline constexpr std::size_t kColumnBytes = 8;
 inline constexpr std::uint32_t kMaxFrames = 1u << 26;
 inline constexpr std::uint32_t kMaxDofs = 1024;
