@@ -53,7 +53,11 @@ Distortion distortion(const JointPositions& a, const JointPositions& b, double m
       e.push_back(dist);
       sum += dist;
       sq += dist * dist;
-      d.max_error = std::max(d.max_error, dist);
+      if (dist > d.max_error) {
+        d.max_error = dist;
+        d.max_frame = i;
+        d.max_joint = j;
+      }
     }
   d.def = sum / static_cast<double>(n);
   d.rms_error = std::sqrt(sq / static_cast<double>(e.size()));

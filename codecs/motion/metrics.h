@@ -12,6 +12,8 @@ struct Distortion {
   double max_error = 0;   // largest single-joint distance, length units
   double p99_error = 0;   // 99th percentile of the per-joint, per-frame distances
   double rms_error = 0;   // RMS of the same distances
+  Eigen::Index max_frame = 0;  // where max_error is (the first such): row, and joint (bone index)
+  int max_joint = 0;
   double metres_per_unit = 0.0254 / 0.45;
   double def_cm() const { return def * metres_per_unit * 100; }
   double max_cm() const { return max_error * metres_per_unit * 100; }

@@ -276,3 +276,44 @@ TEST_CASE("edges: the bounded codecs refuse another subject's skeleton geometry,
   CHECK(a.code == 0);
   CHECK(a.err.empty());
 }
+
+TEST_CASE("edges: diff agrees with positions and an independent computation on three clips", "[cli][edges][diff]") {
+  const fs::path d = scratch("edges-diff");
+  struct Case {
+    const char *clip, *asf, *encode;
+  };
+  for (const Case c : {Case{"02_03.amc", "02.asf", "--codec bapindex"}, Case{"05_02.amc", "05.asf", "--codec mpeg4 --step 256"},
+                       Case{"16_01.amc", "16.asf", "--codec quant-zstd --step 1024"}}) {
+    INFO(c.clip << " " << c.encode);
+    const std::string clip = data(c.clip), asf = data(c.asf);
+    REQUIRE(run_in(d, "encode " + clip + " " + c.encode + " -o s.bin").code == 0);
+    REQUIRE(run_in(d, "decode s.bin --skeleton " + asf + " -o b.amc").code == 0);
+    const Result r = run_in(d, "diff " + clip + " b.amc --skeleton " + asf + " --json");
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    const auto got = nlohmann::json::parse(r.out);
+    REQUIRE(run_in(d, "positions " + clip + " --asf " + asf + " -o a.csv").code == 0);
+    REQUIRE(run_in(d, "positions b.amc --asf " + asf + " -o b.csv").code == 0);
+    const bap::test::ShellResult py = bap::test::run_command(
+        "python3 " + q((fs::path(BAPBENCH_SOURCE_DIR) / "tests" / "cli" / "scripts" / "joint_error.py").string()) + " " +
+        q((d / "a.csv").string()) + " " + q((d / "b.csv").string()) + " " + asf);
+    REQUIRE(py.code == 0);
+    const auto want = nlohmann::json::parse(py.out);
+    const double upc = got["metres_per_unit"].get<double>() * 100;  // cm per unit
+    // The CSVs hold 6 decimals: agreement to 1e-5 units a joint.
+    CHECK(got["def_units"].get<double>() == Approx(want["def_units"].get<double>()).margin(1e-5 * got["joints"].get<double>()));
+    CHECK(got["max_error_units"].get<double>() == Approx(want["max_error_units"].get<double>()).margin(1e-5));
+    CHECK(got["p99_error_cm"].get<double>() / upc == Approx(want["p99_units"].get<double>()).margin(1e-5));
+    CHECK(got["rms_error_cm"].get<double>() / upc == Approx(want["rms_units"].get<double>()).margin(1e-5));
+    CHECK(got["max_frame"] == want["max_frame"]);
+    CHECK(got["max_joint"] == want["max_joint"]);
+    CHECK(got["max_error_units"].get<double>() > 0);
+    // encode's own figures are the same metric.
+    const Result e = run_in(d, "encode " + clip + " " + c.encode + " -o s2.bin --json");
+    CHECK(nlohmann::json::parse(e.out)["def_cm"].get<double>() == Approx(got["def_cm"].get<double>()).epsilon(1e-4));
+  }
+  const Result same = run_in(d, "diff " + data("02_03.amc") + " " + data("02_03.amc") + " --json");
+  REQUIRE(same.code == 0);
+  CHECK(nlohmann::json::parse(same.out)["max_error_units"] == 0.0);
+  expect_error(d, "diff " + data("02_03.amc") + " " + data("02_01.amc") + " --skeleton " + data("02.asf"), 3, {"frames"});
+}
