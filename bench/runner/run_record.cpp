@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "energy/clock.h"
+#include "reports/csv.h"
 
 namespace bap::bench {
 
@@ -30,6 +31,33 @@ ClipSelection select_run_clips(const std::filesystem::path& data, const std::str
   ClipSelection sel = select_clips(data, split_list(clips), s, keep_going, length_unit);
   for (const auto& sk : sel.corpus.skipped) print_skipped(sk.error);
   return sel;
+}
+
+nlohmann::json table_rows_json(const std::filesystem::path& out, const std::vector<std::string>& folders) {
+  auto typed = [](const std::string& t) -> nlohmann::json {
+    if (t.empty()) return nullptr;
+    if (t == "true" || t == "false") return t == "true";
+    char* end = nullptr;
+    const double d = std::strtod(t.c_str(), &end);
+    if (end == t.c_str() + t.size() && std::isfinite(d)) return d;
+    return t;
+  };
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& folder : folders)
+    for (const char* table : {"table1", "table2", "table3"}) {
+      const std::filesystem::path csv = out / folder / (std::string(table) + ".csv");
+      std::error_code ec;
+      if (!std::filesystem::exists(csv, ec)) continue;
+      const report::CsvTable t = report::read_csv(csv);
+      nlohmann::json rows = nlohmann::json::array();
+      for (const auto& r : t.rows()) {
+        nlohmann::json row = nlohmann::json::object();
+        for (std::size_t c = 0; c < t.header().size() && c < r.size(); ++c) row[t.header()[c]] = typed(r[c]);
+        rows.push_back(std::move(row));
+      }
+      j[folder][table] = std::move(rows);
+    }
+  return j;
 }
 
 nlohmann::json selection_record(const ClipSelection& sel, const std::set<std::string>& failed,

@@ -24,6 +24,11 @@ std::vector<std::string> split_list(const std::string& s);
 ClipSelection select_run_clips(const std::filesystem::path& data, const std::string& clips,
                                       const std::string& shard, bool keep_going,
                                       const std::optional<LengthUnit>& length_unit = std::nullopt);
+// `tables --json`'s "tables": each rate folder's Table 1–3 rows, read back from the CSVs it wrote
+// ({"fps33": {"table1": [{"motion": "jog", "raw_bytes": 11904, ...}], ...}}): numbers as numbers,
+// true/false as booleans, empty cells as null.
+nlohmann::json table_rows_json(const std::filesystem::path& out, const std::vector<std::string>& folders);
+
 // The line a skipped file gets on stderr.
 void print_skipped(const std::string& error);
 

@@ -325,6 +325,7 @@ TablesOutcome run_tables_job(const TablesJob& a) {
                                            : plot_failure.empty() ? nlohmann::json("drawn")
                                                                   : nlohmann::json("missing: " + plot_failure)},
                         {"cut_short", !cut_short.empty()}, {"skipped_by_time_limit", cut_short}};
+    j["tables"] = table_rows_json(out, mj["folders"].get<std::vector<std::string>>());
     fmt::print("{}\n", j.dump(2));
   } else {
   fmt::print("wrote {} (", out.string());

@@ -317,3 +317,19 @@ TEST_CASE("edges: diff agrees with positions and an independent computation on t
   CHECK(nlohmann::json::parse(same.out)["max_error_units"] == 0.0);
   expect_error(d, "diff " + data("02_03.amc") + " " + data("02_01.amc") + " --skeleton " + data("02.asf"), 3, {"frames"});
 }
+
+TEST_CASE("edges: tables --json carries Table 1–3 rows beside the file list", "[cli][edges]") {
+  const fs::path d = scratch("edges-tables-json");
+  const Result r = run_in(d, "tables" + kQuick + " --frames 1:80 --json --out T");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["folders"] == nlohmann::json::array({"fps33"}));
+  for (const char* t : {"table1", "table2", "table3"}) {
+    INFO(t);
+    REQUIRE(j["tables"]["fps33"][t].size() == 1);
+    CHECK(j["tables"]["fps33"][t][0]["motion"] == "jog");
+  }
+  CHECK(j["tables"]["fps33"]["table1"][0]["raw_bytes"].is_number());
+  CHECK(j["tables"]["fps33"]["table1"][0]["realtime_128kbps"].is_boolean());
+}
