@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iterator>
 
 #include "base/atomic_file.h"
@@ -369,7 +370,10 @@ CsvTable build_fig5(const ClipStudy& c) {
   // series: bai-open (the paper's curve), bai-closed (closed-loop indexing), mpeg4 (MPEG-4's own file).
   // budget_bytes is what a whole BAP-Indexing file may take; the mpeg4_point rows are at MPEG-4's exact size.
   CsvTable t({"series", "f", "budget_bytes", "feasible", "fdf", "nd", "file_bytes", "def_units", "def_cm", "mpeg4_point"});
-  auto curve = [&](const char* series, const std::vector<CurveCell>& cells) {
+  auto curve = [&](const char* series, std::vector<CurveCell> cells) {
+    // In the order of f, the swept variable: the point at MPEG-4's size is searched last but belongs
+    // among the others (a curve plotted in file order doubles back to it).
+    std::stable_sort(cells.begin(), cells.end(), [](const CurveCell& a, const CurveCell& b) { return a.f < b.f; });
     for (const auto& p : cells) {
       t.cell(std::string(series)).cell(p.f, 6).cell_int(static_cast<long long>(p.budget_bytes)).cell_bool(p.feasible);
       if (p.feasible) {

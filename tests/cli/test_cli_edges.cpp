@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
@@ -332,4 +334,49 @@ TEST_CASE("edges: tables --json carries Table 1–3 rows beside the file list", 
   }
   CHECK(j["tables"]["fps33"]["table1"][0]["raw_bytes"].is_number());
   CHECK(j["tables"]["fps33"]["table1"][0]["realtime_128kbps"].is_boolean());
+}
+
+TEST_CASE("edges: the figure data is in the order of the swept variable, so no curve doubles back", "[cli][edges][plots]") {
+  const fs::path d = scratch("edges-fig-order");
+  const Result r = run_in(d, "tables" + kQuick + " --out T");
+  REQUIRE(r.code == 0);
+  // Fig. 5: each series in increasing f (the point at MPEG-4's size among the others, not last).
+  const std::string fig5 = bap::read_text_file(d / "T" / "fps33" / "fig5_jog.csv", 1 << 20);
+  std::istringstream in(fig5);
+  std::string line;
+  std::getline(in, line);
+  std::map<std::string, double> last;
+  std::map<std::string, int> rows;
+  bool mpeg4_point_inside = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto c1 = line.find(','), c2 = line.find(',', c1 + 1);
+    const std::string series = line.substr(0, c1);
+    const double f = std::stod(line.substr(c1 + 1, c2 - c1 - 1));
+    INFO(line);
+    if (last.count(series)) CHECK(f >= last[series]);
+    last[series] = f;
+    ++rows[series];
+    if (series == "bai-open" && line.size() > 5 && line.substr(line.size() - 4) == "true" && rows[series] > 1)
+      mpeg4_point_inside = true;
+  }
+  CHECK(rows["bai-open"] > 10);
+  CHECK(rows["bai-closed"] > 10);
+  CHECK(mpeg4_point_inside);
+  // Figs. 4 and 6: the grid by nd, then FDF within each nd.
+  for (const char* fig : {"fig4_jog.csv", "fig6_jog.csv"}) {
+    INFO(fig);
+    std::istringstream g(bap::read_text_file(d / "T" / "fps33" / fig, 1 << 20));
+    std::getline(g, line);
+    std::pair<long, long> prev{-1, -1};
+    int n = 0;
+    while (std::getline(g, line)) {
+      const auto c1 = line.find(','), c2 = line.find(',', c1 + 1);
+      const std::pair<long, long> at{std::stol(line.substr(c1 + 1, c2 - c1 - 1)), std::stol(line.substr(0, c1))};
+      CHECK(at > prev);
+      prev = at;
+      ++n;
+    }
+    CHECK(n > 3);
+  }
 }
