@@ -380,3 +380,17 @@ TEST_CASE("edges: the figure data is in the order of the swept variable, so no c
     CHECK(n > 3);
   }
 }
+
+TEST_CASE("edges: every flag the README and docs show on a command line is one that command takes, and runs",
+          "[cli][edges][docs]") {
+  const fs::path d = scratch("edges-doc-flags");
+  const bap::test::ShellResult r = bap::test::run_command(
+      "python3 " + q((fs::path(BAPBENCH_SOURCE_DIR) / "tests" / "cli" / "scripts" / "doc_flags.py").string()) + " " +
+      q((fs::path(BAPBENCH_BINARY_DIR) / "bench" / "bapbench").string()) + " " + q(BAPBENCH_SOURCE_DIR) + " " +
+      q(d.string()) + " 2>&1");
+  INFO(r.out);
+  CHECK(r.code == 0);
+  CHECK(fs::exists(d / "tables-out" / "fps33" / "table1.csv"));
+  CHECK(fs::exists(d / "frontier-out" / "frontier.csv"));
+  CHECK(fs::exists(d / "p.csv"));
+}
