@@ -77,7 +77,7 @@ TEST_CASE("a reduced frontier of the jog clip: every codec's grid, consistent Pa
   bench::FrontierOptions fo;
   fo.reduced = true;
   fo.encode_reps = 1;
-  fo.codecs = {"bapindex", "mpeg4-fast", "quant-xz", "quant-rans", "zfp"};
+  fo.codecs = bench::parse_codec_list("bapindex,mpeg4-fast,quant-xz,quant-rans,zfp", "--codecs");
   fo.wnic = paper_wnic_profile();
   fo.cpu = cpu_profile_from_tdp("test", 100, 10, 1e9);
   bench::RunnerOptions ro;
@@ -91,7 +91,7 @@ TEST_CASE("a reduced frontier of the jog clip: every codec's grid, consistent Pa
   const bool plots = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
   const auto r = bench::run_frontier(jog, fo, runner, dir, "{}");
   std::size_t expected = 0;
-  for (const auto& c : fo.codecs) expected += find_codec(c).frontier_grid(true).size();
+  for (const auto& c : fo.codecs) expected += find_codec(c.name).frontier_grid(true).size();
   REQUIRE(r.points.size() == expected);
 
   std::set<std::string> on_front;
@@ -163,7 +163,7 @@ TEST_CASE("a frontier whose stop predicate fires keeps the points measured and l
   bench::FrontierOptions fo;
   fo.reduced = true;
   fo.encode_reps = 1;
-  fo.codecs = {"mpeg4-fast"};
+  fo.codecs = bench::parse_codec_list("mpeg4-fast", "--codecs");
   fo.wnic = paper_wnic_profile();
   int asked = 0;
   const std::size_t per_clip = find_codec("mpeg4-fast").frontier_grid(true).size();
@@ -188,4 +188,25 @@ TEST_CASE("a frontier whose stop predicate fires keeps the points measured and l
   CHECK(j["meta"]["command"] == "test");
   CHECK(j["meta"]["cut_short"]["skipped_clips"].size() == 1);
   CHECK(j["meta"]["cut_short"]["skipped_points"].size() == per_clip - 2);
+}
+
+TEST_CASE("codec lists with settings: each value checked, a sweep dimension replaced or added", "[frontier]") {
+  const auto list = bench::parse_codec_list("quant-zstd:level=1,3,19,bounded-pack:max-error=0.1,1:block=8,16,zfp", "--codecs");
+  REQUIRE(list.size() == 3);
+  CHECK(list[0].text() == "quant-zstd:level=1,3,19");
+  CHECK(list[1].text() == "bounded-pack:max-error=0.1,1:block=8,16");
+  CHECK(list[2].settings.empty());
+  // quant-zstd sweeps step; level is added as a dimension of its own.
+  const auto zstd = list[0].grid(true);
+  CHECK(zstd.size() == find_codec("quant-zstd").frontier_grid(true).size() * 3);
+  for (const auto& o : zstd) CHECK((o.at("level") == "1" || o.at("level") == "3" || o.at("level") == "19"));
+  // bounded-pack's max-error sweep is replaced: 2 bounds x 2 blocks.
+  const auto bp = list[1].grid(false);
+  CHECK(bp.size() == 4);
+  CHECK(list[2].grid(true) == find_codec("zfp").frontier_grid(true));
+  CHECK_THROWS_WITH(bench::parse_codec_list("quant-zstd,3", "--codecs"), Catch::Contains("unknown codec '3'"));
+  CHECK_THROWS_WITH(bench::parse_codec_list("quant-zstd:level=0", "--codecs"),
+                    Catch::Contains("quant-zstd: --level: '0' is out of range; allowed: an integer in 1..22"));
+  CHECK_THROWS_WITH(bench::parse_codec_list("zfp,zfp", "--codecs"), Catch::Contains("listed twice"));
+  CHECK_THROWS_WITH(bench::parse_codec_list("zfp:tolerance=1:tolerance=2", "--codecs"), Catch::Contains("given twice"));
 }
