@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "bench/cli/command.h"
+#include "bench/cli/distortion_json.h"
 #include "bench/cli/length_unit_arg.h"
 #include "base/error.h"
 #include "codecs/motion/io.h"
@@ -57,15 +58,9 @@ void run_diff(const DiffArgs& a) {
                         {"skeleton", s.source},
                         {"frames", ma.frames()},
                         {"joints", distinct_joints(s).size()},
-                        {"metres_per_unit", d.metres_per_unit},
-                        {"def_units", d.def},
-                        {"def_cm", d.def_cm()},
-                        {"max_error_units", d.max_error},
-                        {"max_error_cm", d.max_cm()},
-                        {"p99_error_cm", d.p99_cm()},
-                        {"rms_error_cm", d.rms_cm()},
                         {"max_frame", frame},
                         {"max_joint", joint}};
+    j.update(distortion_json(d));
     fmt::print("{}\n", j.dump(2));
     return;
   }

@@ -7,6 +7,7 @@
 
 #include "bench/cli/codec_option_args.h"
 #include "bench/cli/command.h"
+#include "bench/cli/distortion_json.h"
 #include "bench/cli/motion_args.h"
 #include "codecs/codec.h"
 #include "base/atomic_file.h"
@@ -67,14 +68,9 @@ void run_encode(const EncodeArgs& a) {
                           {"trailer", enc.size.trailer}}},
                         {"raw_bytes", static_cast<std::size_t>(raw)},
                         {"ratio", static_cast<double>(enc.bytes.size()) / raw},
-                        {"def_units", d.def},
-                        {"def_cm", d.def_cm()},
-                        {"max_error_units", d.max_error},
-                        {"max_error_cm", d.max_cm()},
-                        {"p99_error_cm", d.p99_cm()},
-                        {"rms_error_cm", d.rms_cm()},
                         {"encode_ms", encode_ms},
                         {"codec_report", report}};
+    j.update(distortion_json(d));
     fmt::print(say, "{}\n", j.dump(2));
     return;
   }

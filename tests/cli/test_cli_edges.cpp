@@ -20,27 +20,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string q(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
-}
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+std::string q(const std::string& s) { return bap::test::shell_quote(s); }
+using Result = bap::test::SplitResult;
 
 // `bapbench args` run in `dir`, stdout and stderr apart.
 Result run_in(const fs::path& dir, const std::string& args) {
-  const fs::path err = dir.parent_path() / (dir.filename().string() + ".stderr");
   std::string cmd = "cd " + q(dir.string()) + " && " + q((fs::path(BAPBENCH_BINARY_DIR) / "bench" / "bapbench").string());
-  cmd += " " + args + " 2>" + q(err.string());
-  const bap::test::ShellResult s = bap::test::run_command(cmd);
-  Result r{s.code, s.out, {}};
-  std::ifstream in(err);
-  r.err.assign(std::istreambuf_iterator<char>(in), {});
-  return r;
+  cmd += " " + args;
+  return bap::test::run_split(cmd, (dir.parent_path() / (dir.filename().string() + ".stderr")).string());
 }
 
 std::string data(const std::string& f) { return q(bap::test::data_file(f).string()); }

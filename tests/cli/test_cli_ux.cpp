@@ -20,27 +20,11 @@ using namespace bap;
 
 namespace {
 
-// POSIX shell single quotes: the test's own way to hand a path to `sh -c` (bapbench uses no shell).
-std::string q(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
-}
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+std::string q(const std::string& s) { return bap::test::shell_quote(s); }
+using Result = bap::test::SplitResult;
 
 // Runs `prefix bapbench args` with stdout and stderr kept apart.
-Result sh(const std::string& cmd, const fs::path& scratch) {
-  const fs::path err = scratch / "stderr.txt";
-  const bap::test::ShellResult s = bap::test::run_command(cmd + " 2>" + q(err.string()));
-  Result r{s.code, s.out, {}};
-  std::ifstream in(err);
-  r.err.assign(std::istreambuf_iterator<char>(in), {});
-  return r;
-}
+Result sh(const std::string& cmd, const fs::path& scratch) { return bap::test::run_split(cmd, (scratch / "stderr.txt").string()); }
 
 std::string bapbench() { return q((fs::path(BAPBENCH_BINARY_DIR) / "bench" / "bapbench").string()); }
 std::string data(const std::string& f) { return q(bap::test::data_file(f).string()); }
