@@ -42,7 +42,7 @@ void CodecOptionArgs::add(CLI::App& sub, bool decode_options_only) {
         help += fmt::format("{}{}: {}", i ? "; " : "", d.codecs[i], d.specs[i]->help);
     }
     CLI::Option* opt = d.specs.front()->kind == OptionKind::flag
-                           ? sub.add_flag("--" + name, values_[name], help + " (bare = 1; --" + name + "=0)")
+                           ? sub.add_flag("--" + name, values_[name], help + " (bare = 1; --" + name + " 0 or --" + name + "=0)")
                            : sub.add_option("--" + name, values_[name], help)->type_name(type);
     flags_[name] = opt;
   }

@@ -189,6 +189,13 @@ TEST_CASE("edges: boolean codec options take --opt 0|1, --opt=0|1 and a bare --o
     CHECK(r.code == 0);
   }
   expect_error(d, "encode " + clip + " --codec bapindex --pack=yes -o q.bai", 2, {"bapindex: --pack: 'yes'", "allowed: 0 or 1"});
+  // search's own flags take the same forms.
+  for (const char* v : {"0", "1"}) {
+    const Result r = run_in(d, "search " + clip + " --frames 1:40 --f 0.5 --nd-step 16 --progress never --json --pack " + v);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    CHECK(nlohmann::json::parse(r.out)["best"]["packed"] == (std::string(v) == "1"));
+  }
 }
 
 TEST_CASE("edges: decode --help names every codec's streams and its decode options", "[cli][edges]") {
