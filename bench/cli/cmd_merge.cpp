@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "bench/cli/command.h"
+#include "base/atomic_file.h"
 #include "reports/merge.h"
 
 namespace bap::cli {
@@ -24,13 +25,15 @@ const Registration reg(
       sub.add_option("shards", a->shards, "shard folders written by `bapbench tables --shard K/N --out DIR` (or `frontier`)")
           ->type_name("DIR")
           ->required()
-          ->expected(1, -1);
+          ->expected(1, -1)
+          ->check(existing_dir("SHARD_DIR"));
       sub.add_flag("!--no-plots", a->plots, "skip the distribution pictures (gnuplot)");
       sub.add_flag("--force", a->force, "write into a folder that holds another commit's results");
       sub.footer(
           "Exit codes: 2 when the shards do not belong together (command, commit, options, corpus or shard set\n"
           "differ; a shard missing or given twice); 3 when a shard folder is unfinished or malformed; 4 on I/O failure.");
       sub.callback([a] {
+        check_output_folder(a->out, "OUT");  // before any shard is read
         std::vector<std::filesystem::path> dirs(a->shards.begin(), a->shards.end());
         report::MergeOptions opt;
         opt.plots = a->plots;

@@ -122,6 +122,7 @@ TEST_CASE("edges: a missing input file or folder exits 4, in every command", "[c
   expect_error(d, "tables --data nodir --out X", 4, {"nodir"});
   expect_error(d, "decode nosuch.bra --skeleton " + data("02.asf") + " -o y.amc", 4, {"nosuch.bra: no such file"});
   expect_error(d, "info nosuch.bvh", 4, {"nosuch.bvh: no such file"});
+  expect_error(d, "merge M nosuchshard", 4, {"nosuchshard: no such folder (SHARD_DIR)"});
 }
 
 TEST_CASE("edges: an output under a regular file exits 4 before any work", "[cli][edges]") {
@@ -135,6 +136,8 @@ TEST_CASE("edges: an output under a regular file exits 4 before any work", "[cli
                {"afile is a file, not a folder (--grid)"});
   expect_error(d, "tables --out afile/t", 4, {"afile is a file, not a folder (--out)"});
   expect_error(d, "frontier --out afile", 4, {"afile: exists and is not a folder (--out)"});
+  fs::create_directories(d / "shard");
+  expect_error(d, "merge afile/m shard", 4, {"afile is a file, not a folder (OUT)"});
 }
 
 TEST_CASE("edges: tables --events with an unknown name leaves no folder", "[cli][edges]") {
