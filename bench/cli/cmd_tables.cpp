@@ -1,11 +1,19 @@
 // bapbench tables: the main job's options (bench/runner/tables_job.h runs it).
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "bench/cli/build_info.h"
 #include "bench/cli/command.h"
+#include "bench/runner/study.h"
 #include "bench/cli/run_args.h"
+#include "bench/runner/codec_list.h"
 #include "bench/runner/run_record.h"
 #include "bench/runner/tables_job.h"
+#include "base/atomic_file.h"
 #include "base/error.h"
 
 namespace bap::cli {
@@ -19,13 +27,39 @@ struct TablesArgs {
   std::string out = "out/tables", events, codecs;
 };
 
+// What the study decodes, from the registry's study rows: each Table 2 row's label and its codec's name.
+std::vector<std::string> study_decodes(std::vector<std::string>* labels_only) {
+  std::vector<std::string> names;
+  for (const auto& [entry, row] : bench::study_rows({})) {
+    if (!row->table2) continue;
+    for (const std::string& n : {entry->name, row->label})
+      if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+    if (row->label != entry->name) labels_only->push_back(row->label);
+  }
+  return names;
+}
+
 void run_tables(const TablesArgs& a, CLI::App& sub) {
   bench::TablesJob job = a.job;
+  // Names first (a typo is a usage error, not a run of n/a cells), then the clips.
+  std::vector<std::string> labels;
+  const std::vector<std::string> decodes = study_decodes(&labels);
+  for (const auto& c : bench::parse_codec_list(a.codecs, "--codecs", labels)) {
+    if (!c.settings.empty())
+      throw UsageError(fmt::format("--codecs {}: tables times the study's own streams, so settings do not apply "
+                                   "here; `bapbench frontier --codecs {}` sweeps them",
+                                   c.text(), c.text()));
+    if (std::find(decodes.begin(), decodes.end(), c.name) == decodes.end())
+      throw UsageError(fmt::format("--codecs: tables decodes no {} stream (it times: {}); `bapbench frontier --codecs {}` "
+                                   "measures it",
+                                   c.name, fmt::join(decodes, ", "), c.name));
+    job.codecs.push_back(c.name);
+  }
+  check_output_folder(a.out, "--out");
   job.selection = a.corpus.select();
   a.meters.apply(job.meters);
   job.meter_list = a.meters.meters;
   job.events = bench::split_list(a.events);
-  job.codecs = bench::split_list(a.codecs);
   job.wnic = a.profiles.wnic;
   job.cpu = a.profiles.cpu;
   job.keep_going = a.corpus.keep_going;

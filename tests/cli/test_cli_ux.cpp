@@ -20,27 +20,11 @@ using namespace bap;
 
 namespace {
 
-// POSIX shell single quotes: the test's own way to hand a path to `sh -c` (bapbench uses no shell).
-std::string q(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
-}
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+std::string q(const std::string& s) { return bap::test::shell_quote(s); }
+using Result = bap::test::SplitResult;
 
 // Runs `prefix bapbench args` with stdout and stderr kept apart.
-Result sh(const std::string& cmd, const fs::path& scratch) {
-  const fs::path err = scratch / "stderr.txt";
-  const bap::test::ShellResult s = bap::test::run_command(cmd + " 2>" + q(err.string()));
-  Result r{s.code, s.out, {}};
-  std::ifstream in(err);
-  r.err.assign(std::istreambuf_iterator<char>(in), {});
-  return r;
-}
+Result sh(const std::string& cmd, const fs::path& scratch) { return bap::test::run_split(cmd, (scratch / "stderr.txt").string()); }
 
 std::string bapbench() { return q((fs::path(BAPBENCH_BINARY_DIR) / "bench" / "bapbench").string()); }
 std::string data(const std::string& f) { return q(bap::test::data_file(f).string()); }
@@ -83,7 +67,7 @@ TEST_CASE("tables: --out naming a regular file is an I/O failure (exit 4)", "[cl
 
 TEST_CASE("usage errors are one bapbench: line with exit 2", "[cli][errors]") {
   auto dir = bap::test::scratch_dir("ux-usage");
-  expect_error(sh(bapbench() + " info /nonexistent/x.amc", dir), 2, "/nonexistent/x.amc");
+  expect_error(sh(bapbench() + " info /nonexistent/x.amc", dir), 4, "/nonexistent/x.amc: no such file");  // I/O, not usage
   expect_error(sh(bapbench() + " info " + data("02_03.amc") + " --fps abc", dir), 2, "--fps");
   expect_error(sh(bapbench() + " info " + data("02_03.amc") + " --fps -5", dir), 2, "--fps");
   expect_error(sh(bapbench() + " tables --fps -3 --out " + q((dir / "o").string()), dir), 2, "--fps");
@@ -93,7 +77,7 @@ TEST_CASE("usage errors are one bapbench: line with exit 2", "[cli][errors]") {
                2, "nosuch_event_xyz");
   expect_error(sh(bapbench() + " tables --progress sometimes", dir), 2, "--progress");
   expect_error(sh(bapbench() + " nosuchcommand", dir), 2);
-  CHECK(!fs::exists(dir / "o" / "machine.json"));
+  CHECK(!fs::exists(dir / "o"));  // no folder is made before every option is checked
 }
 
 TEST_CASE("bapbench_profile --reps abc is a usage error, not an abort", "[cli][errors]") {
@@ -184,7 +168,7 @@ TEST_CASE("progress: --progress always prints one line per step with elapsed tim
   const std::string base = bapbench() + " tables --clips jog --no-native --max-nd-values 3 --min-time 0.01 --min-reps 2";
   Result a = sh(base + " --progress always --out " + q((dir / "a").string()), dir);
   REQUIRE(a.code == 0);
-  CHECK(a.err.find("[1/1] fps33 02_03") != std::string::npos);
+  CHECK(a.err.find("[0/1] fps33 02_03") != std::string::npos);  // finished units, then ETA
   CHECK(a.err.find("elapsed") != std::string::npos);
   CHECK(a.err.find("ETA") != std::string::npos);
   CHECK(lines(a.err) >= 3);
