@@ -40,7 +40,10 @@ std::vector<std::string> split(const std::string& s, char sep) {
 std::vector<CodecOptions> CodecChoice::grid(bool reduced) const {
   if (!entry) return {};
   std::vector<SweepDimension> sweep = entry->frontier_sweep;
-  for (const auto& [option, values] : settings) {
+  for (const auto& setting : settings) {
+    // Not a structured binding: clang 14 (CI's sanitizer build) cannot capture one in the lambda.
+    const std::string& option = setting.first;
+    const auto& values = setting.second;
     auto it = std::find_if(sweep.begin(), sweep.end(), [&](const SweepDimension& d) { return d.option == option; });
     if (it != sweep.end()) {
       it->full = it->reduced = values;
