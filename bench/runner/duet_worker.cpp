@@ -123,7 +123,9 @@ DuetWorker::DuetWorker(const DuetWorkerOptions& o, const ProgressFn& progress) :
               im.codecs.push_back(entry.create({{"decoder", path}}));
               decoders.emplace_back(e.label + "@" + path, im.codecs.back().get());
             }
-          for (const auto& [label, codec] : decoders) {
+          for (const auto& decoder : decoders) {
+            const std::string& label = decoder.first;
+            const Codec* codec = decoder.second;  // not a structured binding: clang 14 cannot capture one
             im.placed.emplace_back(e.stream.enc.bytes, frames, dofs);
             Placed* pl = &im.placed.back();
             DuetCell c = base;
