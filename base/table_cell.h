@@ -22,8 +22,6 @@ struct TableCell {
   static TableCell real(double v, int precision = 6) { return {Real{v, precision}}; }
   static TableCell real(std::optional<double> v, int precision = 6) { return v ? real(*v, precision) : empty(); }
   static TableCell text(std::string v) { return {std::move(v)}; }
-  // The number it holds (a boolean as 0/1), or none.
-  std::optional<double> number() const;
 };
 
 struct NamedCell {
@@ -39,12 +37,5 @@ struct FigureRows {
   std::vector<std::string> header;
   std::vector<std::vector<TableCell>> rows;
 };
-
-inline std::optional<double> TableCell::number() const {
-  if (const auto* b = std::get_if<bool>(&value)) return *b ? 1.0 : 0.0;
-  if (const auto* i = std::get_if<long long>(&value)) return static_cast<double>(*i);
-  if (const auto* r = std::get_if<Real>(&value)) return r->value;
-  return std::nullopt;
-}
 
 }  // namespace bap

@@ -141,7 +141,6 @@ struct ClipStudy {
   int online_cpus = 0;
   double decode_seconds = 0;
   int decode_rounds = 1;         // rounds whose samples are pooled (bench::measure_decode_rounds)
-  int search_threads = 1;        // OpenMP threads of the timed searches (Table 3)
 
   const StudyStream* budget() const;
   const StudyStream* find(const std::string& label) const;

@@ -122,12 +122,12 @@ void table2(std::string& o, const std::vector<ClipStudy>& clips) {
 
 void table3(std::string& o, const std::vector<ClipStudy>& clips) {
   if (clips.empty()) return;
-  const int threads = clips.front().search_threads;
   std::vector<const StudyStream*> encodes, searches;
   for (const auto& s : clips.front().streams) {
     if (!s.encode_timing.empty()) encodes.push_back(&s);
     if (!s.search_timing.empty()) searches.push_back(&s);
   }
+  const int threads = searches.empty() ? 1 : searches.front()->search.threads;
   o += "| motion |";
   for (const auto* r : encodes) o += fmt::format(" {} encode ms (median/min) |", r->title);
   for (const auto* r : searches)

@@ -322,7 +322,6 @@ PreparedClip prepare_clip(const ClipSpec& spec, const StudyOptions& opt, const P
   c.duration_s = m.duration_s();
   c.raw_bytes = 4 * c.frames * c.dofs;  // float32 values: the 4mn of eq. 6
   c.metres_per_unit = m.skeleton.metres_per_unit;
-  c.search_threads = omp_get_max_threads();
 
   ForwardKinematics fk(m.skeleton);
   const JointPositions original = fk.positions(m.X);
