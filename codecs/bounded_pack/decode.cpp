@@ -42,8 +42,8 @@ DecodePath resolve(DecodePath path) {
 // Rows 0..last of block b by kernel k; a SIMD kernel runs on a zero-padded copy
 // of the block where its over-read would pass the stream's end (the scalar one
 // reads at most 3 bytes on, into the trailer).
-void run_block(const Header &h, std::span<const std::byte> bytes,
-               std::uint32_t b, BlockKernel k, const StreamPlan &plan,
+void run_block(const Header &h, const StreamPlan &plan,
+               std::span<const std::byte> bytes, std::uint32_t b, BlockKernel k,
                std::uint32_t last, std::uint32_t from, float *out,
                BlockState &st, std::vector<std::byte> &pad) {
   const std::size_t begin = h.payload_at + h.block_at[b];
@@ -111,7 +111,7 @@ void decode(std::span<const std::byte> bytes, MotionMatrix &out,
   BlockState st(plan, lanes_of(simd));
   std::vector<std::byte> pad;
   for (std::uint32_t b = 0; b < h.blocks; ++b)
-    run_block(h, bytes, b, simd, plan, h.rows(b) - 1, 0,
+    run_block(h, plan, bytes, b, simd, h.rows(b) - 1, 0,
               out.data() + std::size_t{h.first_frame(b)} * h.dofs, st, pad);
 }
 
@@ -131,7 +131,7 @@ public:
     check_sample_args(t, pose, frames(), dofs());
     const auto at = static_cast<std::uint32_t>(t);
     const std::uint32_t row = at % h_.block;
-    run_block(h_, bytes_, at / h_.block, simd_, plan_, row, row, pose.data(),
+    run_block(h_, plan_, bytes_, at / h_.block, simd_, row, row, pose.data(),
               st_, pad_);
   }
 

@@ -21,13 +21,12 @@ int bits_of(std::uint32_t v) { return v == 0 ? 0 : 32 - std::countl_zero(v); }
 std::uint32_t zigzag(std::int64_t v) {
   return static_cast<std::uint32_t>((v << 1) ^ (v >> 63));
 }
-// The residual as stored: r + 2^(w−1), which fits w bits exactly when zigzag(r)
-// does (one subtract to undo).
-std::uint32_t offset_binary(std::uint32_t z, int w) {
+// The residual as stored: r + ⌊2^w / 2⌋ − up (one subtract to undo).
+std::uint32_t offset_binary(std::uint32_t z, int w, int up) {
   const std::int64_t r = (z & 1) ? -static_cast<std::int64_t>(z >> 1) - 1
                                  : static_cast<std::int64_t>(z >> 1);
-  return static_cast<std::uint32_t>(r +
-                                    (w > 0 ? std::int64_t{1} << (w - 1) : 0));
+  return static_cast<std::uint32_t>(
+      r + (w > 0 ? std::int64_t{1} << (w - 1) : 0) - up);
 }
 
 // Appends values LSB first; flush() ends the row on a byte.
@@ -60,10 +59,49 @@ private:
 // (the block's first frame: 0).
 struct ColumnResiduals {
   std::vector<std::uint32_t> z;    // n
-  std::vector<std::uint8_t> width; // per block: bits of its largest residual
-  std::uint8_t floor = 0; // the stream's width floor (max width − 15, ≥ 0)
-  std::uint64_t bits = 0; // Σ rows × max(width, floor)
+  std::vector<std::uint8_t> width; // per block: its residuals' width
+  std::vector<std::uint8_t> up;    // per block: the bias lowered by one
+  bool flip = false; // the width fields carry `up` (FORMAT.md: column flag)
+  // The stream's width floor and the bits of a block's width excess over it:
+  // the narrowest block's width and the bits of the widest's excess, with at
+  // most kMaxWidthBits bits and floor + 2^bits − 1 ≤ kMaxWidth (FORMAT.md);
+  // blocks below the floor are widened to it.
+  std::uint8_t floor = 0, excess_bits = 0;
+  std::uint64_t bits = 0; // Σ rows × width, and the width fields
+  int field_bits() const { return excess_bits + (flip ? 1 : 0); }
 };
+
+// The narrowest width w for residuals in [lo, hi] at bias ⌊2^w/2⌋ − up, which
+// holds [up − ⌊2^w/2⌋, up + 2^w − 1 − ⌊2^w/2⌋] (w = 0: just up).
+int width_for(std::int64_t lo, std::int64_t hi, int up) {
+  for (int w = 0;; ++w) {
+    const std::int64_t half = w > 0 ? std::int64_t{1} << (w - 1) : 0;
+    if (lo >= up - half && hi <= up + (std::int64_t{1} << w) - 1 - half)
+      return w;
+  }
+}
+
+// Floor and excess bits for the blocks' widths; the bits they cost.
+void lay_out(ColumnResiduals &r, const Header &h) {
+  const auto [lo, hi] = std::minmax_element(r.width.begin(), r.width.end());
+  const int narrowest = *lo, widest = *hi;
+  constexpr int kMaxExcess = (1 << impl::kMaxWidthBits) - 1;
+  if (widest - narrowest > kMaxExcess) {
+    r.excess_bits = impl::kMaxWidthBits;
+    r.floor = static_cast<std::uint8_t>(widest - kMaxExcess);
+  } else {
+    r.excess_bits = static_cast<std::uint8_t>(
+        bits_of(static_cast<std::uint32_t>(widest - narrowest)));
+    r.floor = static_cast<std::uint8_t>(std::max(
+        0, std::min(narrowest, impl::kMaxWidth - ((1 << r.excess_bits) - 1))));
+  }
+  r.bits = 0;
+  for (std::uint32_t b = 0; b < h.blocks; ++b) {
+    // A wider field at the same bias holds what the narrower one held.
+    r.width[b] = std::max(r.width[b], r.floor);
+    r.bits += std::uint64_t{h.rows(b) - 1} * r.width[b] + r.field_bits();
+  }
+}
 
 ColumnResiduals residuals(const std::vector<std::int32_t> &k, std::uint32_t n,
                           std::uint32_t m, std::uint32_t c, const Header &h,
@@ -71,25 +109,32 @@ ColumnResiduals residuals(const std::vector<std::int32_t> &k, std::uint32_t n,
   ColumnResiduals r;
   r.z.assign(n, 0);
   r.width.assign(h.blocks, 0);
+  r.up.assign(h.blocks, 0);
+  std::vector<std::int64_t> lo(h.blocks, 0), hi(h.blocks, 0);
   for (std::uint32_t b = 0; b < h.blocks; ++b) {
     const std::uint32_t f = h.first_frame(b), e = f + h.rows(b);
-    std::uint32_t top = 0;
     for (std::uint32_t t = f + 1; t < e; ++t) {
       const std::int64_t k1 = k[std::size_t{t - 1} * m + c],
                          k2 = t >= f + 2 ? k[std::size_t{t - 2} * m + c] : k1;
       const std::int64_t pred = order2 ? 2 * k1 - k2 : k1;
-      r.z[t] = zigzag(std::int64_t{k[std::size_t{t} * m + c]} - pred);
-      top = std::max(top, r.z[t]);
+      const std::int64_t e1 = std::int64_t{k[std::size_t{t} * m + c]} - pred;
+      r.z[t] = zigzag(e1);
+      lo[b] = t == f + 1 ? e1 : std::min(lo[b], e1);
+      hi[b] = t == f + 1 ? e1 : std::max(hi[b], e1);
     }
-    r.width[b] = static_cast<std::uint8_t>(bits_of(top));
+    r.width[b] = static_cast<std::uint8_t>(width_for(lo[b], hi[b], 0));
   }
-  const int widest = *std::max_element(r.width.begin(), r.width.end());
-  r.floor = static_cast<std::uint8_t>(std::max(0, widest - 15));
+  lay_out(r, h);
+  // With a bias bit in every width field: each block at its narrower bias.
+  ColumnResiduals f = r;
+  f.flip = true;
   for (std::uint32_t b = 0; b < h.blocks; ++b) {
-    r.width[b] = std::max(r.width[b], r.floor);
-    r.bits += std::uint64_t{h.rows(b) - 1} * r.width[b];
+    const int w0 = width_for(lo[b], hi[b], 0), w1 = width_for(lo[b], hi[b], 1);
+    f.width[b] = static_cast<std::uint8_t>(std::min(w0, w1));
+    f.up[b] = w1 < w0;
   }
-  return r;
+  lay_out(f, h);
+  return f.bits < r.bits ? f : r;
 }
 
 // Bits a PFOR escape would save on one block column: the best narrower width,
@@ -156,25 +201,29 @@ Encoded encode(const Motion &m, const Params &p, EncodeReport *report) {
         p.predictor == Predictor::order2 ||
         (p.predictor == Predictor::automatic && r2.bits < r1.bits);
     res[c] = std::move(use2 ? r2 : r1);
-    col.flags = use2 ? impl::kOrder2 : 0;
+    col.flags = static_cast<std::uint8_t>(
+        (use2 ? impl::kOrder2 : 0) |
+        (res[c].excess_bits << impl::kWidthBitsShift) |
+        (res[c].flip ? impl::kBiasBit : 0));
     col.width_floor = res[c].floor;
     rep.order2_columns += use2;
     ++rep.columns;
   }
+
   std::vector<std::byte> payload;
   h.block_at.resize(h.blocks);
   const std::uint32_t base_bytes = h.base_row_bytes();
   for (std::uint32_t b = 0; b < h.blocks; ++b) {
     h.block_at[b] = static_cast<std::uint32_t>(payload.size());
     const std::uint32_t f = h.first_frame(b), rows = h.rows(b);
-    for (std::uint32_t c = 0; c < cols; c += 2) {
-      const auto lo =
-          static_cast<std::uint32_t>(res[c].width[b] - h.column[c].width_floor);
-      const std::uint32_t hi =
-          c + 1 < cols ? res[c + 1].width[b] - h.column[c + 1].width_floor : 0;
-      payload.push_back(static_cast<std::byte>(lo | (hi << 4)));
-    }
     BitWriter w(payload);
+    for (std::uint32_t c = 0; c < cols; ++c)
+      w.put(static_cast<std::uint32_t>(
+                ((res[c].width[b] - h.column[c].width_floor)
+                 << (res[c].flip ? 1 : 0)) |
+                res[c].up[b]),
+            res[c].field_bits());
+    w.flush();
     for (std::uint32_t c = 0; c < cols; ++c)
       w.put(static_cast<std::uint32_t>(k[std::size_t{f} * cols + c] -
                                        h.column[c].kmin),
@@ -183,10 +232,11 @@ Encoded encode(const Motion &m, const Params &p, EncodeReport *report) {
     const std::size_t rows_at = payload.size();
     for (std::uint32_t t = f + 1; t < f + rows; ++t) {
       for (std::uint32_t c = 0; c < cols; ++c)
-        w.put(offset_binary(res[c].z[t], res[c].width[b]), res[c].width[b]);
+        w.put(offset_binary(res[c].z[t], res[c].width[b], res[c].up[b]),
+              res[c].width[b]);
       w.flush();
     }
-    rep.width_bytes += h.nibble_bytes();
+    rep.width_bytes += h.width_row_bytes();
     rep.base_bytes += base_bytes;
     rep.residual_bytes += payload.size() - rows_at;
     for (std::uint32_t c = 0; c < cols; ++c)

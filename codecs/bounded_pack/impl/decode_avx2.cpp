@@ -52,7 +52,7 @@ BAP_AVX2 void decode_block_avx2(const StreamPlan &p, const std::byte *block,
   const std::uint32_t m = p.m, octets = (m + 7) / 8;
   const std::uint32_t row_bytes = residual_layout(p, block, st);
   st.rows4.build(st.bit.data(), st.width.data(), m, p.padded, 4);
-  const std::byte *row = block + p.nibble_bytes;
+  const std::byte *row = block + p.width_row_bytes;
   __m256i k1[kMaxDofs / 8], k2[kMaxDofs / 8];
   for (std::uint32_t g = 0; g < octets; ++g) {
     k1[g] = k2[g] = _mm256_add_epi32(fields(row, p.base, g), octet(p.kmin, g));
@@ -60,12 +60,9 @@ BAP_AVX2 void decode_block_avx2(const StreamPlan &p, const std::byte *block,
       store_values(k1[g], p.step.data() + 8 * g, out + 8 * g, m - 8 * g);
   }
   row += p.base_row_bytes;
-  const __m256i one = _mm256_set1_epi32(1);
   for (std::uint32_t i = 1; i <= last; ++i, row += row_bytes) {
     for (std::uint32_t g = 0; g < octets; ++g) {
-      const __m256i bias =
-          _mm256_srli_epi32(_mm256_add_epi32(octet(st.rows4.mask, g), one), 1);
-      const __m256i r = _mm256_sub_epi32(fields(row, st.rows4, g), bias);
+      const __m256i r = _mm256_sub_epi32(fields(row, st.rows4, g), octet(st.bias, g));
       const __m256i a = k1[g];
       k1[g] = _mm256_add_epi32(
           _mm256_add_epi32(a, _mm256_and_si256(octet(p.order2, g),

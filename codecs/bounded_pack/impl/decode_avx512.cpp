@@ -40,26 +40,28 @@ BAP_AVX512 inline __m512i lanes_up(__m512i v,
   }
 }
 
-// Group g's residual unpack from the block's nibbles; `carry` is the bits of
+// The unpack of group g of a row laid out by `u` (a RowUnpack of 16 lanes).
+BAP_AVX512 inline Unpack row_group(const std::byte *row, const RowUnpack &u,
+                                   std::uint32_t g) {
+  return {row + u.window[g], _mm512_loadu_si512(u.bytes.data() + 16 * g),
+          _mm512_loadu_si512(u.shift.data() + 16 * g),
+          _mm512_loadu_si512(u.mask.data() + 16 * g), _mm512_setzero_si512()};
+}
+
+// Group g's residual unpack from the block's width row; `carry` is the bits of
 // the groups before it.
 BAP_AVX512 inline Unpack residual_group(const StreamPlan &p,
-                                        const std::byte *nibbles,
+                                        const std::byte *width_row,
                                         const std::byte *rows, std::uint32_t g,
                                         std::uint32_t &carry) {
   const __mmask16 live = static_cast<__mmask16>(
       p.m - 16 * g >= 16 ? 0xffff : (1u << (p.m - 16 * g)) - 1);
-  // Lane c holds nibble byte c/2; odd lanes take the high nibble.
-  const __m128i eight =
-      _mm_loadl_epi64(reinterpret_cast<const __m128i *>(nibbles + 8 * g));
-  const __m128i pairs = _mm_shuffle_epi8(
-      eight, _mm_setr_epi8(0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7));
-  const __m512i odd =
-      _mm512_setr_epi32(0, 4, 0, 4, 0, 4, 0, 4, 0, 4, 0, 4, 0, 4, 0, 4);
-  const __m512i nib =
-      _mm512_and_si512(_mm512_srlv_epi32(_mm512_cvtepu8_epi32(pairs), odd),
-                       _mm512_set1_epi32(15));
+  const Unpack wu = row_group(width_row, p.widths, g);
+  const __m512i f = fields(wu.window, wu),
+                up = _mm512_loadu_si512(p.bias_bit + 16 * g);
   const __m512i width =
-      _mm512_maskz_add_epi32(live, nib, _mm512_loadu_si512(p.floor + 16 * g));
+      _mm512_maskz_add_epi32(live, _mm512_srlv_epi32(f, up),
+                             _mm512_loadu_si512(p.floor + 16 * g));
   __m512i sum = _mm512_add_epi32(width, lanes_up(width, 1));
   sum = _mm512_add_epi32(sum, lanes_up(sum, 2));
   sum = _mm512_add_epi32(sum, lanes_up(sum, 4));
@@ -78,7 +80,8 @@ BAP_AVX512 inline Unpack residual_group(const StreamPlan &p,
   return {rows + window,
           _mm512_add_epi32(spread, _mm512_set1_epi32(0x03020100)),
           _mm512_and_si512(bit, _mm512_set1_epi32(7)),
-          _mm512_sub_epi32(top, one), _mm512_srli_epi32(top, 1)};
+          _mm512_sub_epi32(top, one),
+          _mm512_sub_epi32(_mm512_srli_epi32(top, 1), _mm512_and_si512(f, up))};
 }
 
 // G groups in registers (G = 64: any width, the state spills to the stack).
@@ -88,18 +91,14 @@ BAP_AVX512 void run_block(const StreamPlan &p, const std::byte *block,
   const std::uint32_t m = p.m, groups = G < kMaxDofs / 16 ? G : p.padded / 16;
   const __mmask16 tail =
       static_cast<__mmask16>(m % 16 ? (1u << (m % 16)) - 1 : 0xffff);
-  const std::byte *first = block + p.nibble_bytes;
+  const std::byte *first = block + p.width_row_bytes;
   const std::byte *rows = first + p.base_row_bytes;
   __m512i k1[G], k2[G], o2[G];
   __m512 step[G];
   Unpack u[G];
   std::uint32_t carry = 0;
   for (std::uint32_t g = 0; g < groups; ++g) {
-    const Unpack base{first + p.base.window[g],
-                      _mm512_loadu_si512(p.base.bytes.data() + 16 * g),
-                      _mm512_loadu_si512(p.base.shift.data() + 16 * g),
-                      _mm512_loadu_si512(p.base.mask.data() + 16 * g),
-                      _mm512_setzero_si512()};
+    const Unpack base = row_group(first, p.base, g);
     k1[g] = k2[g] = _mm512_add_epi32(fields(base.window, base),
                                      _mm512_loadu_si512(p.kmin + 16 * g));
     o2[g] = _mm512_loadu_si512(p.order2 + 16 * g);

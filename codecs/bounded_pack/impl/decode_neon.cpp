@@ -48,7 +48,7 @@ void decode_block_neon(const StreamPlan &p, const std::byte *block,
   const std::uint32_t m = p.m, quads = (m + 3) / 4;
   const std::uint32_t row_bytes = residual_layout(p, block, st);
   st.rows4.build(st.bit.data(), st.width.data(), m, p.padded, 4);
-  const std::byte *row = block + p.nibble_bytes;
+  const std::byte *row = block + p.width_row_bytes;
   uint32x4_t k1[kMaxDofs / 4], k2[kMaxDofs / 4];
   for (std::uint32_t q = 0; q < quads; ++q) {
     k1[q] = k2[q] = vaddq_u32(fields(row, p.base, q), quad(p.kmin, q));
@@ -56,12 +56,10 @@ void decode_block_neon(const StreamPlan &p, const std::byte *block,
       store_values(k1[q], p.step.data() + 4 * q, out + 4 * q, m - 4 * q);
   }
   row += p.base_row_bytes;
-  const uint32x4_t one = vdupq_n_u32(1);
   for (std::uint32_t i = 1; i <= last; ++i, row += row_bytes) {
     for (std::uint32_t q = 0; q < quads; ++q) {
-      const uint32x4_t bias =
-          vshrq_n_u32(vaddq_u32(quad(st.rows4.mask.data(), q), one), 1);
-      const uint32x4_t r = vsubq_u32(fields(row, st.rows4, q), bias);
+      const uint32x4_t r =
+          vsubq_u32(fields(row, st.rows4, q), quad(st.bias.data(), q));
       const uint32x4_t a = k1[q];
       k1[q] = vaddq_u32(
           vaddq_u32(a, vandq_u32(quad(p.order2, q), vsubq_u32(a, k2[q]))), r);

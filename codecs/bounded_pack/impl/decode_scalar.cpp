@@ -25,13 +25,14 @@ void RowUnpack::build(const std::uint32_t *bit, const std::uint32_t *width,
 StreamPlan::StreamPlan(const Header &h, std::uint32_t lanes)
     : m(h.dofs), padded((h.dofs + 15) / 16 * 16) {
   step.assign(padded, 0.0f);
-  arena.assign(5 * std::size_t{padded}, 0);
-  kmin = arena.data();
-  order2 = kmin + padded;
-  base_bit = order2 + padded;
-  base_width = base_bit + padded;
-  floor = base_width + padded;
-  std::uint32_t bit = 0;
+  arena.assign(8 * std::size_t{padded}, 0);
+  std::uint32_t *a = arena.data();
+  for (std::uint32_t **v : {&kmin, &order2, &base_bit, &base_width, &width_bit,
+                            &width_bits, &floor, &bias_bit}) {
+    *v = a;
+    a += padded;
+  }
+  std::uint32_t bit = 0, wbit = 0;
   for (std::uint32_t c = 0; c < m; ++c) {
     const Column &col = h.column[c];
     step[c] =
@@ -40,41 +41,38 @@ StreamPlan::StreamPlan(const Header &h, std::uint32_t lanes)
     order2[c] = (col.flags & kOrder2) ? ~0u : 0u;
     base_bit[c] = bit;
     base_width[c] = col.base_width;
+    width_bit[c] = wbit;
+    width_bits[c] = col.width_bits();
     floor[c] = col.width_floor;
+    bias_bit[c] = col.bias_bit();
     bit += col.base_width;
+    wbit += col.width_bits();
   }
-  nibble_bytes = h.nibble_bytes();
+  width_row_bytes = (wbit + 7) / 8;
   base_row_bytes = (bit + 7) / 8;
-  if (lanes)
+  if (lanes) {
     base.build(base_bit, base_width, m, padded, lanes);
+    widths.build(width_bit, width_bits, m, padded, lanes);
+  }
 }
-
-namespace {
-inline std::uint32_t field(const std::byte *row, std::uint32_t bit,
-                           std::uint32_t width) {
-  return (load_le<std::uint32_t>(row + (bit >> 3)) >> (bit & 7)) &
-         ((1u << width) - 1);
-}
-} // namespace
 
 void decode_block_scalar(const StreamPlan &p, const std::byte *block,
                          std::uint32_t last, std::uint32_t from, float *out,
                          BlockState &st) {
   const std::uint32_t m = p.m;
   const std::uint32_t row_bytes = residual_layout(p, block, st);
-  const std::byte *row = block + p.nibble_bytes;
+  const std::byte *row = block + p.width_row_bytes;
   std::uint32_t *k1 = st.k1.data();
   std::uint32_t *k2 = st.k2.data();
   for (std::uint32_t c = 0; c < m; ++c)
     k1[c] = k2[c] = p.kmin[c] + field(row, p.base_bit[c], p.base_width[c]);
+  row += p.base_row_bytes;
   if (from == 0)
     for (std::uint32_t c = 0; c < m; ++c)
       out[c] = static_cast<float>(static_cast<std::int32_t>(k1[c])) * p.step[c];
-  row += p.base_row_bytes;
   for (std::uint32_t i = 1; i <= last; ++i, row += row_bytes) {
     for (std::uint32_t c = 0; c < m; ++c) {
-      const std::uint32_t r =
-          field(row, st.bit[c], st.width[c]) - ((1u << st.width[c]) >> 1);
+      const std::uint32_t r = field(row, st.bit[c], st.width[c]) - st.bias[c];
       const std::uint32_t a = k1[c], k = a + (p.order2[c] & (a - k2[c])) + r;
       k2[c] = a;
       k1[c] = k;

@@ -25,15 +25,25 @@ std::uint32_t block_count(std::uint32_t frames, std::uint32_t block) {
                           (std::uint64_t{frames} + block - 1) / block);
 }
 
-std::uint32_t Header::base_row_bytes() const {
+namespace {
+template <class F> std::uint32_t row_bytes(const std::vector<Column> &cols, F f) {
   std::uint32_t bits = 0;
-  for (const Column &c : column)
-    bits += c.base_width;
+  for (const Column &c : cols)
+    bits += f(c);
   return (bits + 7) / 8;
 }
+} // namespace
+
+std::uint32_t Header::width_row_bytes() const {
+  return row_bytes(column, [](const Column &c) { return c.width_bits(); });
+}
+std::uint32_t Header::base_row_bytes() const {
+  return row_bytes(column, [](const Column &c) { return c.base_width; });
+}
+
 
 Encoded write_container(const Header &h, std::span<const std::byte> payload,
-                        std::size_t nibble_bytes) {
+                        std::size_t width_bytes) {
   ByteWriter w;
   bounded::impl::write_head(w, kHead, h);
   w.put<std::uint32_t>(h.block);
@@ -48,23 +58,8 @@ Encoded write_container(const Header &h, std::span<const std::byte> payload,
   }
   for (std::uint32_t at : h.block_at)
     w.put<std::uint32_t>(at);
-  return bounded::impl::seal(w, kHead, payload, nibble_bytes);
+  return bounded::impl::seal(w, kHead, payload, width_bytes);
 }
-
-namespace {
-// The reason a block's widths were refused, found again on the slow path.
-[[noreturn]] void fail_widths(const Header &h, const ByteReader &r,
-                              const std::byte *nib, std::uint32_t b,
-                              std::size_t at) {
-  for (std::uint32_t c = 0; c < h.dofs; ++c)
-    if (width_of(h, nib, c) > kMaxWidth)
-      r.fail_at(at + c / 2,
-                fmt::format("block {} column {}: width {} above {} bits", b, c,
-                            width_of(h, nib, c), kMaxWidth));
-  r.fail_at(at + h.dofs / 2,
-            fmt::format("block {}: padding nibble is not zero", b));
-}
-} // namespace
 
 Header parse_header(std::span<const std::byte> bytes, const std::string &file) {
   Header h;
@@ -79,6 +74,7 @@ Header parse_header(std::span<const std::byte> bytes, const std::string &file) {
               fmt::format("block length {} and count {} do not fit {} frames",
                           h.block, h.blocks, h.frames));
   h.payload_bytes = r.get<std::uint32_t>("payload size");
+
   // Everything below is sized by dofs and blocks: check it fits the file before
   // reading it.
   const std::uint64_t tables =
@@ -100,13 +96,20 @@ Header parse_header(std::span<const std::byte> bytes, const std::string &file) {
   for (std::uint32_t c = 0; c < h.dofs; ++c) {
     const Column &col = h.column[c];
     const std::size_t where = table_at + kColumnBytes * c;
-    if (col.flags & ~kOrder2)
+    if (col.flags & ~kKnownFlags)
       r.fail_at(where + 1,
                 fmt::format("column {}: unknown flags 0x{:02x}", c, col.flags));
     if (col.base_width > kMaxWidth || col.width_floor > kMaxWidth)
       r.fail_at(where + 2,
                 fmt::format("column {}: widths {} and {} above {} bits", c,
                             col.base_width, col.width_floor, kMaxWidth));
+    // The widest residual a block can give the column is floor + 2^bits − 1.
+    if (col.excess_bits() > kMaxWidthBits ||
+        col.width_floor + (1u << col.excess_bits()) - 1 > kMaxWidth)
+      r.fail_at(where + 1,
+                fmt::format("column {}: width floor {} and {}-bit width "
+                            "excess reach above {} bits",
+                            c, col.width_floor, col.excess_bits(), kMaxWidth));
   }
   h.block_at.resize(h.blocks);
   const std::size_t offsets_at = r.pos();
@@ -115,15 +118,17 @@ Header parse_header(std::span<const std::byte> bytes, const std::string &file) {
   std::memcpy(h.block_at.data(), offsets.data(), offsets.size());
   h.payload_at = r.pos();
   const std::byte *payload = bytes.data() + h.payload_at;
-  // The nibble each column's floor leaves below kMaxWidth, per nibble byte (0
-  // for an odd count's padding).
-  std::vector<std::uint8_t> room(2 * std::size_t{h.nibble_bytes()}, 0);
-  std::uint32_t floor_bits = 0;
+  // Each block's width row gives its residual row's bits: floors plus fields
+  // (the table check above keeps every width within kMaxWidth).
+  std::vector<std::uint32_t> wbit(h.dofs);
+  std::uint32_t floor_bits = 0, wbits = 0;
   for (std::uint32_t c = 0; c < h.dofs; ++c) {
-    room[c] = static_cast<std::uint8_t>(kMaxWidth - h.column[c].width_floor);
+    wbit[c] = wbits;
+    wbits += h.column[c].width_bits();
     floor_bits += h.column[c].width_floor;
   }
-  const std::uint32_t base_bytes = h.base_row_bytes();
+  const std::uint32_t width_bytes = h.width_row_bytes(),
+                      base_bytes = h.base_row_bytes();
   std::uint64_t at = 0;
   for (std::uint32_t b = 0; b < h.blocks; ++b) {
     if (h.block_at[b] != at)
@@ -131,23 +136,17 @@ Header parse_header(std::span<const std::byte> bytes, const std::string &file) {
           offsets_at + 4 * std::size_t{b},
           fmt::format("block {}: offset {} but the blocks before it end at {}",
                       b, h.block_at[b], at));
-    if (at + h.nibble_bytes() > h.payload_bytes)
+    // field() reads a u32 from the row's bytes: at most 3 past the payload's
+    // end, into the trailer.
+    if (at + width_bytes > h.payload_bytes)
       r.fail_at(h.payload_at + at,
                 fmt::format("block {}: widths run past the payload", b));
-    const std::byte *nib = payload + at;
-    // Every width within kMaxWidth, the padding nibble zero; one pass over the
-    // bytes, the sum on the way.
-    std::uint32_t bits = floor_bits, bad = 0;
-    for (std::uint32_t i = 0; i < h.nibble_bytes(); ++i) {
-      const auto v = static_cast<std::uint8_t>(nib[i]);
-      const std::uint32_t lo = v & 15u, hi = v >> 4;
-      bad |= static_cast<std::uint32_t>(lo > room[2 * i]) |
-             static_cast<std::uint32_t>(hi > room[2 * i + 1]);
-      bits += lo + hi;
-    }
-    if (bad)
-      fail_widths(h, r, nib, b, h.payload_at + at);
-    at += h.nibble_bytes() + base_bytes +
+    const std::byte *wrow = payload + at;
+    std::uint32_t bits = floor_bits;
+    for (std::uint32_t c = 0; c < h.dofs; ++c)
+      bits += field(wrow, wbit[c], h.column[c].width_bits()) >>
+              h.column[c].bias_bit();
+    at += width_bytes + base_bytes +
           std::uint64_t{h.rows(b) - 1} * ((bits + 7) / 8);
     if (at > h.payload_bytes)
       r.fail_at(offsets_at + 4 * std::size_t{b},

@@ -25,21 +25,23 @@ struct RowUnpack {
 struct StreamPlan {
   std::uint32_t m = 0, padded = 0;  // dofs, rounded up to 16
   std::vector<float> step;          // padded; 0 past m
-  std::vector<std::uint32_t> arena; // the five arrays below, one allocation
+  std::vector<std::uint32_t> arena; // the arrays below, one allocation
   std::uint32_t *kmin,
       *order2; // padded; order2 all ones (linear extrapolation) or 0
-  std::uint32_t *base_bit, *base_width, *floor; // padded; 0 past m
-  RowUnpack base; // the first row's unpack in groups of `lanes` columns (16:
-                  // AVX-512, 4: AVX2; 0: none)
-  std::uint32_t nibble_bytes = 0, base_row_bytes = 0;
+  std::uint32_t *base_bit, *base_width, *width_bit, *width_bits, *floor,
+      *bias_bit; // padded; 0 past m
+  // The first and width rows' unpacks in groups of `lanes` columns (16:
+  // AVX-512, 4: AVX2 and NEON; 0: none).
+  RowUnpack base, widths;
+  std::uint32_t width_row_bytes = 0, base_row_bytes = 0;
   StreamPlan(const Header &h, std::uint32_t lanes);
 };
 
 // The prediction state of one block's columns, and its residual layout.
 struct BlockState {
   std::vector<std::uint32_t> k1, k2; // padded
-  std::vector<std::uint32_t> bit,
-      width;       // padded: each residual's bit offset in its row, and width
+  // padded: each residual's bit offset in its row, width and bias
+  std::vector<std::uint32_t> bit, width, bias;
   RowUnpack rows4; // the residual rows' unpack in groups of 4 (AVX2)
   // The AVX-512 kernel keeps its state in registers and needs none of this
   // (lanes 16).
@@ -50,25 +52,28 @@ struct BlockState {
     k2.resize(p.padded);
     bit.resize(p.padded);
     width.resize(p.padded);
+    bias.resize(p.padded);
   }
 };
 
-// A block's residual widths (floor + nibble) and bit offsets into st; returns a
-// row's bytes.
+// A block's residual widths (floor + the field's excess), biases (⌊2^w / 2⌋ −
+// the field's bias bit) and bit offsets into st; returns a row's bytes.
 inline std::uint32_t residual_layout(const StreamPlan &p,
-                                     const std::byte *nibbles, BlockState &st) {
+                                     const std::byte *width_row,
+                                     BlockState &st) {
   std::uint32_t at = 0;
   for (std::uint32_t c = 0; c < p.m; ++c) {
-    const auto nib = static_cast<std::uint32_t>(nibbles[c / 2]);
-    st.width[c] = p.floor[c] + ((c & 1) ? nib >> 4 : nib & 15);
+    const std::uint32_t f = field(width_row, p.width_bit[c], p.width_bits[c]);
+    st.width[c] = p.floor[c] + (f >> p.bias_bit[c]);
+    st.bias[c] = ((1u << st.width[c]) >> 1) - (f & p.bias_bit[c]);
     st.bit[c] = at;
     at += st.width[c];
   }
   return (at + 7) / 8;
 }
 
-// Decodes rows 0..last of the block at `block` (its nibbles), writing row i to
-// out + (i − from)·m for from ≤ i ≤ last. A SIMD kernel may read up to
+// Decodes rows 0..last of the block at `block` (its width row), writing row i
+// to out + (i − from)·m for from ≤ i ≤ last. A SIMD kernel may read up to
 // kSimdOverread bytes past the block's last byte.
 using BlockKernel = void (*)(const StreamPlan &p, const std::byte *block,
                              std::uint32_t last, std::uint32_t from, float *out,
