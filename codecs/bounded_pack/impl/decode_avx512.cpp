@@ -93,14 +93,18 @@ BAP_AVX512 void run_block(const StreamPlan &p, const std::byte *block,
       static_cast<__mmask16>(m % 16 ? (1u << (m % 16)) - 1 : 0xffff);
   const std::byte *first = block + p.width_row_bytes;
   const std::byte *rows = first + p.base_row_bytes;
-  __m512i k1[G], k2[G], o2[G];
+  // k1: the column's last k; d: its last step k1 − k2 (0 on the block's first
+  // frame), so the prediction k1 + o2·d and the next step cost one AND and two
+  // adds.
+  __m512i k1[G], d[G], o2[G];
   __m512 step[G];
   Unpack u[G];
   std::uint32_t carry = 0;
   for (std::uint32_t g = 0; g < groups; ++g) {
     const Unpack base = row_group(first, p.base, g);
-    k1[g] = k2[g] = _mm512_add_epi32(fields(base.window, base),
-                                     _mm512_loadu_si512(p.kmin + 16 * g));
+    k1[g] = _mm512_add_epi32(fields(base.window, base),
+                             _mm512_loadu_si512(p.kmin + 16 * g));
+    d[g] = _mm512_setzero_si512();
     o2[g] = _mm512_loadu_si512(p.order2 + 16 * g);
     step[g] = _mm512_loadu_ps(p.step.data() + 16 * g);
     if (from == 0)
@@ -114,12 +118,8 @@ BAP_AVX512 void run_block(const StreamPlan &p, const std::byte *block,
     for (std::uint32_t g = 0; g < groups; ++g) {
       const __m512i r =
           _mm512_sub_epi32(fields(u[g].window + skip, u[g]), u[g].bias);
-      const __m512i k = _mm512_add_epi32(
-          _mm512_add_epi32(
-              k1[g], _mm512_and_si512(o2[g], _mm512_sub_epi32(k1[g], k2[g]))),
-          r);
-      k2[g] = k1[g];
-      k1[g] = k;
+      d[g] = _mm512_add_epi32(r, _mm512_and_si512(o2[g], d[g]));
+      k1[g] = _mm512_add_epi32(k1[g], d[g]);
     }
     if (i >= from) {
       float *o = out + std::size_t{i - from} * m;

@@ -52,7 +52,8 @@ StreamPlan::StreamPlan(const Header &h, std::uint32_t lanes)
   base_row_bytes = (bit + 7) / 8;
   if (lanes) {
     base.build(base_bit, base_width, m, padded, lanes);
-    widths.build(width_bit, width_bits, m, padded, lanes);
+    if (lanes == 16) // the others lay out the residuals by residual_layout
+      widths.build(width_bit, width_bits, m, padded, lanes);
   }
 }
 

@@ -2,12 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <type_traits>
 
 #include "codecs/bounded_pack/bounded_pack.h"
 #include "base/bytes.h"
+#include "base/arch.h"
 #include "base/checksum.h"
 
 namespace bap::bounded_pack::impl {
@@ -26,6 +28,54 @@ std::uint32_t block_count(std::uint32_t frames, std::uint32_t block) {
 }
 
 namespace {
+// Σ_s 2^s · popcount(row word & mask_s) over the width row's words: its
+// excesses' sum (parse_header). With the popcnt instruction where the CPU has
+// it (the build targets baseline x86-64, whose std::popcount is a libgcc
+// call).
+template <int kWeights>
+inline std::uint32_t weighted_bits(const std::byte *row, std::size_t bytes,
+                                   const std::uint64_t *mask,
+                                   std::size_t words) {
+  std::uint32_t sum = 0;
+  for (std::size_t i = 0; i < words; ++i) {
+    std::uint64_t v = 0;
+    if (8 * i + 8 <= bytes)
+      v = load_le<std::uint64_t>(row + 8 * i);
+    else
+      for (std::size_t j = 8 * i; j < bytes; ++j)
+        v |= std::uint64_t{static_cast<std::uint8_t>(row[j])}
+             << (8 * (j - 8 * i));
+    for (int s = 0; s < kWeights; ++s)
+      sum += static_cast<std::uint32_t>(std::popcount(v & mask[s * words + i]))
+             << s;
+  }
+  return sum;
+}
+using WeightedBits = std::uint32_t (*)(const std::byte *, std::size_t,
+                                       const std::uint64_t *, std::size_t);
+#if BAP_ARCH_X86_64
+__attribute__((target("popcnt"))) std::uint32_t
+weighted_bits_popcnt(const std::byte *row, std::size_t bytes,
+                     const std::uint64_t *mask, std::size_t words) {
+  return weighted_bits<kMaxWidthBits>(row, bytes, mask, words);
+}
+#endif
+std::uint32_t weighted_bits_plain(const std::byte *row, std::size_t bytes,
+                                  const std::uint64_t *mask,
+                                  std::size_t words) {
+  return weighted_bits<kMaxWidthBits>(row, bytes, mask, words);
+}
+WeightedBits weighted_bits_here() {
+#if BAP_ARCH_X86_64
+  static const WeightedBits f = __builtin_cpu_supports("popcnt")
+                                    ? weighted_bits_popcnt
+                                    : weighted_bits_plain;
+  return f;
+#else
+  return weighted_bits_plain;
+#endif
+}
+
 template <class F> std::uint32_t row_bytes(const std::vector<Column> &cols, F f) {
   std::uint32_t bits = 0;
   for (const Column &c : cols)
@@ -118,17 +168,26 @@ Header parse_header(std::span<const std::byte> bytes, const std::string &file) {
   std::memcpy(h.block_at.data(), offsets.data(), offsets.size());
   h.payload_at = r.pos();
   const std::byte *payload = bytes.data() + h.payload_at;
-  // Each block's width row gives its residual row's bits: floors plus fields
-  // (the table check above keeps every width within kMaxWidth).
-  std::vector<std::uint32_t> wbit(h.dofs);
+  // Each block's width row gives its residual row's bits: the floors plus the
+  // excesses (the table check above keeps every width within kMaxWidth). The
+  // excesses' sum is Σ_s 2^s · popcount(row & M_s), M_s the row's bits of
+  // weight 2^s (bias bits in none): a few popcounts a block, not a field a
+  // column.
   std::uint32_t floor_bits = 0, wbits = 0;
-  for (std::uint32_t c = 0; c < h.dofs; ++c) {
-    wbit[c] = wbits;
-    wbits += h.column[c].width_bits();
-    floor_bits += h.column[c].width_floor;
+  for (const Column &col : h.column)
+    wbits += col.width_bits();
+  const std::size_t words = (std::size_t{wbits} + 63) / 64;
+  std::vector<std::uint64_t> weight_mask(kMaxWidthBits * words, 0);
+  wbits = 0;
+  for (const Column &col : h.column) {
+    floor_bits += col.width_floor;
+    wbits += col.bias_bit();
+    for (std::uint32_t s = 0; s < col.excess_bits(); ++s, ++wbits)
+      weight_mask[s * words + wbits / 64] |= std::uint64_t{1} << (wbits % 64);
   }
   const std::uint32_t width_bytes = h.width_row_bytes(),
                       base_bytes = h.base_row_bytes();
+  const WeightedBits excess_sum = weighted_bits_here();
   std::uint64_t at = 0;
   for (std::uint32_t b = 0; b < h.blocks; ++b) {
     if (h.block_at[b] != at)
@@ -141,11 +200,9 @@ Header parse_header(std::span<const std::byte> bytes, const std::string &file) {
     if (at + width_bytes > h.payload_bytes)
       r.fail_at(h.payload_at + at,
                 fmt::format("block {}: widths run past the payload", b));
-    const std::byte *wrow = payload + at;
-    std::uint32_t bits = floor_bits;
-    for (std::uint32_t c = 0; c < h.dofs; ++c)
-      bits += field(wrow, wbit[c], h.column[c].width_bits()) >>
-              h.column[c].bias_bit();
+    const std::uint32_t bits =
+        floor_bits + excess_sum(payload + at, width_bytes, weight_mask.data(),
+                                words);
     at += width_bytes + base_bytes +
           std::uint64_t{h.rows(b) - 1} * ((bits + 7) / 8);
     if (at > h.payload_bytes)
