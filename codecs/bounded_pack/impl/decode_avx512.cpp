@@ -43,9 +43,9 @@ BAP_AVX512 inline __m512i lanes_up(__m512i v,
 // The unpack of group g of a row laid out by `u` (a RowUnpack of 16 lanes).
 BAP_AVX512 inline Unpack row_group(const std::byte *row, const RowUnpack &u,
                                    std::uint32_t g) {
-  return {row + u.window[g], _mm512_loadu_si512(u.bytes.data() + 16 * g),
-          _mm512_loadu_si512(u.shift.data() + 16 * g),
-          _mm512_loadu_si512(u.mask.data() + 16 * g), _mm512_setzero_si512()};
+  return {row + u.window[g], _mm512_loadu_si512(u.bytes + 16 * g),
+          _mm512_loadu_si512(u.shift + 16 * g),
+          _mm512_loadu_si512(u.mask + 16 * g), _mm512_setzero_si512()};
 }
 
 // Group g's residual unpack from the block's width row; `carry` is the bits of

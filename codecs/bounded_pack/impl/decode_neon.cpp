@@ -20,10 +20,10 @@ inline uint32x4_t fields(const std::byte *row, const RowUnpack &u,
   const uint8x16_t window =
       vld1q_u8(reinterpret_cast<const std::uint8_t *>(row + u.window[q]));
   const uint32x4_t picked = vreinterpretq_u32_u8(
-      vqtbl1q_u8(window, vreinterpretq_u8_u32(quad(u.bytes.data(), q))));
+      vqtbl1q_u8(window, vreinterpretq_u8_u32(quad(u.bytes, q))));
   const int32x4_t right =
-      vnegq_s32(vreinterpretq_s32_u32(quad(u.shift.data(), q)));
-  return vandq_u32(vshlq_u32(picked, right), quad(u.mask.data(), q));
+      vnegq_s32(vreinterpretq_s32_u32(quad(u.shift, q)));
+  return vandq_u32(vshlq_u32(picked, right), quad(u.mask, q));
 }
 
 inline void store_values(uint32x4_t k, const float *step, float *out,

@@ -1,6 +1,8 @@
 // The scalar reference: one u32 load, a shift, a mask and the bias a value.
 #include "codecs/bounded/impl/steps.h"
 #include "codecs/bounded_pack/impl/kernels.h"
+#include <algorithm>
+
 #include "base/bytes.h"
 
 namespace bap::bounded_pack::impl {
@@ -8,13 +10,18 @@ namespace bap::bounded_pack::impl {
 void RowUnpack::build(const std::uint32_t *bit, const std::uint32_t *width,
                       std::uint32_t m, std::uint32_t padded,
                       std::uint32_t lanes) {
-  window.assign(padded / lanes, 0);
-  bytes.assign(padded, 0x03020100u);
-  shift.assign(padded, 0);
-  mask.assign(padded, 0);
+  const std::uint32_t log2 = lanes == 16 ? 4 : 2, groups = padded >> log2;
+  store.resize(groups + 3 * std::size_t{padded}); // the same size every block
+  window = store.data();
+  bytes = window + groups;
+  shift = bytes + padded;
+  mask = shift + padded;
+  std::fill(window, window + groups, 0u);
+  std::fill(bytes, bytes + padded, 0x03020100u);
+  std::fill(shift, mask + padded, 0u);
   for (std::uint32_t c = 0; c < m; ++c) {
-    const std::uint32_t g = c / lanes;
-    if (c % lanes == 0)
+    const std::uint32_t g = c >> log2;
+    if ((c & (lanes - 1)) == 0)
       window[g] = bit[c] >> 3;
     bytes[c] = 0x03020100u + 0x01010101u * ((bit[c] >> 3) - window[g]);
     shift[c] = bit[c] & 7;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -177,7 +178,9 @@ Header parse_header(std::span<const std::byte> bytes, const std::string &file) {
   for (const Column &col : h.column)
     wbits += col.width_bits();
   const std::size_t words = (std::size_t{wbits} + 63) / 64;
-  std::vector<std::uint64_t> weight_mask(kMaxWidthBits * words, 0);
+  // On the stack: at most kMaxDofs columns of kMaxWidthBits + 1 bits.
+  constexpr std::size_t kMaxWords = (kMaxDofs * (kMaxWidthBits + 1) + 63) / 64;
+  std::array<std::uint64_t, kMaxWidthBits * kMaxWords> weight_mask{};
   wbits = 0;
   for (const Column &col : h.column) {
     floor_bits += col.width_floor;

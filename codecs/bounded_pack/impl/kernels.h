@@ -14,12 +14,20 @@ namespace bap::bounded_pack::impl {
 // the SIMD loads: per group of `lanes` columns, the byte its window starts at,
 // and per lane the byte of its value in that window (a byte-permute index: four
 // bytes a lane, 0x03020100 + 0x01010101·at), its shift, its mask.
+// lanes is 4 or 16. The four arrays share one allocation (a decode's fixed
+// cost is partly its allocations).
 struct RowUnpack {
-  std::vector<std::uint32_t> window; // per group
-  std::vector<std::uint32_t> bytes, shift,
-      mask; // padded; bytes: four permute indices a lane
+  std::uint32_t *window = nullptr;                         // per group
+  std::uint32_t *bytes = nullptr, *shift = nullptr, *mask = nullptr; // padded;
+  // bytes: four permute indices a lane
   void build(const std::uint32_t *bit, const std::uint32_t *width,
              std::uint32_t m, std::uint32_t padded, std::uint32_t lanes);
+  RowUnpack() = default;
+  RowUnpack(const RowUnpack &) = delete; // the pointers are into store
+  RowUnpack &operator=(const RowUnpack &) = delete;
+
+private:
+  std::vector<std::uint32_t> store;
 };
 
 struct StreamPlan {
