@@ -209,6 +209,64 @@ TEST_CASE("bounded-pack: corrupt streams fail with InputError naming a byte, "
                     Catch::Contains("checksum"));
 }
 
+TEST_CASE("bounded-pack: a version 2 stream is refused with one line naming "
+          "the version",
+          "[bounded_pack][bad_input]") {
+  Motion m = bounded_clip("02_03");
+  m.X.conservativeResize(20, m.X.cols());
+  std::vector<std::byte> b = bounded_pack::encode(m, at(0.5)).bytes;
+  REQUIRE(bounded_pack::impl::kVersion == 3);
+  const std::uint16_t old = 2;
+  std::memcpy(b.data() + 4, &old, 2);
+  const std::uint32_t sum = container_checksum(std::span(b).first(b.size() - 4));
+  std::memcpy(b.data() + b.size() - 4, &sum, 4);
+  MotionMatrix out(20, m.dofs());
+  try {
+    bounded_pack::decode(b, out, "old.bpk");
+    FAIL("a version 2 stream decoded");
+  } catch (const InputError &e) {
+    const std::string what = e.what();
+    CHECK(what.find("old.bpk") != std::string::npos);
+    CHECK(what.find("unsupported bounded-pack version 2 (this build reads 3)") !=
+          std::string::npos);
+    CHECK(what.find('\n') == std::string::npos);
+  }
+}
+
+TEST_CASE("bounded-pack: at 120 fps the width rows are packed below a nibble a "
+          "column and the bias bit is used",
+          "[bounded_pack][stream]") {
+  const Motion &m = bounded_clip("02_01"); // native 120 fps
+  for (double cm : {0.1, 1.0, 5.0}) {
+    const Encoded e = bounded_pack::encode(m, at(cm));
+    const bounded_pack::impl::Header h =
+        bounded_pack::impl::parse_header(e.bytes, "walk.bpk");
+    std::size_t bias_columns = 0;
+    for (const auto &c : h.column)
+      bias_columns += c.bias_bit();
+    INFO(cm << " cm: width row " << h.width_row_bytes() << " B, "
+            << bias_columns << " columns with a bias bit");
+    CHECK(h.width_row_bytes() < (h.dofs + 1) / 2);
+    CHECK(bias_columns > 0);
+    // A bias bit set somewhere: a block whose residuals sit one above the
+    // usual range (the encoder chose it, so the decode tests above cover it).
+    bool up = false;
+    for (std::uint32_t b = 0; b < h.blocks && !up; ++b) {
+      std::uint32_t bit = 0;
+      for (const auto &c : h.column) {
+        if (c.bias_bit() &&
+            (bounded_pack::impl::field(e.bytes.data() + h.payload_at +
+                                           h.block_at[b],
+                                       bit, c.width_bits()) &
+             1u))
+          up = true;
+        bit += c.width_bits();
+      }
+    }
+    CHECK(up);
+  }
+}
+
 TEST_CASE("bounded-pack: the bound holds on CMU trials no other test reads, at "
           "0.1 and 1 cm",
           "[bounded_pack][bound][unseen]") {

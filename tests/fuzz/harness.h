@@ -146,8 +146,9 @@ inline std::uint64_t max_cells_per_byte(const std::string& codec) {
   if (codec == "mpeg4-fast") return std::uint64_t{1} << 17;
   // bounded-rans (FORMAT.md): ≤ 6000 values a rANS byte plus 2^18 a segment of ≥ 67 bytes, < 10,000 a byte.
   if (codec == "bounded-rans") return 16384;
-  // bounded-pack (FORMAT.md): a block of K ≤ 64 frames costs at least its ⌈m/2⌉ width bytes, ≤ 128 cells a byte.
-  if (codec == "bounded-pack") return 128;
+  // bounded-pack (FORMAT.md, version 3): a block of K ≤ 64 frames may be empty (packed width rows of
+  // 0 bits) but costs its 4-byte offset, and m ≤ 1024: ≤ 64·1024 / 4 = 16384 cells a byte.
+  if (codec == "bounded-pack") return 16384;
   // Peers (codecs/peers/FORMAT.md): zstd's RLE blocks give 128 KiB from 4 bytes (≤ 2^15 int16 cells a
   // byte); LZMA2 stays under 8,192 raw bytes a byte; zfp spends ≥ 1 bit per 4×4 block (128 cells a
   // byte); a one-symbol rANS stream costs no bits and brotli repeats a match for megabytes, so only the container's 2^24-cell cap bounds it.
