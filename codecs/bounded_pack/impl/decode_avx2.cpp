@@ -53,9 +53,11 @@ BAP_AVX2 void decode_block_avx2(const StreamPlan &p, const std::byte *block,
   const std::uint32_t row_bytes = residual_layout(p, block, st);
   st.rows4.build(st.bit.data(), st.width.data(), m, p.padded, 4);
   const std::byte *row = block + p.width_row_bytes;
-  __m256i k1[kMaxDofs / 8], k2[kMaxDofs / 8];
+  // k1: the last k; d: the last step k1 − k2 (0 on the block's first frame).
+  __m256i k1[kMaxDofs / 8], d[kMaxDofs / 8];
   for (std::uint32_t g = 0; g < octets; ++g) {
-    k1[g] = k2[g] = _mm256_add_epi32(fields(row, p.base, g), octet(p.kmin, g));
+    k1[g] = _mm256_add_epi32(fields(row, p.base, g), octet(p.kmin, g));
+    d[g] = _mm256_setzero_si256();
     if (from == 0)
       store_values(k1[g], p.step.data() + 8 * g, out + 8 * g, m - 8 * g);
   }
@@ -63,12 +65,8 @@ BAP_AVX2 void decode_block_avx2(const StreamPlan &p, const std::byte *block,
   for (std::uint32_t i = 1; i <= last; ++i, row += row_bytes) {
     for (std::uint32_t g = 0; g < octets; ++g) {
       const __m256i r = _mm256_sub_epi32(fields(row, st.rows4, g), octet(st.bias, g));
-      const __m256i a = k1[g];
-      k1[g] = _mm256_add_epi32(
-          _mm256_add_epi32(a, _mm256_and_si256(octet(p.order2, g),
-                                               _mm256_sub_epi32(a, k2[g]))),
-          r);
-      k2[g] = a;
+      d[g] = _mm256_add_epi32(r, _mm256_and_si256(octet(p.order2, g), d[g]));
+      k1[g] = _mm256_add_epi32(k1[g], d[g]);
       if (i >= from)
         store_values(k1[g], p.step.data() + 8 * g,
                      out + std::size_t{i - from} * m + 8 * g, m - 8 * g);

@@ -49,9 +49,11 @@ void decode_block_neon(const StreamPlan &p, const std::byte *block,
   const std::uint32_t row_bytes = residual_layout(p, block, st);
   st.rows4.build(st.bit.data(), st.width.data(), m, p.padded, 4);
   const std::byte *row = block + p.width_row_bytes;
-  uint32x4_t k1[kMaxDofs / 4], k2[kMaxDofs / 4];
+  // k1: the last k; d: the last step k1 − k2 (0 on the block's first frame).
+  uint32x4_t k1[kMaxDofs / 4], d[kMaxDofs / 4];
   for (std::uint32_t q = 0; q < quads; ++q) {
-    k1[q] = k2[q] = vaddq_u32(fields(row, p.base, q), quad(p.kmin, q));
+    k1[q] = vaddq_u32(fields(row, p.base, q), quad(p.kmin, q));
+    d[q] = vdupq_n_u32(0);
     if (from == 0)
       store_values(k1[q], p.step.data() + 4 * q, out + 4 * q, m - 4 * q);
   }
@@ -60,10 +62,8 @@ void decode_block_neon(const StreamPlan &p, const std::byte *block,
     for (std::uint32_t q = 0; q < quads; ++q) {
       const uint32x4_t r =
           vsubq_u32(fields(row, st.rows4, q), quad(st.bias.data(), q));
-      const uint32x4_t a = k1[q];
-      k1[q] = vaddq_u32(
-          vaddq_u32(a, vandq_u32(quad(p.order2, q), vsubq_u32(a, k2[q]))), r);
-      k2[q] = a;
+      d[q] = vaddq_u32(r, vandq_u32(quad(p.order2, q), d[q]));
+      k1[q] = vaddq_u32(k1[q], d[q]);
       if (i >= from)
         store_values(k1[q], p.step.data() + 4 * q,
                      out + std::size_t{i - from} * m + 4 * q, m - 4 * q);
