@@ -36,7 +36,7 @@ struct EncodeReport {
   std::size_t order2_columns = 0, columns = 0;
   std::size_t residual_bytes = 0; // the packed rows after each block's first
   std::size_t base_bytes = 0;     // each block's first row
-  std::size_t width_bytes = 0;    // the blocks' width nibbles
+  std::size_t width_bytes = 0;    // the blocks' width rows
   // What a patched (PFOR-style) escape would save: per block column, the best
   // narrower width with each value that does not fit stored apart at 8 bits of
   // position plus the full width.
