@@ -20,10 +20,10 @@ inline uint32x4_t fields(const std::byte *row, const RowUnpack &u,
   const uint8x16_t window =
       vld1q_u8(reinterpret_cast<const std::uint8_t *>(row + u.window[q]));
   const uint32x4_t picked = vreinterpretq_u32_u8(
-      vqtbl1q_u8(window, vreinterpretq_u8_u32(quad(u.bytes.data(), q))));
+      vqtbl1q_u8(window, vreinterpretq_u8_u32(quad(u.bytes, q))));
   const int32x4_t right =
-      vnegq_s32(vreinterpretq_s32_u32(quad(u.shift.data(), q)));
-  return vandq_u32(vshlq_u32(picked, right), quad(u.mask.data(), q));
+      vnegq_s32(vreinterpretq_s32_u32(quad(u.shift, q)));
+  return vandq_u32(vshlq_u32(picked, right), quad(u.mask, q));
 }
 
 inline void store_values(uint32x4_t k, const float *step, float *out,
@@ -48,24 +48,22 @@ void decode_block_neon(const StreamPlan &p, const std::byte *block,
   const std::uint32_t m = p.m, quads = (m + 3) / 4;
   const std::uint32_t row_bytes = residual_layout(p, block, st);
   st.rows4.build(st.bit.data(), st.width.data(), m, p.padded, 4);
-  const std::byte *row = block + p.nibble_bytes;
-  uint32x4_t k1[kMaxDofs / 4], k2[kMaxDofs / 4];
+  const std::byte *row = block + p.width_row_bytes;
+  // k1: the last k; d: the last step k1 − k2 (0 on the block's first frame).
+  uint32x4_t k1[kMaxDofs / 4], d[kMaxDofs / 4];
   for (std::uint32_t q = 0; q < quads; ++q) {
-    k1[q] = k2[q] = vaddq_u32(fields(row, p.base, q), quad(p.kmin, q));
+    k1[q] = vaddq_u32(fields(row, p.base, q), quad(p.kmin, q));
+    d[q] = vdupq_n_u32(0);
     if (from == 0)
       store_values(k1[q], p.step.data() + 4 * q, out + 4 * q, m - 4 * q);
   }
   row += p.base_row_bytes;
-  const uint32x4_t one = vdupq_n_u32(1);
   for (std::uint32_t i = 1; i <= last; ++i, row += row_bytes) {
     for (std::uint32_t q = 0; q < quads; ++q) {
-      const uint32x4_t bias =
-          vshrq_n_u32(vaddq_u32(quad(st.rows4.mask.data(), q), one), 1);
-      const uint32x4_t r = vsubq_u32(fields(row, st.rows4, q), bias);
-      const uint32x4_t a = k1[q];
-      k1[q] = vaddq_u32(
-          vaddq_u32(a, vandq_u32(quad(p.order2, q), vsubq_u32(a, k2[q]))), r);
-      k2[q] = a;
+      const uint32x4_t r =
+          vsubq_u32(fields(row, st.rows4, q), quad(st.bias.data(), q));
+      d[q] = vaddq_u32(r, vandq_u32(quad(p.order2, q), d[q]));
+      k1[q] = vaddq_u32(k1[q], d[q]);
       if (i >= from)
         store_values(k1[q], p.step.data() + 4 * q,
                      out + std::size_t{i - from} * m + 4 * q, m - 4 * q);
