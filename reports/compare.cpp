@@ -588,9 +588,8 @@ Comparison compare_runs(const std::vector<fs::path>& dirs, const CompareOptions&
         aa.size(), short_commit(aa.front().commit), join(out.noise_runs), aa.size() - 1));
   }
   out.run_a = runs.front().dir.string();
-  if (const auto& m = runs.front().machine; m.contains("machine_state") && m["machine_state"].is_object() &&
-                                            m["machine_state"].contains("signals"))
-    out.state_sources = m["machine_state"]["signals"];
+  if (const auto& ms = runs.front().machine_state; ms.is_object() && ms.contains("signals"))
+    out.state_sources = ms["signals"];
   out.threshold = options.threshold;
   out.confidence = options.confidence;
   out.adjust = options.adjust == ProbeAdjust::always ? "always" : options.adjust == ProbeAdjust::never ? "never" : "automatic";

@@ -133,15 +133,13 @@ Run load_run(const fs::path& dir) {
   const RunManifest m = read_manifest(dir);
   const std::string mj = (dir / "machine.json").string();
   auto bad_shape = [&](const std::string& what) { throw InputError::whole_file(mj, what); };
-  if (!m.doc.contains("machine") || !m.doc["machine"].contains("cpu")) bad_shape("has no machine.cpu object");
-  r.machine = m.doc;
-  const auto& j = r.machine;
+  if (!m.machine.is_object() || !m.machine.contains("cpu")) bad_shape("has no machine.cpu object");
+  r.machine_state = m.machine_state;
   r.cpu = m.cpu_label();
   r.commit = m.git_commit;
   r.tsc_hz = m.tsc_hz;
-  for (const auto& d : j["data"]) r.data[d["clip"].get<std::string>()] = d;
-  for (const auto& fj : j["folders"]) {
-    const std::string name = fj.get<std::string>();
+  for (const auto& d : m.data) r.data[d.clip] = d.record;
+  for (const auto& name : m.folders) {
     r.folders.push_back(name);
     Folder& f = r.folder[name];
     const fs::path t2 = dir / name / "table2.csv";

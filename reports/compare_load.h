@@ -46,7 +46,7 @@ inline constexpr const char* kSettingsSuffix = "_settings";
 
 struct Run {
   std::filesystem::path dir;
-  nlohmann::json machine;
+  nlohmann::json machine_state;  // machine.json's, as recorded (null: a run made before it was)
   std::string cpu, commit;
   std::optional<double> tsc_hz;
   std::vector<std::string> folders;

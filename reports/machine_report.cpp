@@ -73,35 +73,34 @@ nlohmann::json profile_record(const std::filesystem::path& file) {
           {"values", values}};
 }
 
-nlohmann::json machine_json(const BuildInfo& build, const RunOptions& options) {
-  nlohmann::json j;
-  j["machine"] = read_machine_info().to_json();
+RunManifest machine_manifest(const BuildInfo& build, const RunOptions& options) {
+  RunManifest m;
+  m.machine = read_machine_info().to_json();
   if (tsc_supported()) {
     const auto& cal = tsc_calibration();
-    j["tsc"] = {{"hz", cal.hz},
-                {"source", tsc_is_x86()
-                               ? "measured: rdtsc against steady_clock"
-                               : fmt::format("cntfrq_el0 (arm generic timer cntvct_el0; {:.0f} Hz measured against steady_clock)",
-                                             cal.measured_hz)}};
-    if (cal.available && cal.hz > 0) j["tsc_hz"] = cal.hz;
-    else j["tsc_hz"] = "unavailable: " + cal.why_unavailable;
+    m.tsc = {{"hz", cal.hz},
+             {"source", tsc_is_x86()
+                            ? "measured: rdtsc against steady_clock"
+                            : fmt::format("cntfrq_el0 (arm generic timer cntvct_el0; {:.0f} Hz measured against steady_clock)",
+                                          cal.measured_hz)}};
+    if (cal.available && cal.hz > 0) m.tsc_hz = cal.hz;
+    else m.tsc_unavailable = "unavailable: " + cal.why_unavailable;
   } else {
-    j["tsc"] = {{"hz", nullptr}, {"source", "unavailable: no TSC or generic timer on this CPU"}};
-    j["tsc_hz"] = "unavailable: no TSC or generic timer on this CPU";
+    m.tsc = {{"hz", nullptr}, {"source", "unavailable: no TSC or generic timer on this CPU"}};
+    m.tsc_unavailable = "unavailable: no TSC or generic timer on this CPU";
   }
-  j["build"] = {{"bapbench_version", build.version},
-                {"compiler", build.compiler},
-                {"cxx_flags", build.cxx_flags},
-                {"libraries", library_versions(build.codec_libraries)},
-                {"openmp_threads", build.openmp_threads > 0
-                                       ? nlohmann::json(build.openmp_threads)
-                                       : nlohmann::json("unavailable: not an OpenMP build")}};
-  if (const char* omp = std::getenv("OMP_NUM_THREADS")) j["build"]["OMP_NUM_THREADS"] = omp;
-  j["git_commit"] = build.commit.empty() ? git_commit(build.source_dir) : build.commit;
-  j["date"] = utc_now_iso8601();
-  j["options"] = nlohmann::json::object();
-  for (const auto& [k, v] : options) j["options"][k] = v;
-  return j;
+  m.build = {{"bapbench_version", build.version},
+             {"compiler", build.compiler},
+             {"cxx_flags", build.cxx_flags},
+             {"libraries", library_versions(build.codec_libraries)},
+             {"openmp_threads", build.openmp_threads > 0
+                                    ? nlohmann::json(build.openmp_threads)
+                                    : nlohmann::json("unavailable: not an OpenMP build")}};
+  if (const char* omp = std::getenv("OMP_NUM_THREADS")) m.build["OMP_NUM_THREADS"] = omp;
+  m.git_commit = build.commit.empty() ? git_commit(build.source_dir) : build.commit;
+  m.date = utc_now_iso8601();
+  for (const auto& [k, v] : options) m.options[k] = v;
+  return m;
 }
 
 }  // namespace bap::report

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/run_manifest.h"
+
 namespace bap::report {
 
 struct BuildInfo {
@@ -26,10 +28,10 @@ using RunOptions = std::map<std::string, nlohmann::json>;
 std::string git_commit(const std::string& source_dir);
 std::string utc_now_iso8601();
 
-// Machine facts (CPU, frequency, SMT, load), TSC rate (top-level "tsc_hz" number, or "unavailable: <why>"),
-// build (compiler, flags, library versions, OpenMP threads), commit, date and "options".
-// The caller adds "meters", "models" and "data".
-nlohmann::json machine_json(const BuildInfo& build, const RunOptions& options = {});
+// A manifest holding the machine facts (CPU, frequency, SMT, load), the TSC rate (or why there is none),
+// the build (compiler, flags, library versions, OpenMP threads), commit, date and options. The caller
+// fills the rest (meters, models, data, folders) and writes it with write_manifest.
+RunManifest machine_manifest(const BuildInfo& build, const RunOptions& options = {});
 
 // Library versions: runtime where the library reports one, else the header the build was compiled against.
 // `codec_libraries` (BuildInfo's) are added as they are.

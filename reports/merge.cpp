@@ -24,7 +24,7 @@ namespace {
 
 struct ShardRun {
   fs::path dir;
-  json mj;
+  RunManifest m;
   int k = 1, n = 1;
   std::string kind;  // "tables" or "frontier": the command that made it
   std::string cpu_key, cpu_name;
@@ -37,8 +37,8 @@ ShardRun load_shard(const fs::path& dir) {
   const RunManifest m = read_manifest(dir, "`bapbench tables` or `frontier`");
   const std::string mjp = (dir / "machine.json").string();
   auto bad = [&](const std::string& what) { return InputError::whole_file(mjp, what); };
-  for (const auto& d : m.doc["data"])
-    if (!d.contains("index")) throw bad("a data entry has no corpus index (made by a bapbench without --shard?)");
+  for (const auto& d : m.data)
+    if (!d.index) throw bad("a data entry has no corpus index (made by a bapbench without --shard?)");
   if (!m.corpus) throw bad("has no corpus fingerprint (made by a bapbench without --shard?)");
   if (!m.shard) throw bad("has no shard {k, n, clips}");
   s.k = m.shard->k;
@@ -46,7 +46,7 @@ ShardRun load_shard(const fs::path& dir) {
   // The CPU type: shards of one type make one run; several types make a comparison.
   s.cpu_key = m.cpu_key();
   s.cpu_name = m.cpu_name();
-  s.mj = m.doc;
+  s.m = m;
   return s;
 }
 
@@ -59,15 +59,15 @@ void check_agree(const std::vector<ShardRun>& shards) {
     if (b.kind != a.kind)
       throw UsageError(fmt::format("{} was made by `bapbench {}` and {} by `bapbench {}`; merge the shards of one command",
                                    where(a), a.kind, where(b), b.kind));
-    if (b.mj["git_commit"] != a.mj["git_commit"])
+    if (b.m.git_commit != a.m.git_commit)
       throw UsageError(fmt::format("commit differs: {} is {}, {} is {}; merge shards of one commit", where(a),
-                                   a.mj["git_commit"].get<std::string>(), where(b), b.mj["git_commit"].get<std::string>()));
+                                   a.m.git_commit, where(b), b.m.git_commit));
     // A shard cut short by --time-limit lacks clips: a merge of it would pass for the whole corpus.
-    if (b.mj.contains("time_limit") && b.mj["time_limit"].value("cut_short", false))
+    if (b.m.cut_short())
       throw UsageError(fmt::format("{} was cut short by --time-limit ({} units skipped, listed in its summary.md); "
                                    "run that shard again without the limit", where(b),
-                                   b.mj["time_limit"]["skipped"].size()));
-    const json &oa = a.mj["options"], &ob = b.mj["options"];
+                                   b.m.time_limit->skipped.size()));
+    const json &oa = a.m.options, &ob = b.m.options;
     std::set<std::string> keys;
     for (auto it = oa.begin(); it != oa.end(); ++it) keys.insert(it.key());
     for (auto it = ob.begin(); it != ob.end(); ++it) keys.insert(it.key());
@@ -82,17 +82,16 @@ void check_agree(const std::vector<ShardRun>& shards) {
       if (va != vb)
         throw UsageError(fmt::format("options differ: {} is {} in {} and {} in {}", key, va, where(a), vb, where(b)));
     }
-    if (b.mj["corpus"] != a.mj["corpus"])
+    const ManifestCorpus &ca = *a.m.corpus, &cb = *b.m.corpus;  // load_shard refused a shard without one
+    if (cb.fingerprint != ca.fingerprint || cb.clips != ca.clips || cb.source != ca.source)
       throw UsageError(fmt::format("data differs: {} and {} were cut from different corpora (fingerprint {} of {} clips "
                                    "against {} of {}: files, sizes or labels differ)",
-                                   where(a), where(b), a.mj["corpus"]["fingerprint"].get<std::string>(),
-                                   a.mj["corpus"]["clips"].get<std::size_t>(),
-                                   b.mj["corpus"]["fingerprint"].get<std::string>(), b.mj["corpus"]["clips"].get<std::size_t>()));
+                                   where(a), where(b), ca.fingerprint, ca.clips, cb.fingerprint, cb.clips));
     if (b.n != a.n)
       throw UsageError(fmt::format("shard counts differ: {} and {}; merge the shards of one --shard K/N split", where(a), where(b)));
-    if (b.mj["folders"] != a.mj["folders"])
-      throw UsageError(fmt::format("frame-rate folders differ: {} has {}, {} has {}", where(a), a.mj["folders"].dump(),
-                                   where(b), b.mj["folders"].dump()));
+    if (b.m.folders != a.m.folders)
+      throw UsageError(fmt::format("frame-rate folders differ: {} has {}, {} has {}", where(a), json(a.m.folders).dump(),
+                                   where(b), json(b.m.folders).dump()));
   }
 }
 
@@ -113,8 +112,8 @@ void check_complete(const std::vector<ShardRun>& group, const std::string& cpu) 
                                  "a table: run every shard of a split on one CPU type)",
                                  missing, n, cpu));
   std::size_t clips = 0;
-  for (const auto& s : group) clips += s.mj["shard"]["clips"].get<std::size_t>();
-  const std::size_t corpus = group.front().mj["corpus"]["clips"].get<std::size_t>();
+  for (const auto& s : group) clips += s.m.shard->clips;
+  const std::size_t corpus = group.front().m.corpus->clips;
   if (clips != corpus)
     throw UsageError(fmt::format("the shards on {} hold {} clips, their corpus {}", cpu, clips, corpus));
 }
@@ -256,7 +255,7 @@ struct MergedFolder {
 };
 
 // What was joined: the shards, their machines and the skipped files.
-std::string shards_md(const std::vector<ShardRun>& group, const json& mj, const MergeOptions& opt) {
+std::string shards_md(const std::vector<ShardRun>& group, const RunManifest& mj, const MergeOptions& opt) {
   const ShardRun& a = group.front();
   const bool frontier = a.kind == "frontier";
   std::string o = frontier ? "# bapbench merge: frontier\n\n" : "# bapbench merge\n\n";
@@ -264,19 +263,16 @@ std::string shards_md(const std::vector<ShardRun>& group, const json& mj, const 
                    "{} are those of one run over the whole corpus; each timing comes from the shard that measured its "
                    "clip, on the machine named below.\n\n",
                    opt.command.empty() ? std::string("bapbench merge") : opt.command, group.size(), a.kind,
-                   a.mj["git_commit"].get<std::string>().substr(0, 12), a.cpu_name, mj["corpus"]["clips"].get<std::size_t>(),
-                   mj["corpus"].value("source", std::string("?")), mj["corpus"]["fingerprint"].get<std::string>(),
+                   a.m.git_commit.substr(0, 12), a.cpu_name, mj.corpus->clips, mj.corpus->source, mj.corpus->fingerprint,
                    frontier ? "Bytes, errors, settings, Pareto sets and the equal-error table"
                             : "Sizes, DEF and the chosen QCPs");
   o += "| shard | folder | CPU | clips | elapsed s | date |\n|---|---|---|---:|---:|---|\n";
   for (const auto& s : group)
     o += fmt::format("| {}/{} | `{}` | {} | {} | {} | {} |\n", s.k, s.n, s.dir.string(), s.cpu_name,
-                     s.mj["shard"]["clips"].get<std::size_t>(),
-                     s.mj.contains("elapsed_s") && s.mj["elapsed_s"].is_number() ? num(s.mj["elapsed_s"].get<double>(), 1) : "?",
-                     s.mj.value("date", std::string("?")));
-  if (!mj["skipped"].empty()) {
+                     s.m.shard->clips, s.m.elapsed_s ? num(*s.m.elapsed_s, 1) : "?", s.m.date.empty() ? "?" : s.m.date);
+  if (!mj.skipped.empty()) {
     o += "\n## Skipped files (--keep-going)\n\n";
-    for (const auto& s : mj["skipped"]) o += "- `" + s.value("error", std::string("?")) + "`\n";
+    for (const auto& s : mj.skipped) o += "- `" + s.error + "`\n";
   }
   return o;
 }
@@ -330,9 +326,9 @@ std::string merge_tables(const fs::path& out, const std::vector<ShardRun>& group
                          std::vector<std::string>& pictures) {
   const ShardRun& base = group.front();
   std::vector<MergedFolder> folders;
-  for (const auto& fj : base.mj["folders"]) {
+  for (const auto& fj : base.m.folders) {
     MergedFolder mf;
-    mf.name = fj.get<std::string>();
+    mf.name = fj;
     const fs::path od = out / mf.name;
     fs::create_directories(od);
     remove_stale_temporaries(od);
@@ -455,60 +451,57 @@ void merge_group(const fs::path& out, std::vector<ShardRun> group, const MergeOp
                  const std::string& rel) {
   std::sort(group.begin(), group.end(), [](const auto& a, const auto& b) { return a.k < b.k; });
   const ShardRun& base = group.front();
-  const std::string commit = base.mj["git_commit"].get<std::string>();
+  const std::string commit = base.m.git_commit;
   const std::string previous = results_commit(out);
   if (!previous.empty() && previous != commit && !opt.force)
     throw UsageError(fmt::format("{} holds results of commit {}, these shards are {}; use another OUT or pass --force",
                                  out.string(), previous, commit));
 
   // Data: every clip once, in corpus order.
-  json data = json::array(), skipped = json::array();
+  std::vector<ManifestClip> data;
+  std::vector<ManifestSkipped> skipped;
   std::map<std::string, std::string> owner;
-  std::set<std::string> skipped_paths;
+  std::set<std::pair<std::string, std::string>> skipped_seen;
   for (const auto& s : group) {
-    for (const auto& d : s.mj["data"]) {
-      auto [it, fresh] = owner.emplace(d["clip"].get<std::string>(), s.dir.string());
+    for (const auto& d : s.m.data) {
+      auto [it, fresh] = owner.emplace(d.clip, s.dir.string());
       if (!fresh)
         throw UsageError(fmt::format("clip {} is in two shards: {} and {}", it->first, it->second, s.dir.string()));
       data.push_back(d);
     }
-    if (s.mj.contains("skipped"))
-      for (const auto& k : s.mj["skipped"])
-        if (skipped_paths.insert(k.dump()).second) skipped.push_back(k);
+    for (const auto& k : s.m.skipped)
+      if (skipped_seen.insert({k.path, k.error}).second) skipped.push_back(k);
   }
-  std::stable_sort(data.begin(), data.end(),
-                   [](const json& a, const json& b) { return a["index"].get<std::size_t>() < b["index"].get<std::size_t>(); });
+  std::stable_sort(data.begin(), data.end(), [](const ManifestClip& a, const ManifestClip& b) { return *a.index < *b.index; });
   std::map<std::string, std::size_t> index;
-  for (const auto& d : data) index[d["clip"].get<std::string>()] = d["index"].get<std::size_t>();
+  for (const auto& d : data) index[d.clip] = *d.index;
 
   fs::create_directories(out);
   remove_stale_temporaries(out);
-  const json merged = {{"date", utc_now_iso8601()}, {"command", opt.command}, {"shards", group.size()}};
+  const std::string merged_date = utc_now_iso8601();
+  const json merged = {{"date", merged_date}, {"command", opt.command}, {"shards", group.size()}};
   std::vector<std::string> pictures;
   const std::string body = base.kind == "frontier" ? merge_frontier_run(out, group, index, merged, opt, commit, pictures)
                                                    : merge_tables(out, group, index, merged, opt, commit, pictures);
   for (const auto& p : pictures) res.pictures.push_back(rel.empty() ? p : rel + "/" + p);
 
   // machine.json: the first shard's machine, the whole corpus's data, and where each part was made.
-  json mj = base.mj;
-  mj["data"] = data;
-  mj["skipped"] = skipped;
-  mj["shard"] = {{"k", 1}, {"n", 1}, {"clips", mj["corpus"]["clips"]}, {"merged_from", group.size()}};
-  json parts = json::array();
+  RunManifest mj = base.m;
+  mj.data = data;
+  mj.skipped = skipped;
+  mj.shard = ManifestShard{1, 1, mj.corpus->clips, std::nullopt, group.size()};
+  mj.parts.clear();
   double elapsed = 0;
   for (const auto& s : group) {
-    const double e = s.mj.contains("elapsed_s") && s.mj["elapsed_s"].is_number() ? s.mj["elapsed_s"].get<double>() : 0;
+    const double e = s.m.elapsed_s.value_or(0);
     elapsed += e;
-    parts.push_back({{"k", s.k}, {"n", s.n}, {"dir", fs::absolute(s.dir).lexically_normal().string()},
-                     {"cpu", s.cpu_name}, {"date", s.mj.value("date", std::string())}, {"elapsed_s", e},
-                     {"clips", s.mj["shard"]["clips"]},
-                     {"command", s.mj.value("command", std::string())}});
+    mj.parts.push_back({s.k, s.n, fs::absolute(s.dir).lexically_normal().string(), s.cpu_name, s.m.date, s.m.command, e,
+                        s.m.shard->clips});
   }
-  mj["shards"] = parts;
-  mj["elapsed_s"] = elapsed;  // the shards' sum: machine time, not the wall time of the job
-  mj["merged"] = merged;
+  mj.elapsed_s = elapsed;  // the shards' sum: machine time, not the wall time of the job
+  mj.merged = ManifestMerge{merged_date, opt.command, group.size()};
   write_file_atomic(out / "summary.md", shards_md(group, mj, opt) + body);
-  write_manifest(out, RunManifest::from_json(mj, (out / "machine.json").string()));  // last: marks the folder complete
+  write_manifest(out, mj);  // last: marks the folder complete
   res.runs.push_back(out);
   res.clips = data.size();
 }

@@ -526,7 +526,6 @@ json report_data(const ReportOptions& o) {
   json jr = json::array();
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const auto& r = runs[i];
-    const json& m = r.manifest.doc;
     json folders = json::array();
     json frontiers = json::array();
     for (const auto& name : r.manifest.folders) {
@@ -549,11 +548,11 @@ json report_data(const ReportOptions& o) {
                   {"cpu_key", r.manifest.cpu_key()},
                   {"commit", r.manifest.git_commit},
                   {"commit_label", commit_label(r.manifest.git_commit)},
-                  {"date", str_at(m, {"date"})},
-                  {"command", str_at(m, {"command"})},
-                  {"compiler", str_at(m, {"build", "compiler"})},
-                  {"kernel", str_at(m, {"machine", "kernel"})},
-                  {"machine", m},
+                  {"date", r.manifest.date},
+                  {"command", r.manifest.command},
+                  {"compiler", str_at(r.manifest.build, {"compiler"})},
+                  {"kernel", str_at(r.manifest.machine, {"kernel"})},
+                  {"machine", r.manifest.to_json()},
                   {"folders", folders},
                   {"frontiers", frontiers}});
   }

@@ -96,6 +96,77 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
+// The cells both sides have, in A's order; the others are named in a note.
+std::vector<CellInfo> common_cells(const std::vector<Side>& sides, std::vector<std::string>& notes) {
+  std::set<std::string> in_b;
+  for (const auto& c : sides[1].cells) in_b.insert(c.key);
+  std::vector<CellInfo> cells;
+  std::vector<std::string> only_a, only_b;
+  std::set<std::string> in_a;
+  for (const auto& c : sides[0].cells) {
+    in_a.insert(c.key);
+    if (in_b.count(c.key)) cells.push_back(c);
+    else only_a.push_back(c.key);
+  }
+  for (const auto& c : sides[1].cells)
+    if (!in_a.count(c.key)) only_b.push_back(c.key);
+  if (cells.empty()) throw UsageError("duet: A and B have no cell in common (check --clips, --codecs, --cells)");
+  if (!only_a.empty()) notes.push_back(fmt::format("only A has {} cell(s): {}", only_a.size(), join(only_a)));
+  if (!only_b.empty()) notes.push_back(fmt::format("only B has {} cell(s): {}", only_b.size(), join(only_b)));
+  return cells;
+}
+
+// One calibration per cell, on A: both sides then time the same number of calls, so a batch is the same
+// work. Fills each cell's series with its identity and plan.
+void calibrate_cells(const DuetOptions& o, Side& a, const std::vector<CellInfo>& cells, Progress& progress,
+                     std::vector<report::DuetSeries>& series) {
+  series.resize(cells.size());
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    progress.step("duet", "calibrating " + cells[i].key);
+    a.proc->send(fmt::format("calibrate {} {}", cells[i].key, o.rep_seconds));
+    const auto w = words(a.proc->receive(o.batch_timeout, "calibrating " + cells[i].key));
+    if (w.size() != 3 || w[0] != "calls")
+      throw WorkerFailure(fmt::format("duet: worker A ({}) answered no call count for {}", a.proc->command(), cells[i].key), false);
+    auto& s = series[i];
+    s.calls = std::max<std::size_t>(1, std::strtoul(w[1].c_str(), nullptr, 10));
+    const double rep_s = std::max(1e-9, std::strtod(w[2].c_str(), nullptr));
+    s.reps = static_cast<std::size_t>(std::clamp(std::round(o.batch_seconds / rep_s), 1.0, 25.0));
+    s.key = cells[i].key;
+    s.folder = cells[i].folder;
+    s.clip = cells[i].clip;
+    s.motion = cells[i].motion;
+    s.codec = cells[i].codec;
+    s.measure = cells[i].measure;
+    s.unit = cells[i].unit;
+    s.meter = cells[i].meter;
+  }
+}
+
+// One round: every cell in a shuffled order, the sides in a shuffled order within each cell.
+void time_round(const DuetOptions& o, std::vector<Side>& sides, std::vector<report::DuetSeries>& series, int round,
+                std::mt19937_64& rng, std::vector<std::size_t>& order, std::vector<std::size_t>& who) {
+  std::shuffle(order.begin(), order.end(), rng);
+  for (std::size_t i : order) {
+    std::shuffle(who.begin(), who.end(), rng);
+    auto& ser = series[i];
+    for (std::size_t k : who) {
+      Side& s = sides[k];
+      const std::string doing = fmt::format("timing {} (round {})", ser.key, round + 1);
+      s.proc->send(fmt::format("batch {} {} {} {}", ser.key, ser.calls, ser.reps, round));
+      const BatchAnswer a = parse_batch(s, s.proc->receive(o.batch_timeout, doing), ser.key);
+      if (k == 0) {
+        ser.a.push_back(a.median);
+        ser.state_a.push_back(a.state);
+      } else if (k == 1) {
+        ser.b.push_back(a.median);
+        ser.state_b.push_back(a.state);
+      } else {
+        ser.aa.push_back(a.median);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 DuetPin parse_duet_pin(const std::string& t) {
@@ -141,51 +212,9 @@ report::DuetInput run_duet(const DuetOptions& o) {
   for (auto& s : sides) await_ready(s, o.ready_timeout);
   const double prepare_s = std::chrono::duration<double>(clock::now() - t_start).count();
 
-  // The cells both sides have, in A's order; the others are named in a note.
   report::DuetInput in;
-  std::set<std::string> in_b;
-  for (const auto& c : sides[1].cells) in_b.insert(c.key);
-  std::vector<CellInfo> cells;
-  std::vector<std::string> only_a, only_b;
-  std::set<std::string> in_a;
-  for (const auto& c : sides[0].cells) {
-    in_a.insert(c.key);
-    if (in_b.count(c.key)) cells.push_back(c);
-    else only_a.push_back(c.key);
-  }
-  for (const auto& c : sides[1].cells)
-    if (!in_a.count(c.key)) only_b.push_back(c.key);
-  if (cells.empty()) throw UsageError("duet: A and B have no cell in common (check --clips, --codecs, --cells)");
-  if (!only_a.empty()) in.notes.push_back(fmt::format("only A has {} cell(s): {}", only_a.size(), join(only_a)));
-  if (!only_b.empty()) in.notes.push_back(fmt::format("only B has {} cell(s): {}", only_b.size(), join(only_b)));
-
-  // One calibration per cell, on A: both sides then time the same number of calls, so a batch is the same work.
-  struct Plan {
-    std::size_t calls = 1, reps = 1;
-  };
-  std::vector<Plan> plan(cells.size());
-  in.series.resize(cells.size());
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    progress.step("duet", "calibrating " + cells[i].key);
-    sides[0].proc->send(fmt::format("calibrate {} {}", cells[i].key, o.rep_seconds));
-    const auto w = words(sides[0].proc->receive(o.batch_timeout, "calibrating " + cells[i].key));
-    if (w.size() != 3 || w[0] != "calls")
-      throw WorkerFailure(fmt::format("duet: worker A ({}) answered no call count for {}", sides[0].proc->command(), cells[i].key), false);
-    plan[i].calls = std::max<std::size_t>(1, std::strtoul(w[1].c_str(), nullptr, 10));
-    const double rep_s = std::max(1e-9, std::strtod(w[2].c_str(), nullptr));
-    plan[i].reps = static_cast<std::size_t>(std::clamp(std::round(o.batch_seconds / rep_s), 1.0, 25.0));
-    auto& s = in.series[i];
-    s.key = cells[i].key;
-    s.folder = cells[i].folder;
-    s.clip = cells[i].clip;
-    s.motion = cells[i].motion;
-    s.codec = cells[i].codec;
-    s.measure = cells[i].measure;
-    s.unit = cells[i].unit;
-    s.meter = cells[i].meter;
-    s.calls = plan[i].calls;
-    s.reps = plan[i].reps;
-  }
+  const std::vector<CellInfo> cells = common_cells(sides, in.notes);
+  calibrate_cells(o, sides[0], cells, progress, in.series);
 
   const auto t_rounds = clock::now();
   int rounds = 0;
@@ -202,26 +231,7 @@ report::DuetInput run_duet(const DuetOptions& o) {
         sides[k].proc->send(fmt::format("pin {}", first ? other : cpu));
         (void)sides[k].proc->receive(o.batch_timeout, "moving to another CPU");
       }
-    std::shuffle(order.begin(), order.end(), rng);
-    for (std::size_t i : order) {
-      std::shuffle(who.begin(), who.end(), rng);
-      for (std::size_t k : who) {
-        Side& s = sides[k];
-        const std::string doing = fmt::format("timing {} (round {})", cells[i].key, rounds + 1);
-        s.proc->send(fmt::format("batch {} {} {} {}", cells[i].key, plan[i].calls, plan[i].reps, rounds));
-        const BatchAnswer a = parse_batch(s, s.proc->receive(o.batch_timeout, doing), cells[i].key);
-        auto& ser = in.series[i];
-        if (k == 0) {
-          ser.a.push_back(a.median);
-          ser.state_a.push_back(a.state);
-        } else if (k == 1) {
-          ser.b.push_back(a.median);
-          ser.state_b.push_back(a.state);
-        } else {
-          ser.aa.push_back(a.median);
-        }
-      }
-    }
+    time_round(o, sides, in.series, rounds, rng, order, who);
     ++rounds;
     progress.unit_done();
     progress.step("duet", fmt::format("round {} of at most {} ({} cells)", rounds, o.max_rounds, cells.size()));

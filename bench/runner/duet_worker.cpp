@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstring>
 #include <deque>
+#include <functional>
 #include <map>
 #include <random>
 #include <sstream>
@@ -58,7 +59,10 @@ bool same_bits(const MotionMatrix& a, const MotionMatrix& b) {
 
 }  // namespace
 
-struct DuetWorker::Impl {
+namespace {
+
+// What the cells' calls refer to, kept alive as long as the worker.
+struct CellStore {
   std::deque<PreparedClip> clips;  // deque: the cells hold pointers into them
   std::deque<std::unique_ptr<Codec>> codecs;
   std::deque<Placed> placed;
@@ -67,14 +71,126 @@ struct DuetWorker::Impl {
   std::deque<std::vector<float>> pose_out;
   StudyParams params;                   // the study's knobs, which the contexts below refer to
   std::deque<StudyContext> searches;    // a searched row's context on one clip
-  std::map<std::string, std::size_t> index;
 };
 
-DuetWorker::DuetWorker(const DuetWorkerOptions& o, const ProgressFn& progress) : impl_(std::make_unique<Impl>()) {
-  struct Rate {
-    std::string folder;
-    double fps;
+using AddCell = std::function<void(DuetCell)>;
+
+// A stream's decode cells: its own codec, then (decoder_paths) each other loop this CPU runs.
+void add_decode_cells(CellStore& im, const DuetWorkerOptions& o, const ClipSpec& spec, const ClipDecodes& d,
+                      const ClipDecodes::Entry& e, const DuetCell& base, const AddCell& add) {
+  const auto frames = d.motion.frames(), dofs = d.motion.dofs();
+  const MotionMatrix* ref = &e.stream.decoded;
+  std::vector<std::pair<std::string, const Codec*>> decoders{{e.label, e.stream.codec.get()}};
+  const CodecEntry& entry = find_codec(e.stream.codec->name());
+  if (o.decoder_paths && entry.decoder_choice)
+    for (const auto& path : entry.decoder_choice.paths) {
+      try {
+        if (entry.decoder_choice.resolve(path) != path) continue;
+      } catch (const UsageError&) {
+        continue;  // this CPU lacks it
+      }
+      im.codecs.push_back(entry.create({{"decoder", path}}));
+      decoders.emplace_back(e.label + "@" + path, im.codecs.back().get());
+    }
+  for (const auto& decoder : decoders) {
+    const std::string& label = decoder.first;
+    const Codec* codec = decoder.second;  // not a structured binding: clang 14 cannot capture one
+    im.placed.emplace_back(e.stream.enc.bytes, frames, dofs);
+    Placed* pl = &im.placed.back();
+    DuetCell c = base;
+    c.codec = label;
+    c.measure = "decode_cpu_ns_per_frame";
+    c.unit = "ns";
+    c.units_per_call = static_cast<double>(frames);
+    const std::string file = spec.clip + " " + label;
+    c.call = [codec, pl, file](std::size_t p) { codec->decode(pl->bytes[p], pl->outs[p], file); };
+    c.check = [pl, ref, file](std::size_t p) {
+      if (!same_bits(pl->outs[p], *ref)) throw std::runtime_error(file + ": decoded output differs from the reference");
+    };
+    add(std::move(c));
+  }
+}
+
+// As the frontier's sampling cost: a fixed pseudo-random sequence of frames; one sampler per placement
+// (its own copy of the stream and scratch), as the decodes.
+void add_sample_cell(CellStore& im, const DuetWorkerOptions& o, const ClipSpec& spec, const ClipDecodes& d,
+                     const ClipDecodes::Entry& e, const DuetCell& base, const AddCell& add) {
+  const auto frames = d.motion.frames(), dofs = d.motion.dofs();
+  const MotionMatrix* ref = &e.stream.decoded;
+  im.placed.emplace_back(e.stream.enc.bytes, 1, 1);
+  Placed* pl = &im.placed.back();
+  std::vector<PoseSampler*> samplers;
+  for (std::size_t p = 0; p < DuetWorker::kPlacements; ++p) {
+    im.samplers.push_back(e.stream.codec->sampler(pl->bytes[p], spec.clip + " " + e.label));
+    samplers.push_back(im.samplers.back().get());
+  }
+  std::mt19937 rng(20261224);
+  std::uniform_int_distribution<Eigen::Index> pick(0, frames - 1);
+  im.poses.emplace_back(static_cast<std::size_t>(o.sample_poses));
+  for (auto& t : im.poses.back()) t = pick(rng);
+  const std::vector<Eigen::Index>* ts = &im.poses.back();
+  im.pose_out.emplace_back(static_cast<std::size_t>(dofs));
+  std::vector<float>* pose = &im.pose_out.back();
+  DuetCell c = base;
+  c.codec = e.label;
+  c.measure = "sample_cpu_ns_per_pose";
+  c.unit = "ns";
+  c.units_per_call = static_cast<double>(ts->size());
+  c.call = [samplers, ts, pose](std::size_t p) {
+    for (Eigen::Index t : *ts) samplers[p]->sample(t, *pose);
   };
+  const std::string file = spec.clip + " " + e.label;
+  c.check = [ts, pose, ref, file](std::size_t) {
+    if (std::memcmp(pose->data(), ref->row(ts->back()).data(), pose->size() * sizeof(float)) != 0)
+      throw std::runtime_error(file + ": sampled pose differs from its row of the full decode");
+  };
+  add(std::move(c));
+}
+
+// Table 3's encodes and searches on one clip: each timed row's encoder on what that row encodes, and each
+// searched row's search on one thread (the worker's timed thread), at this clip's budget.
+void add_table3_cells(CellStore& im, const DuetWorkerOptions& o, const PreparedClip& pc,
+                      const std::vector<StudyRowOf>& rows, const DuetCell& base, const AddCell& add) {
+  const Motion* m = &pc.decodes->motion;
+  if (o.kinds.count("encode"))
+    for (const auto& e : pc.decodes->encoders) {
+      const Codec* enc = e.codec.get();
+      const Motion* input = e.input ? &*e.input : m;
+      DuetCell c = base;
+      c.codec = pc.study.streams[e.row].label;
+      c.measure = "encode_cpu_ms";
+      c.call = [enc, input](std::size_t) { (void)enc->encode(*input); };
+      c.check = [](std::size_t) {};
+      add(std::move(c));
+    }
+  if (!o.kinds.count("search")) return;
+  const report::StudyStream* budget = pc.study.budget();
+  for (const auto& [entry, row] : rows) {
+    if (!row->search || row->search_timing.empty()) continue;
+    StudyContext ctx{*m, im.params};
+    ctx.budget_label = budget->label;
+    ctx.budget_bytes = pc.study.budget_bytes;
+    ctx.budget_fraction = pc.study.f;
+    ctx.budget_def = budget->stream.def, ctx.budget_def_cm = budget->stream.def_cm;
+    ctx.budget_max_error_cm = budget->stream.max_error_cm;
+    im.searches.push_back(std::move(ctx));
+    const StudyContext* cp = &im.searches.back();
+    const StudyRow* rp = row;
+    DuetCell c = base;
+    c.codec = row->label;
+    c.measure = row->search_timing + "_cpu_ms";
+    c.call = [rp, cp](std::size_t) { (void)rp->search(*cp); };
+    c.check = [](std::size_t) {};
+    add(std::move(c));
+  }
+}
+
+struct Rate {
+  std::string folder;
+  double fps;
+};
+
+std::vector<Rate> checked_rates(const DuetWorkerOptions& o) {
   std::vector<Rate> rates;
   if (o.fps > 0) rates.push_back({fmt::format("fps{}", report::format_number(o.fps, 3)), o.fps});
   if (o.native) rates.push_back({"native", 0});
@@ -82,14 +198,24 @@ DuetWorker::DuetWorker(const DuetWorkerOptions& o, const ProgressFn& progress) :
   for (const auto& k : o.kinds)
     if (k != "decode" && k != "sample" && k != "encode" && k != "search")
       throw UsageError(fmt::format("--cells: unknown kind '{}' (decode, sample, encode, search)", k));
+  return rates;
+}
 
+}  // namespace
+
+struct DuetWorker::Impl : CellStore {
+  std::map<std::string, std::size_t> index;
+};
+
+DuetWorker::DuetWorker(const DuetWorkerOptions& o, const ProgressFn& progress) : impl_(std::make_unique<Impl>()) {
+  const std::vector<Rate> rates = checked_rates(o);
   StudyOptions so;
   so.codecs = o.codecs;
   so.decoders = study_decoders(o.decoder);  // UsageError when no codec has it, or this CPU lacks it
   Impl& im = *impl_;
   im.params = so.params;
   const std::vector<StudyRowOf> rows = study_rows(im.params);
-  auto add = [&](DuetCell c) {
+  const AddCell add = [&](DuetCell c) {
     c.key = token(c.folder) + "/" + token(c.clip) + "/" + token(c.codec) + "/" + token(c.measure);
     im.index[c.key] = cells_.size();
     cells_.push_back(std::move(c));
@@ -99,124 +225,19 @@ DuetWorker::DuetWorker(const DuetWorkerOptions& o, const ProgressFn& progress) :
     for (const auto& spec : o.clips) {
       if (progress) progress(r.folder + " " + spec.clip, "prepare");
       im.clips.push_back(prepare_clip(spec, so, progress));
-      PreparedClip& pc = im.clips.back();
-      ClipDecodes& d = *pc.decodes;
-      const auto frames = d.motion.frames(), dofs = d.motion.dofs();
-      for (auto& e : d.entries) {
-        const MotionMatrix* ref = &e.stream.decoded;
-        DuetCell base;
-        base.folder = r.folder;
-        base.clip = spec.clip;
-        base.motion = spec.motion;
-        base.meter = "thread-cputime";
-        if (o.kinds.count("decode")) {
-          // The stream's own codec, then (decoder_paths) each other loop this CPU runs.
-          std::vector<std::pair<std::string, const Codec*>> decoders{{e.label, e.stream.codec.get()}};
-          const CodecEntry& entry = find_codec(e.stream.codec->name());
-          if (o.decoder_paths && entry.decoder_choice)
-            for (const auto& path : entry.decoder_choice.paths) {
-              try {
-                if (entry.decoder_choice.resolve(path) != path) continue;
-              } catch (const UsageError&) {
-                continue;  // this CPU lacks it
-              }
-              im.codecs.push_back(entry.create({{"decoder", path}}));
-              decoders.emplace_back(e.label + "@" + path, im.codecs.back().get());
-            }
-          for (const auto& decoder : decoders) {
-            const std::string& label = decoder.first;
-            const Codec* codec = decoder.second;  // not a structured binding: clang 14 cannot capture one
-            im.placed.emplace_back(e.stream.enc.bytes, frames, dofs);
-            Placed* pl = &im.placed.back();
-            DuetCell c = base;
-            c.codec = label;
-            c.measure = "decode_cpu_ns_per_frame";
-            c.unit = "ns";
-            c.units_per_call = static_cast<double>(frames);
-            const std::string file = spec.clip + " " + label;
-            c.call = [codec, pl, file](std::size_t p) { codec->decode(pl->bytes[p], pl->outs[p], file); };
-            c.check = [pl, ref, file](std::size_t p) {
-              if (!same_bits(pl->outs[p], *ref)) throw std::runtime_error(file + ": decoded output differs from the reference");
-            };
-            add(std::move(c));
-          }
-        }
-        if (o.kinds.count("sample") && o.sample_poses > 0) {
-          // As the frontier's sampling cost: a fixed pseudo-random sequence of frames; one sampler per
-          // placement (its own copy of the stream and scratch), as the decodes.
-          im.placed.emplace_back(e.stream.enc.bytes, 1, 1);
-          Placed* pl = &im.placed.back();
-          std::vector<PoseSampler*> samplers;
-          for (std::size_t p = 0; p < kPlacements; ++p) {
-            im.samplers.push_back(e.stream.codec->sampler(pl->bytes[p], spec.clip + " " + e.label));
-            samplers.push_back(im.samplers.back().get());
-          }
-          std::mt19937 rng(20261224);
-          std::uniform_int_distribution<Eigen::Index> pick(0, frames - 1);
-          im.poses.emplace_back(static_cast<std::size_t>(o.sample_poses));
-          for (auto& t : im.poses.back()) t = pick(rng);
-          const std::vector<Eigen::Index>* ts = &im.poses.back();
-          im.pose_out.emplace_back(static_cast<std::size_t>(dofs));
-          std::vector<float>* pose = &im.pose_out.back();
-          DuetCell c = base;
-          c.codec = e.label;
-          c.measure = "sample_cpu_ns_per_pose";
-          c.unit = "ns";
-          c.units_per_call = static_cast<double>(ts->size());
-          c.call = [samplers, ts, pose](std::size_t p) {
-            for (Eigen::Index t : *ts) samplers[p]->sample(t, *pose);
-          };
-          const std::string file = spec.clip + " " + e.label;
-          c.check = [ts, pose, ref, file](std::size_t) {
-            if (std::memcmp(pose->data(), ref->row(ts->back()).data(), pose->size() * sizeof(float)) != 0)
-              throw std::runtime_error(file + ": sampled pose differs from its row of the full decode");
-          };
-          add(std::move(c));
-        }
-      }
+      const PreparedClip& pc = im.clips.back();
       DuetCell base;
       base.folder = r.folder;
       base.clip = spec.clip;
       base.motion = spec.motion;
       base.meter = "thread-cputime";
+      for (const auto& e : pc.decodes->entries) {
+        if (o.kinds.count("decode")) add_decode_cells(im, o, spec, *pc.decodes, e, base, add);
+        if (o.kinds.count("sample") && o.sample_poses > 0) add_sample_cell(im, o, spec, *pc.decodes, e, base, add);
+      }
       base.unit = "ms";
       base.unit_scale = 1e-6;
-      const Motion* m = &d.motion;
-      if (o.kinds.count("encode")) {
-        // Table 3's encodes: each timed row's encoder on what that row encodes.
-        for (const auto& e : d.encoders) {
-          const Codec* enc = e.codec.get();
-          const Motion* input = e.input ? &*e.input : m;
-          DuetCell c = base;
-          c.codec = pc.study.streams[e.row].label;
-          c.measure = "encode_cpu_ms";
-          c.call = [enc, input](std::size_t) { (void)enc->encode(*input); };
-          c.check = [](std::size_t) {};
-          add(std::move(c));
-        }
-      }
-      if (o.kinds.count("search")) {
-        // Table 3's searches, on one thread (the worker's timed thread), at this clip's budget.
-        const report::StudyStream* budget = pc.study.budget();
-        for (const auto& [entry, row] : rows) {
-          if (!row->search || row->search_timing.empty()) continue;
-          StudyContext ctx{*m, im.params};
-          ctx.budget_label = budget->label;
-          ctx.budget_bytes = pc.study.budget_bytes;
-          ctx.budget_fraction = pc.study.f;
-          ctx.budget_def = budget->stream.def, ctx.budget_def_cm = budget->stream.def_cm;
-          ctx.budget_max_error_cm = budget->stream.max_error_cm;
-          im.searches.push_back(std::move(ctx));
-          const StudyContext* cp = &im.searches.back();
-          const StudyRow* rp = row;
-          DuetCell c = base;
-          c.codec = row->label;
-          c.measure = row->search_timing + "_cpu_ms";
-          c.call = [rp, cp](std::size_t) { (void)rp->search(*cp); };
-          c.check = [](std::size_t) {};
-          add(std::move(c));
-        }
-      }
+      add_table3_cells(im, o, pc, rows, base, add);
     }
   }
   omp_set_num_threads(1);  // the timed work runs on the pinned thread alone

@@ -60,14 +60,15 @@ nlohmann::json table_rows_json(const std::filesystem::path& out, const std::vect
   return j;
 }
 
-nlohmann::json selection_record(const ClipSelection& sel, const std::set<std::string>& failed,
-                                const std::vector<SkippedFile>& skipped, bool keep_going) {
-  nlohmann::json dj = nlohmann::json::array();
+void record_selection(report::RunManifest& m, const ClipSelection& sel, const std::set<std::string>& failed,
+                      const std::vector<SkippedFile>& skipped, bool keep_going) {
+  m.data.clear();
   for (const auto& s : sel.clips) {
     if (failed.count(s.clip)) continue;
+    const std::size_t index = sel.corpus_index.at(s.clip);
     nlohmann::json d = {{"clip", s.clip}, {"motion", s.motion}, {"file", s.file.filename().string()},
                         {"xxh64", file_xxh64(s.file)}, {"source_fps", s.source_fps},
-                        {"path", s.path}, {"index", sel.corpus_index.at(s.clip)}};
+                        {"path", s.path}, {"index", index}};
     d["asf"] = s.asf.empty() ? "" : s.asf.filename().string();
     d["asf_xxh64"] = s.asf.empty() ? "" : file_xxh64(s.asf);
     if (s.bvh())  // BVH stores no unit: say whether it was stated or assumed
@@ -76,18 +77,15 @@ nlohmann::json selection_record(const ClipSelection& sel, const std::set<std::st
                                                          {"origin", "stated (--length-unit)"}}
                                        : nlohmann::json{{"name", "inch/0.45"}, {"metres_per_unit", 0.0254 / 0.45},
                                                         {"origin", "assumed (BVH stores no unit; CMU's conversions)"}};
-    dj.push_back(std::move(d));
+    m.data.push_back({s.clip, index, std::move(d)});
   }
-  nlohmann::json sj = nlohmann::json::array();
-  for (const auto& s : skipped) sj.push_back({{"path", s.path}, {"error", s.error}});
-  return {{"data", dj},
-          {"keep_going", keep_going},
-          // What a merge checks besides the options: the corpus the shards were cut from.
-          {"corpus", {{"source", sel.corpus.source}, {"clips", sel.corpus.clips.size()},
-                      {"fingerprint", corpus_fingerprint(sel.corpus)}}},
-          {"shard", {{"k", sel.shard.k}, {"n", sel.shard.n}, {"clips", sel.clips.size()},
-                     {"assignment", "floor(xxh64(relative path) * n / 2^64) = k - 1"}}},
-          {"skipped", sj}};
+  m.skipped.clear();
+  for (const auto& s : skipped) m.skipped.push_back({s.path, s.error});
+  m.keep_going = keep_going;
+  // What a merge checks besides the options: the corpus the shards were cut from.
+  m.corpus = report::ManifestCorpus{corpus_fingerprint(sel.corpus), sel.corpus.clips.size(), sel.corpus.source};
+  m.shard = report::ManifestShard{sel.shard.k, sel.shard.n, sel.clips.size(),
+                                  "floor(xxh64(relative path) * n / 2^64) = k - 1", std::nullopt};
 }
 
 MeterRecord meter_record(const Runner& runner, bool counters_requested) {

@@ -12,6 +12,7 @@
 #include "bench/runner/runner.h"
 #include "energy/cpu_model.h"
 #include "reports/machine_report.h"
+#include "reports/run_manifest.h"
 
 namespace bap::bench {
 
@@ -32,10 +33,10 @@ nlohmann::json table_rows_json(const std::filesystem::path& out, const std::vect
 // The line a skipped file gets on stderr.
 void print_skipped(const std::string& error);
 
-// machine.json's "data" (each measured clip's path, corpus index and xxh64 of its files; not those in
-// `failed`), "corpus", "shard", "skipped" and "keep_going", which a merge checks and joins.
-nlohmann::json selection_record(const ClipSelection& sel, const std::set<std::string>& failed,
-                                const std::vector<SkippedFile>& skipped, bool keep_going);
+// Fills the manifest's data (each measured clip's path, corpus index and xxh64 of its files; not those in
+// `failed`), corpus, shard, skipped and keep_going, which a merge checks and joins.
+void record_selection(report::RunManifest& m, const ClipSelection& sel, const std::set<std::string>& failed,
+                      const std::vector<SkippedFile>& skipped, bool keep_going);
 
 // machine.json's "meters", and the same as lines for summary.md and the console.
 struct MeterRecord {

@@ -181,6 +181,189 @@ OpMeasurement Runner::run(const std::string& label, const std::function<void()>&
   return run_interleaved({Candidate{label, op, frames, values}}).ops.front();
 }
 
+namespace {
+
+// Calibration sets the calls per repetition. A first, cold call can be ten times slower than a warm
+// one, and too few calls per repetition let the meters' own start/stop cost into every sample: so
+// after it, batches of 1, 2, 4, ... warm calls until one lasts an eighth of a repetition. Thread CPU
+// time, not wall time: a batch that another process preempted would otherwise set a few calls per
+// repetition where hundreds are due (seen on a loaded VM: 4 calls instead of 852, per-frame cost 3.5×).
+std::vector<OpState> calibrated_ops(const std::vector<Candidate>& ops, std::size_t nev, const RunnerOptions& o) {
+  std::vector<OpState> st(ops.size());
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    OpState& s = st[i];
+    s.c = &ops[i];
+    s.ev.resize(nev);
+    s.running_min.assign(nev, 1.0);
+    s.ev_complete.assign(nev, true);
+    ops[i].op();
+    s.calls = calls_for(ops[i].op, o.rep_seconds);
+  }
+  return st;
+}
+
+// Warm-up, interleaved: until each operation's CPU time per call settles. The warm calls' median CPU time
+// is then a steadier estimate than calibration's one batch: where the two disagree by more than 2×, the
+// calls per repetition follow the warm-up.
+void warm_up(std::vector<OpState>& st, const RunnerOptions& o) {
+  const auto warm_k = static_cast<std::size_t>(std::max(1, o.warmup_k));
+  for (bool any = true; any;) {
+    any = false;
+    for (OpState& s : st) {
+      if (s.warm_done) continue;
+      any = true;
+      const std::uint64_t w0 = steady_now_ns(), c0 = thread_cpu_now_ns();
+      for (std::size_t k = 0; k < s.calls; ++k) s.c->op();
+      const std::uint64_t c1 = thread_cpu_now_ns(), w1 = steady_now_ns();
+      s.warm.push_back(static_cast<double>(c1 - c0) / static_cast<double>(s.calls));
+      s.warm_s += static_cast<double>(w1 - w0) * 1e-9;
+      if (static_cast<int>(s.warm.size()) >= o.warmup_min && stats::warm(s.warm, warm_k, o.warmup_tolerance)) {
+        s.warm_done = s.warmed = true;
+      } else if (static_cast<int>(s.warm.size()) >= o.warmup_max_reps || s.warm_s >= o.warmup_max_seconds) {
+        s.warm_done = true;
+      }
+    }
+  }
+  for (OpState& s : st) {
+    const auto k = std::min<std::size_t>(s.warm.size(), warm_k);
+    if (k == 0) continue;
+    const double call_ns = std::max(1.0, stats::median(std::span<const double>(s.warm).last(k)));
+    const double want = std::clamp(std::ceil(o.rep_seconds * 1e9 / call_ns), 1.0, 65536.0);
+    const double have = static_cast<double>(s.calls);
+    if (want > 2 * have || want < have / 2) s.calls = static_cast<std::size_t>(want);
+  }
+}
+
+// The meters of the timed repetitions: the counters when any opened, the task-clock and cycles events
+// among them (-1: none).
+struct RepMeters {
+  CounterGroup* counters = nullptr;
+  std::size_t nev = 0;
+  int task_clock = -1, cycles_event = -1;
+};
+
+// One timed repetition of `s`, with the thread's switches around it, outside the meters' bracket; then
+// the stopping rule on its headline meter (perf cycles where opened, else CPU time).
+void time_repetition(OpState& s, const RepMeters& m, ClockMeter& clock, const RunnerOptions& timing) {
+  const SchedulerEvents& scheduler = thread_scheduler_events();
+  const auto events0 = scheduler.read();
+  const auto switches0 = thread_switches();
+  if (m.counters) m.counters->start();
+  const std::uint64_t c0 = thread_cpu_now_ns();
+  clock.start();
+  for (std::size_t k = 0; k < s.calls; ++k) s.c->op();
+  clock.stop();
+  const std::uint64_t c1 = thread_cpu_now_ns();
+  if (m.counters) m.counters->stop();
+  MachineState rep;
+  add_switches(rep, switches0, thread_switches(), events0, scheduler.read());
+  s.switches.push_back(std::move(rep));
+  s.wall.push_back(s.per_frame(static_cast<double>(clock.elapsed_ns())));
+  s.cpu_thread.push_back(s.per_frame(static_cast<double>(c1 - c0)));
+  if (tsc_supported()) s.tsc.push_back(s.per_frame(static_cast<double>(clock.elapsed_tsc())));
+  s.timed_s += static_cast<double>(clock.elapsed_ns()) * 1e-9;
+  for (std::size_t e = 0; m.counters && e < m.nev; ++e) {
+    if (auto v = m.counters->value(e)) {
+      s.ev[e].push_back(s.per_frame(v->value));
+      s.running_min[e] = std::min(s.running_min[e], v->running_fraction);
+    } else {
+      s.ev_complete[e] = false;
+    }
+  }
+  if (m.task_clock >= 0) {
+    const auto& tc = s.ev[static_cast<std::size_t>(m.task_clock)];
+    if (s.ev_complete[static_cast<std::size_t>(m.task_clock)]) s.cpu_task.push_back(tc.back());
+    else s.task_complete = false;
+  }
+  const std::vector<double>& headline =
+      m.cycles_event >= 0 && s.ev_complete[static_cast<std::size_t>(m.cycles_event)]
+          ? s.ev[static_cast<std::size_t>(m.cycles_event)]
+          : (m.task_clock >= 0 && s.task_complete ? s.cpu_task : s.cpu_thread);
+  s.stop = stop_rule(headline, s.timed_s, timing);
+  s.done = !s.stop.empty();
+}
+
+// Timed repetitions, interleaved, until each operation's median is tight enough or capped; the machine's
+// state between the first and the last, with the mean of the tasks wanting a CPU over the passes.
+MachineState time_interleaved(std::vector<OpState>& st, const RepMeters& m, const RunnerOptions& timing,
+                              const std::string& state_root, int cpu) {
+  ClockMeter clock;
+  const StateSnapshot state_before = read_state(state_root, cpu);
+  double running_sum = 0;
+  int running_reads = 0;
+  for (bool any = true; any;) {
+    any = false;
+    for (OpState& s : st) {
+      if (s.done) continue;
+      any = true;
+      time_repetition(s, m, clock, timing);
+    }
+    // The tasks wanting a CPU, once per pass over the operations: their mean is the round's figure.
+    if (auto n = read_running_tasks(state_root)) running_sum += *n, ++running_reads;
+  }
+  MachineState state = state_between(state_before, read_state(state_root, cpu));
+  if (running_reads > 0) state.running_tasks = running_sum / running_reads;
+  return state;
+}
+
+std::vector<CounterFigure> counter_figures(const std::vector<CounterEvent>& events, OpState& s) {
+  std::vector<CounterFigure> out;
+  for (std::size_t e = 0; e < events.size(); ++e) {
+    CounterFigure f;
+    f.event = events[e].name;
+    f.unit = events[e].unit;
+    if (events[e].opened && s.ev_complete[e] && !s.ev[e].empty()) {
+      f.per_frame = std::move(s.ev[e]);
+      f.provenance = Provenance::measured("perf:" + events[e].name);
+      f.running_fraction_min = s.running_min[e];
+    } else {
+      f.provenance = Provenance::unavailable(
+          events[e].opened ? "perf:" + events[e].name + " opened but not scheduled in every repetition"
+                           : "perf:" + events[e].name + ": " + events[e].reason);
+    }
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+// One operation's figures: its samples moved out of `s`, each repetition's state the group's with the
+// thread's own switches.
+OpMeasurement measurement_of(const Candidate& op, OpState& s, const GroupMeasurement& g, int task_clock,
+                             const CounterGroup* counters) {
+  OpMeasurement r;
+  r.label = op.label;
+  r.frames_per_call = op.frames;
+  r.values_per_call = op.values;
+  r.reps = s.wall.size();
+  r.rounds.assign(r.reps, 1);
+  for (MachineState& rep : s.switches) {
+    MachineState m = g.state;
+    m.why.clear();  // the group's reasons stay on g.state
+    m.involuntary_switches = rep.involuntary_switches;
+    m.voluntary_switches = rep.voluntary_switches;
+    m.context_switches = rep.context_switches;
+    m.cpu_migrations = rep.cpu_migrations;
+    r.state.push_back(std::move(m));
+  }
+  r.calls_per_rep = s.calls;
+  r.warmup_reps = s.warm.size();
+  r.warmed = s.warmed;
+  r.stop = s.stop;
+  r.timed_seconds = s.timed_s;
+  r.cpu_pinned = g.cpu;
+  r.tsc_hz = tsc_supported() ? tsc_calibration().hz : 0;
+  r.wall = {"decode_wall_ns_per_frame", "ns", "steady_clock", std::move(s.wall)};
+  if (task_clock >= 0 && s.task_complete)
+    r.cpu = {"decode_cpu_ns_per_frame", "ns", "task-clock", std::move(s.cpu_task)};
+  else
+    r.cpu = {"decode_cpu_ns_per_frame", "ns", "thread-cputime", std::move(s.cpu_thread)};
+  if (!s.tsc.empty()) r.tsc = report::SampleSeries{"decode_tsc_ticks_per_frame", "ticks", "tsc", std::move(s.tsc)};
+  if (counters) r.counters = counter_figures(counters->events(), s);
+  return r;
+}
+
+}  // namespace
+
 GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops, const RoundOptions& round) {
   RunnerOptions timing = options_;
   if (round.min_reps) timing.min_reps = *round.min_reps;
@@ -193,164 +376,18 @@ GroupMeasurement Runner::run_interleaved(const std::vector<Candidate>& ops, cons
   g.cpu = pin.cpu();
   g.pinning = pin.note();
 
+  RepMeters meters;
   const bool have_counters = counters_ && counters_->opened_count() > 0;
-  const std::size_t nev = counters_ ? counters_->events().size() : 0;
-  // The headline meter the stopping rule watches: perf cycles where opened, else CPU time.
-  int cycles_event = -1;
-  for (std::size_t e = 0; have_counters && e < nev; ++e)
-    if (counters_->events()[e].opened && counters_->events()[e].name == "cycles") cycles_event = static_cast<int>(e);
+  meters.counters = have_counters ? counters_.get() : nullptr;
+  meters.nev = counters_ ? counters_->events().size() : 0;
+  meters.task_clock = task_clock_;
+  for (std::size_t e = 0; have_counters && e < meters.nev; ++e)
+    if (counters_->events()[e].opened && counters_->events()[e].name == "cycles") meters.cycles_event = static_cast<int>(e);
 
-  std::vector<OpState> st(ops.size());
-  for (std::size_t i = 0; i < ops.size(); ++i) {
-    OpState& s = st[i];
-    s.c = &ops[i];
-    s.ev.resize(nev);
-    s.running_min.assign(nev, 1.0);
-    s.ev_complete.assign(nev, true);
-    // Calibration sets the calls per repetition. A first, cold call can be ten times slower than a warm
-    // one, and too few calls per repetition let the meters' own start/stop cost into every sample: so
-    // after it, batches of 1, 2, 4, ... warm calls until one lasts an eighth of a repetition. Thread CPU
-    // time, not wall time: a batch that another process preempted would otherwise set a few calls per
-    // repetition where hundreds are due (seen on a loaded VM: 4 calls instead of 852, per-frame cost 3.5×).
-    ops[i].op();
-    s.calls = calls_for(ops[i].op, options_.rep_seconds);
-  }
-  // Warm-up, interleaved: until each operation's CPU time per call settles.
-  for (bool any = true; any;) {
-    any = false;
-    for (OpState& s : st) {
-      if (s.warm_done) continue;
-      any = true;
-      const std::uint64_t w0 = steady_now_ns(), c0 = thread_cpu_now_ns();
-      for (std::size_t k = 0; k < s.calls; ++k) s.c->op();
-      const std::uint64_t c1 = thread_cpu_now_ns(), w1 = steady_now_ns();
-      s.warm.push_back(static_cast<double>(c1 - c0) / static_cast<double>(s.calls));
-      s.warm_s += static_cast<double>(w1 - w0) * 1e-9;
-      const auto k = static_cast<std::size_t>(std::max(1, options_.warmup_k));
-      if (static_cast<int>(s.warm.size()) >= options_.warmup_min && stats::warm(s.warm, k, options_.warmup_tolerance)) {
-        s.warm_done = s.warmed = true;
-      } else if (static_cast<int>(s.warm.size()) >= options_.warmup_max_reps || s.warm_s >= options_.warmup_max_seconds) {
-        s.warm_done = true;
-      }
-    }
-  }
-
-  // The warm calls' median CPU time is a steadier estimate than calibration's one batch: where the two
-  // disagree by more than 2×, the calls per repetition follow the warm-up.
-  for (OpState& s : st) {
-    const auto k = std::min<std::size_t>(s.warm.size(), static_cast<std::size_t>(std::max(1, options_.warmup_k)));
-    if (k == 0) continue;
-    const double call_ns = std::max(1.0, stats::median(std::span<const double>(s.warm).last(k)));
-    const double want = std::clamp(std::ceil(options_.rep_seconds * 1e9 / call_ns), 1.0, 65536.0);
-    const double have = static_cast<double>(s.calls);
-    if (want > 2 * have || want < have / 2) s.calls = static_cast<std::size_t>(want);
-  }
-
-  // Timed repetitions, interleaved, until each operation's median is tight enough or capped. The machine's
-  // state is read around them, and the thread's switches around each, outside the meters' bracket.
-  ClockMeter clock;
-  const SchedulerEvents& scheduler = thread_scheduler_events();
-  const StateSnapshot state_before = read_state(options_.state_root, g.cpu);
-  double running_sum = 0;
-  int running_reads = 0;
-  for (bool any = true; any;) {
-    any = false;
-    for (OpState& s : st) {
-      if (s.done) continue;
-      any = true;
-      const auto events0 = scheduler.read();
-      const auto switches0 = thread_switches();
-      if (have_counters) counters_->start();
-      const std::uint64_t c0 = thread_cpu_now_ns();
-      clock.start();
-      for (std::size_t k = 0; k < s.calls; ++k) s.c->op();
-      clock.stop();
-      const std::uint64_t c1 = thread_cpu_now_ns();
-      if (have_counters) counters_->stop();
-      MachineState rep;
-      add_switches(rep, switches0, thread_switches(), events0, scheduler.read());
-      s.switches.push_back(std::move(rep));
-      s.wall.push_back(s.per_frame(static_cast<double>(clock.elapsed_ns())));
-      s.cpu_thread.push_back(s.per_frame(static_cast<double>(c1 - c0)));
-      if (tsc_supported()) s.tsc.push_back(s.per_frame(static_cast<double>(clock.elapsed_tsc())));
-      s.timed_s += static_cast<double>(clock.elapsed_ns()) * 1e-9;
-      for (std::size_t e = 0; have_counters && e < nev; ++e) {
-        if (auto v = counters_->value(e)) {
-          s.ev[e].push_back(s.per_frame(v->value));
-          s.running_min[e] = std::min(s.running_min[e], v->running_fraction);
-        } else {
-          s.ev_complete[e] = false;
-        }
-      }
-      if (task_clock_ >= 0) {
-        const auto& tc = s.ev[static_cast<std::size_t>(task_clock_)];
-        if (s.ev_complete[static_cast<std::size_t>(task_clock_)]) s.cpu_task.push_back(tc.back());
-        else s.task_complete = false;
-      }
-      const std::vector<double>& headline =
-          cycles_event >= 0 && s.ev_complete[static_cast<std::size_t>(cycles_event)]
-              ? s.ev[static_cast<std::size_t>(cycles_event)]
-              : (task_clock_ >= 0 && s.task_complete ? s.cpu_task : s.cpu_thread);
-      s.stop = stop_rule(headline, s.timed_s, timing);
-      s.done = !s.stop.empty();
-    }
-    // The tasks wanting a CPU, once per pass over the operations: their mean is the round's figure.
-    if (auto n = read_running_tasks(options_.state_root)) running_sum += *n, ++running_reads;
-  }
-
-  g.state = state_between(state_before, read_state(options_.state_root, g.cpu));
-  if (running_reads > 0) g.state.running_tasks = running_sum / running_reads;
-  const double tsc_hz = tsc_supported() ? tsc_calibration().hz : 0;
-  for (std::size_t i = 0; i < ops.size(); ++i) {
-    OpState& s = st[i];
-    OpMeasurement r;
-    r.label = ops[i].label;
-    r.frames_per_call = ops[i].frames;
-    r.values_per_call = ops[i].values;
-    r.reps = s.wall.size();
-    r.rounds.assign(r.reps, 1);
-    for (MachineState& rep : s.switches) {
-      MachineState m = g.state;
-      m.why.clear();  // the group's reasons stay on g.state
-      m.involuntary_switches = rep.involuntary_switches;
-      m.voluntary_switches = rep.voluntary_switches;
-      m.context_switches = rep.context_switches;
-      m.cpu_migrations = rep.cpu_migrations;
-      r.state.push_back(std::move(m));
-    }
-    r.calls_per_rep = s.calls;
-    r.warmup_reps = s.warm.size();
-    r.warmed = s.warmed;
-    r.stop = s.stop;
-    r.timed_seconds = s.timed_s;
-    r.cpu_pinned = g.cpu;
-    r.tsc_hz = tsc_hz;
-    r.wall = {"decode_wall_ns_per_frame", "ns", "steady_clock", std::move(s.wall)};
-    if (task_clock_ >= 0 && s.task_complete)
-      r.cpu = {"decode_cpu_ns_per_frame", "ns", "task-clock", std::move(s.cpu_task)};
-    else
-      r.cpu = {"decode_cpu_ns_per_frame", "ns", "thread-cputime", std::move(s.cpu_thread)};
-    if (!s.tsc.empty()) r.tsc = report::SampleSeries{"decode_tsc_ticks_per_frame", "ticks", "tsc", std::move(s.tsc)};
-    if (counters_) {
-      const auto& events = counters_->events();
-      for (std::size_t e = 0; e < nev; ++e) {
-        CounterFigure f;
-        f.event = events[e].name;
-        f.unit = events[e].unit;
-        if (events[e].opened && s.ev_complete[e] && !s.ev[e].empty()) {
-          f.per_frame = std::move(s.ev[e]);
-          f.provenance = Provenance::measured("perf:" + events[e].name);
-          f.running_fraction_min = s.running_min[e];
-        } else {
-          f.provenance = Provenance::unavailable(
-              events[e].opened ? "perf:" + events[e].name + " opened but not scheduled in every repetition"
-                               : "perf:" + events[e].name + ": " + events[e].reason);
-        }
-        r.counters.push_back(std::move(f));
-      }
-    }
-    g.ops.push_back(std::move(r));
-  }
+  std::vector<OpState> st = calibrated_ops(ops, meters.nev, options_);
+  warm_up(st, options_);
+  g.state = time_interleaved(st, meters, timing, options_.state_root, g.cpu);
+  for (std::size_t i = 0; i < ops.size(); ++i) g.ops.push_back(measurement_of(ops[i], st[i], g, task_clock_, counters_.get()));
 
   if (rapl_reader_ && round.energy) {
     EnergyIntervalOptions eo;
