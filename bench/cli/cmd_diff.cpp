@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "bench/cli/command.h"
-#include "bench/cli/distortion_json.h"
+#include "bench/runner/distortion_json.h"
 #include "bench/cli/length_unit_arg.h"
 #include "base/error.h"
 #include "codecs/motion/io.h"
@@ -60,7 +60,7 @@ void run_diff(const DiffArgs& a) {
                         {"joints", distinct_joints(s).size()},
                         {"max_frame", frame},
                         {"max_joint", joint}};
-    j.update(distortion_json(d));
+    j.update(bench::distortion_json(d));
     fmt::print("{}\n", j.dump(2));
     return;
   }

@@ -4,7 +4,7 @@
 
 #include "codecs/motion/metrics.h"
 
-namespace bap::cli {
+namespace bap::bench {
 
 inline nlohmann::json distortion_json(const Distortion& d) {
   return {{"metres_per_unit", d.metres_per_unit}, {"def_units", d.def},          {"def_cm", d.def_cm()},
@@ -12,4 +12,4 @@ inline nlohmann::json distortion_json(const Distortion& d) {
           {"rms_error_cm", d.rms_cm()}};
 }
 
-}  // namespace bap::cli
+}  // namespace bap::bench
