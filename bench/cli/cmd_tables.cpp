@@ -39,16 +39,47 @@ std::vector<std::string> study_decodes(std::vector<std::string>* labels_only) {
   return names;
 }
 
+// `NAME:OPTION=V,W:...`: one Table 2 row per combination of the given values, the codec's defaults
+// otherwise, labelled "NAME@OPTION=V@..." (each value already checked against the codec's specs).
+std::vector<bench::StudyOptions::FixedRow> fixed_rows(const bench::CodecChoice& c) {
+  std::vector<CodecOptions> combos{CodecOptions{}};
+  for (const auto& setting : c.settings) {
+    std::vector<CodecOptions> next;
+    for (const auto& base : combos)
+      for (const auto& v : setting.second) {
+        CodecOptions o = base;
+        o[setting.first] = v;
+        next.push_back(std::move(o));
+      }
+    combos = std::move(next);
+  }
+  std::vector<bench::StudyOptions::FixedRow> rows;
+  for (const auto& o : combos) {
+    std::string label = c.name;
+    for (const auto& setting : c.settings) label += "@" + setting.first + "=" + o.at(setting.first);
+    StudyRow row;
+    row.label = label;
+    row.title = label;
+    row.table2 = true;
+    row.choose = fixed_options(o);
+    rows.push_back({c.entry, std::move(row)});
+  }
+  return rows;
+}
+
 void run_tables(const TablesArgs& a, CLI::App& sub) {
   bench::TablesJob job = a.job;
   // Names first (a typo is a usage error, not a run of n/a cells), then the clips.
   std::vector<std::string> labels;
   const std::vector<std::string> decodes = study_decodes(&labels);
   for (const auto& c : bench::parse_codec_list(a.codecs, "--codecs", labels)) {
-    if (!c.settings.empty())
-      throw UsageError(fmt::format("--codecs {}: tables times the study's own streams, so settings do not apply "
-                                   "here; `bapbench frontier --codecs {}` sweeps them",
-                                   c.text(), c.text()));
+    if (!c.settings.empty()) {  // parse_codec_list refused settings on a stream label
+      for (auto& row : fixed_rows(c)) {
+        job.codecs.push_back(row.row.label);
+        job.fixed_rows.push_back(std::move(row));
+      }
+      continue;
+    }
     if (std::find(decodes.begin(), decodes.end(), c.name) == decodes.end())
       throw UsageError(fmt::format("--codecs: tables decodes no {} stream (it times: {}); `bapbench frontier --codecs {}` "
                                    "measures it",
@@ -109,7 +140,10 @@ const Registration reg(
       sub.add_flag("--force", a->job.force, "write into a folder that holds another commit's results");
       sub.add_option("--codecs", a->codecs, "time the decode of only these codecs or streams (bapindex, mpeg4, mpeg4-fast, "
                                             "bai8, bai_packed, bai_closed, bounded-rans, bounded-pack; comma-separated; "
-                                            "default all)")->type_name("LIST");
+                                            "default all); a codec with settings adds a Table 2 row of those options "
+                                            "in place of its own rule, one per value, labelled with them: "
+                                            "bounded-pack:max-error=0.1,1 times rows bounded-pack@max-error=0.1 "
+                                            "and bounded-pack@max-error=1")->type_name("LIST");
       sub.add_option("--decoder", a->job.decoder,
                      "decoder loop of the timed decodes, for every codec that has it: scalar | avx2 | avx512 (x86-64) | neon "
                      "(aarch64) | auto (the widest this CPU runs); in machine.json and summary.md")

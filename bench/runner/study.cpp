@@ -328,7 +328,9 @@ PreparedClip prepare_clip(const ClipSpec& spec, const StudyOptions& opt, const P
   StudyContext ctx{m, opt.params};
   auto d = std::make_unique<ClipDecodes>();
   d->clip = spec.clip;
-  for (const auto& [entry, row] : study_rows(opt.params)) {
+  std::vector<StudyRowOf> rows = study_rows(opt.params);
+  for (const auto& f : opt.fixed_rows) rows.push_back({f.entry, &f.row});
+  for (const auto& [entry, row] : rows) {
     stage(row->label);
     StudyContext rc = ctx;
     rc.file_bytes = [entry = entry](const Motion& x, const CodecOptions& o) { return entry->create(o)->encode(x).bytes.size(); };

@@ -34,6 +34,13 @@ struct StudyOptions {
   // `tables --codecs`: the rows (mpeg4, bai8, ...) or codecs (bapindex, mpeg4) whose decode is
   // timed; empty: all.
   std::vector<std::string> codecs;
+  // `tables --codecs bounded-pack:max-error=0.1`: rows of these options on every clip, after the
+  // registry's rows, in place of the codec's own rule (fixed_options), labelled with them.
+  struct FixedRow {
+    const CodecEntry* entry = nullptr;
+    StudyRow row;
+  };
+  std::vector<FixedRow> fixed_rows;
   bool measures(const std::string& row, const std::string& codec) const {
     if (codecs.empty()) return true;
     for (const auto& c : codecs)

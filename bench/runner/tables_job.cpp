@@ -103,6 +103,7 @@ TablesPlan check_tables_job(const TablesJob& a) {
   so.search_reps = a.search_reps;
   so.params.closed_loop = a.closed_loop;
   so.codecs = a.codecs;
+  so.fixed_rows = a.fixed_rows;
   so.decoders = study_decoders(a.decoder);  // UsageError when no codec has it, or this CPU lacks it
   so.wnic = a.wnic == "paper-eq10" ? paper_wnic_profile() : load_wnic_profile(find_energy_profile("wnic", a.wnic));
   plan.cpu_choice = choose_cpu_profile(read_machine_info().model_name, a.cpu, energy_profile_dir() / "cpu");

@@ -7,6 +7,7 @@
 
 #include "bench/runner/corpus.h"
 #include "bench/runner/runner.h"
+#include "bench/runner/study.h"
 #include "reports/machine_report.h"
 
 namespace bap::bench {
@@ -24,6 +25,7 @@ struct TablesJob {
   int min_reps = 6, pin_cpu = -1, decode_rounds = 3;
   bool closed_loop = true, plots = false, force = false, json = false, frontier = true, keep_going = false;
   std::vector<std::string> codecs;  // the decode timings of only these codecs or streams; empty: all
+  std::vector<StudyOptions::FixedRow> fixed_rows;  // --codecs NAME:OPTION=V: rows of fixed options
   std::string decoder = "auto";     // BAP-Indexing decoder loop of the timed decodes
   std::string progress = "auto";
   int threads = 0;        // OpenMP threads of the QCP searches; 0: every core

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "base/atomic_file.h"
+#include "reports/csv.h"
 #include "shell_command.h"
 #include "test_data.h"
 
@@ -68,7 +69,43 @@ TEST_CASE("edges: an unknown or untimed codec in tables --codecs is a usage erro
   expect_error(d, "tables --no-native --clips jog --codecs nosuchcodec --out X", 2,
                {"--codecs: unknown codec 'nosuchcodec'", "known: bapindex", "quant-zstd:level=1,3,19"});
   expect_error(d, "tables --no-native --clips jog --codecs zfp --out X", 2, {"tables decodes no zfp stream", "frontier"});
-  expect_error(d, "tables --no-native --clips jog --codecs mpeg4:step=8 --out X", 2, {"settings do not apply"});
+  expect_error(d, "tables --no-native --clips jog --codecs bai8:bits=4 --out X", 2,
+               {"--codecs: bai8 takes no settings", "a stream of the study"});
+}
+
+TEST_CASE("edges: tables --codecs with settings checks each value against the codec's specs before any work",
+          "[cli][edges]") {
+  const fs::path d = scratch("edges-codec-settings");
+  expect_error(d, "tables --no-native --clips jog --codecs bounded-pack:max-error=-1 --out X", 2,
+               {"--codecs: bounded-pack: --max-error: '-1'", "allowed: a number in"});
+  expect_error(d, "tables --no-native --clips jog --codecs quant-zstd:level=99 --out X", 2,
+               {"quant-zstd: --level: '99'", "allowed: an integer in 1..22"});
+  expect_error(d, "tables --no-native --clips jog --codecs bounded-pack:nosuch=1 --out X", 2,
+               {"bounded-pack has no option 'nosuch'", "max-error"});
+}
+
+TEST_CASE("edges: tables --codecs bounded-pack:max-error=0.1,1 adds a fixed-options Table 2 row per value",
+          "[cli][edges]") {
+  const fs::path d = scratch("edges-codec-rows");
+  const Result r = run_in(d, "tables" + kQuick + " --codecs bounded-pack:max-error=0.1,1 --out T");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto t2 = bap::report::read_csv(d / "T" / "fps33" / "table2.csv");
+  for (const std::string bound : {"0.1", "1"}) {
+    const std::string p = "bounded_pack@max_error=" + bound;
+    INFO(p);
+    // The row keeps its bound on the clip (the codec's guarantee), and its decode is the one timed.
+    const double max_cm = std::stod(t2.at(0, p + "_max_error_cm"));
+    CHECK(max_cm > 0);
+    CHECK(max_cm <= std::stod(bound) * 1.0001);
+    CHECK(std::stoul(t2.at(0, p + "_bytes")) > 0);
+    CHECK_FALSE(t2.at(0, p + "_decode_cost_per_frame").empty());
+  }
+  // A looser bound takes fewer bytes; the study's own rows are not timed (--codecs).
+  CHECK(std::stoul(t2.at(0, "bounded_pack@max_error=1_bytes")) < std::stoul(t2.at(0, "bounded_pack@max_error=0.1_bytes")));
+  CHECK(t2.at(0, "mpeg4_decode_cost_per_frame").empty());
+  const std::string summary = bap::read_text_file(d / "T" / "summary.md", 1 << 24);
+  CHECK(summary.find("bounded-pack@max-error=0.1") != std::string::npos);
 }
 
 TEST_CASE("edges: the motion flags work on tables and frontier and land in machine.json", "[cli][edges]") {
