@@ -8,6 +8,7 @@
 #include "bench/runner/duet.h"
 #include "bench/runner/duet_process.h"
 #include "bench/runner/progress.h"
+#include "bench/runner/study.h"
 #include "reports/duet.h"
 
 namespace bap::cli {
@@ -30,6 +31,7 @@ void run(DuetArgs& a) {
   o.rep_seconds = std::min(o.rep_seconds, o.batch_seconds);
   o.pin = bench::parse_duet_pin(a.pin);
   (void)bench::parse_progress_mode(o.progress);
+  (void)bench::select_study_codecs(a.codecs, "the duet");  // before any worker starts: names and settings
   auto& w = o.worker_args;
   if (!a.data.empty()) w.insert(w.end(), {"--data", a.data});
   if (!a.clips.empty()) w.insert(w.end(), {"--clips", a.clips});
@@ -69,7 +71,7 @@ const Registration reg(
       sub.add_option("--clips", a->clips, "only these clips or motions (comma-separated)")->type_name("LIST");
       sub.add_option("--fps", a->fps, "the reduced rate; 0 skips it")->check(non_negative())->capture_default_str();
       sub.add_flag("!--no-native", a->native, "skip the native rate");
-      sub.add_option("--codecs", a->codecs, "only these codecs or streams, as tables --codecs")->type_name("LIST");
+      sub.add_option("--codecs", a->codecs, "only these codecs or streams, as tables --codecs (bounded-pack:max-error=0.1,1: fixed-options cells)")->type_name("LIST");
       sub.add_option("--cells", a->cells, "kinds of cells: decode, sample (pose sampling), encode, search (QCP search)")
           ->type_name("LIST")->capture_default_str();
       sub.add_flag("--decoder-paths", a->decoder_paths,

@@ -27,65 +27,12 @@ struct TablesArgs {
   std::string out = "out/tables", events, codecs;
 };
 
-// What the study decodes, from the registry's study rows: each Table 2 row's label and its codec's name.
-std::vector<std::string> study_decodes(std::vector<std::string>* labels_only) {
-  std::vector<std::string> names;
-  for (const auto& [entry, row] : bench::study_rows({})) {
-    if (!row->table2) continue;
-    for (const std::string& n : {entry->name, row->label})
-      if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
-    if (row->label != entry->name) labels_only->push_back(row->label);
-  }
-  return names;
-}
-
-// `NAME:OPTION=V,W:...`: one Table 2 row per combination of the given values, the codec's defaults
-// otherwise, labelled "NAME@OPTION=V@..." (each value already checked against the codec's specs).
-std::vector<bench::StudyOptions::FixedRow> fixed_rows(const bench::CodecChoice& c) {
-  std::vector<CodecOptions> combos{CodecOptions{}};
-  for (const auto& setting : c.settings) {
-    std::vector<CodecOptions> next;
-    for (const auto& base : combos)
-      for (const auto& v : setting.second) {
-        CodecOptions o = base;
-        o[setting.first] = v;
-        next.push_back(std::move(o));
-      }
-    combos = std::move(next);
-  }
-  std::vector<bench::StudyOptions::FixedRow> rows;
-  for (const auto& o : combos) {
-    std::string label = c.name;
-    for (const auto& setting : c.settings) label += "@" + setting.first + "=" + o.at(setting.first);
-    StudyRow row;
-    row.label = label;
-    row.title = label;
-    row.table2 = true;
-    row.choose = fixed_options(o);
-    rows.push_back({c.entry, std::move(row)});
-  }
-  return rows;
-}
-
 void run_tables(const TablesArgs& a, CLI::App& sub) {
   bench::TablesJob job = a.job;
   // Names first (a typo is a usage error, not a run of n/a cells), then the clips.
-  std::vector<std::string> labels;
-  const std::vector<std::string> decodes = study_decodes(&labels);
-  for (const auto& c : bench::parse_codec_list(a.codecs, "--codecs", labels)) {
-    if (!c.settings.empty()) {  // parse_codec_list refused settings on a stream label
-      for (auto& row : fixed_rows(c)) {
-        job.codecs.push_back(row.row.label);
-        job.fixed_rows.push_back(std::move(row));
-      }
-      continue;
-    }
-    if (std::find(decodes.begin(), decodes.end(), c.name) == decodes.end())
-      throw UsageError(fmt::format("--codecs: tables decodes no {} stream (it times: {}); `bapbench frontier --codecs {}` "
-                                   "measures it",
-                                   c.name, fmt::join(decodes, ", "), c.name));
-    job.codecs.push_back(c.name);
-  }
+  bench::StudyCodecs chosen = bench::select_study_codecs(a.codecs, "tables");
+  job.codecs = std::move(chosen.codecs);
+  job.fixed_rows = std::move(chosen.fixed_rows);
   check_output_folder(a.out, "--out");
   job.selection = a.corpus.select();
   a.meters.apply(job.meters);

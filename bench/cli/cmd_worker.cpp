@@ -7,6 +7,7 @@
 #include "bench/cli/run_args.h"
 #include "bench/runner/duet_worker.h"
 #include "bench/runner/run_record.h"
+#include "bench/runner/study.h"
 
 namespace bap::cli {
 namespace {
@@ -34,7 +35,9 @@ const Registration reg(
       sub.callback([a] {
         bench::DuetWorkerOptions o = a->o;
         o.clips = a->corpus.select().clips;
-        o.codecs = bench::split_list(a->codecs);
+        bench::StudyCodecs chosen = bench::select_study_codecs(a->codecs, "the duet");
+        o.codecs = std::move(chosen.codecs);
+        o.fixed_rows = std::move(chosen.fixed_rows);
         o.kinds.clear();
         for (const auto& k : bench::split_list(a->cells)) o.kinds.insert(k);
         // Preparation prints nothing: stdout is the protocol, stderr is quoted when something fails.

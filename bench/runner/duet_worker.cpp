@@ -211,6 +211,7 @@ DuetWorker::DuetWorker(const DuetWorkerOptions& o, const ProgressFn& progress) :
   const std::vector<Rate> rates = checked_rates(o);
   StudyOptions so;
   so.codecs = o.codecs;
+  so.fixed_rows = o.fixed_rows;
   so.decoders = study_decoders(o.decoder);  // UsageError when no codec has it, or this CPU lacks it
   Impl& im = *impl_;
   im.params = so.params;

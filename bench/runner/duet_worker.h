@@ -34,6 +34,7 @@ struct DuetWorkerOptions {
   double fps = 33;     // 0: no reduced-rate folder
   bool native = true;  // the native-rate folder
   std::vector<std::string> codecs;  // as tables --codecs: streams or codecs; empty: all
+  std::vector<StudyOptions::FixedRow> fixed_rows;  // as tables --codecs NAME:OPTION=V
   std::string decoder = "auto";     // BAP-Indexing's decoder loop of the bai streams (tables --decoder)
   // Every decoder loop this CPU runs of every codec that has several, each as its own decode cell
   // ("bai8@avx2"), besides the stream's own.

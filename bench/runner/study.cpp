@@ -1,6 +1,9 @@
 #include "bench/runner/study.h"
 
+#include "bench/runner/codec_list.h"
+
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <omp.h>
 
@@ -261,6 +264,71 @@ std::vector<StudyRowOf> study_rows(const StudyParams& params) {
   if (budgets != 1) throw std::logic_error(fmt::format("the study has {} budget rows, not one", budgets));
   std::stable_partition(rows.begin(), rows.end(), [](const StudyRowOf& r) { return r.row->budget; });
   return rows;
+}
+
+namespace {
+
+// What the study decodes, from the registry's study rows: each Table 2 row's label and its codec's name.
+std::vector<std::string> study_decodes(std::vector<std::string>* labels_only) {
+  std::vector<std::string> names;
+  for (const auto& [entry, row] : study_rows({})) {
+    if (!row->table2) continue;
+    for (const std::string& n : {entry->name, row->label})
+      if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+    if (row->label != entry->name) labels_only->push_back(row->label);
+  }
+  return names;
+}
+
+// `NAME:OPTION=V,W:...`: one Table 2 row per combination of the given values, the codec's defaults
+// otherwise, labelled "NAME@OPTION=V@..." (each value already checked against the codec's specs).
+std::vector<StudyOptions::FixedRow> fixed_rows(const CodecChoice& c) {
+  std::vector<CodecOptions> combos{CodecOptions{}};
+  for (const auto& setting : c.settings) {
+    std::vector<CodecOptions> next;
+    for (const auto& base : combos)
+      for (const auto& v : setting.second) {
+        CodecOptions o = base;
+        o[setting.first] = v;
+        next.push_back(std::move(o));
+      }
+    combos = std::move(next);
+  }
+  std::vector<StudyOptions::FixedRow> rows;
+  for (const auto& o : combos) {
+    std::string label = c.name;
+    for (const auto& setting : c.settings) label += "@" + setting.first + "=" + o.at(setting.first);
+    StudyRow row;
+    row.label = label;
+    row.title = label;
+    row.table2 = true;
+    row.choose = fixed_options(o);
+    rows.push_back({c.entry, std::move(row)});
+  }
+  return rows;
+}
+
+}  // namespace
+
+StudyCodecs select_study_codecs(const std::string& text, const std::string& command) {
+  StudyCodecs out;
+  std::vector<std::string> labels;
+  const std::vector<std::string> decodes = study_decodes(&labels);
+  for (const auto& c : parse_codec_list(text, "--codecs", labels)) {
+    if (!c.settings.empty()) {  // parse_codec_list refused settings on a stream label
+      for (auto& row : fixed_rows(c)) {
+        out.codecs.push_back(row.row.label);
+        out.fixed_rows.push_back(std::move(row));
+      }
+      continue;
+    }
+    if (std::find(decodes.begin(), decodes.end(), c.name) == decodes.end())
+      throw UsageError(fmt::format("--codecs: {} decodes no {} stream (it times: {}); `bapbench frontier --codecs {}` "
+                                   "measures it",
+                                   command, c.name, fmt::join(decodes, ", "), c.name));
+    out.codecs.push_back(c.name);
+  }
+  return out;
 }
 
 namespace {

@@ -61,6 +61,16 @@ struct StudyRowOf {
 };
 std::vector<StudyRowOf> study_rows(const StudyParams& params);
 
+// `--codecs` of `tables` and the duet (`command` names it in messages): each name a study row's label or
+// a codec whose stream the study decodes, checked against the registry before any work; a codec with
+// settings (`bounded-pack:max-error=0.1,1`, each value checked by its option specs) gives one
+// fixed-options row per combination, labelled `bounded-pack@max-error=0.1`, timed in place of none.
+struct StudyCodecs {
+  std::vector<std::string> codecs;  // StudyOptions::codecs: what is timed
+  std::vector<StudyOptions::FixedRow> fixed_rows;
+};
+StudyCodecs select_study_codecs(const std::string& text, const std::string& command);
+
 // Called at each stage (clip, stage) for progress reporting.
 using ProgressFn = std::function<void(const std::string& clip, const std::string& stage)>;
 

@@ -84,6 +84,21 @@ TEST_CASE("edges: tables --codecs with settings checks each value against the co
                {"bounded-pack has no option 'nosuch'", "max-error"});
 }
 
+TEST_CASE("edges: duet --codecs takes settings, checked before any worker starts", "[cli][edges][duet]") {
+  const fs::path d = scratch("edges-duet-codecs");
+  const std::string bin = BAPBENCH_BINARY_DIR "/bench/bapbench";
+  expect_error(d, "duet " + bin + " " + bin + " --codecs bounded-pack:max-error=-1 --out D", 2,
+               {"--codecs: bounded-pack: --max-error: '-1'", "allowed: a number in"});
+  expect_error(d, "duet " + bin + " " + bin + " --codecs zfp --out D", 2, {"the duet decodes no zfp stream"});
+  const Result r = run_in(d, "duet " + bin + " " + bin + " --clips jog --no-native --cells decode --rounds 3 "
+                             "--max-time 0.01 --progress never --codecs bounded-pack:max-error=0.5 --out D");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto csv = bap::read_text_file(d / "D" / "duet.csv", 1 << 20);
+  CHECK(csv.find("bounded-pack@max-error=0.5") != std::string::npos);
+  CHECK(csv.find("mpeg4") == std::string::npos);  // only the chosen row is timed
+}
+
 TEST_CASE("edges: tables --codecs bounded-pack:max-error=0.1,1 adds a fixed-options Table 2 row per value",
           "[cli][edges]") {
   const fs::path d = scratch("edges-codec-rows");
