@@ -27,34 +27,12 @@ struct TablesArgs {
   std::string out = "out/tables", events, codecs;
 };
 
-// What the study decodes, from the registry's study rows: each Table 2 row's label and its codec's name.
-std::vector<std::string> study_decodes(std::vector<std::string>* labels_only) {
-  std::vector<std::string> names;
-  for (const auto& [entry, row] : bench::study_rows({})) {
-    if (!row->table2) continue;
-    for (const std::string& n : {entry->name, row->label})
-      if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
-    if (row->label != entry->name) labels_only->push_back(row->label);
-  }
-  return names;
-}
-
 void run_tables(const TablesArgs& a, CLI::App& sub) {
   bench::TablesJob job = a.job;
   // Names first (a typo is a usage error, not a run of n/a cells), then the clips.
-  std::vector<std::string> labels;
-  const std::vector<std::string> decodes = study_decodes(&labels);
-  for (const auto& c : bench::parse_codec_list(a.codecs, "--codecs", labels)) {
-    if (!c.settings.empty())
-      throw UsageError(fmt::format("--codecs {}: tables times the study's own streams, so settings do not apply "
-                                   "here; `bapbench frontier --codecs {}` sweeps them",
-                                   c.text(), c.text()));
-    if (std::find(decodes.begin(), decodes.end(), c.name) == decodes.end())
-      throw UsageError(fmt::format("--codecs: tables decodes no {} stream (it times: {}); `bapbench frontier --codecs {}` "
-                                   "measures it",
-                                   c.name, fmt::join(decodes, ", "), c.name));
-    job.codecs.push_back(c.name);
-  }
+  bench::StudyCodecs chosen = bench::select_study_codecs(a.codecs, "tables");
+  job.codecs = std::move(chosen.codecs);
+  job.fixed_rows = std::move(chosen.fixed_rows);
   check_output_folder(a.out, "--out");
   job.selection = a.corpus.select();
   a.meters.apply(job.meters);
@@ -109,7 +87,10 @@ const Registration reg(
       sub.add_flag("--force", a->job.force, "write into a folder that holds another commit's results");
       sub.add_option("--codecs", a->codecs, "time the decode of only these codecs or streams (bapindex, mpeg4, mpeg4-fast, "
                                             "bai8, bai_packed, bai_closed, bounded-rans, bounded-pack; comma-separated; "
-                                            "default all)")->type_name("LIST");
+                                            "default all); a codec with settings adds a Table 2 row of those options "
+                                            "in place of its own rule, one per value, labelled with them: "
+                                            "bounded-pack:max-error=0.1,1 times rows bounded-pack@max-error=0.1 "
+                                            "and bounded-pack@max-error=1")->type_name("LIST");
       sub.add_option("--decoder", a->job.decoder,
                      "decoder loop of the timed decodes, for every codec that has it: scalar | avx2 | avx512 (x86-64) | neon "
                      "(aarch64) | auto (the widest this CPU runs); in machine.json and summary.md")

@@ -1,6 +1,9 @@
 #include "bench/runner/study.h"
 
+#include "bench/runner/codec_list.h"
+
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <omp.h>
 
@@ -265,6 +268,71 @@ std::vector<StudyRowOf> study_rows(const StudyParams& params) {
 
 namespace {
 
+// What the study decodes, from the registry's study rows: each Table 2 row's label and its codec's name.
+std::vector<std::string> study_decodes(std::vector<std::string>* labels_only) {
+  std::vector<std::string> names;
+  for (const auto& [entry, row] : study_rows({})) {
+    if (!row->table2) continue;
+    for (const std::string& n : {entry->name, row->label})
+      if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+    if (row->label != entry->name) labels_only->push_back(row->label);
+  }
+  return names;
+}
+
+// `NAME:OPTION=V,W:...`: one Table 2 row per combination of the given values, the codec's defaults
+// otherwise, labelled "NAME@OPTION=V@..." (each value already checked against the codec's specs).
+std::vector<StudyOptions::FixedRow> fixed_rows(const CodecChoice& c) {
+  std::vector<CodecOptions> combos{CodecOptions{}};
+  for (const auto& setting : c.settings) {
+    std::vector<CodecOptions> next;
+    for (const auto& base : combos)
+      for (const auto& v : setting.second) {
+        CodecOptions o = base;
+        o[setting.first] = v;
+        next.push_back(std::move(o));
+      }
+    combos = std::move(next);
+  }
+  std::vector<StudyOptions::FixedRow> rows;
+  for (const auto& o : combos) {
+    std::string label = c.name;
+    for (const auto& setting : c.settings) label += "@" + setting.first + "=" + o.at(setting.first);
+    StudyRow row;
+    row.label = label;
+    row.title = label;
+    row.table2 = true;
+    row.choose = fixed_options(o);
+    rows.push_back({c.entry, std::move(row)});
+  }
+  return rows;
+}
+
+}  // namespace
+
+StudyCodecs select_study_codecs(const std::string& text, const std::string& command) {
+  StudyCodecs out;
+  std::vector<std::string> labels;
+  const std::vector<std::string> decodes = study_decodes(&labels);
+  for (const auto& c : parse_codec_list(text, "--codecs", labels)) {
+    if (!c.settings.empty()) {  // parse_codec_list refused settings on a stream label
+      for (auto& row : fixed_rows(c)) {
+        out.codecs.push_back(row.row.label);
+        out.fixed_rows.push_back(std::move(row));
+      }
+      continue;
+    }
+    if (std::find(decodes.begin(), decodes.end(), c.name) == decodes.end())
+      throw UsageError(fmt::format("--codecs: {} decodes no {} stream (it times: {}); `bapbench frontier --codecs {}` "
+                                   "measures it",
+                                   command, c.name, fmt::join(decodes, ", "), c.name));
+    out.codecs.push_back(c.name);
+  }
+  return out;
+}
+
+namespace {
+
 // Table 3's timed search: `search_reps` times on one thread and on all, interleaved; the last result kept.
 std::any timed_search(const StudyRow& row, const StudyContext& ctx, const StudyOptions& opt,
                       report::StudyStream& out) {
@@ -328,7 +396,9 @@ PreparedClip prepare_clip(const ClipSpec& spec, const StudyOptions& opt, const P
   StudyContext ctx{m, opt.params};
   auto d = std::make_unique<ClipDecodes>();
   d->clip = spec.clip;
-  for (const auto& [entry, row] : study_rows(opt.params)) {
+  std::vector<StudyRowOf> rows = study_rows(opt.params);
+  for (const auto& f : opt.fixed_rows) rows.push_back({f.entry, &f.row});
+  for (const auto& [entry, row] : rows) {
     stage(row->label);
     StudyContext rc = ctx;
     rc.file_bytes = [entry = entry](const Motion& x, const CodecOptions& o) { return entry->create(o)->encode(x).bytes.size(); };
