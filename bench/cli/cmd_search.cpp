@@ -58,10 +58,10 @@ std::vector<int> bits_list(const std::string& text) {
   const OptionSpec& spec = bapindex_spec("bits");
   std::vector<int> out;
   for (const std::string& item : bench::split_list(text.empty() ? spec.default_value : text)) {
-    spec.check("bapindex", item);
+    spec.check(bapindex::kName, item);
     out.push_back(std::stoi(item));
   }
-  if (out.empty()) throw UsageError("bapindex: --bits: '" + text + "' names no index width");
+  if (out.empty()) throw UsageError(std::string(bapindex::kName) + ": --bits: '" + text + "' names no index width");
   return out;
 }
 

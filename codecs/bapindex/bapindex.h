@@ -14,6 +14,8 @@
 
 namespace bap::bapindex {
 
+inline constexpr const char* kName = "bapindex";  // the registry name, in messages
+
 inline constexpr std::uint32_t kMagic = 0x31494142u;  // "BAI1", little-endian
 inline constexpr std::uint16_t kVersion = 2;  // 1 (XXH32 trailer, no column order) is still read
 inline constexpr int kMinBits = 1, kMaxBits = 16;

@@ -14,7 +14,7 @@ namespace {
 class BapIndexCodec final : public Codec {
  public:
   explicit BapIndexCodec(bapindex::Params p) : p_(p) {}
-  std::string name() const override { return "bapindex"; }
+  std::string name() const override { return bapindex::kName; }
   std::string describe() const override { return p_.describe(); }
   Encoded encode(const Motion& m) const override { return bapindex::encode(m, p_); }
   StreamInfo stream_info(std::span<const std::byte> bytes, const std::string& file) const override {
@@ -41,7 +41,7 @@ class BapIndexCodec final : public Codec {
 }  // namespace
 
 CodecEntry bapindex_codec_entry() {
-  CodecEntry e{"bapindex", "BAP-Indexing: equal-frequency buckets, level-weighted tables (FDF, b, nd)", ".bai",
+  CodecEntry e{bapindex::kName, "BAP-Indexing: equal-frequency buckets, level-weighted tables (FDF, b, nd)", ".bai",
                bapindex::kMagic, bapindex::option_specs(), [](const OptionValues& o) -> std::unique_ptr<Codec> {
                  return std::make_unique<BapIndexCodec>(bapindex::params_from(o));
                }};
