@@ -128,6 +128,8 @@ void write_frontier(const std::filesystem::path& dir, const std::vector<Frontier
   for (std::size_t i = 0; i < nb; ++i) header.push_back("client_mW_" + bw_label(points, i));
   header.push_back("pareto_max");
   header.push_back("pareto_def");
+  for (const char* c : {"raw_float_bytes", "error_joints", "mean_error_cm", "vp_max_error_cm", "vp_p99_cm", "vp_mean_cm", "vp_samples"})
+    header.push_back(c);  // appended: readers go by name
   CsvTable t(header);
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& p : points) {
@@ -175,6 +177,8 @@ void write_frontier(const std::filesystem::path& dir, const std::vector<Frontier
       if (auto v = p.client_mW(i)) cj[bw_label(points, i)] = *v;
     }
     t.cell_bool(p.pareto_max).cell_bool(p.pareto_def);
+    t.cell_int(static_cast<long long>(p.raw_bytes)).cell_int(static_cast<long long>(p.error_joints)).cell(g(p.mean_error_cm));
+    t.cell(g(p.vp_max_error_cm)).cell(g(p.vp_p99_cm)).cell(g(p.vp_mean_cm)).cell_int(static_cast<long long>(p.vp_samples));
     t.end_row();
     auto m = [](const Measurement& x) {
       nlohmann::json j = {{"source", x.provenance.label()}};
@@ -200,6 +204,11 @@ void write_frontier(const std::filesystem::path& dir, const std::vector<Frontier
                     {"pareto_max", p.pareto_max}, {"pareto_def", p.pareto_def}});
     if (dec_mJ) rows.back()["decode_energy_mJ"]["value"] = *dec_mJ;
     rows.back()["whole_machine_decode_energy_mJ"] = whole;
+    rows.back()["raw_float_bytes"] = p.raw_bytes;
+    rows.back()["error_joints"] = p.error_joints;
+    rows.back()["mean_error_cm"] = p.mean_error_cm;
+    rows.back()["virtual_points_3cm"] = {{"max_error_cm", p.vp_max_error_cm}, {"p99_cm", p.vp_p99_cm},
+                                         {"mean_cm", p.vp_mean_cm}, {"samples", p.vp_samples}};
   }
   t.write(dir / "frontier.csv");
   CsvTable e({"clip", "fps", "codec", "max_error_cm", "bytes", "note"});

@@ -42,6 +42,11 @@ struct FrontierPoint {
   Measurement battery_energy_per_frame = Measurement::unavailable("energy_per_frame", "J", "battery not requested (--meters)");
   std::optional<double> hwmon_uncertainty_per_frame, battery_uncertainty_per_frame;
   bool pareto_max = false, pareto_def = false;
+  // For corpus totals (reports/corpus_totals.h): the clip as float32 values (frames × dofs × 4 bytes),
+  // the joints the errors count, their mean distance; and ACL's error on virtual points 3 cm from each
+  // bone (codecs/motion/virtual_points.h) over `vp_samples` (frame, bone) samples.
+  std::size_t raw_bytes = 0, error_joints = 0, vp_samples = 0;
+  double mean_error_cm = 0, vp_max_error_cm = 0, vp_p99_cm = 0, vp_mean_cm = 0;
 
   // Client energy per second of motion [mJ/s = mW]: WNIC reception at `wnic[i]` plus decode.
   std::optional<double> client_mW(std::size_t i) const;

@@ -5,6 +5,7 @@
 
 #include "base/atomic_file.h"
 #include "base/error.h"
+#include "reports/corpus_totals.h"
 #include "reports/frontier.h"
 #include "reports/merge.h"
 
@@ -36,6 +37,7 @@ MergedFrontier merge_frontier(const fs::path& out, const std::vector<fs::path>& 
   write_file_atomic(out / "frontier.json", doc.dump(1) + "\n");
 
   MergedFrontier r;
+  write_corpus_totals(out, doc["meta"].value("command", std::string()));
   r.points = read_frontier_points(out / "frontier.csv");
   r.table = read_equal_error_table(out / "frontier_equal_error.csv");
   for (const auto& p : r.points)

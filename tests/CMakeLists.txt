@@ -82,3 +82,20 @@ set_tests_properties("registry: a toy codec from its folder alone is in codecs -
 
 # bapbench report's page in a real browser (label `browser`; run by .ci/run).
 include(${CMAKE_CURRENT_SOURCE_DIR}/report/browser.cmake)
+
+# Corpus totals over ../shared/data/corpus (tests/corpus/corpus_totals.sh): the frontier in shards with
+# scripts/corpus, merged, and corpus.csv recomputed from the merged per-trial rows by check_totals.py.
+# Three short trials (16_49 LF, 127_08 CRLF, 49_05 with a CRLF ASF) in the default suite; twelve trials of
+# four subjects under label corpus (`ctest -L corpus`), labelled long too so that README command 2
+# (`-LE long`) leaves it out, and kept out of .ci/run (its long step runs `-L long -LE corpus`).
+add_test(NAME "corpus: totals of a sharded frontier over 3 corpus trials (one CRLF) agree with its per-trial rows"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/corpus/corpus_totals.sh $<TARGET_FILE:bapbench> ${BAPBENCH_ROOT}
+                 ${CMAKE_CURRENT_BINARY_DIR}/corpus_totals_3 2 16_49,127_08,49_05
+                 --codecs mpeg4-fast:step=1,4,16,64,bounded-rans:max-error=0.01,0.1,1,zfp:tolerance=1,16
+                 --min-time 0 --min-reps 1)
+add_test(NAME "corpus: the sharded frontier over 12 trials of 4 subjects, corpus grid: totals agree with the per-trial rows"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/corpus/corpus_totals.sh $<TARGET_FILE:bapbench> ${BAPBENCH_ROOT}
+                 ${CMAKE_CURRENT_BINARY_DIR}/corpus_totals_12 2
+                 16_49,16_48,16_50,127_08,127_07,127_14,49_05,49_04,49_07,07_10,07_09,07_11 --min-time 0.005)
+set_tests_properties("corpus: the sharded frontier over 12 trials of 4 subjects, corpus grid: totals agree with the per-trial rows"
+                     PROPERTIES LABELS "corpus;long" TIMEOUT 1800)

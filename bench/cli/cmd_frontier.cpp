@@ -37,6 +37,7 @@ struct FrontierArgs {
   std::string out = "out/frontier", codecs;
   std::string fps = "33";  // "33", "native", "33,native", ...
   double min_time = 0.02;
+  double max_time = 0.05;  // cap on a point's timed decode repetitions (and its warm-up), seconds
   int min_reps = 3;
   bool reduced = false, json = false, plots = true;
   double time_limit = 0;  // seconds; 0: none
@@ -86,7 +87,8 @@ void run(const FrontierArgs& a, const report::RunOptions& run_options) {
   ro.min_seconds = a.min_time;
   ro.min_reps = a.min_reps;
   ro.warmup_min = 1;
-  ro.max_seconds = std::max(ro.min_seconds, 0.05);
+  ro.max_seconds = std::max(ro.min_seconds, a.max_time);
+  ro.warmup_max_seconds = std::min(ro.warmup_max_seconds, std::max(a.max_time, ro.min_seconds));
   bench::Runner runner(ro);
   const std::string commit = build_commit();
   nlohmann::json meta = {{"command", command_line()}, {"commit", commit}, {"fps", fo.rates.size() == 1 ? nlohmann::json(fo.fps) : nlohmann::json(fo.rates)}, {"reduced", a.reduced},
@@ -206,6 +208,11 @@ const Registration reg(
       sub.add_flag("!--no-plots", a->plots, "skip the pictures (scripts/plot-frontier, gnuplot)");
       a->meters.add(sub);
       sub.add_option("--min-time", a->min_time, "seconds of timed decode repetitions per point")
+          ->check(non_negative())
+          ->capture_default_str();
+      sub.add_option("--max-time", a->max_time,
+                     "at most these seconds of timed decode (and of warm-up) repetitions per point, once --min-reps "
+                     "are done; corpus runs lower it")
           ->check(non_negative())
           ->capture_default_str();
       sub.add_option("--min-reps", a->min_reps, "minimum timed decode repetitions per point")

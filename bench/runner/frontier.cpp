@@ -20,6 +20,7 @@
 #include "codecs/motion/kinematics.h"
 #include "codecs/motion/metrics.h"
 #include "codecs/motion/resample.h"
+#include "codecs/motion/virtual_points.h"
 
 namespace bap::bench {
 
@@ -160,6 +161,14 @@ std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const Fro
       p.def_cm = d.def_cm();
       p.p99_cm = d.p99_cm();
       p.rms_cm = d.rms_cm();
+      p.raw_bytes = static_cast<std::size_t>(m.X.size()) * sizeof(float);
+      p.error_joints = static_cast<std::size_t>(fk.joints());
+      p.mean_error_cm = p.error_joints ? p.def_cm / static_cast<double>(p.error_joints) : 0;
+      const VirtualPointError vp = virtual_point_error(fk, m.X, decoded, m.skeleton.metres_per_unit);
+      p.vp_max_error_cm = vp.max_cm;
+      p.vp_p99_cm = vp.p99_cm;
+      p.vp_mean_cm = vp.mean_cm;
+      p.vp_samples = vp.samples;
       for (const WnicEnergy& w : wnic_energy_all(opt.wnic, p.bytes, p.duration_s)) {
         report::WnicFigure f;
         f.bandwidth_bps = w.bandwidth_bps;

@@ -106,6 +106,23 @@ void ForwardKinematics::pose(const float* row, double* out) const {
   }
 }
 
+void ForwardKinematics::pose_frames(const float* row, double* out_xyz, double* out_origin,
+                                    Eigen::Matrix3d* out_axes) const {
+  pose(row, out_xyz);
+  const Skeleton& s = *skeleton_;
+  const bool asf = s.convention == Skeleton::Convention::asf;
+  for (std::size_t b = 0; b < s.bones.size(); ++b) {
+    const int parent = s.bones[b].parent;
+    const double* o = out_xyz + 3 * b;
+    if (asf && parent >= 0) o = out_xyz + 3 * parent;
+    if (asf && parent < 0) o = out_xyz;  // the root: its position
+    out_origin[3 * b] = o[0];
+    out_origin[3 * b + 1] = o[1];
+    out_origin[3 * b + 2] = o[2];
+    out_axes[b] = asf ? Eigen::Matrix3d(R_[b] * C_[b]) : R_[b];
+  }
+}
+
 std::vector<int> distinct_joints(const Skeleton& s) {
   std::vector<int> out;
   for (std::size_t b = 0; b < s.bones.size(); ++b)

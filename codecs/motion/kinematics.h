@@ -22,6 +22,10 @@ class ForwardKinematics {
   // Not thread-safe (it keeps scratch rotations): use one instance per thread.
   // One frame: `row` holds the m values in Motion column order (m = skeleton.dof_count()).
   void pose(const float* row, double* out_xyz) const;
+  // The same pose, and each bone's frame in world space: `out_origin` (3 per bone) is where the bone's
+  // transform sits (ASF: the bone's start, its parent's end point or the root position; BVH: the
+  // joint itself), `out_axes` (one per bone) its local axes (ASF: R_world · C, the axis frame; BVH: R_world).
+  void pose_frames(const float* row, double* out_xyz, double* out_origin, Eigen::Matrix3d* out_axes) const;
   // Every frame of X (n × m) into out (resized to n × 3J).
   void positions(const MotionMatrix& X, JointPositions& out) const;
   JointPositions positions(const MotionMatrix& X) const;
