@@ -1,13 +1,13 @@
 #!/usr/bin/env python3
 """Recomputes a merged frontier's corpus totals from its frontier.csv, the per-trial rows, and compares
 them with corpus.csv: a second implementation of the definitions in reports/corpus_totals.h, written
-apart from it (Python, numpy's percentile), so that the test does not trust the code it checks.
+apart from it (Python; percentiles by linear interpolation between order statistics, numpy's default
+method, spelled out here), so that the test does not trust the code it checks.
 Usage: check_totals.py MERGED_DIR TRIALS   (TRIALS: how many trials each rate must have)"""
 import csv
 import math
 import sys
 
-import numpy
 
 TARGETS = [0.01, 0.05, 0.1, 0.5, 1.0]
 REF = "mpeg4-fast"
@@ -23,6 +23,14 @@ def fail(msg):
 def close(a, b, what, rel=2e-5):
     if not math.isclose(a, b, rel_tol=rel, abs_tol=1e-9):
         fail(f"{what}: corpus.csv has {b}, recomputed {a}")
+
+
+def percentile(values, q):
+    v = sorted(values)
+    pos = (len(v) - 1) * q / 100
+    lo = math.floor(pos)
+    hi = min(lo + 1, len(v) - 1)
+    return v[lo] + (pos - lo) * (v[hi] - v[lo])
 
 
 def num(s):
@@ -75,7 +83,7 @@ def main():
                     for q, col in ((10, "p10"), (50, "median"), (90, "p90")):
                         v = num(r[f"bytes_vs_{REF}_{col}"])
                         if rel:
-                            close(float(numpy.percentile(rel, q)), v if v is not None else float("nan"), f"{what} {col}")
+                            close(percentile(rel, q), v if v is not None else float("nan"), f"{what} {col}")
                         elif v is not None:
                             fail(f"{what}: a {col} without trials")
                     if len(chosen) < len(clips):
