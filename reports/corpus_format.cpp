@@ -56,7 +56,7 @@ bool write_corpus_totals(const std::filesystem::path& dir, const std::string& co
 
 std::string corpus_markdown(const std::vector<CorpusTotal>& totals, const std::string& command) {
   std::string s = "# Corpus totals\n\n";
-  if (!command.empty()) s += fmt::format("From `{}`.\n\n", command);
+  if (!command.empty()) s += fmt::format("From the frontier points of `{}` (the first part's command line).\n\n", command);
   s += fmt::format(
       "Each codec at its smallest-bytes setting whose max error is at most the target on each trial, summed over "
       "the trials; a dash where some trial has no such setting (`trials met` says on how many it has one). Raw "

@@ -114,8 +114,8 @@ std::vector<std::string> frontier_csv_header() {
           "sample_cost"};
 }
 
-void write_frontier(const std::filesystem::path& dir, const std::vector<FrontierPoint>& points,
-                    const std::vector<EqualErrorCell>& table, const std::string& meta_json_text) {
+FrontierTexts frontier_texts(const std::vector<FrontierPoint>& points, const std::vector<EqualErrorCell>& table) {
+  FrontierTexts out;
   const std::size_t nb = bandwidths(points);
   std::vector<std::string> header = frontier_csv_header();
   for (std::size_t i = 0; i < nb; ++i) header.push_back("wnic_energy_mJ_" + bw_label(points, i));
@@ -210,21 +210,25 @@ void write_frontier(const std::filesystem::path& dir, const std::vector<Frontier
     rows.back()["virtual_points_3cm"] = {{"max_error_cm", p.vp_max_error_cm}, {"p99_cm", p.vp_p99_cm},
                                          {"mean_cm", p.vp_mean_cm}, {"samples", p.vp_samples}};
   }
-  t.write(dir / "frontier.csv");
+  out.csv = t.to_string();
+  for (const auto& row : rows) out.point_json.push_back(row.dump(1));
   CsvTable e({"clip", "fps", "codec", "max_error_cm", "bytes", "note"});
-  nlohmann::json ej = nlohmann::json::array();
   for (const auto& c : table) {
     e.cell(c.clip).cell(g(c.fps)).cell(c.codec).cell(g(c.error_cm)).cell(c.bytes ? fmt::format("{:.0f}", *c.bytes) : std::string()).cell(c.note);
     e.end_row();
-    ej.push_back({{"clip", c.clip}, {"fps", c.fps}, {"codec", c.codec}, {"max_error_cm", c.error_cm},
-                  {"bytes", c.bytes ? nlohmann::json(*c.bytes) : nlohmann::json(nullptr)}, {"note", c.note}});
+    out.cell_json.push_back(nlohmann::json{{"clip", c.clip}, {"fps", c.fps}, {"codec", c.codec}, {"max_error_cm", c.error_cm},
+                                           {"bytes", c.bytes ? nlohmann::json(*c.bytes) : nlohmann::json(nullptr)},
+                                           {"note", c.note}}.dump(1));
   }
-  e.write(dir / "frontier_equal_error.csv");
-  nlohmann::json j;
-  j["meta"] = nlohmann::json::parse(meta_json_text);
-  j["points"] = rows;
-  j["equal_max_error"] = ej;
-  write_file_atomic(dir / "frontier.json", j.dump(1) + "\n");
+  out.equal_error_csv = e.to_string();
+  return out;
+}
+
+void write_frontier(const std::filesystem::path& dir, const std::vector<FrontierPoint>& points,
+                    const std::vector<EqualErrorCell>& table, const std::string& meta_json_text) {
+  FrontierWriter w(dir);
+  w.add(points, table);
+  w.finish(meta_json_text);
 }
 
 std::string frontier_markdown(const std::vector<FrontierPoint>& points, const std::vector<EqualErrorCell>& table,

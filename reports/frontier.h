@@ -2,6 +2,7 @@
 // The size–error–energy frontier (`bapbench frontier`, and the reduced one `tables` runs): one row
 // per codec setting per clip, the Pareto sets, the equal-error table, and their CSV/JSON/Markdown.
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -70,6 +71,28 @@ std::vector<EqualErrorCell> equal_error_table(const std::vector<FrontierPoint>& 
                                               const std::vector<double>& levels_cm = kEqualErrorLevelsCm);
 
 // frontier.csv, frontier.json and frontier_equal_error.csv in `dir` (atomic writes).
+// FrontierWriter writes the same files a clip at a time, so that a run over a corpus keeps no clip's
+// points once written: each file goes to a temporary in `dir`, and finish() fsyncs and renames them
+// (the destructor removes them unless finished). Every add() must give the same bandwidths (the CSV
+// header is the first add's). frontier.json: {"points": [...], "equal_max_error": [...], "meta": {...}}.
+struct FrontierTexts {  // one batch's rows as text: CSV with its header line, JSON one object per row
+  std::string csv, equal_error_csv;
+  std::vector<std::string> point_json, cell_json;
+};
+FrontierTexts frontier_texts(const std::vector<FrontierPoint>& points, const std::vector<EqualErrorCell>& table);
+class FrontierWriter {
+ public:
+  explicit FrontierWriter(const std::filesystem::path& dir);
+  ~FrontierWriter();
+  FrontierWriter(const FrontierWriter&) = delete;
+  FrontierWriter& operator=(const FrontierWriter&) = delete;
+  void add(const std::vector<FrontierPoint>& points, const std::vector<EqualErrorCell>& cells);
+  void finish(const std::string& meta_json_text);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 void write_frontier(const std::filesystem::path& dir, const std::vector<FrontierPoint>& points,
                     const std::vector<EqualErrorCell>& table, const std::string& meta_json_text = "{}");
 std::vector<std::string> frontier_csv_header();

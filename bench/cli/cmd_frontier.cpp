@@ -82,6 +82,7 @@ void run(const FrontierArgs& a, const report::RunOptions& run_options) {
   if (a.corpus.keep_going)
     fo.on_skip = [&](const bench::SkippedFile& s) { bench::print_skipped(s.error); };
   fo.stop = limit.predicate();
+  fo.keep_points = a.json;  // else each clip's points are written and dropped: memory flat over a corpus
   bench::RunnerOptions ro;
   a.meters.apply(ro);
   ro.min_seconds = a.min_time;
@@ -152,7 +153,7 @@ void run(const FrontierArgs& a, const report::RunOptions& run_options) {
 
   // The pictures after the CSV/JSON: a failed plot costs only the pictures.
   bench::FrontierPictures pics;
-  if (a.plots) pics = bench::plot_frontier(out, r.points, commit);
+  if (a.plots) pics = bench::plot_frontier(out, r.clips_written, commit);
   auto finish = [&] {
     if (!pics.failure.empty())
       throw IoError(a.out, "pictures missing: " + pics.failure + "; frontier.csv, frontier.json and machine.json are written");
@@ -172,13 +173,10 @@ void run(const FrontierArgs& a, const report::RunOptions& run_options) {
     finish();
     return;
   }
-  std::set<std::string> codecs, front;
-  for (const auto& p : r.points) {
-    codecs.insert(p.codec);
-    if (p.pareto_max) front.insert(p.clip + ": " + p.codec);
-  }
+  const std::set<std::string>& codecs = r.codecs;
+  const std::set<std::string>& front = r.pareto_max;
   fmt::print("wrote {}/frontier.csv, frontier.json, frontier_equal_error.csv, machine.json ({} points, {} codecs, {} clips{}{}) in {:.1f} s\n",
-             a.out, r.points.size(), codecs.size(), measured.size(),
+             a.out, r.point_count, codecs.size(), measured.size(),
              sel.shard.n > 1 ? fmt::format(" of {}, shard {}", sel.corpus.clips.size(), sel.shard.label()) : "",
              pics.pictures.empty() ? "" : fmt::format(", {} pictures", pics.pictures.size()), elapsed);
   if (!skipped_files.empty())

@@ -192,6 +192,10 @@ FrontierRun run_frontier(const std::vector<ClipSpec>& clips, const FrontierOptio
                          const std::filesystem::path& out, const std::string& meta_json_text,
                          const ProgressFn& progress) {
   FrontierRun r;
+  std::filesystem::create_directories(out);
+  // A clip's points are compared with its own only (Pareto sets and equal-error cells are per clip and
+  // rate), so each clip is marked, tabled and written when done, and dropped unless kept.
+  report::FrontierWriter writer(out);
   for (const auto& c : clips) {
     if (opt.stop && opt.stop()) {
       r.skipped_clips.push_back(c.clip);
@@ -211,18 +215,27 @@ FrontierRun run_frontier(const std::vector<ClipSpec>& clips, const FrontierOptio
       opt.on_skip(r.skipped.back());
       continue;
     }
-    r.points.insert(r.points.end(), std::make_move_iterator(pts.begin()), std::make_move_iterator(pts.end()));
+    report::mark_pareto(pts);
+    std::vector<report::EqualErrorCell> cells = report::equal_error_table(pts);
+    writer.add(pts, cells);
+    r.point_count += pts.size();
+    if (!pts.empty()) r.clips_written.push_back(c.clip);
+    for (const auto& p : pts) {
+      r.codecs.insert(p.codec);
+      if (p.pareto_max) r.pareto_max.insert(p.clip + ": " + p.codec);
+    }
+    if (opt.keep_points) {
+      r.points.insert(r.points.end(), std::make_move_iterator(pts.begin()), std::make_move_iterator(pts.end()));
+      r.table.insert(r.table.end(), std::make_move_iterator(cells.begin()), std::make_move_iterator(cells.end()));
+    }
   }
-  report::mark_pareto(r.points);
-  r.table = report::equal_error_table(r.points);
-  std::filesystem::create_directories(out);
   std::string meta = meta_json_text;
   if (!r.skipped_clips.empty() || !r.skipped_points.empty()) {  // frontier.json says it was cut short
     nlohmann::json m = nlohmann::json::parse(meta_json_text);
     m["cut_short"] = {{"skipped_clips", r.skipped_clips}, {"skipped_points", r.skipped_points}};
     meta = m.dump();
   }
-  report::write_frontier(out, r.points, r.table, meta);
+  writer.finish(meta);
   return r;
 }
 
@@ -231,6 +244,11 @@ FrontierPictures plot_frontier(const std::filesystem::path& out, const std::vect
   std::vector<std::string> clips;
   for (const auto& p : points)
     if (std::find(clips.begin(), clips.end(), p.clip) == clips.end()) clips.push_back(p.clip);
+  return plot_frontier(out, clips, commit);
+}
+
+FrontierPictures plot_frontier(const std::filesystem::path& out, const std::vector<std::string>& clips,
+                               const std::string& commit) {
   FrontierPictures pics;
   try {
     pics.pictures = report::plot_frontier(out, clips, commit);

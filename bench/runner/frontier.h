@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,9 @@ struct FrontierOptions {
   std::function<void(const SkippedFile&)> on_skip;
   // Asked before each point (--time-limit): true skips the point, and every point after it.
   std::function<bool()> stop = {};
+  // run_frontier writes each clip's points as it finishes them; false: it keeps none of them in
+  // FrontierRun::points either (a corpus run: memory flat in the number of clips), only the summary.
+  bool keep_points = true;
 };
 
 // "bits=8;closed-loop=1;fdf=0"
@@ -43,8 +47,13 @@ std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const Fro
 
 // Every clip, then the Pareto sets, the equal-error table and frontier.csv/.json in `out`.
 struct FrontierRun {
-  std::vector<report::FrontierPoint> points;
-  std::vector<report::EqualErrorCell> table;
+  std::vector<report::FrontierPoint> points;  // empty unless opt.keep_points
+  std::vector<report::EqualErrorCell> table;  // likewise
+  // Always: how many points were written, the clips that have some (in order), the codecs, and the
+  // Pareto set on max error as "clip: codec".
+  std::size_t point_count = 0;
+  std::vector<std::string> clips_written;
+  std::set<std::string> codecs, pareto_max;
   std::vector<SkippedFile> skipped;         // with opt.on_skip: the clips that failed to read
   std::vector<std::string> skipped_clips;   // not started: opt.stop said so before them
   std::vector<std::string> skipped_points;  // "clip codec settings" inside a clip that was started
@@ -60,6 +69,8 @@ struct FrontierPictures {
   std::string failure;  // empty when drawn
 };
 FrontierPictures plot_frontier(const std::filesystem::path& out, const std::vector<report::FrontierPoint>& points,
+                               const std::string& commit);
+FrontierPictures plot_frontier(const std::filesystem::path& out, const std::vector<std::string>& clips,
                                const std::string& commit);
 
 }  // namespace bap::bench
