@@ -58,8 +58,8 @@ std::vector<CorpusPoint> read_corpus_points(const fs::path& frontier_csv) {
     p.frames = c.count("frames");
     p.bytes = c.count("bytes");
     p.raw_bytes = c.count("raw_float_bytes");
-    p.error_joints = c.count("error_joints");
-    p.vp_samples = c.count("vp_samples");
+    p.error_joints = c.count("error_joints_n");
+    p.vp_samples = c.count("vp_samples_n");
     p.max_error_cm = c.number("max_error_cm");
     p.p99_cm = c.number("p99_cm");
     p.mean_error_cm = c.number("mean_error_cm");

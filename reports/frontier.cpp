@@ -128,7 +128,7 @@ FrontierTexts frontier_texts(const std::vector<FrontierPoint>& points, const std
   for (std::size_t i = 0; i < nb; ++i) header.push_back("client_mW_" + bw_label(points, i));
   header.push_back("pareto_max");
   header.push_back("pareto_def");
-  for (const char* c : {"raw_float_bytes", "error_joints", "mean_error_cm", "vp_max_error_cm", "vp_p99_cm", "vp_mean_cm", "vp_samples"})
+  for (const char* c : {"raw_float_bytes", "error_joints_n", "mean_error_cm", "vp_max_error_cm", "vp_p99_cm", "vp_mean_cm", "vp_samples_n"})
     header.push_back(c);  // appended: readers go by name
   CsvTable t(header);
   nlohmann::json rows = nlohmann::json::array();
@@ -205,10 +205,10 @@ FrontierTexts frontier_texts(const std::vector<FrontierPoint>& points, const std
     if (dec_mJ) rows.back()["decode_energy_mJ"]["value"] = *dec_mJ;
     rows.back()["whole_machine_decode_energy_mJ"] = whole;
     rows.back()["raw_float_bytes"] = p.raw_bytes;
-    rows.back()["error_joints"] = p.error_joints;
+    rows.back()["error_joints_n"] = p.error_joints;
     rows.back()["mean_error_cm"] = p.mean_error_cm;
     rows.back()["virtual_points_3cm"] = {{"max_error_cm", p.vp_max_error_cm}, {"p99_cm", p.vp_p99_cm},
-                                         {"mean_cm", p.vp_mean_cm}, {"samples", p.vp_samples}};
+                                         {"mean_cm", p.vp_mean_cm}, {"samples_n", p.vp_samples}};
   }
   out.csv = t.to_string();
   for (const auto& row : rows) out.point_json.push_back(row.dump(1));

@@ -12,7 +12,7 @@ import sys
 TARGETS = [0.01, 0.05, 0.1, 0.5, 1.0]
 REF = "mpeg4-fast"
 METRICS = {"joints": ("max_error_cm", "p99_cm", "mean_error_cm", "samples_joints"),
-           "vp3cm": ("vp_max_error_cm", "vp_p99_cm", "vp_mean_cm", "vp_samples")}
+           "vp3cm": ("vp_max_error_cm", "vp_p99_cm", "vp_mean_cm", "vp_samples_n")}
 
 
 def fail(msg):
@@ -46,7 +46,7 @@ def main():
     for p in pts:
         p["fps_v"] = float(p["fps"])
         p["bytes_v"] = int(p["bytes"])
-        p["samples_joints"] = str(int(p["frames"]) * int(p["error_joints"]))
+        p["samples_joints"] = str(int(p["frames"]) * int(p["error_joints_n"]))
         # A clip's float32 size: frames × dofs × 4, so a whole number of 4-byte rows.
         if int(p["raw_float_bytes"]) % (4 * int(p["frames"])) != 0:
             fail(f"{p['clip']}: raw_float_bytes {p['raw_float_bytes']} is not frames × dofs × 4")
