@@ -114,8 +114,8 @@ std::vector<std::string> frontier_csv_header() {
           "sample_cost"};
 }
 
-void write_frontier(const std::filesystem::path& dir, const std::vector<FrontierPoint>& points,
-                    const std::vector<EqualErrorCell>& table, const std::string& meta_json_text) {
+FrontierTexts frontier_texts(const std::vector<FrontierPoint>& points, const std::vector<EqualErrorCell>& table) {
+  FrontierTexts out;
   const std::size_t nb = bandwidths(points);
   std::vector<std::string> header = frontier_csv_header();
   for (std::size_t i = 0; i < nb; ++i) header.push_back("wnic_energy_mJ_" + bw_label(points, i));
@@ -128,6 +128,8 @@ void write_frontier(const std::filesystem::path& dir, const std::vector<Frontier
   for (std::size_t i = 0; i < nb; ++i) header.push_back("client_mW_" + bw_label(points, i));
   header.push_back("pareto_max");
   header.push_back("pareto_def");
+  for (const char* c : {"raw_float_bytes", "error_joints_n", "mean_error_cm", "vp_max_error_cm", "vp_p99_cm", "vp_mean_cm", "vp_samples_n"})
+    header.push_back(c);  // appended: readers go by name
   CsvTable t(header);
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& p : points) {
@@ -175,6 +177,8 @@ void write_frontier(const std::filesystem::path& dir, const std::vector<Frontier
       if (auto v = p.client_mW(i)) cj[bw_label(points, i)] = *v;
     }
     t.cell_bool(p.pareto_max).cell_bool(p.pareto_def);
+    t.cell_int(static_cast<long long>(p.raw_bytes)).cell_int(static_cast<long long>(p.error_joints)).cell(g(p.mean_error_cm));
+    t.cell(g(p.vp_max_error_cm)).cell(g(p.vp_p99_cm)).cell(g(p.vp_mean_cm)).cell_int(static_cast<long long>(p.vp_samples));
     t.end_row();
     auto m = [](const Measurement& x) {
       nlohmann::json j = {{"source", x.provenance.label()}};
@@ -200,22 +204,31 @@ void write_frontier(const std::filesystem::path& dir, const std::vector<Frontier
                     {"pareto_max", p.pareto_max}, {"pareto_def", p.pareto_def}});
     if (dec_mJ) rows.back()["decode_energy_mJ"]["value"] = *dec_mJ;
     rows.back()["whole_machine_decode_energy_mJ"] = whole;
+    rows.back()["raw_float_bytes"] = p.raw_bytes;
+    rows.back()["error_joints_n"] = p.error_joints;
+    rows.back()["mean_error_cm"] = p.mean_error_cm;
+    rows.back()["virtual_points_3cm"] = {{"max_error_cm", p.vp_max_error_cm}, {"p99_cm", p.vp_p99_cm},
+                                         {"mean_cm", p.vp_mean_cm}, {"samples_n", p.vp_samples}};
   }
-  t.write(dir / "frontier.csv");
+  out.csv = t.to_string();
+  for (const auto& row : rows) out.point_json.push_back(row.dump(1));
   CsvTable e({"clip", "fps", "codec", "max_error_cm", "bytes", "note"});
-  nlohmann::json ej = nlohmann::json::array();
   for (const auto& c : table) {
     e.cell(c.clip).cell(g(c.fps)).cell(c.codec).cell(g(c.error_cm)).cell(c.bytes ? fmt::format("{:.0f}", *c.bytes) : std::string()).cell(c.note);
     e.end_row();
-    ej.push_back({{"clip", c.clip}, {"fps", c.fps}, {"codec", c.codec}, {"max_error_cm", c.error_cm},
-                  {"bytes", c.bytes ? nlohmann::json(*c.bytes) : nlohmann::json(nullptr)}, {"note", c.note}});
+    out.cell_json.push_back(nlohmann::json{{"clip", c.clip}, {"fps", c.fps}, {"codec", c.codec}, {"max_error_cm", c.error_cm},
+                                           {"bytes", c.bytes ? nlohmann::json(*c.bytes) : nlohmann::json(nullptr)},
+                                           {"note", c.note}}.dump(1));
   }
-  e.write(dir / "frontier_equal_error.csv");
-  nlohmann::json j;
-  j["meta"] = nlohmann::json::parse(meta_json_text);
-  j["points"] = rows;
-  j["equal_max_error"] = ej;
-  write_file_atomic(dir / "frontier.json", j.dump(1) + "\n");
+  out.equal_error_csv = e.to_string();
+  return out;
+}
+
+void write_frontier(const std::filesystem::path& dir, const std::vector<FrontierPoint>& points,
+                    const std::vector<EqualErrorCell>& table, const std::string& meta_json_text) {
+  FrontierWriter w(dir);
+  w.add(points, table);
+  w.finish(meta_json_text);
 }
 
 std::string frontier_markdown(const std::vector<FrontierPoint>& points, const std::vector<EqualErrorCell>& table,

@@ -2,6 +2,7 @@
 // The size–error–energy frontier (`bapbench frontier`, and the reduced one `tables` runs): one row
 // per codec setting per clip, the Pareto sets, the equal-error table, and their CSV/JSON/Markdown.
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +43,11 @@ struct FrontierPoint {
   Measurement battery_energy_per_frame = Measurement::unavailable("energy_per_frame", "J", "battery not requested (--meters)");
   std::optional<double> hwmon_uncertainty_per_frame, battery_uncertainty_per_frame;
   bool pareto_max = false, pareto_def = false;
+  // For corpus totals (reports/corpus_totals.h): the clip as float32 values (frames × dofs × 4 bytes),
+  // the joints the errors count, their mean distance; and ACL's error on virtual points 3 cm from each
+  // bone (codecs/motion/virtual_points.h) over `vp_samples` (frame, bone) samples.
+  std::size_t raw_bytes = 0, error_joints = 0, vp_samples = 0;
+  double mean_error_cm = 0, vp_max_error_cm = 0, vp_p99_cm = 0, vp_mean_cm = 0;
 
   // Client energy per second of motion [mJ/s = mW]: WNIC reception at `wnic[i]` plus decode.
   std::optional<double> client_mW(std::size_t i) const;
@@ -65,6 +71,28 @@ std::vector<EqualErrorCell> equal_error_table(const std::vector<FrontierPoint>& 
                                               const std::vector<double>& levels_cm = kEqualErrorLevelsCm);
 
 // frontier.csv, frontier.json and frontier_equal_error.csv in `dir` (atomic writes).
+// FrontierWriter writes the same files a clip at a time, so that a run over a corpus keeps no clip's
+// points once written: each file goes to a temporary in `dir`, and finish() fsyncs and renames them
+// (the destructor removes them unless finished). Every add() must give the same bandwidths (the CSV
+// header is the first add's). frontier.json: {"points": [...], "equal_max_error": [...], "meta": {...}}.
+struct FrontierTexts {  // one batch's rows as text: CSV with its header line, JSON one object per row
+  std::string csv, equal_error_csv;
+  std::vector<std::string> point_json, cell_json;
+};
+FrontierTexts frontier_texts(const std::vector<FrontierPoint>& points, const std::vector<EqualErrorCell>& table);
+class FrontierWriter {
+ public:
+  explicit FrontierWriter(const std::filesystem::path& dir);
+  ~FrontierWriter();
+  FrontierWriter(const FrontierWriter&) = delete;
+  FrontierWriter& operator=(const FrontierWriter&) = delete;
+  void add(const std::vector<FrontierPoint>& points, const std::vector<EqualErrorCell>& cells);
+  void finish(const std::string& meta_json_text);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 void write_frontier(const std::filesystem::path& dir, const std::vector<FrontierPoint>& points,
                     const std::vector<EqualErrorCell>& table, const std::string& meta_json_text = "{}");
 std::vector<std::string> frontier_csv_header();

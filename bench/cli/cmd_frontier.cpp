@@ -60,6 +60,11 @@ const Registration reg(
       sub.add_option("--min-time", a->job.min_time, "seconds of timed decode repetitions per point")
           ->check(non_negative())
           ->capture_default_str();
+      sub.add_option("--max-time", a->job.max_time,
+                     "at most these seconds of timed decode (and of warm-up) repetitions per point, once --min-reps "
+                     "are done; corpus runs lower it")
+          ->check(non_negative())
+          ->capture_default_str();
       sub.add_option("--min-reps", a->job.min_reps, "minimum timed decode repetitions per point")
           ->check(positive())
           ->capture_default_str();

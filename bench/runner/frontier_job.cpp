@@ -54,6 +54,7 @@ FrontierOptions frontier_options(const FrontierJob& a, const CpuProfileChoice& c
   fo.cpu_unavailable = cpu.why_unavailable;
   if (a.keep_going) fo.on_skip = [](const SkippedFile& s) { print_skipped(s.error); };
   fo.stop = limit.predicate();
+  fo.keep_points = a.json;  // else each clip's points are written and dropped: memory flat over a corpus
   return fo;
 }
 
@@ -113,14 +114,11 @@ report::RunManifest frontier_manifest(const FrontierJob& a, const FrontierOption
 
 void print_summary(const FrontierJob& a, const FrontierRun& r, const ClipsRead& read, const FrontierPictures& pics,
                    double elapsed) {
-  std::set<std::string> codecs, front;
-  for (const auto& p : r.points) {
-    codecs.insert(p.codec);
-    if (p.pareto_max) front.insert(p.clip + ": " + p.codec);
-  }
+  const std::set<std::string>& codecs = r.codecs;
+  const std::set<std::string>& front = r.pareto_max;
   const ClipSelection& sel = a.selection;
   fmt::print("wrote {}/frontier.csv, frontier.json, frontier_equal_error.csv, machine.json ({} points, {} codecs, {} clips{}{}) in {:.1f} s\n",
-             a.out.string(), r.points.size(), codecs.size(), read.measured.size(),
+             a.out.string(), r.point_count, codecs.size(), read.measured.size(),
              sel.shard.n > 1 ? fmt::format(" of {}, shard {}", sel.corpus.clips.size(), sel.shard.label()) : "",
              pics.pictures.empty() ? "" : fmt::format(", {} pictures", pics.pictures.size()), elapsed);
   if (!read.skipped_files.empty())
@@ -143,7 +141,8 @@ FrontierOutcome run_frontier_job(const FrontierJob& a) {
   ro.min_seconds = a.min_time;
   ro.min_reps = a.min_reps;
   ro.warmup_min = 1;
-  ro.max_seconds = std::max(ro.min_seconds, 0.05);
+  ro.max_seconds = std::max(ro.min_seconds, a.max_time);
+  ro.warmup_max_seconds = std::min(ro.warmup_max_seconds, std::max(a.max_time, ro.min_seconds));
   Runner runner(ro);
   const std::string& commit = a.build.commit;
   const nlohmann::json meta = {
@@ -171,7 +170,7 @@ FrontierOutcome run_frontier_job(const FrontierJob& a) {
 
   // The pictures after the CSV/JSON: a failed plot costs only the pictures.
   FrontierPictures pics;
-  if (a.plots) pics = plot_frontier(out, r.points, commit);
+  if (a.plots) pics = plot_frontier(out, r.clips_written, commit);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (a.json) {
     std::ifstream in(out / "frontier.json");

@@ -20,6 +20,7 @@ struct FrontierJob {
   std::string codec_list;            // --codecs as given, for machine.json ("" : all)
   RunnerOptions meters;
   double min_time = 0.02;
+  double max_time = 0.05;  // cap on a point's timed decode repetitions (and its warm-up), seconds
   int min_reps = 3;
   bool reduced = false, json = false, plots = true, keep_going = false;
   double time_limit = 0;  // seconds; 0: none
