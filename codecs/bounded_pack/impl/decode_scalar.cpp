@@ -16,16 +16,19 @@ void RowUnpack::build(const std::uint32_t *bit, const std::uint32_t *width,
   bytes = window + groups;
   shift = bytes + padded;
   mask = shift + padded;
-  std::fill(window, window + groups, 0u);
-  std::fill(bytes, bytes + padded, 0x03020100u);
-  std::fill(shift, mask + padded, 0u);
-  for (std::uint32_t c = 0; c < m; ++c) {
-    const std::uint32_t g = c >> log2;
-    if ((c & (lanes - 1)) == 0)
-      window[g] = bit[c] >> 3;
-    bytes[c] = 0x03020100u + 0x01010101u * ((bit[c] >> 3) - window[g]);
-    shift[c] = bit[c] & 7;
-    mask[c] = (1u << width[c]) - 1;
+  // Columns m.. (the padding) only: the loop below writes every other entry.
+  std::fill(window + ((m + lanes - 1) >> log2), window + groups, 0u);
+  std::fill(bytes + m, bytes + padded, 0x03020100u);
+  std::fill(shift + m, shift + padded, 0u);
+  std::fill(mask + m, mask + padded, 0u);
+  for (std::uint32_t g = 0, c0 = 0; c0 < m; ++g, c0 += lanes) {
+    const std::uint32_t w = bit[c0] >> 3, end = std::min(m, c0 + lanes);
+    window[g] = w;
+    for (std::uint32_t c = c0; c < end; ++c) {
+      bytes[c] = 0x03020100u + 0x01010101u * ((bit[c] >> 3) - w);
+      shift[c] = bit[c] & 7;
+      mask[c] = (1u << width[c]) - 1;
+    }
   }
 }
 

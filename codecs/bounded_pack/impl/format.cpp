@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -180,13 +181,19 @@ Header parse_header(std::span<const std::byte> bytes, const std::string &file) {
   const std::size_t words = (std::size_t{wbits} + 63) / 64;
   // On the stack: at most kMaxDofs columns of kMaxWidthBits + 1 bits.
   constexpr std::size_t kMaxWords = (kMaxDofs * (kMaxWidthBits + 1) + 63) / 64;
-  std::array<std::uint64_t, kMaxWidthBits * kMaxWords> weight_mask{};
+  // Only the words this stream's rows use are zeroed (the whole array is 2.5
+  // KB, a fixed cost every decode).
+  std::array<std::uint64_t, kMaxWidthBits * kMaxWords> weight_mask;
+  std::fill_n(weight_mask.begin(), kMaxWidthBits * words, std::uint64_t{0});
   wbits = 0;
   for (const Column &col : h.column) {
     floor_bits += col.width_floor;
     wbits += col.bias_bit();
-    for (std::uint32_t s = 0; s < col.excess_bits(); ++s, ++wbits)
-      weight_mask[s * words + wbits / 64] |= std::uint64_t{1} << (wbits % 64);
+    const std::uint32_t e = col.excess_bits();
+    for (std::uint32_t s = 0; s < e; ++s)
+      weight_mask[s * words + (wbits + s) / 64] |= std::uint64_t{1}
+                                                  << ((wbits + s) % 64);
+    wbits += e;
   }
   const std::uint32_t width_bytes = h.width_row_bytes(),
                       base_bytes = h.base_row_bytes();
@@ -203,9 +210,13 @@ Header parse_header(std::span<const std::byte> bytes, const std::string &file) {
     if (at + width_bytes > h.payload_bytes)
       r.fail_at(h.payload_at + at,
                 fmt::format("block {}: widths run past the payload", b));
+    // Whole 8-byte loads wherever the stream has the bytes (the masks are 0
+    // past the row's fields); the byte loop only at the stream's end.
+    const std::size_t readable = bytes.size() - (h.payload_at + at);
     const std::uint32_t bits =
-        floor_bits + excess_sum(payload + at, width_bytes, weight_mask.data(),
-                                words);
+        floor_bits + excess_sum(payload + at,
+                                std::min<std::size_t>(readable, 8 * words),
+                                weight_mask.data(), words);
     at += width_bytes + base_bytes +
           std::uint64_t{h.rows(b) - 1} * ((bits + 7) / 8);
     if (at > h.payload_bytes)
