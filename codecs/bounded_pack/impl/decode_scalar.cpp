@@ -10,9 +10,15 @@ namespace bap::bounded_pack::impl {
 void RowUnpack::build(const std::uint32_t *bit, const std::uint32_t *width,
                       std::uint32_t m, std::uint32_t padded,
                       std::uint32_t lanes) {
+  store.resize(words(padded, lanes)); // the same size every block
+  build_at(store.data(), bit, width, m, padded, lanes);
+}
+
+void RowUnpack::build_at(std::uint32_t *at, const std::uint32_t *bit,
+                         const std::uint32_t *width, std::uint32_t m,
+                         std::uint32_t padded, std::uint32_t lanes) {
   const std::uint32_t log2 = lanes == 16 ? 4 : 2, groups = padded >> log2;
-  store.resize(groups + 3 * std::size_t{padded}); // the same size every block
-  window = store.data();
+  window = at;
   bytes = window + groups;
   shift = bytes + padded;
   mask = shift + padded;
@@ -35,13 +41,21 @@ void RowUnpack::build(const std::uint32_t *bit, const std::uint32_t *width,
 StreamPlan::StreamPlan(const Header &h, std::uint32_t lanes)
     : m(h.dofs), padded((h.dofs + 15) / 16 * 16) {
   step.assign(padded, 0.0f);
-  arena.assign(8 * std::size_t{padded}, 0);
+  // One allocation: the eight column arrays, then the first and (AVX-512) the
+  // width rows' unpacks.
+  const std::size_t unpack = lanes ? RowUnpack::words(padded, lanes) : 0;
+  arena.assign(8 * std::size_t{padded} + unpack * (lanes == 16 ? 2 : 1), 0);
   std::uint32_t *a = arena.data();
   for (std::uint32_t **v : {&kmin, &order2, &base_bit, &base_width, &width_bit,
                             &width_bits, &floor, &bias_bit}) {
     *v = a;
     a += padded;
   }
+  std::uint32_t *at = arena.data() + 8 * std::size_t{padded};
+  if (lanes)
+    base.attach(at, padded, lanes);
+  if (lanes == 16) // the others lay out the residuals by residual_layout
+    widths.attach(at + unpack, padded, lanes);
   std::uint32_t bit = 0, wbit = 0;
   for (std::uint32_t c = 0; c < m; ++c) {
     const Column &col = h.column[c];
@@ -55,16 +69,15 @@ StreamPlan::StreamPlan(const Header &h, std::uint32_t lanes)
     width_bits[c] = col.width_bits();
     floor[c] = col.width_floor;
     bias_bit[c] = col.bias_bit();
+    if (lanes)
+      base.set(c, bit, col.base_width, lanes);
+    if (lanes == 16)
+      widths.set(c, wbit, col.width_bits(), lanes);
     bit += col.base_width;
     wbit += col.width_bits();
   }
   width_row_bytes = (wbit + 7) / 8;
   base_row_bytes = (bit + 7) / 8;
-  if (lanes) {
-    base.build(base_bit, base_width, m, padded, lanes);
-    if (lanes == 16) // the others lay out the residuals by residual_layout
-      widths.build(width_bit, width_bits, m, padded, lanes);
-  }
 }
 
 void decode_block_scalar(const StreamPlan &p, const std::byte *block,

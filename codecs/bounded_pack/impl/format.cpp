@@ -37,7 +37,7 @@ namespace {
 template <int kWeights>
 inline std::uint32_t weighted_bits(const std::byte *row, std::size_t bytes,
                                    const std::uint64_t *mask,
-                                   std::size_t words) {
+                                   std::size_t words, std::size_t stride) {
   std::uint32_t sum = 0;
   for (std::size_t i = 0; i < words; ++i) {
     std::uint64_t v = 0;
@@ -48,24 +48,26 @@ inline std::uint32_t weighted_bits(const std::byte *row, std::size_t bytes,
         v |= std::uint64_t{static_cast<std::uint8_t>(row[j])}
              << (8 * (j - 8 * i));
     for (int s = 0; s < kWeights; ++s)
-      sum += static_cast<std::uint32_t>(std::popcount(v & mask[s * words + i]))
+      sum += static_cast<std::uint32_t>(std::popcount(v & mask[s * stride + i]))
              << s;
   }
   return sum;
 }
 using WeightedBits = std::uint32_t (*)(const std::byte *, std::size_t,
-                                       const std::uint64_t *, std::size_t);
+                                       const std::uint64_t *, std::size_t,
+                                       std::size_t);
 #if BAP_ARCH_X86_64
 __attribute__((target("popcnt"))) std::uint32_t
 weighted_bits_popcnt(const std::byte *row, std::size_t bytes,
-                     const std::uint64_t *mask, std::size_t words) {
-  return weighted_bits<kMaxWidthBits>(row, bytes, mask, words);
+                     const std::uint64_t *mask, std::size_t words,
+                     std::size_t stride) {
+  return weighted_bits<kMaxWidthBits>(row, bytes, mask, words, stride);
 }
 #endif
 std::uint32_t weighted_bits_plain(const std::byte *row, std::size_t bytes,
                                   const std::uint64_t *mask,
-                                  std::size_t words) {
-  return weighted_bits<kMaxWidthBits>(row, bytes, mask, words);
+                                  std::size_t words, std::size_t stride) {
+  return weighted_bits<kMaxWidthBits>(row, bytes, mask, words, stride);
 }
 WeightedBits weighted_bits_here() {
 #if BAP_ARCH_X86_64
@@ -175,28 +177,35 @@ Header parse_header(std::span<const std::byte> bytes, const std::string &file) {
   // excesses' sum is Σ_s 2^s · popcount(row & M_s), M_s the row's bits of
   // weight 2^s (bias bits in none): a few popcounts a block, not a field a
   // column.
-  std::uint32_t floor_bits = 0, wbits = 0;
-  for (const Column &col : h.column)
-    wbits += col.width_bits();
-  const std::size_t words = (std::size_t{wbits} + 63) / 64;
-  // On the stack: at most kMaxDofs columns of kMaxWidthBits + 1 bits.
+  // One pass over the columns: the floors', the width fields' and the first
+  // row's bits, and the masks, each at a stride of kMaxWords words (on the
+  // stack: at most kMaxDofs columns of kMaxWidthBits + 1 bits), each word
+  // zeroed when the fields first reach it (the whole array is 2.5 KB, a fixed
+  // cost every decode if zeroed whole).
   constexpr std::size_t kMaxWords = (kMaxDofs * (kMaxWidthBits + 1) + 63) / 64;
-  // Only the words this stream's rows use are zeroed (the whole array is 2.5
-  // KB, a fixed cost every decode).
   std::array<std::uint64_t, kMaxWidthBits * kMaxWords> weight_mask;
-  std::fill_n(weight_mask.begin(), kMaxWidthBits * words, std::uint64_t{0});
-  wbits = 0;
+  std::uint32_t floor_bits = 0, wbits = 0, base_bits = 0;
+  std::size_t zeroed = 0; // words zeroed in every stripe
+  const auto zero_to = [&](std::size_t words) {
+    for (; zeroed < words; ++zeroed)
+      for (int s = 0; s < kMaxWidthBits; ++s)
+        weight_mask[s * kMaxWords + zeroed] = 0;
+  };
   for (const Column &col : h.column) {
     floor_bits += col.width_floor;
+    base_bits += col.base_width;
     wbits += col.bias_bit();
-    const std::uint32_t e = col.excess_bits();
+    const std::uint32_t e = col.excess_bits(); // ≤ kMaxWidthBits, checked
+    zero_to((std::size_t{wbits} + e + 63) / 64);
     for (std::uint32_t s = 0; s < e; ++s)
-      weight_mask[s * words + (wbits + s) / 64] |= std::uint64_t{1}
-                                                  << ((wbits + s) % 64);
+      weight_mask[s * kMaxWords + (wbits + s) / 64] |= std::uint64_t{1}
+                                                       << ((wbits + s) % 64);
     wbits += e;
   }
-  const std::uint32_t width_bytes = h.width_row_bytes(),
-                      base_bytes = h.base_row_bytes();
+  const std::size_t words = (std::size_t{wbits} + 63) / 64;
+  zero_to(words);
+  const std::uint32_t width_bytes = (wbits + 7) / 8,
+                      base_bytes = (base_bits + 7) / 8;
   const WeightedBits excess_sum = weighted_bits_here();
   std::uint64_t at = 0;
   for (std::uint32_t b = 0; b < h.blocks; ++b) {
@@ -216,7 +225,7 @@ Header parse_header(std::span<const std::byte> bytes, const std::string &file) {
     const std::uint32_t bits =
         floor_bits + excess_sum(payload + at,
                                 std::min<std::size_t>(readable, 8 * words),
-                                weight_mask.data(), words);
+                                weight_mask.data(), words, kMaxWords);
     at += width_bytes + base_bytes +
           std::uint64_t{h.rows(b) - 1} * ((bits + 7) / 8);
     if (at > h.payload_bytes)

@@ -22,6 +22,33 @@ struct RowUnpack {
   // bytes: four permute indices a lane
   void build(const std::uint32_t *bit, const std::uint32_t *width,
              std::uint32_t m, std::uint32_t padded, std::uint32_t lanes);
+  // The same into `at` (words(padded, lanes) entries the caller owns): the
+  // stream plan's unpacks share its one allocation.
+  void build_at(std::uint32_t *at, const std::uint32_t *bit,
+                const std::uint32_t *width, std::uint32_t m,
+                std::uint32_t padded, std::uint32_t lanes);
+  static std::size_t words(std::uint32_t padded, std::uint32_t lanes) {
+    return (padded >> (lanes == 16 ? 4 : 2)) + 3 * std::size_t{padded};
+  }
+  // Column by column (the stream plan's one pass over the columns): attach to
+  // `at` (words() zeroed entries), then set columns 0, 1, ... in order.
+  void attach(std::uint32_t *at, std::uint32_t padded, std::uint32_t lanes) {
+    window = at;
+    bytes = window + (padded >> (lanes == 16 ? 4 : 2));
+    shift = bytes + padded;
+    mask = shift + padded;
+    for (std::uint32_t c = 0; c < padded; ++c)
+      bytes[c] = 0x03020100u;
+  }
+  void set(std::uint32_t c, std::uint32_t bit, std::uint32_t width,
+           std::uint32_t lanes) {
+    const std::uint32_t g = c >> (lanes == 16 ? 4 : 2);
+    if ((c & (lanes - 1)) == 0)
+      window[g] = bit >> 3;
+    bytes[c] = 0x03020100u + 0x01010101u * ((bit >> 3) - window[g]);
+    shift[c] = bit & 7;
+    mask[c] = (1u << width) - 1;
+  }
   RowUnpack() = default;
   RowUnpack(const RowUnpack &) = delete; // the pointers are into store
   RowUnpack &operator=(const RowUnpack &) = delete;
