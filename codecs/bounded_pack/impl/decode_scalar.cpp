@@ -63,10 +63,12 @@ StreamPlan::StreamPlan(const Header &h, std::uint32_t lanes)
         static_cast<float>(bounded::impl::step_of(h.step_base, col.step_code));
     kmin[c] = static_cast<std::uint32_t>(col.kmin);
     order2[c] = (col.flags & kOrder2) ? ~0u : 0u;
-    base_bit[c] = bit;
-    base_width[c] = col.base_width;
-    width_bit[c] = wbit;
-    width_bits[c] = col.width_bits();
+    if (lanes != 16) { // the AVX-512 kernel reads the unpacks instead
+      base_bit[c] = bit;
+      base_width[c] = col.base_width;
+      width_bit[c] = wbit;
+      width_bits[c] = col.width_bits();
+    }
     floor[c] = col.width_floor;
     bias_bit[c] = col.bias_bit();
     if (lanes)

@@ -64,7 +64,8 @@ struct StreamPlan {
   std::uint32_t *kmin,
       *order2; // padded; order2 all ones (linear extrapolation) or 0
   std::uint32_t *base_bit, *base_width, *width_bit, *width_bits, *floor,
-      *bias_bit; // padded; 0 past m
+      *bias_bit; // padded; 0 past m (base_bit .. width_bits: all 0 in a plan
+                 // of 16 lanes, whose kernel reads base and widths)
   // The first and width rows' unpacks in groups of `lanes` columns (16:
   // AVX-512, 4: AVX2 and NEON; 0: none).
   RowUnpack base, widths;
