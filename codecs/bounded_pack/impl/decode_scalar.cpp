@@ -10,35 +10,52 @@ namespace bap::bounded_pack::impl {
 void RowUnpack::build(const std::uint32_t *bit, const std::uint32_t *width,
                       std::uint32_t m, std::uint32_t padded,
                       std::uint32_t lanes) {
+  store.resize(words(padded, lanes)); // the same size every block
+  build_at(store.data(), bit, width, m, padded, lanes);
+}
+
+void RowUnpack::build_at(std::uint32_t *at, const std::uint32_t *bit,
+                         const std::uint32_t *width, std::uint32_t m,
+                         std::uint32_t padded, std::uint32_t lanes) {
   const std::uint32_t log2 = lanes == 16 ? 4 : 2, groups = padded >> log2;
-  store.resize(groups + 3 * std::size_t{padded}); // the same size every block
-  window = store.data();
+  window = at;
   bytes = window + groups;
   shift = bytes + padded;
   mask = shift + padded;
-  std::fill(window, window + groups, 0u);
-  std::fill(bytes, bytes + padded, 0x03020100u);
-  std::fill(shift, mask + padded, 0u);
-  for (std::uint32_t c = 0; c < m; ++c) {
-    const std::uint32_t g = c >> log2;
-    if ((c & (lanes - 1)) == 0)
-      window[g] = bit[c] >> 3;
-    bytes[c] = 0x03020100u + 0x01010101u * ((bit[c] >> 3) - window[g]);
-    shift[c] = bit[c] & 7;
-    mask[c] = (1u << width[c]) - 1;
+  // Columns m.. (the padding) only: the loop below writes every other entry.
+  std::fill(window + ((m + lanes - 1) >> log2), window + groups, 0u);
+  std::fill(bytes + m, bytes + padded, 0x03020100u);
+  std::fill(shift + m, shift + padded, 0u);
+  std::fill(mask + m, mask + padded, 0u);
+  for (std::uint32_t g = 0, c0 = 0; c0 < m; ++g, c0 += lanes) {
+    const std::uint32_t w = bit[c0] >> 3, end = std::min(m, c0 + lanes);
+    window[g] = w;
+    for (std::uint32_t c = c0; c < end; ++c) {
+      bytes[c] = 0x03020100u + 0x01010101u * ((bit[c] >> 3) - w);
+      shift[c] = bit[c] & 7;
+      mask[c] = (1u << width[c]) - 1;
+    }
   }
 }
 
 StreamPlan::StreamPlan(const Header &h, std::uint32_t lanes)
     : m(h.dofs), padded((h.dofs + 15) / 16 * 16) {
   step.assign(padded, 0.0f);
-  arena.assign(8 * std::size_t{padded}, 0);
+  // One allocation: the eight column arrays, then the first and (AVX-512) the
+  // width rows' unpacks.
+  const std::size_t unpack = lanes ? RowUnpack::words(padded, lanes) : 0;
+  arena.assign(8 * std::size_t{padded} + unpack * (lanes == 16 ? 2 : 1), 0);
   std::uint32_t *a = arena.data();
   for (std::uint32_t **v : {&kmin, &order2, &base_bit, &base_width, &width_bit,
                             &width_bits, &floor, &bias_bit}) {
     *v = a;
     a += padded;
   }
+  std::uint32_t *at = arena.data() + 8 * std::size_t{padded};
+  if (lanes)
+    base.attach(at, padded, lanes);
+  if (lanes == 16) // the others lay out the residuals by residual_layout
+    widths.attach(at + unpack, padded, lanes);
   std::uint32_t bit = 0, wbit = 0;
   for (std::uint32_t c = 0; c < m; ++c) {
     const Column &col = h.column[c];
@@ -46,22 +63,23 @@ StreamPlan::StreamPlan(const Header &h, std::uint32_t lanes)
         static_cast<float>(bounded::impl::step_of(h.step_base, col.step_code));
     kmin[c] = static_cast<std::uint32_t>(col.kmin);
     order2[c] = (col.flags & kOrder2) ? ~0u : 0u;
-    base_bit[c] = bit;
-    base_width[c] = col.base_width;
-    width_bit[c] = wbit;
-    width_bits[c] = col.width_bits();
+    if (lanes != 16) { // the AVX-512 kernel reads the unpacks instead
+      base_bit[c] = bit;
+      base_width[c] = col.base_width;
+      width_bit[c] = wbit;
+      width_bits[c] = col.width_bits();
+    }
     floor[c] = col.width_floor;
     bias_bit[c] = col.bias_bit();
+    if (lanes)
+      base.set(c, bit, col.base_width, lanes);
+    if (lanes == 16)
+      widths.set(c, wbit, col.width_bits(), lanes);
     bit += col.base_width;
     wbit += col.width_bits();
   }
   width_row_bytes = (wbit + 7) / 8;
   base_row_bytes = (bit + 7) / 8;
-  if (lanes) {
-    base.build(base_bit, base_width, m, padded, lanes);
-    if (lanes == 16) // the others lay out the residuals by residual_layout
-      widths.build(width_bit, width_bits, m, padded, lanes);
-  }
 }
 
 void decode_block_scalar(const StreamPlan &p, const std::byte *block,
