@@ -13,42 +13,12 @@
 namespace bap::report {
 namespace fs = std::filesystem;
 
-namespace {
-
-struct Cells {
-  const CsvTable& t;
-  const fs::path& file;
-  std::size_t row = 0;
-  const std::string& text(const char* col) const { return t.at(row, col); }  // InputError: no such column
-  std::optional<double> maybe(const char* col) const {
-    const std::string& s = text(col);
-    if (s.empty()) return std::nullopt;
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (end != s.c_str() + s.size() || !std::isfinite(v))
-      throw InputError::at_line(file.string(), row + 2, fmt::format("{} '{}' is not a number", col, s));
-    return v;
-  }
-  double number(const char* col) const {
-    const auto v = maybe(col);
-    if (!v) throw InputError::at_line(file.string(), row + 2, fmt::format("{} is empty, not a number", col));
-    return *v;
-  }
-  std::size_t count(const char* col) const {
-    const double v = number(col);
-    if (v < 0 || v != std::floor(v))
-      throw InputError::at_line(file.string(), row + 2, fmt::format("{} '{}' is not a count", col, text(col)));
-    return static_cast<std::size_t>(v);
-  }
-};
-
-}  // namespace
 
 std::vector<CorpusPoint> read_corpus_points(const fs::path& frontier_csv) {
   const CsvTable t = read_csv(frontier_csv);
   std::vector<CorpusPoint> out;
   out.reserve(t.rows().size());
-  Cells c{t, frontier_csv};
+  CsvRow c{t, frontier_csv};
   for (c.row = 0; c.row < t.rows().size(); ++c.row) {
     CorpusPoint p;
     p.clip = c.text("clip");

@@ -134,4 +134,36 @@ CsvTable read_csv(const std::filesystem::path& path) {
   return parse_csv(read_text_file(path, std::size_t{1} << 28), path.string());
 }
 
+const std::string& CsvRow::text(const char* col) const { return t.at(row, col); }
+
+std::optional<double> CsvRow::maybe(const char* col) const {
+  const std::string& s = text(col);
+  if (s.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || !std::isfinite(v))
+    throw InputError::at_line(file.string(), row + 2, fmt::format("{} '{}' is not a number", col, s));
+  return v;
+}
+
+double CsvRow::number(const char* col) const {
+  const auto v = maybe(col);
+  if (!v) throw InputError::at_line(file.string(), row + 2, fmt::format("{} is empty, not a number", col));
+  return *v;
+}
+
+std::size_t CsvRow::count(const char* col) const {
+  const double v = number(col);
+  if (v < 0 || v != std::floor(v))
+    throw InputError::at_line(file.string(), row + 2, fmt::format("{} '{}' is not a count", col, text(col)));
+  return static_cast<std::size_t>(v);
+}
+
+bool CsvRow::flag(const char* col) const {
+  const std::string& s = text(col);
+  if (s != "true" && s != "false" && s != "1" && s != "0")
+    throw InputError::at_line(file.string(), row + 2, fmt::format("{} '{}' is not true or false", col, s));
+  return s == "true" || s == "1";
+}
+
 }  // namespace bap::report

@@ -48,4 +48,16 @@ std::string csv_escape(const std::string& s);
 CsvTable parse_csv(const std::string& text, const std::string& file);
 CsvTable read_csv(const std::filesystem::path& path);
 
+// Typed cells of one row of a read table; each InputError names the file, the line and the column.
+struct CsvRow {
+  const CsvTable& t;
+  const std::filesystem::path& file;
+  std::size_t row = 0;
+  const std::string& text(const char* col) const;  // InputError: no such column
+  std::optional<double> maybe(const char* col) const;  // empty: nullopt
+  double number(const char* col) const;
+  std::size_t count(const char* col) const;
+  bool flag(const char* col) const;  // true/false or 1/0
+};
+
 }  // namespace bap::report

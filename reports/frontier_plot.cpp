@@ -34,41 +34,10 @@ std::vector<std::string> plot_frontier(const fs::path& dir, const std::vector<st
   return pictures;
 }
 
-namespace {
-
-struct Reader {
-  const CsvTable& t;
-  const fs::path& file;
-  std::size_t row = 0;
-  const std::string& text(const char* col) const { return t.at(row, col); }  // InputError for a missing column
-  double number(const char* col) const {
-    const std::string s = text(col);
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v))
-      throw InputError::at_line(file.string(), row + 2, fmt::format("{} '{}' is not a number", col, s));
-    return v;
-  }
-  std::size_t count(const char* col) const {
-    const double v = number(col);
-    if (v < 0 || v != std::floor(v))
-      throw InputError::at_line(file.string(), row + 2, fmt::format("{} '{}' is not a count", col, text(col)));
-    return static_cast<std::size_t>(v);
-  }
-  bool flag(const char* col) const {
-    const std::string s = text(col);
-    if (s != "true" && s != "false" && s != "1" && s != "0")
-      throw InputError::at_line(file.string(), row + 2, fmt::format("{} '{}' is not true or false", col, s));
-    return s == "true" || s == "1";
-  }
-};
-
-}  // namespace
-
 std::vector<FrontierPoint> read_frontier_points(const fs::path& frontier_csv) {
   const CsvTable t = read_csv(frontier_csv);
   std::vector<FrontierPoint> out;
-  Reader r{t, frontier_csv};
+  CsvRow r{t, frontier_csv};
   for (r.row = 0; r.row < t.rows().size(); ++r.row) {
     FrontierPoint p;
     p.clip = r.text("clip");
@@ -93,7 +62,7 @@ std::vector<FrontierPoint> read_frontier_points(const fs::path& frontier_csv) {
 std::vector<EqualErrorCell> read_equal_error_table(const fs::path& equal_error_csv) {
   const CsvTable t = read_csv(equal_error_csv);
   std::vector<EqualErrorCell> out;
-  Reader r{t, equal_error_csv};
+  CsvRow r{t, equal_error_csv};
   for (r.row = 0; r.row < t.rows().size(); ++r.row) {
     EqualErrorCell c;
     c.clip = r.text("clip");
