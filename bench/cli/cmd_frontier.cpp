@@ -68,6 +68,14 @@ const Registration reg(
       sub.add_option("--min-reps", a->job.min_reps, "minimum timed decode repetitions per point")
           ->check(positive())
           ->capture_default_str();
+      sub.add_option("--encode-reps", a->job.encode_reps,
+                     "timed encodes per point, their median the encode time (more than 1: one untimed warm-up first)")
+          ->check(positive())
+          ->capture_default_str();
+      sub.add_option("--sample-poses", a->job.sample_poses,
+                     "random poses a sampling repetition decodes (0: sampling not measured); corpus runs lower it")
+          ->check(non_negative())
+          ->capture_default_str();
       a->profiles.add(sub);
       add_time_limit_option(sub, a->job.time_limit);
       add_progress_option(sub, a->job.progress);

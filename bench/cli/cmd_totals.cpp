@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <set>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -24,7 +25,11 @@ struct TotalsArgs {
 void run(const TotalsArgs& a) {
   check_output_folder(a.out, "OUT");
   std::vector<report::CorpusPoint> points;
-  std::set<std::pair<std::string, double>> seen;  // (clip, fps): in one folder only
+  // (clip, fps, codec) in one folder only: folders may split a corpus by clips (shards) or by codecs
+  // (a codec rerun after a change), never measure one codec on one clip twice.
+  using Key = std::tuple<std::string, double, std::string>;
+  std::set<Key> seen;
+  std::set<std::pair<std::string, double>> clip_rates;
   for (const auto& d : a.dirs) {
     const fs::path dir = d, mj = dir / "machine.json", csv = dir / "frontier.csv";
     if (!fs::exists(mj) || !fs::exists(csv))
@@ -39,11 +44,13 @@ void run(const TotalsArgs& a) {
     if (m.contains("time_limit") && m["time_limit"].is_object() && m["time_limit"].value("cut_short", false))
       throw UsageError(fmt::format("{}: cut short by --time-limit, so its last clip may lack points; totals take finished "
                                    "frontier folders only", dir.string()));
-    std::set<std::pair<std::string, double>> here;
+    std::set<Key> here;
     for (auto& p : report::read_corpus_points(csv)) {
-      if (seen.count({p.clip, p.fps}))
-        throw UsageError(fmt::format("{}: clip {} at {} fps is in an earlier folder too", csv.string(), p.clip, p.fps));
-      here.insert({p.clip, p.fps});
+      if (seen.count({p.clip, p.fps, p.codec}))
+        throw UsageError(fmt::format("{}: {} on clip {} at {} fps is in an earlier folder too", csv.string(), p.codec,
+                                     p.clip, p.fps));
+      here.insert({p.clip, p.fps, p.codec});
+      clip_rates.insert({p.clip, p.fps});
       points.push_back(std::move(p));
     }
     seen.insert(here.begin(), here.end());
@@ -53,7 +60,7 @@ void run(const TotalsArgs& a) {
   const auto totals = report::corpus_totals(points);
   report::write_corpus(a.out, totals, command_line());
   fmt::print("wrote {}/corpus.csv, corpus.md ({} points of {} clip-rates from {} folders)\n", a.out, points.size(),
-             seen.size(), a.dirs.size());
+             clip_rates.size(), a.dirs.size());
 }
 
 const Registration reg(

@@ -141,9 +141,11 @@ std::vector<report::FrontierPoint> frontier_clip(const ClipSpec& spec, const Fro
       p.frames = static_cast<std::size_t>(m.frames());
       const auto codec = e->create(o);
       p.params = codec->describe();
-      Encoded enc = codec->encode(m);
+      const int encodes = std::max(1, opt.encode_reps);
+      Encoded enc;
+      if (encodes > 1) enc = codec->encode(m);  // warm-up; a single encode (corpus runs) is timed cold
       std::vector<double> ms;
-      for (int r = 0; r < std::max(1, opt.encode_reps); ++r) {
+      for (int r = 0; r < encodes; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
         enc = codec->encode(m);
         ms.push_back(ms_since(t0));

@@ -24,7 +24,7 @@ struct FrontierOptions {
   int sample_poses = 16;             // poses a sampling repetition decodes (0: sampling not measured)
   bool reduced = false;              // the coarser grid `tables` runs
   std::vector<CodecChoice> codecs;   // empty: every registered codec with a grid; settings narrow a grid
-  int encode_reps = 3;
+  int encode_reps = 3;               // timed encodes; with more than 1, one untimed warm-up first
   WnicProfile wnic;
   std::optional<CpuProfile> cpu;  // empty: modeled decode energy is unavailable, with cpu_unavailable
   std::string cpu_unavailable = "no CPU energy profile chosen";

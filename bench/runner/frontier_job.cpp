@@ -49,6 +49,8 @@ FrontierOptions frontier_options(const FrontierJob& a, const CpuProfileChoice& c
   fo.fps = fo.rates.front();
   fo.reduced = a.reduced;
   fo.codecs = a.codecs;
+  fo.encode_reps = a.encode_reps;
+  fo.sample_poses = a.sample_poses;
   fo.wnic = a.wnic == "paper-eq10" ? paper_wnic_profile() : load_wnic_profile(find_energy_profile("wnic", a.wnic));
   fo.cpu = cpu.profile;
   fo.cpu_unavailable = cpu.why_unavailable;
@@ -100,6 +102,7 @@ report::RunManifest frontier_manifest(const FrontierJob& a, const FrontierOption
   m.models["wnic"]["name"] = fo.wnic.name;
   m.options.update(nlohmann::json{{"min_time_s", a.min_time}, {"min_reps", a.min_reps}, {"max_time_s", ro.max_seconds},
                                   {"warmup_min", ro.warmup_min}, {"encode_reps", fo.encode_reps},
+                                  {"sample_poses", fo.sample_poses},
                                   {"decode_cpu_time_meter", runner.cpu_time_meter()},
                                   {"codecs", a.codec_list.empty() ? "all" : a.codec_list}});
   record_selection(m, a.selection, read.failed, read.skipped_files, a.keep_going);

@@ -22,6 +22,8 @@ struct FrontierJob {
   double min_time = 0.02;
   double max_time = 0.05;  // cap on a point's timed decode repetitions (and its warm-up), seconds
   int min_reps = 3;
+  int encode_reps = 3;    // timed encodes a point (after one untimed warm-up when more than 1)
+  int sample_poses = 16;  // poses a sampling repetition draws (0: sampling not measured)
   bool reduced = false, json = false, plots = true, keep_going = false;
   double time_limit = 0;  // seconds; 0: none
   std::string progress = "auto";
