@@ -27,6 +27,7 @@ struct Params {
   int block = 16;            // K, frames per block (the sampling unit)
   Predictor predictor = Predictor::automatic; // per column over the stream
   bool verify = true;
+  bool narrow = true; // per block, residual ranges narrowed where FK allows (encoder only)
   DecodePath decoder = DecodePath::automatic;
 };
 
@@ -41,6 +42,7 @@ struct EncodeReport {
   // narrower width with each value that does not fit stored apart at 8 bits of
   // position plus the full width.
   std::size_t escape_saving_bytes = 0;
+  std::uint64_t narrowed = 0, narrow_tried = 0; // one-bit block-column narrowings kept, tried
 };
 
 Encoded encode(const Motion &m, const Params &p,

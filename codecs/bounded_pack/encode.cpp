@@ -5,12 +5,17 @@
 
 #include <algorithm>
 #include <bit>
+#include <stdexcept>
 
 #include "codecs/bounded/impl/steps.h"
 #include "codecs/bounded/impl/verified_steps.h"
 #include "codecs/bounded_pack/bounded_pack.h"
 #include "codecs/bounded_pack/impl/format.h"
+#include "codecs/bounded_pack/impl/narrow.h"
+#include "codecs/bounded_pack/impl/widths.h"
 #include "base/error.h"
+#include "codecs/motion/kinematics.h"
+#include "codecs/motion/metrics.h"
 
 namespace bap::bounded_pack {
 namespace {
@@ -71,15 +76,7 @@ struct ColumnResiduals {
   int field_bits() const { return excess_bits + (flip ? 1 : 0); }
 };
 
-// The narrowest width w for residuals in [lo, hi] at bias ⌊2^w/2⌋ − up, which
-// holds [up − ⌊2^w/2⌋, up + 2^w − 1 − ⌊2^w/2⌋] (w = 0: just up).
-int width_for(std::int64_t lo, std::int64_t hi, int up) {
-  for (int w = 0;; ++w) {
-    const std::int64_t half = w > 0 ? std::int64_t{1} << (w - 1) : 0;
-    if (lo >= up - half && hi <= up + (std::int64_t{1} << w) - 1 - half)
-      return w;
-  }
-}
+using impl::width_for;
 
 // Floor and excess bits for the blocks' widths; the bits they cost.
 void lay_out(ColumnResiduals &r, const Header &h) {
@@ -183,12 +180,46 @@ Encoded encode(const Motion &m, const Params &p, EncodeReport *report) {
   h.blocks = impl::block_count(n, h.block);
   h.column.resize(cols);
   EncodeReport rep;
+  auto predict_order2 = [&](std::uint32_t c) {
+    return p.predictor == Predictor::order2 ||
+           (p.predictor == Predictor::automatic &&
+            residuals(k, n, cols, c, h, true).bits <
+                residuals(k, n, cols, c, h, false).bits);
+  };
+  if (p.narrow) {
+    std::vector<bool> order2(cols);
+    for (std::uint32_t c = 0; c < cols; ++c)
+      order2[c] = predict_order2(c);
+    const double mpu = m.skeleton.metres_per_unit;
+    const double target = p.max_error_cm / 100 / mpu * (1 - 1e-9);
+    impl::NarrowReport nr;
+    impl::narrow_blocks(m, s.steps.step, order2, h.block, target,
+                        impl::kMaxAbsK, k, nr);
+    rep.narrowed = nr.kept;
+    rep.narrow_tried = nr.tried;
+    // The guarantee is the measured error of what is written: FK once more
+    // over every frame, as the step search measured it.
+    for (std::uint32_t t = 0; t < n; ++t)
+      for (std::uint32_t c = 0; c < cols; ++c)
+        recon(t, c) = bounded::impl::value_of(
+            k[std::size_t{t} * cols + c], s.steps.step[c],
+            bounded::impl::Arithmetic::f32_product);
+    const ForwardKinematics fk(m.skeleton);
+    const double max_units =
+        distortion(fk.positions(m.X), fk.positions(recon), mpu).max_error;
+    if (max_units > target)
+      throw std::logic_error(fmt::format(
+          "bounded-pack: narrowing broke the bound on {} ({} > {} units)",
+          m.source, max_units, target));
+    sr.measured_max_cm = max_units * mpu * 100;
+  }
   std::vector<ColumnResiduals> res(cols);
   for (std::uint32_t c = 0; c < cols; ++c) {
     impl::Column &col = h.column[c];
     col.step_code = s.steps.code[c];
+    // The first rows hold k − kmin: their range, not the whole column's.
     std::int32_t lo = k[c], hi = k[c];
-    for (std::uint32_t t = 0; t < n; ++t) {
+    for (std::uint32_t t = 0; t < n; t += h.block) {
       lo = std::min(lo, k[std::size_t{t} * cols + c]);
       hi = std::max(hi, k[std::size_t{t} * cols + c]);
     }

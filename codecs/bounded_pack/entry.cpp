@@ -17,6 +17,7 @@ bounded_pack::Params params_from(const OptionValues &o) {
   bounded_pack::Params p;
   bounded::guarantee_from(o, kName, bounded_pack::decode_path_supported, p);
   p.block = o.integer("block");
+  p.narrow = o.flag("narrow");
   return p;
 }
 
@@ -38,8 +39,8 @@ public:
   std::string name() const override { return kName; }
   std::string describe() const override {
     std::string d = fmt::format(
-        "max-error={:g}cm block={} predictor={} verify-bound={}", p_.max_error_cm,
-        p_.block, bounded::predictor_name(p_.predictor), p_.verify ? 1 : 0);
+        "max-error={:g}cm block={} predictor={} verify-bound={} narrow={}", p_.max_error_cm,
+        p_.block, bounded::predictor_name(p_.predictor), p_.verify ? 1 : 0, p_.narrow ? 1 : 0);
     if (p_.decoder != bounded_pack::DecodePath::automatic)
       d += fmt::format(" decoder={}", bounded::decode_path_name(p_.decoder));
     return d;
@@ -59,6 +60,8 @@ public:
                     "{} B, first rows {} B, widths {} B",
                     r.order2_columns, r.columns, r.residual_bytes, r.base_bytes,
                     r.width_bytes));
+    lines.push_back(fmt::format("narrowing kept {} of {} one-bit narrowings of a block column", r.narrowed,
+                                r.narrow_tried));
     lines.push_back(fmt::format(
         "escape a patched escape for outliers would save {} B ({:.1f}% of the "
         "stream)",
@@ -81,6 +84,9 @@ public:
 CodecEntry bounded_pack_codec_entry() {
   std::vector<OptionSpec> options = bounded::guarantee_options();
   options.push_back(int_option("block", "16", 2, 64, "K, frames per block: the sampling unit, one width per column each"));
+  options.push_back(flag_option("narrow", true,
+                                "per block, each column's residuals re-quantised one bit narrower where FK keeps every frame "
+                                "within the bound (encoder only; the stream format is the same)"));
   options.push_back(bounded::decoder_option(
       "block decoder's instruction set (same output on every path; avx512 needs VBMI)"));
   CodecEntry e{kName,

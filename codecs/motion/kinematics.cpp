@@ -65,45 +65,72 @@ ForwardKinematics::ForwardKinematics(const Skeleton& s) : skeleton_(&s) {
   R_.resize(nb);
 }
 
-void ForwardKinematics::pose(const float* row, double* out) const {
+void ForwardKinematics::pose_bone(int b, const float* row, double* out, Eigen::Matrix3d* R) const {
   const Skeleton& s = *skeleton_;
   const bool asf = s.convention == Skeleton::Convention::asf;
-  for (int b : order_) {
-    const Bone& bone = s.bones[static_cast<std::size_t>(b)];
-    // M from the frame's angles, and the root translation.
-    Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
-    Eigen::Vector3d t = Eigen::Vector3d::Zero();
-    const float* v = row + first_col_[static_cast<std::size_t>(b)];
-    for (std::size_t k = 0; k < bone.dofs.size(); ++k) {
-      const DofKind d = bone.dofs[k];
-      if (is_rotation(d)) {
-        // ASF: the first dof is applied first (M = R_last ··· R_first); BVH: channels multiply left to right.
-        const Eigen::Matrix3d r = axis_rotation(dof_axis(d), v[k] * kDeg);
-        M = asf ? Eigen::Matrix3d(r * M) : Eigen::Matrix3d(M * r);
-      } else {
-        t[dof_axis(d)] = v[k];
-      }
-    }
-    double* p = out + 3 * b;
-    const std::size_t bi = static_cast<std::size_t>(b);
-    if (bone.parent < 0) {
-      R_[bi] = asf ? Eigen::Matrix3d(C_[bi] * M * Cinv_[bi]) : M;
-      Eigen::Vector3d pos = t + (asf ? s.root_position : offset_[bi]);
-      p[0] = pos.x(); p[1] = pos.y(); p[2] = pos.z();
-      continue;
-    }
-    const std::size_t pi = static_cast<std::size_t>(bone.parent);
-    const double* pp = out + 3 * bone.parent;
-    Eigen::Vector3d d;
-    if (asf) {
-      R_[bi] = R_[pi] * C_[bi] * M * Cinv_[bi];
-      d = R_[bi] * offset_[bi];
+  const Bone& bone = s.bones[static_cast<std::size_t>(b)];
+  // M from the frame's angles, and the root translation.
+  Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  const float* v = row + first_col_[static_cast<std::size_t>(b)];
+  for (std::size_t k = 0; k < bone.dofs.size(); ++k) {
+    const DofKind d = bone.dofs[k];
+    if (is_rotation(d)) {
+      // ASF: the first dof is applied first (M = R_last ··· R_first); BVH: channels multiply left to right.
+      const Eigen::Matrix3d r = axis_rotation(dof_axis(d), v[k] * kDeg);
+      M = asf ? Eigen::Matrix3d(r * M) : Eigen::Matrix3d(M * r);
     } else {
-      d = R_[pi] * offset_[bi];
-      R_[bi] = R_[pi] * M;
+      t[dof_axis(d)] = v[k];
     }
-    p[0] = pp[0] + d.x(); p[1] = pp[1] + d.y(); p[2] = pp[2] + d.z();
   }
+  double* p = out + 3 * b;
+  const std::size_t bi = static_cast<std::size_t>(b);
+  if (bone.parent < 0) {
+    R[bi] = asf ? Eigen::Matrix3d(C_[bi] * M * Cinv_[bi]) : M;
+    Eigen::Vector3d pos = t + (asf ? s.root_position : offset_[bi]);
+    p[0] = pos.x(); p[1] = pos.y(); p[2] = pos.z();
+    return;
+  }
+  const std::size_t pi = static_cast<std::size_t>(bone.parent);
+  const double* pp = out + 3 * bone.parent;
+  Eigen::Vector3d d;
+  if (asf) {
+    R[bi] = R[pi] * C_[bi] * M * Cinv_[bi];
+    d = R[bi] * offset_[bi];
+  } else {
+    d = R[pi] * offset_[bi];
+    R[bi] = R[pi] * M;
+  }
+  p[0] = pp[0] + d.x(); p[1] = pp[1] + d.y(); p[2] = pp[2] + d.z();
+}
+
+void ForwardKinematics::pose(const float* row, double* out) const { pose(row, out, R_.data()); }
+
+void ForwardKinematics::pose(const float* row, double* out, Eigen::Matrix3d* rotations) const {
+  for (int b : order_) pose_bone(b, row, out, rotations);
+}
+
+void ForwardKinematics::repose(const float* row, const std::vector<int>& bones, double* out,
+                               Eigen::Matrix3d* rotations) const {
+  for (int b : bones) pose_bone(b, row, out, rotations);
+}
+
+std::vector<int> ForwardKinematics::bones_below(int column) const {
+  const Skeleton& s = *skeleton_;
+  int owner = -1;
+  for (std::size_t b = 0; b < s.bones.size(); ++b)
+    if (column >= first_col_[b] && column < first_col_[b] + static_cast<int>(s.bones[b].dofs.size()))
+      owner = static_cast<int>(b);
+  std::vector<char> below(s.bones.size(), 0);
+  std::vector<int> out;
+  for (int b : order_) {  // parents first, so a bone's parent is marked before it
+    const int parent = s.bones[static_cast<std::size_t>(b)].parent;
+    if (b == owner || (parent >= 0 && below[static_cast<std::size_t>(parent)])) {
+      below[static_cast<std::size_t>(b)] = 1;
+      out.push_back(b);
+    }
+  }
+  return out;
 }
 
 void ForwardKinematics::pose_frames(const float* row, double* out_xyz, double* out_origin,

@@ -30,7 +30,17 @@ class ForwardKinematics {
   void positions(const MotionMatrix& X, JointPositions& out) const;
   JointPositions positions(const MotionMatrix& X) const;
 
+  // For an encoder that changes one column at a time: pose() that keeps each bone's world rotation
+  // (one per bone) in `rotations`, and repose(), which re-evaluates only `bones` (parents first, as
+  // bones_below gives them) from row; the arithmetic is pose()'s, so the positions are the same.
+  void pose(const float* row, double* out_xyz, Eigen::Matrix3d* rotations) const;
+  void repose(const float* row, const std::vector<int>& bones, double* out_xyz, Eigen::Matrix3d* rotations) const;
+  // The bone of column `column` and every bone below it, parents first: all whose positions it moves.
+  std::vector<int> bones_below(int column) const;
+
  private:
+  void pose_bone(int b, const float* row, double* out_xyz, Eigen::Matrix3d* rotations) const;
+
   const Skeleton* skeleton_;
   std::vector<Eigen::Matrix3d> C_, Cinv_;
   std::vector<Eigen::Vector3d> offset_;

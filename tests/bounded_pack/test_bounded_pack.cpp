@@ -36,10 +36,11 @@ std::vector<bounded_pack::DecodePath> paths_here() {
   return v;
 }
 
-bounded_pack::Params at(double cm, int block = 16) {
+bounded_pack::Params at(double cm, int block = 16, bool narrow = true) {
   bounded_pack::Params p;
   p.max_error_cm = cm;
   p.block = block;
+  p.narrow = narrow;
   return p;
 }
 
@@ -64,6 +65,21 @@ TEST_CASE("bounded-pack: max joint error ≤ the bound, by the test's FK, on "
   }
 }
 
+TEST_CASE("bounded-pack: narrowing the residual ranges makes no stream larger, "
+          "and 1 and 5 cm streams at least 10 % smaller, on every default clip",
+          "[bounded_pack][narrow]") {
+  for (const auto &name : default_clips()) {
+    const Motion &m = bounded_clip(name);
+    for (double bound : {0.01, 0.1, 1.0, 5.0}) {
+      const auto plain = bounded_pack::encode(m, at(bound, 16, false)).bytes.size();
+      const auto narrowed = bounded_pack::encode(m, at(bound)).bytes.size();
+      INFO(name << " at " << bound << " cm: " << plain << " -> " << narrowed << " bytes");
+      CHECK(narrowed <= plain);
+      if (bound >= 1) CHECK(narrowed <= 0.9 * static_cast<double>(plain));
+    }
+  }
+}
+
 TEST_CASE("bounded-pack: every decode path is the encoder's reconstruction, "
           "bit for bit, on every default clip",
           "[bounded_pack][simd]") {
@@ -76,7 +92,8 @@ TEST_CASE("bounded-pack: every decode path is the encoder's reconstruction, "
     for (const auto &[bound, block] :
          {std::pair{0.01, 16}, std::pair{0.5, 8}, std::pair{5.0, 5}}) {
         INFO(name << " at " << bound << " cm, block " << block);
-        const Encoded e = bounded_pack::encode(m, at(bound, block));
+        // Unnarrowed, the stream holds exactly the verified steps' rounding.
+        const Encoded e = bounded_pack::encode(m, at(bound, block, false));
         CHECK(e.size.total() == e.bytes.size());
         bounded::impl::ScaleReport sr;
         const MotionMatrix ref =
@@ -84,9 +101,13 @@ TEST_CASE("bounded-pack: every decode path is the encoder's reconstruction, "
                 m, bound, true, "test", sr, bounded_pack::impl::kMaxAbsK,
                 bounded::impl::Arithmetic::f32_product)
                 .recon;
+        // Narrowed, the paths must still agree bit for bit with each other.
+        const Encoded narrowed = bounded_pack::encode(m, at(bound, block));
+        const MotionMatrix first = pack_decode(narrowed.bytes, paths.front());
         for (auto path : paths) {
           INFO("decoder " << bounded::decode_path_name(path));
           CHECK(same_bits(pack_decode(e.bytes, path), ref));
+          CHECK(same_bits(pack_decode(narrowed.bytes, path), first));
         }
       }
   }
