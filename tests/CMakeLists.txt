@@ -93,7 +93,7 @@ add_test(NAME "corpus: totals of a sharded frontier over 3 corpus trials (one CR
                  ${CMAKE_CURRENT_BINARY_DIR}/corpus_totals_3 2 16_49,127_08,49_05
                  --codecs mpeg4-fast:step=1,4,16,64,bounded-rans:max-error=0.01,0.1,1,zfp:tolerance=1,16
                  --min-time 0 --min-reps 1)
-add_test(NAME "corpus: totals over folders split by codec equal one run's; a codec in two folders is refused"
+add_test(NAME "corpus: totals over folders split by codec equal one run's; a codec in two folders is refused, or replaced with --replace"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/corpus/totals_split.sh $<TARGET_FILE:bapbench> ${BAPBENCH_ROOT}
                  ${CMAKE_CURRENT_BINARY_DIR}/totals_split)
 add_test(NAME "corpus: the sharded frontier over 12 trials of 4 subjects, corpus grid: totals agree with the per-trial rows"

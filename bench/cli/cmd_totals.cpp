@@ -20,6 +20,7 @@ namespace fs = std::filesystem;
 struct TotalsArgs {
   std::string out;
   std::vector<std::string> dirs;
+  bool replace = false;
 };
 
 void run(const TotalsArgs& a) {
@@ -44,12 +45,23 @@ void run(const TotalsArgs& a) {
     if (m.contains("time_limit") && m["time_limit"].is_object() && m["time_limit"].value("cut_short", false))
       throw UsageError(fmt::format("{}: cut short by --time-limit, so its last clip may lack points; totals take finished "
                                    "frontier folders only", dir.string()));
+    std::vector<report::CorpusPoint> mine = report::read_corpus_points(csv);
     std::set<Key> here;
-    for (auto& p : report::read_corpus_points(csv)) {
-      if (seen.count({p.clip, p.fps, p.codec}))
-        throw UsageError(fmt::format("{}: {} on clip {} at {} fps is in an earlier folder too", csv.string(), p.codec,
-                                     p.clip, p.fps));
-      here.insert({p.clip, p.fps, p.codec});
+    for (const auto& p : mine) here.insert({p.clip, p.fps, p.codec});
+    std::size_t dropped = 0;
+    for (const Key& k : here) {
+      if (!seen.count(k)) continue;
+      if (!a.replace)
+        throw UsageError(fmt::format("{}: {} on clip {} at {} fps is in an earlier folder too (--replace: the later "
+                                     "folder's points replace the earlier ones)",
+                                     csv.string(), std::get<2>(k), std::get<0>(k), std::get<1>(k)));
+      ++dropped;
+    }
+    if (dropped) {
+      std::erase_if(points, [&](const report::CorpusPoint& p) { return here.count({p.clip, p.fps, p.codec}) > 0; });
+      fmt::print("{}: replaces {} earlier (clip, rate, codec) sets\n", dir.string(), dropped);
+    }
+    for (auto& p : mine) {
       clip_rates.insert({p.clip, p.fps});
       points.push_back(std::move(p));
     }
@@ -73,6 +85,9 @@ const Registration reg(
           ->required()
           ->expected(1, -1)
           ->check(existing_dir("FRONTIER_DIR"));
+      sub.add_flag("--replace", a->replace,
+                   "a later folder's points of a codec on a clip and rate replace an earlier folder's (a codec rerun "
+                   "after a change); without it such an overlap is refused");
       sub.callback([a] { run(*a); });
     },
     56);

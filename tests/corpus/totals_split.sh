@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `bapbench totals` over frontier folders that split a corpus by codec (a codec rerun after a change)
 # equals the totals of one run of all of them, on every deterministic column; a codec measured on a
-# clip in two folders is refused (exit 2); --encode-reps and --sample-poses reach machine.json.
+# clip in two folders is refused (exit 2), or with --replace taken from the later folder; --encode-reps and --sample-poses reach machine.json.
 #   totals_split.sh BAPBENCH ROOT WORKDIR
 set -euo pipefail
 bapbench=$1 root=$2 work=$3
@@ -17,6 +17,8 @@ run ref mpeg4-fast:step=4,64
 run bp bounded-pack:max-error=0.01,0.1,1
 "$bapbench" totals "$work/one" "$work/all" >/dev/null
 "$bapbench" totals "$work/split" "$work/ref" "$work/bp" >/dev/null
+"$bapbench" totals --replace "$work/replaced" "$work/all" "$work/bp" >"$work/replaced.log"
+grep -q "replaces 2 earlier (clip, rate, codec) sets" "$work/replaced.log" || { cat "$work/replaced.log" >&2; exit 1; }
 python3 - "$work" <<'PY'
 import csv, json, sys
 w = sys.argv[1]
@@ -24,9 +26,11 @@ timed = {"decode_cpu_ns_per_frame", "sample_ns_per_pose", "encode_s"}
 def rows(d):
     with open(f"{w}/{d}/corpus.csv", newline="") as f:
         return [{k: v for k, v in r.items() if k not in timed} for r in csv.DictReader(f)]
-one, split = rows("one"), rows("split")
+one, split, replaced = rows("one"), rows("split"), rows("replaced")
 if not one or one != split:
     sys.exit(f"totals_split: split totals differ from one run's ({len(one)} vs {len(split)} rows)")
+if replaced != one:
+    sys.exit("totals_split: totals --replace differ from one run's")
 if not any(r["codec"] == "bounded-pack" and r["bytes_vs_mpeg4-fast_median"] for r in split):
     sys.exit("totals_split: no bounded-pack ratio to mpeg4-fast across the split folders")
 m = json.load(open(f"{w}/bp/machine.json"))["options"]
