@@ -45,6 +45,11 @@ struct StreamInfo {
   // stream carries angles only, and any skeleton of its layout decodes it.
   std::uint64_t geometry_hash = 0;
   std::size_t geometry_hash_at = 0;  // its byte offset, for the error
+  // With a geometry hash: each bone's record (length, fingerprint) in bone order, so that a mismatch can
+  // name the first bone that differs; record i is at byte bones_at + bone_record_bytes·i.
+  std::vector<BoneGeometry> bones{};  // (an initializer: codecs brace-initialize StreamInfo)
+  std::size_t bones_at = 0;
+  std::size_t bone_record_bytes = 0;
 };
 
 // What decode_motion may accept beyond a matching layout, and what it says about it.
@@ -185,7 +190,7 @@ std::uint32_t container_checksum(std::span<const std::byte> body);
 
 // Decodes a whole stream into a fresh Motion carrying `skeleton` (layout hash checked; throws InputError on
 // mismatch). A stream that carries a geometry hash is refused on a skeleton of other bone lengths,
-// directions or axes unless check->retarget. `options` go to the stream's codec (e.g. bapindex's decoder=).
+// directions or axes unless check->retarget; the error names the first bone that differs. `options` go to the stream's codec (e.g. bapindex's decoder=).
 Motion decode_motion(std::span<const std::byte> bytes, const std::string& file, const Skeleton& skeleton,
                      const LevelMap& levels = {}, const CodecOptions& options = {}, DecodeCheck* check = nullptr);
 

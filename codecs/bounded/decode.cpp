@@ -238,6 +238,7 @@ StreamInfo stream_info(std::span<const std::byte> bytes, const std::string& file
   info.skeleton_hash = h.skeleton_hash;
   info.geometry_hash = h.geometry_hash;
   info.geometry_hash_at = impl::kGeometryHashAt;
+  impl::geometry_info(bytes, h, info);
   return info;
 }
 

@@ -94,8 +94,16 @@ bool decode_path_supported(DecodePath p) {
 
 StreamInfo stream_info(std::span<const std::byte> bytes, const std::string &file) {
   const Header h = parse_header(bytes, file);
-  return {"bounded-pack", h.frames, h.dofs, h.fps, h.skeleton_hash, h.geometry_hash,
-          bounded::impl::kGeometryHashAt};
+  StreamInfo info;
+  info.codec = "bounded-pack";
+  info.frames = h.frames;
+  info.dofs = h.dofs;
+  info.fps = h.fps;
+  info.skeleton_hash = h.skeleton_hash;
+  info.geometry_hash = h.geometry_hash;
+  info.geometry_hash_at = bounded::impl::kGeometryHashAt;
+  bounded::impl::geometry_info(bytes, h, info);
+  return info;
 }
 
 void decode(std::span<const std::byte> bytes, MotionMatrix &out,

@@ -100,16 +100,31 @@ std::uint64_t Skeleton::layout_hash() const {
   return hash64(s);
 }
 
+namespace {
+// Hex floats: the exact doubles, so equal text means equal geometry.
+std::string v3(const Eigen::Vector3d& v) { return fmt::format("{:a},{:a},{:a}", v.x(), v.y(), v.z()); }
+// A bone's length, direction, axis and axis order: geometry_hash's text for it and its fingerprint's.
+std::string bone_text(const Bone& b) {
+  return fmt::format("{:a}:{}:{}:{}", b.length, v3(b.direction), v3(b.axis_deg), b.axis_order);
+}
+}  // namespace
+
 std::uint64_t Skeleton::geometry_hash() const {
-  // Hex floats: the exact doubles, so equal text means equal geometry.
-  auto v3 = [](const Eigen::Vector3d& v) { return fmt::format("{:a},{:a},{:a}", v.x(), v.y(), v.z()); };
   std::string s = fmt::format("{:016x}|{:a}|{}|{}|", layout_hash(), metres_per_unit,
                               convention == Convention::asf ? "asf" : "bvh", root_axis_order);
   for (auto d : root_order) s += dof_name(d, false);
   s += fmt::format("|{}|{}|", v3(root_position), v3(root_orientation));
   for (const auto& b : bones)
-    s += fmt::format("{}:{:a}:{}:{}:{};", b.name, b.length, v3(b.direction), v3(b.axis_deg), b.axis_order);
+    s += fmt::format("{}:{};", b.name, bone_text(b));
   return hash64(s);
+}
+
+std::vector<BoneGeometry> Skeleton::bone_geometry() const {
+  std::vector<BoneGeometry> out;
+  out.reserve(bones.size());
+  for (const auto& b : bones)
+    out.push_back({static_cast<float>(b.length), static_cast<std::uint16_t>(hash64(bone_text(b)) & 0xFFFF)});
+  return out;
 }
 
 }  // namespace bap

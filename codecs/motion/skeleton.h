@@ -49,6 +49,14 @@ struct LevelMap {
   static LevelMap parse(const std::string& spec);  // "depth", "clamp:6", "scale:6"; throws UsageError
 };
 
+// One bone's geometry as the bounded streams carry it (codecs/bounded/FORMAT.md): enough to name the
+// first bone that differs and both lengths, where the geometry hash only says that one does.
+struct BoneGeometry {
+  float length = 0;               // the exact double, rounded to float
+  std::uint16_t fingerprint = 0;  // low 16 bits of hash64 of its exact length, direction, axis, axis order
+  bool operator==(const BoneGeometry&) const = default;
+};
+
 struct Skeleton {
   std::string name;
   std::string source;  // the file it came from
@@ -85,6 +93,8 @@ struct Skeleton {
   // direction, axis and axis order (exact doubles). Two skeletons with equal geometry hashes put every
   // joint in the same place for the same angles, so a bound verified on one holds on the other.
   std::uint64_t geometry_hash() const;
+  // One record per bone, in bone order (root and End Sites included), from the text geometry_hash reads.
+  std::vector<BoneGeometry> bone_geometry() const;
 };
 
 }  // namespace bap

@@ -35,6 +35,9 @@ std::string reason_of(const std::vector<std::byte>& bytes) {
 }
 
 void put_u32(std::vector<std::byte>& b, std::size_t at, std::uint32_t v) { std::memcpy(b.data() + at, &v, 4); }
+void put_u16(std::vector<std::byte>& b, std::size_t at, std::uint16_t v) { std::memcpy(b.data() + at, &v, 2); }
+// The fixed header (62 bytes, through the bone count), then 16_05.asf's 31 bone records of 6 bytes.
+constexpr std::size_t kTablesAt = 62 + 6 * 31;
 }  // namespace
 
 TEST_CASE("bounded-rans rejects a stream truncated at any length", "[bounded][bad-input]") {
@@ -83,9 +86,19 @@ TEST_CASE("bounded-rans rejects absurd header sizes before allocating", "[bounde
     INFO("byte " << c.at << " = " << c.value << ": " << why);
     CHECK(why.find(c.expect) != std::string::npos);
   }
+  // A bone count the file cannot hold, none, and one a bone off: each refused by a size check.
+  for (const auto& [count, expect] : {std::pair<std::uint16_t, const char*>{0xFFFF, "bone count 65535: its 393210 bytes"},
+                                     {0, "bone count 0"}, {32, "sizes disagree"}, {30, "sizes disagree"}}) {
+    auto bad = good;
+    put_u16(bad, 60, count);
+    reseal_bra(bad);
+    const std::string why = reason_of(bad);
+    INFO("bone count " << count << ": " << why);
+    CHECK(why.find(expect) != std::string::npos);
+  }
   // A segment that claims more rANS bytes than the payload holds, and one whose sizes shift.
   auto bad = good;
-  const std::size_t seg_table = 60 + 62;  // the fixed header, then m step codes
+  const std::size_t seg_table = kTablesAt + 62;  // the bone records, then m step codes
   put_u32(bad, seg_table + 4, 0x7FFFFFFFu);
   reseal_bra(bad);
   CHECK(reason_of(bad).find("segment") != std::string::npos);
@@ -100,7 +113,7 @@ TEST_CASE("bounded-rans rejects absurd header sizes before allocating", "[bounde
 
 TEST_CASE("bounded-rans rejects models outside the family and wrong magic", "[bounded][bad-input]") {
   auto bad = good_stream();
-  const std::size_t payload = 60 + 62 + 8 * 3;
+  const std::size_t payload = kTablesAt + 62 + 8 * 3;
   bad[payload + 1] = static_cast<std::byte>(0x0C);  // 12 low bits
   reseal_bra(bad);
   CHECK(reason_of(bad).find("bad model") != std::string::npos);

@@ -182,6 +182,7 @@ TEST_CASE("bounded-pack: corrupt streams fail with InputError naming a byte, "
   // the checks, or (where the byte is a value the format allows) decoded in
   // bounds. Never an allocation the header claims.
   const std::size_t tables = bounded_pack::impl::kFixedHeaderBytes +
+                             6 * m.skeleton.bones.size() +
                              8 * static_cast<std::size_t>(m.dofs()) + 4 * 5 +
                              40;
   std::size_t refused = 0;
@@ -209,25 +210,25 @@ TEST_CASE("bounded-pack: corrupt streams fail with InputError naming a byte, "
                     Catch::Contains("checksum"));
 }
 
-TEST_CASE("bounded-pack: a version 2 stream is refused with one line naming "
+TEST_CASE("bounded-pack: a version 3 stream (no bone records) is refused with one line naming "
           "the version",
           "[bounded_pack][bad_input]") {
   Motion m = bounded_clip("02_03");
   m.X.conservativeResize(20, m.X.cols());
   std::vector<std::byte> b = bounded_pack::encode(m, at(0.5)).bytes;
-  REQUIRE(bounded_pack::impl::kVersion == 3);
-  const std::uint16_t old = 2;
+  REQUIRE(bounded_pack::impl::kVersion == 4);
+  const std::uint16_t old = 3;
   std::memcpy(b.data() + 4, &old, 2);
   const std::uint32_t sum = container_checksum(std::span(b).first(b.size() - 4));
   std::memcpy(b.data() + b.size() - 4, &sum, 4);
   MotionMatrix out(20, m.dofs());
   try {
     bounded_pack::decode(b, out, "old.bpk");
-    FAIL("a version 2 stream decoded");
+    FAIL("a version 3 stream decoded");
   } catch (const InputError &e) {
     const std::string what = e.what();
     CHECK(what.find("old.bpk") != std::string::npos);
-    CHECK(what.find("unsupported bounded-pack version 2 (this build reads 3)") !=
+    CHECK(what.find("unsupported bounded-pack version 3 (this build reads 4)") !=
           std::string::npos);
     CHECK(what.find('\n') == std::string::npos);
   }

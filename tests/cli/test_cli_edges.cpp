@@ -12,7 +12,15 @@
 #include <regex>
 #include <string>
 
+#include <fmt/format.h>
+
+#include <cstring>
+#include <span>
+#include <utility>
+
 #include "base/atomic_file.h"
+#include "codecs/codec.h"
+#include "codecs/motion/io.h"
 #include "reports/csv.h"
 #include "shell_command.h"
 #include "test_data.h"
@@ -302,30 +310,76 @@ TEST_CASE("edges: frontier --codecs takes settings, checked against the codec's 
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 4);
 }
 
-TEST_CASE("edges: the bounded codecs refuse another subject's skeleton geometry, unless --retarget",
+TEST_CASE("edges: the bounded codecs refuse another subject's skeleton geometry, naming the first bone that differs and both lengths, unless --retarget",
           "[cli][edges][geometry]") {
   const fs::path d = scratch("edges-geometry");
   const std::string clip = data("02_03.amc"), own = data("02.asf"), other = data("05.asf");
+  const bap::Skeleton mine = bap::read_asf(bap::test::data_file("02.asf"));
+  // Other subjects of 02's layout (bones and dofs), not its lengths: 05 in data/, 01 in ../shared/data/cmu.
+  std::vector<fs::path> others = {bap::test::data_file("05.asf")};
+  if (!bap::test::shared_cmu_dir().empty()) others.push_back(bap::test::shared_cmu_dir() / "01.asf");
   for (const char* codec : {"bounded-rans", "bounded-pack"}) {
     INFO(codec);
     REQUIRE(run_in(d, std::string("encode ") + clip + " --codec " + codec + " -o s.bin").code == 0);
-    // 05.asf has 02.asf's bones and dofs (the layout), not its lengths.
-    expect_error(d, "decode s.bin --skeleton " + other + " -o x.amc", 3,
-                 {"s.bin:byte 40: ", std::string(codec) + "'s bound was verified on another skeleton geometry",
-                  "bone lengths, directions or axes differ", "--retarget"});
-    CHECK(run_in(d, "decode s.bin --skeleton " + own + " -o own.amc").code == 0);
-    const Result r = run_in(d, "decode s.bin --skeleton " + other + " --retarget -o other.amc");
-    CHECK(r.code == 0);
-    CHECK(r.err.find("the max-error bound no longer applies") != std::string::npos);
+    for (const fs::path& o : others) {
+      INFO(o);
+      // The first bone whose record differs, worked out here from the two parsed skeletons; on these
+      // subjects it is the first whose length differs.
+      const bap::Skeleton theirs = bap::read_asf(o);
+      const auto a = mine.bone_geometry(), b = theirs.bone_geometry();
+      REQUIRE(a.size() == b.size());
+      std::size_t first = 0, first_length = 0;
+      while (first < a.size() && a[first] == b[first]) ++first;
+      while (first_length < a.size() && a[first_length].length == b[first_length].length) ++first_length;
+      REQUIRE(first < a.size());
+      REQUIRE(first_length == first);
+      // The record's offset: the 62-byte fixed header, then 6 bytes a bone.
+      expect_error(d, "decode s.bin --skeleton " + q(o.string()) + " -o x.amc", 3,
+                   {fmt::format("s.bin:byte {}: ", 62 + 6 * first),
+                    std::string(codec) + "'s bound was verified on another skeleton geometry: ",
+                    fmt::format("bone {} has length {:.6g} in the stream, {:.6g} in {}", mine.bones[first].name,
+                                a[first].length, b[first].length, o.string()),
+                    "--retarget decodes it anyway"});
+      const Result r = run_in(d, "decode s.bin --skeleton " + q(o.string()) + " --retarget -o other.amc");
+      INFO(r.err);
+      CHECK(r.code == 0);
+      CHECK(r.err.find("bone " + mine.bones[first].name + " has length") != std::string::npos);
+      CHECK(r.err.find("the max-error bound no longer applies") != std::string::npos);
+      fs::remove(d / "other.amc");
+    }
+    const Result same = run_in(d, "decode s.bin --skeleton " + own + " -o own.amc");
+    CHECK(same.code == 0);
+    CHECK(same.err.empty());
     fs::remove(d / "s.bin");
     fs::remove(d / "own.amc");
-    fs::remove(d / "other.amc");
   }
   // Angles only: any skeleton of the layout decodes them, as before.
   REQUIRE(run_in(d, "encode " + clip + " --codec mpeg4 -o a.m4b").code == 0);
   const Result a = run_in(d, "decode a.m4b --skeleton " + other + " -o a.amc");
   CHECK(a.code == 0);
   CHECK(a.err.empty());
+}
+
+TEST_CASE("edges: a bounded stream whose bone count is huge or a bone off is one line, exit 3", "[cli][edges][geometry]") {
+  const fs::path d = scratch("edges-bone-count");
+  for (const char* codec : {"bounded-rans", "bounded-pack"}) {
+    INFO(codec);
+    REQUIRE(run_in(d, std::string("encode ") + data("02_03.amc") + " --codec " + codec + " -o s.bin").code == 0);
+    const std::vector<std::byte> good = bap::read_binary_file(d / "s.bin", 1 << 24);
+    fs::remove(d / "s.bin");
+    // The u16 at 60, resealed so that the size checks, not the checksum, answer. 65535 bones would be
+    // 393,210 bytes of records: refused on the file's size before anything is allocated.
+    for (const auto& [count, says] : {std::pair<std::uint16_t, std::string>{0xFFFF, "bone count 65535: its 393210 bytes"},
+                                      {32, "sizes disagree with the file: 192 bytes of bone records"}}) {
+      std::vector<std::byte> bad = good;
+      std::memcpy(bad.data() + 60, &count, 2);
+      const std::uint32_t sum = bap::container_checksum(std::span(bad).first(bad.size() - 4));
+      std::memcpy(bad.data() + bad.size() - 4, &sum, 4);
+      bap::write_file_atomic(d / "bad.bin", std::span<const std::byte>(bad));
+      expect_error(d, "decode bad.bin --skeleton " + data("02.asf") + " -o x.amc", 3, {"bad.bin:byte ", says});
+      fs::remove(d / "bad.bin");
+    }
+  }
 }
 
 TEST_CASE("edges: diff agrees with positions and an independent computation on three clips", "[cli][edges][diff]") {

@@ -24,6 +24,7 @@ Encoded write_container(const Header& h, std::span<const std::byte> payload, std
   w.put<std::uint32_t>(h.nd);
   w.put<std::uint32_t>(h.segments);
   w.put<std::uint32_t>(h.payload_bytes);
+  write_geometry(w, h);
   for (std::uint8_t c : h.step_code) w.put<std::uint8_t>(c);
   for (std::uint32_t s = 0; s < h.segments; ++s) {
     w.put<std::uint32_t>(h.raw_bytes[s]);
@@ -41,12 +42,15 @@ Header parse_header(std::span<const std::byte> bytes, const std::string& file) {
   if (h.nd == 0 || h.segments != segment_count(h.frames, h.nd))
     r.fail_at(48, fmt::format("segment length {} and count {} do not fit {} frames", h.nd, h.segments, h.frames));
   h.payload_bytes = r.get<std::uint32_t>("payload size");
-  // Everything below is sized by dofs and segments: check it fits the file before reading it.
+  read_bone_count(r, h, r.remaining() - 4);  // ≥ 4: read_head checked the fixed header and trailer fit
+  // Everything below is sized by bones, dofs and segments: check it fits the file before reading it.
+  const std::uint64_t records = std::uint64_t{h.bones} * kBoneRecordBytes;
   const std::uint64_t tables = std::uint64_t{h.dofs} + std::uint64_t{h.segments} * 8;
-  if (tables + h.payload_bytes + 4 != r.remaining())
-    r.fail_at(r.pos(), fmt::format("sizes disagree with the file: {} bytes of step codes and segment sizes and {} of "
-                                   "payload, but {} bytes left",
-                                   tables, h.payload_bytes, r.remaining() - 4 + 4));
+  if (records + tables + h.payload_bytes + 4 != r.remaining())
+    r.fail_at(r.pos(), fmt::format("sizes disagree with the file: {} bytes of bone records, {} of step codes and "
+                                   "segment sizes and {} of payload, but {} bytes left",
+                                   records, tables, h.payload_bytes, r.remaining() - 4 + 4));
+  skip_geometry(r, h);
   const auto codes = r.get_bytes(h.dofs, "step codes");
   h.step_code.resize(h.dofs);
   std::memcpy(h.step_code.data(), codes.data(), h.dofs);

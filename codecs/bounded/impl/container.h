@@ -12,8 +12,8 @@
 
 namespace bap::bounded::impl {
 
-inline constexpr std::uint16_t kVersion = 2;  // 2: the geometry hash
-inline constexpr std::size_t kFixedHeaderBytes = 56;
+inline constexpr std::uint16_t kVersion = 3;  // 3: per-bone geometry records; 2: the geometry hash
+inline constexpr std::size_t kFixedHeaderBytes = 62;  // through the bone count
 inline constexpr std::uint32_t kMaxFrames = 1u << 26;
 inline constexpr std::uint32_t kMaxDofs = 1024;
 inline constexpr std::uint64_t kMaxValues = std::uint64_t{1} << 27;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "codecs/codec.h"
 #include "base/bytes.h"
@@ -20,10 +21,19 @@ struct StreamHead {
   float step_base = 0;
   // Skeleton::geometry_hash() of the skeleton the bound was verified on: the guarantee holds on it alone.
   std::uint64_t geometry_hash = 0;
+  // The per-bone records (FORMAT.md): written from `geometry`; a parse sets only the count and offset,
+  // and stream_info reads them (read_geometry), so a decode copies none.
+  std::vector<BoneGeometry> geometry{};
+  std::uint32_t bones = 0;
+  std::size_t bones_at = 0;
 };
 
 // The geometry hash's offset, for errors that name it.
 inline constexpr std::size_t kGeometryHashAt = 40;
+// Both containers: the u16 bone count at 60, ending the fixed header, then a 6-byte record a bone
+// (f32 length, u16 fingerprint) before the tables.
+inline constexpr std::size_t kBoneCountAt = 60;
+inline constexpr std::size_t kBoneRecordBytes = 6;
 
 struct HeadFormat {
   std::uint32_t magic;
@@ -46,5 +56,15 @@ Encoded seal(ByteWriter &w, const HeadFormat &f,
 // `bytes`.
 StreamHead read_head(ByteReader &r, std::span<const std::byte> bytes,
                      const HeadFormat &f);
+// The bone count and records: written after the codec's fixed fields.
+void write_geometry(ByteWriter &w, const StreamHead &h);
+// Reads the bone count at kBoneCountAt into h, and checks that its records
+// fit `room`, the bytes the stream has for them (before the tables are sized).
+void read_bone_count(ByteReader &r, StreamHead &h, std::uint64_t room);
+// Skips the records read_bone_count sized.
+void skip_geometry(ByteReader &r, const StreamHead &h);
+// The records of a parsed head, for StreamInfo.
+void geometry_info(std::span<const std::byte> bytes, const StreamHead &h,
+                   StreamInfo &info);
 
 } // namespace bap::bounded::impl

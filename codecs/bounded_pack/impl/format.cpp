@@ -103,6 +103,7 @@ Encoded write_container(const Header &h, std::span<const std::byte> payload,
   w.put<std::uint32_t>(h.block);
   w.put<std::uint32_t>(h.blocks);
   w.put<std::uint32_t>(h.payload_bytes);
+  bounded::impl::write_geometry(w, h);
   for (const Column &c : h.column) {
     w.put<std::uint8_t>(c.step_code);
     w.put<std::uint8_t>(c.flags);
@@ -128,16 +129,23 @@ Header parse_header(std::span<const std::byte> bytes, const std::string &file) {
               fmt::format("block length {} and count {} do not fit {} frames",
                           h.block, h.blocks, h.frames));
   h.payload_bytes = r.get<std::uint32_t>("payload size");
+  // ≥ 4 left: read_head checked that the fixed header and trailer fit.
+  bounded::impl::read_bone_count(r, h, r.remaining() - 4);
 
-  // Everything below is sized by dofs and blocks: check it fits the file before
-  // reading it.
+  // Everything below is sized by bones, dofs and blocks: check it fits the
+  // file before reading it.
+  const std::uint64_t records =
+      std::uint64_t{h.bones} * bounded::impl::kBoneRecordBytes;
   const std::uint64_t tables =
       std::uint64_t{h.dofs} * kColumnBytes + std::uint64_t{h.blocks} * 4;
-  if (tables + h.payload_bytes + 4 != r.remaining())
+  if (records + tables + h.payload_bytes + 4 != r.remaining())
     r.fail_at(r.pos(), fmt::format("sizes disagree with the file: {} bytes of "
-                                   "column table and block offsets and {} "
-                                   "of payload, but {} bytes left",
-                                   tables, h.payload_bytes, r.remaining()));
+                                   "bone records, {} of column table and "
+                                   "block offsets and {} of payload, but {} "
+                                   "bytes left",
+                                   records, tables, h.payload_bytes,
+                                   r.remaining()));
+  bounded::impl::skip_geometry(r, h);
   // The column table is the Column structs' own bytes (little-endian, packed):
   // one copy, then the checks.
   static_assert(sizeof(Column) == kColumnBytes &&

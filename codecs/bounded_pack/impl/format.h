@@ -15,8 +15,8 @@
 namespace bap::bounded_pack::impl {
 
 inline constexpr std::uint16_t kVersion =
-    3; // 3: packed width rows; 2: the geometry hash
-inline constexpr std::size_t kFixedHeaderBytes = 60;
+    4; // 4: per-bone geometry records; 3: packed width rows; 2: the geometry hash
+inline constexpr std::size_t kFixedHeaderBytes = 62; // through the bone count
 inline constexpr std::size_t kColumnBytes = 8;
 inline constexpr std::uint32_t kMaxFrames = 1u << 26;
 inline constexpr std::uint32_t kMaxDofs = 1024;
