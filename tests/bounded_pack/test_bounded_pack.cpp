@@ -201,8 +201,11 @@ TEST_CASE("bounded-pack: corrupt streams fail with InputError naming a byte, "
       CHECK(std::string(err.what()).find("flip.bpk") != std::string::npos);
     }
   }
-  CHECK(refused > tables / 3); // flags, widths, sizes and offsets; a changed
-                               // step code or minimum is a valid stream
+  // Flags, widths, sizes and offsets; a changed step code or minimum is a
+  // valid stream, and so is a changed bone record (decode_motion checks those
+  // against the skeleton, through the geometry hash).
+  const std::size_t records = 6 * m.skeleton.bones.size();
+  CHECK(refused > (tables - records) / 3);
   // An unsealed change: the checksum.
   std::vector<std::byte> b = e.bytes;
   b[b.size() / 2] ^= std::byte{1};

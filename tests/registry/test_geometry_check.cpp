@@ -114,6 +114,27 @@ TEST_CASE("geometry check: only the root's rest pose changed says so, at the geo
   }
 }
 
+TEST_CASE("geometry check: another bone count (an End Site the layout hash leaves out) says so, at the count",
+          "[registry][geometry]") {
+  const Motion m = short_clip();
+  Skeleton other = m.skeleton;
+  Bone tip;
+  tip.name = "lfemur_end";
+  tip.end_site = true;
+  tip.parent = other.find_bone("lfemur");
+  tip.length = 1;
+  other.bones.push_back(tip);
+  REQUIRE(other.layout_hash() == m.skeleton.layout_hash());
+  for (const char* codec : kBounded) {
+    INFO(codec);
+    const InputError e = refusal(encode_with(codec, m), other);
+    INFO(e.what());
+    CHECK(e.position() == 60);
+    CHECK(e.reason().find(fmt::format("the stream's skeleton has {} bones (End Sites included), {} has {}",
+                                      m.skeleton.bones.size(), other.source, other.bones.size())) != std::string::npos);
+  }
+}
+
 TEST_CASE("geometry check: bounded-rans refuses a version 2 stream (no bone records) with one line",
           "[registry][geometry]") {
   auto bytes = encode_with("bounded-rans", short_clip());
