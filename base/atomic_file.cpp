@@ -194,3 +194,50 @@ std::vector<std::byte> read_binary_file(const fs::path& path, std::size_t max_by
 }
 
 }  // namespace bap
+
+namespace bap {
+
+StreamedFile::StreamedFile(fs::path target) : target_(std::move(target)) {
+  static std::atomic<unsigned> counter{0};
+  tmp_ = target_;
+  tmp_ += ".tmp." + std::to_string(::getpid()) + ".s" + std::to_string(counter++);
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw IoError(tmp_.string(), "cannot create temporary file: " + errno_text());
+}
+
+StreamedFile::~StreamedFile() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!committed_) ::unlink(tmp_.c_str());
+}
+
+void StreamedFile::write(std::string_view text) { write_all(fd_, text.data(), text.size(), tmp_); }
+
+void StreamedFile::append(StreamedFile& other) {
+  const int in = ::open(other.tmp_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (in < 0) throw IoError(other.tmp_.string(), "cannot reopen: " + errno_text());
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t r = ::read(in, buf, sizeof buf);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) {
+      ::close(in);
+      throw IoError(other.tmp_.string(), "read failed: " + errno_text());
+    }
+    if (r == 0) break;
+    write(std::string_view(buf, static_cast<std::size_t>(r)));
+  }
+  ::close(in);
+}
+
+void StreamedFile::commit() {
+  check_output_file(target_);
+  if (::fsync(fd_) != 0) throw IoError(tmp_.string(), "fsync failed: " + errno_text());
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) throw IoError(tmp_.string(), "close failed: " + errno_text());
+  if (const char* hook = std::getenv(kFailBeforeRenameEnv); hook && target_.filename() == hook) ::raise(SIGKILL);
+  if (::rename(tmp_.c_str(), target_.c_str()) != 0) throw IoError(target_.string(), "rename failed: " + errno_text());
+  committed_ = true;
+}
+
+}  // namespace bap

@@ -32,6 +32,26 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// One output file written as it goes, for outputs too large to hold: `<target>.tmp.<pid>.s<n>`
+// (remove_stale_temporaries' pattern), fsync'ed and renamed over the target by commit(); the
+// destructor removes the temporary unless committed. IoError.
+class StreamedFile {
+ public:
+  explicit StreamedFile(std::filesystem::path target);
+  ~StreamedFile();
+  StreamedFile(const StreamedFile&) = delete;
+  StreamedFile& operator=(const StreamedFile&) = delete;
+  void write(std::string_view text);
+  void append(StreamedFile& other);  // another streamed file's bytes so far (read back from its temporary)
+  void commit();
+  const std::filesystem::path& target() const { return target_; }
+
+ private:
+  std::filesystem::path target_, tmp_;
+  int fd_ = -1;
+  bool committed_ = false;
+};
+
 // One-shot helpers.
 void write_file_atomic(const std::filesystem::path& target, std::span<const std::byte> bytes);
 void write_file_atomic(const std::filesystem::path& target, std::string_view text);

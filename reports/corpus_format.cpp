@@ -45,11 +45,8 @@ void write_corpus(const std::filesystem::path& dir, const std::vector<CorpusTota
 
 bool write_corpus_totals(const std::filesystem::path& dir, const std::string& command) {
   const std::filesystem::path csv = dir / "frontier.csv";
-  {
-    const CsvTable head = read_csv(csv);
-    const auto& h = head.header();
-    if (std::find(h.begin(), h.end(), "raw_float_bytes") == h.end()) return false;
-  }
+  const auto h = read_csv_header(csv);  // the header alone: the points are streamed below
+  if (std::find(h.begin(), h.end(), "raw_float_bytes") == h.end()) return false;
   write_corpus(dir, corpus_totals(read_corpus_points(csv)), command);
   return true;
 }

@@ -15,34 +15,34 @@ namespace fs = std::filesystem;
 
 
 std::vector<CorpusPoint> read_corpus_points(const fs::path& frontier_csv) {
-  const CsvTable t = read_csv(frontier_csv);
-  std::vector<CorpusPoint> out;
-  out.reserve(t.rows().size());
-  CsvRow c{t, frontier_csv};
-  for (c.row = 0; c.row < t.rows().size(); ++c.row) {
-    CorpusPoint p;
-    p.clip = c.text("clip");
-    p.codec = c.text("codec");
-    p.settings = c.text("settings");
-    p.fps = c.number("fps");
-    p.frames = c.count("frames");
-    p.bytes = c.count("bytes");
-    p.raw_bytes = c.count("raw_float_bytes");
-    p.error_joints = c.count("error_joints_n");
-    p.vp_samples = c.count("vp_samples_n");
-    p.max_error_cm = c.number("max_error_cm");
-    p.p99_cm = c.number("p99_cm");
-    p.mean_error_cm = c.number("mean_error_cm");
-    p.vp_max_error_cm = c.number("vp_max_error_cm");
-    p.vp_p99_cm = c.number("vp_p99_cm");
-    p.vp_mean_cm = c.number("vp_mean_cm");
-    p.decode_ns_per_frame = c.maybe("decode_cpu_ns_per_frame");
-    // A codec that decodes the whole stream for each pose (Codec::sample_cost "O(n): ...") has no pose
-    // sampling to speak of: its per-pose figure is a full decode, left out of the totals.
-    if (c.text("sample_cost").rfind("O(n)", 0) != 0) p.sample_ns_per_pose = c.maybe("sample_ns_per_pose");
-    p.encode_ms = c.number("encode_ms");
-    out.push_back(std::move(p));
-  }
+  std::vector<CorpusPoint> out;  // streamed: only these small records are held, not the table
+  for_each_csv_batch(frontier_csv, 4096, [&](const CsvTable& t, std::size_t first) {
+    CsvRow c{t, frontier_csv, 0, first};
+    for (c.row = 0; c.row < t.rows().size(); ++c.row) {
+      CorpusPoint p;
+      p.clip = c.text("clip");
+      p.codec = c.text("codec");
+      p.settings = c.text("settings");
+      p.fps = c.number("fps");
+      p.frames = c.count("frames");
+      p.bytes = c.count("bytes");
+      p.raw_bytes = c.count("raw_float_bytes");
+      p.error_joints = c.count("error_joints_n");
+      p.vp_samples = c.count("vp_samples_n");
+      p.max_error_cm = c.number("max_error_cm");
+      p.p99_cm = c.number("p99_cm");
+      p.mean_error_cm = c.number("mean_error_cm");
+      p.vp_max_error_cm = c.number("vp_max_error_cm");
+      p.vp_p99_cm = c.number("vp_p99_cm");
+      p.vp_mean_cm = c.number("vp_mean_cm");
+      p.decode_ns_per_frame = c.maybe("decode_cpu_ns_per_frame");
+      // A codec that decodes the whole stream for each pose (Codec::sample_cost "O(n): ...") has no pose
+      // sampling to speak of: its per-pose figure is a full decode, left out of the totals.
+      if (c.text("sample_cost").rfind("O(n)", 0) != 0) p.sample_ns_per_pose = c.maybe("sample_ns_per_pose");
+      p.encode_ms = c.number("encode_ms");
+      out.push_back(std::move(p));
+    }
+  });
   return out;
 }
 

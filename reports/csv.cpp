@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <optional>
 #include <stdexcept>
 
 #include "base/atomic_file.h"
@@ -71,25 +74,57 @@ std::size_t CsvTable::column(const std::string& name) const {
   throw std::out_of_range("no CSV column '" + name + "'");
 }
 
-CsvTable parse_csv(const std::string& text, const std::string& file) {
-  std::vector<std::vector<std::string>> rows;
-  std::vector<std::string> row;
+CsvReader::CsvReader(const std::filesystem::path& path) : file_(path.string()) {
+  f_ = std::fopen(path.c_str(), "rb");
+  if (!f_) throw IoError(file_, std::string("cannot open: ") + std::strerror(errno));
+  buf_.resize(1 << 16);
+}
+
+CsvReader::CsvReader(std::string_view text, std::string file) : file_(std::move(file)), view_(text) {}
+
+CsvReader::~CsvReader() {
+  if (f_) std::fclose(f_);
+}
+
+bool CsvReader::refill() {
+  if (!f_) return false;
+  const std::size_t n = std::fread(buf_.data(), 1, buf_.size(), f_);
+  if (n == 0) {
+    if (std::ferror(f_)) throw IoError(file_, "read failed");
+    return false;
+  }
+  view_ = std::string_view(buf_.data(), n);
+  pos_ = 0;
+  return true;
+}
+
+int CsvReader::get() {
+  if (pos_ == view_.size() && !refill()) return EOF;
+  return static_cast<unsigned char>(view_[pos_++]);
+}
+
+int CsvReader::peek() {
+  if (pos_ == view_.size() && !refill()) return EOF;
+  return static_cast<unsigned char>(view_[pos_]);
+}
+
+// RFC 4180: quoted fields (a doubled quote inside), CRLF or LF between records.
+bool CsvReader::next(std::vector<std::string>& row) {
+  row.clear();
   std::string field;
   bool quoted = false, field_started = false;
-  std::size_t line = 1;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    char c = text[i];
+  for (int c = get(); c != EOF; c = get()) {
     if (quoted) {
       if (c == '"') {
-        if (i + 1 < text.size() && text[i + 1] == '"') {
+        if (peek() == '"') {
           field += '"';
-          ++i;
+          get();
         } else {
           quoted = false;
         }
       } else {
-        if (c == '\n') ++line;
-        field += c;
+        if (c == '\n') ++line_;
+        field += static_cast<char>(c);
       }
       continue;
     }
@@ -100,31 +135,48 @@ CsvTable parse_csv(const std::string& text, const std::string& file) {
       field.clear();
       field_started = false;
     } else if (c == '\r' || c == '\n') {
-      if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
+      if (c == '\r' && peek() == '\n') get();
       row.push_back(std::move(field));
-      field.clear();
-      field_started = false;
-      rows.push_back(std::move(row));
-      row.clear();
-      ++line;
+      ++line_;
+      ++records_;
+      return true;
     } else {
-      field += c;
+      field += static_cast<char>(c);
       field_started = true;
     }
   }
-  if (quoted) throw InputError::at_line(file, line, "unterminated quoted field");
+  if (quoted) throw InputError::at_line(file_, line_, "unterminated quoted field");
   if (field_started || !row.empty()) {
     row.push_back(std::move(field));
-    rows.push_back(std::move(row));
+    ++records_;
+    return true;
   }
-  if (rows.empty()) throw InputError::whole_file(file, "empty CSV (no header row)");
-  CsvTable t(rows.front());
+  return false;
+}
+
+namespace {
+// The header, then each row checked against it: fn(row, its 0-based index).
+void read_records(CsvReader& r, std::vector<std::string>& header,
+                  const std::function<void(std::vector<std::string>&, std::size_t)>& fn) {
+  std::vector<std::string> row;
+  if (!r.next(header)) throw InputError::whole_file(r.file(), "empty CSV (no header row)");
+  for (std::size_t i = 0; r.next(row); ++i) {
+    if (row.size() != header.size())
+      throw InputError::at_line(r.file(), i + 2, fmt::format("row has {} fields, the header has {}", row.size(), header.size()));
+    fn(row, i);
+  }
+}
+}  // namespace
+
+CsvTable parse_csv(const std::string& text, const std::string& file) {
+  CsvReader r(text, file);
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> header;
+  read_records(r, header, [&](std::vector<std::string>& row, std::size_t) { rows.push_back(std::move(row)); });
+  CsvTable t(std::move(header));
   t.set_source(file);
-  for (std::size_t r = 1; r < rows.size(); ++r) {
-    if (rows[r].size() != t.header().size())
-      throw InputError::at_line(file, r + 1,
-                                fmt::format("row has {} fields, the header has {}", rows[r].size(), t.header().size()));
-    for (auto& c : rows[r]) t.cell(std::move(c));
+  for (auto& row : rows) {
+    for (auto& c : row) t.cell(std::move(c));
     t.end_row();
   }
   return t;
@@ -132,6 +184,37 @@ CsvTable parse_csv(const std::string& text, const std::string& file) {
 
 CsvTable read_csv(const std::filesystem::path& path) {
   return parse_csv(read_text_file(path, std::size_t{1} << 28), path.string());
+}
+
+std::vector<std::string> for_each_csv_batch(const std::filesystem::path& path, std::size_t batch,
+                                            const std::function<void(const CsvTable&, std::size_t)>& fn) {
+  CsvReader r(path);
+  std::optional<CsvTable> t;
+  std::vector<std::string> header;
+  std::size_t first = 0;
+  auto flush = [&] {
+    if (t && !t->rows().empty()) fn(*t, first);
+    t.reset();
+  };
+  read_records(r, header, [&](std::vector<std::string>& row, std::size_t i) {
+    if (!t) {
+      t.emplace(header);
+      t->set_source(path.string());
+      first = i;
+    }
+    for (auto& c : row) t->cell(std::move(c));
+    t->end_row();
+    if (t->rows().size() >= batch) flush();
+  });
+  flush();
+  return header;
+}
+
+std::vector<std::string> read_csv_header(const std::filesystem::path& path) {
+  CsvReader r(path);
+  std::vector<std::string> header;
+  if (!r.next(header)) throw InputError::whole_file(path.string(), "empty CSV (no header row)");
+  return header;
 }
 
 const std::string& CsvRow::text(const char* col) const { return t.at(row, col); }
@@ -142,27 +225,27 @@ std::optional<double> CsvRow::maybe(const char* col) const {
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
   if (end != s.c_str() + s.size() || !std::isfinite(v))
-    throw InputError::at_line(file.string(), row + 2, fmt::format("{} '{}' is not a number", col, s));
+    throw InputError::at_line(file.string(), first_row + row + 2, fmt::format("{} '{}' is not a number", col, s));
   return v;
 }
 
 double CsvRow::number(const char* col) const {
   const auto v = maybe(col);
-  if (!v) throw InputError::at_line(file.string(), row + 2, fmt::format("{} is empty, not a number", col));
+  if (!v) throw InputError::at_line(file.string(), first_row + row + 2, fmt::format("{} is empty, not a number", col));
   return *v;
 }
 
 std::size_t CsvRow::count(const char* col) const {
   const double v = number(col);
   if (v < 0 || v != std::floor(v))
-    throw InputError::at_line(file.string(), row + 2, fmt::format("{} '{}' is not a count", col, text(col)));
+    throw InputError::at_line(file.string(), first_row + row + 2, fmt::format("{} '{}' is not a count", col, text(col)));
   return static_cast<std::size_t>(v);
 }
 
 bool CsvRow::flag(const char* col) const {
   const std::string& s = text(col);
   if (s != "true" && s != "false" && s != "1" && s != "0")
-    throw InputError::at_line(file.string(), row + 2, fmt::format("{} '{}' is not true or false", col, s));
+    throw InputError::at_line(file.string(), first_row + row + 2, fmt::format("{} '{}' is not true or false", col, s));
   return s == "true" || s == "1";
 }
 

@@ -1,8 +1,11 @@
 #pragma once
 // RFC 4180 CSV tables: a header row, then rows of cells; written atomically.
+#include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace bap::report {
@@ -48,11 +51,44 @@ std::string csv_escape(const std::string& s);
 CsvTable parse_csv(const std::string& text, const std::string& file);
 CsvTable read_csv(const std::filesystem::path& path);
 
+// The same records read one at a time, from a file (streamed, not read whole) or from text: for
+// tables too large to hold. InputError naming the file (unterminated quote, empty file).
+class CsvReader {
+ public:
+  explicit CsvReader(const std::filesystem::path& path);
+  CsvReader(std::string_view text, std::string file);
+  ~CsvReader();
+  CsvReader(const CsvReader&) = delete;
+  CsvReader& operator=(const CsvReader&) = delete;
+  bool next(std::vector<std::string>& record);  // false at the end
+  std::size_t records() const { return records_; }  // read so far, the header included
+  const std::string& file() const { return file_; }
+
+ private:
+  int get();
+  int peek();
+  bool refill();
+  std::string file_;
+  std::FILE* f_ = nullptr;
+  std::string buf_;
+  std::string_view view_;
+  std::size_t pos_ = 0, line_ = 1, records_ = 0;
+};
+
+// A file's header and rows, `batch` rows at a time: fn(rows, first_row), each batch a table with the
+// file's header and source (so column and CsvRow errors name the file). The header alone: no call.
+// InputError as read_csv's.
+std::vector<std::string> for_each_csv_batch(const std::filesystem::path& path, std::size_t batch,
+                                            const std::function<void(const CsvTable&, std::size_t)>& fn);
+// The header row of a file, reading no further.
+std::vector<std::string> read_csv_header(const std::filesystem::path& path);
+
 // Typed cells of one row of a read table; each InputError names the file, the line and the column.
 struct CsvRow {
   const CsvTable& t;
   const std::filesystem::path& file;
   std::size_t row = 0;
+  std::size_t first_row = 0;  // the table's first row in its file (a batch of for_each_csv_batch)
   const std::string& text(const char* col) const;  // InputError: no such column
   std::optional<double> maybe(const char* col) const;  // empty: nullopt
   double number(const char* col) const;

@@ -1,13 +1,6 @@
 // FrontierWriter: frontier.csv, frontier.json and frontier_equal_error.csv streamed a clip at a time to
 // temporaries in the folder, fsync'ed and renamed at finish() (base/atomic_file.h's rule, without
 // holding the files in memory).
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <csignal>
-#include <cstdlib>
-#include <cstring>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -20,70 +13,6 @@ namespace bap::report {
 namespace fs = std::filesystem;
 
 namespace {
-
-// One output file written as it goes: `<target>.tmp.<pid>.s<n>` (remove_stale_temporaries' pattern).
-class StreamedFile {
- public:
-  explicit StreamedFile(fs::path target) : target_(std::move(target)) {
-    static unsigned counter = 0;
-    tmp_ = target_;
-    tmp_ += ".tmp." + std::to_string(::getpid()) + ".s" + std::to_string(counter++);
-    fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw IoError(tmp_.string(), std::string("cannot create temporary file: ") + std::strerror(errno));
-  }
-  ~StreamedFile() {
-    if (fd_ >= 0) ::close(fd_);
-    if (!committed_) ::unlink(tmp_.c_str());
-  }
-  StreamedFile(const StreamedFile&) = delete;
-  StreamedFile& operator=(const StreamedFile&) = delete;
-  void write(std::string_view text) {
-    const char* data = text.data();
-    std::size_t size = text.size();
-    while (size > 0) {
-      const ssize_t w = ::write(fd_, data, size);
-      if (w < 0) {
-        if (errno == EINTR) continue;
-        throw IoError(tmp_.string(), std::string("write failed: ") + std::strerror(errno));
-      }
-      data += w;
-      size -= static_cast<std::size_t>(w);
-    }
-  }
-  // Appends another streamed file's bytes (read back from its temporary).
-  void append(StreamedFile& other) {
-    const int in = ::open(other.tmp_.c_str(), O_RDONLY | O_CLOEXEC);
-    if (in < 0) throw IoError(other.tmp_.string(), std::string("cannot reopen: ") + std::strerror(errno));
-    char buf[1 << 16];
-    for (;;) {
-      const ssize_t r = ::read(in, buf, sizeof buf);
-      if (r < 0 && errno == EINTR) continue;
-      if (r < 0) {
-        ::close(in);
-        throw IoError(other.tmp_.string(), std::string("read failed: ") + std::strerror(errno));
-      }
-      if (r == 0) break;
-      write(std::string_view(buf, static_cast<std::size_t>(r)));
-    }
-    ::close(in);
-  }
-  void commit() {
-    check_output_file(target_);
-    if (::fsync(fd_) != 0) throw IoError(tmp_.string(), std::string("fsync failed: ") + std::strerror(errno));
-    const int fd = fd_;
-    fd_ = -1;
-    if (::close(fd) != 0) throw IoError(tmp_.string(), std::string("close failed: ") + std::strerror(errno));
-    if (const char* hook = std::getenv(kFailBeforeRenameEnv); hook && target_.filename() == hook) ::raise(SIGKILL);
-    if (::rename(tmp_.c_str(), target_.c_str()) != 0)
-      throw IoError(target_.string(), std::string("rename failed: ") + std::strerror(errno));
-    committed_ = true;
-  }
-
- private:
-  fs::path target_, tmp_;
-  int fd_ = -1;
-  bool committed_ = false;
-};
 
 std::string_view without_header(const std::string& csv, const std::string& header_line, const fs::path& file) {
   const auto nl = csv.find('\n');

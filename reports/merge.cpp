@@ -2,7 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <functional>
 #include <map>
 #include <set>
 
@@ -131,6 +137,19 @@ std::vector<std::string> files_in(const fs::path& dir) {
   return out;
 }
 
+// False when every shard ran with --no-plots (machine.json's options): the merge then draws none of
+// the per-clip frontier pictures the shards went without.
+bool drew_plots(const std::vector<ShardRun>& group) {
+  auto value = [](const json& o, const char* key) -> std::optional<bool> {
+    if (!o.contains(key)) return std::nullopt;
+    const json& v = o[key].is_object() ? o[key].value("value", json()) : o[key];
+    return v.is_boolean() ? std::optional<bool>(v.get<bool>()) : std::nullopt;
+  };
+  for (const auto& s : group)
+    if (value(s.m.options, "no-plots") != true && value(s.m.options, "plots") != false) return true;
+  return false;
+}
+
 bool has_column(const CsvTable& t, const std::string& c) {
   return std::find(t.header().begin(), t.header().end(), c) != t.header().end();
 }
@@ -173,63 +192,241 @@ CsvTable merge_rows_by_clip(const std::vector<fs::path>& parts, const std::map<s
   return out;
 }
 
-json merge_json_by_clip(const std::vector<fs::path>& parts, const std::map<std::string, std::size_t>& index,
-                        const std::set<std::string>& first_wins) {
-  if (parts.empty()) throw UsageError("no JSON files to merge");
-  std::vector<json> docs;
-  for (const auto& f : parts) {
-    try {
-      docs.push_back(json::parse(read_text_file(f, 1 << 28)));
-    } catch (const json::exception& e) {
-      throw InputError::whole_file(f.string(), std::string("not valid JSON: ") + e.what());
-    }
-    if (!docs.back().is_object()) throw InputError::whole_file(f.string(), "is not a JSON object");
+namespace {
+
+// Bytes set aside while the parts are read, copied out in corpus order: a file in the output folder,
+// unlinked at once, so that nothing is left behind whatever happens.
+class Spool {
+ public:
+  explicit Spool(const fs::path& dir) {
+    static unsigned counter = 0;
+    const fs::path p = dir / (".merge-spool.tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++));
+    fd_ = ::open(p.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    if (fd_ < 0) throw IoError(p.string(), std::string("cannot create temporary file: ") + std::strerror(errno));
+    ::unlink(p.c_str());
+    where_ = p.string();
   }
-  auto per_clip = [](const json& v) {
-    if (!v.is_array() || v.empty()) return false;
-    for (const auto& e : v)
-      if (!e.is_object() || !e.contains("clip") || !e["clip"].is_string()) return false;
-    return true;
-  };
-  std::set<std::string> keys;
-  for (const auto& d : docs)
-    for (auto it = d.begin(); it != d.end(); ++it) keys.insert(it.key());
-  json out = json::object();
-  for (const auto& key : keys) {
-    bool clips = false;  // an array of per-clip entries in some part (an empty array elsewhere: a shard without clips)
-    for (const auto& d : docs)
-      if (d.contains(key)) clips = clips || per_clip(d[key]);
-    if (first_wins.count(key)) {
-      if (docs.front().contains(key)) out[key] = docs.front()[key];
-      continue;
+  ~Spool() { ::close(fd_); }
+  Spool(const Spool&) = delete;
+  Spool& operator=(const Spool&) = delete;
+  std::uint64_t size() const { return size_; }
+  void write(std::string_view t) {
+    while (!t.empty()) {
+      const ssize_t w = ::pwrite(fd_, t.data(), t.size(), static_cast<off_t>(size_));
+      if (w < 0 && errno == EINTR) continue;
+      if (w < 0) throw IoError(where_, std::string("write failed: ") + std::strerror(errno));
+      size_ += static_cast<std::uint64_t>(w);
+      t.remove_prefix(static_cast<std::size_t>(w));
     }
-    if (!clips) {
-      for (std::size_t i = 1; i < docs.size(); ++i)
-        if (docs[i].value(key, json()) != docs.front().value(key, json()))
-          throw UsageError(fmt::format("{} and {} differ in '{}', which is not per clip", parts.front().string(),
-                                       parts[i].string(), key));
-      out[key] = docs.front().value(key, json());
-      continue;
+  }
+  void copy(std::uint64_t off, std::uint64_t len, StreamedFile& out) const {
+    std::string buf(std::min<std::uint64_t>(len, 1 << 16), '\0');
+    while (len > 0) {
+      const ssize_t r = ::pread(fd_, buf.data(), std::min<std::uint64_t>(len, buf.size()), static_cast<off_t>(off));
+      if (r < 0 && errno == EINTR) continue;
+      if (r <= 0) throw IoError(where_, std::string("read failed: ") + (r < 0 ? std::strerror(errno) : "short file"));
+      out.write(std::string_view(buf.data(), static_cast<std::size_t>(r)));
+      off += static_cast<std::uint64_t>(r);
+      len -= static_cast<std::uint64_t>(r);
     }
-    std::vector<std::pair<std::size_t, const json*>> rows;
-    for (std::size_t i = 0; i < docs.size(); ++i) {
-      if (!docs[i].contains(key) || (docs[i][key].is_array() && docs[i][key].empty())) continue;
-      if (!per_clip(docs[i][key]))
-        throw InputError::whole_file(parts[i].string(), "an entry of '" + key + "' has no clip");
-      for (const auto& e : docs[i][key]) {
-        const auto it = index.find(e["clip"].get<std::string>());
-        if (it == index.end())
-          throw InputError::whole_file(parts[i].string(), "clip '" + e["clip"].get<std::string>() +
-                                                              "' is not in the shards' machine.json data");
-        rows.push_back({it->second, &e});
+  }
+
+ private:
+  int fd_ = -1;
+  std::uint64_t size_ = 0;
+  std::string where_;
+};
+
+// Consecutive entries of one clip, as a byte range of the spool: the whole index of a streamed merge.
+struct Range {
+  std::size_t index;  // the clip's corpus position
+  std::uint64_t off, len;
+};
+
+// Spools `text` as the next entry of clip `index`; joins the last range when it ends the spool (the
+// same clip again), with `joiner` between the two.
+void spool_entry(Spool& spool, std::vector<Range>& ranges, std::size_t index, std::string_view text, std::string_view joiner) {
+  if (!ranges.empty() && ranges.back().index == index && ranges.back().off + ranges.back().len == spool.size()) {
+    spool.write(joiner);
+    spool.write(text);
+    ranges.back().len += joiner.size() + text.size();
+    return;
+  }
+  ranges.push_back({index, spool.size(), text.size()});
+  spool.write(text);
+}
+
+// Stable: one clip's entries keep the parts' order, then their own (merge_rows_by_clip's rule).
+void sort_ranges(std::vector<Range>& ranges) {
+  std::stable_sort(ranges.begin(), ranges.end(), [](const Range& a, const Range& b) { return a.index < b.index; });
+}
+
+std::string csv_line(const std::vector<std::string>& cells) {
+  std::string o;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (i) o += ',';
+    o += csv_escape(cells[i]);
+  }
+  return o + "\r\n";  // CsvTable::to_string's line
+}
+
+// nlohmann's dump of `v` as it stands `depth` indents deep in a dump(indent) of its document.
+std::string dump_at(const json& v, int indent, int depth) {
+  const std::string text = v.dump(indent);
+  const std::string pad(static_cast<std::size_t>(indent * depth), ' ');
+  std::string o;
+  o.reserve(text.size() + text.size() / 8);
+  for (char c : text) {  // a dump has no raw newline inside a string: each one starts a line
+    o += c;
+    if (c == '\n') o += pad;
+  }
+  return o;
+}
+
+bool per_clip(const json& v) {
+  if (!v.is_array() || v.empty()) return false;
+  for (const auto& e : v)
+    if (!e.is_object() || !e.contains("clip") || !e["clip"].is_string()) return false;
+  return true;
+}
+
+}  // namespace
+
+std::size_t write_rows_by_clip(const fs::path& target, const std::vector<fs::path>& parts,
+                               const std::map<std::string, std::size_t>& index) {
+  if (parts.empty()) throw UsageError("no CSV files to merge");
+  Spool spool(target.parent_path());
+  std::vector<Range> ranges;
+  std::optional<std::vector<std::string>> header;  // the first part with rows
+  std::size_t header_i = 0, rows = 0;
+  std::vector<std::string> last_header, row;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    CsvReader r(parts[i]);
+    std::vector<std::string> h;
+    if (!r.next(h)) throw InputError::whole_file(parts[i].string(), "empty CSV (no header row)");
+    std::size_t clip_col = 0;
+    for (std::size_t n = 0; r.next(row); ++n) {
+      if (row.size() != h.size())
+        throw InputError::at_line(parts[i].string(), n + 2,
+                                  fmt::format("row has {} fields, the header has {}", row.size(), h.size()));
+      if (n == 0) {
+        if (!header) {
+          header = h;
+          header_i = i;
+        } else if (h != *header) {
+          throw UsageError(fmt::format("{} and {} have different columns", parts[header_i].string(), parts[i].string()));
+        }
+        const auto c = std::find(h.begin(), h.end(), "clip");
+        if (c == h.end()) throw InputError::at_line(parts[i].string(), 1, "no column 'clip' in the header");
+        clip_col = static_cast<std::size_t>(c - h.begin());
       }
+      const auto it = index.find(row[clip_col]);
+      if (it == index.end())
+        throw InputError::at_line(parts[i].string(), n + 2,
+                                  "clip '" + row[clip_col] + "' is not in the shards' machine.json data");
+      spool_entry(spool, ranges, it->second, csv_line(row), "");
+      ++rows;
     }
-    std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    json merged = json::array();
-    for (const auto& r : rows) merged.push_back(*r.second);
-    out[key] = std::move(merged);
+    last_header = std::move(h);
   }
-  return out;
+  sort_ranges(ranges);
+  StreamedFile out(target);
+  out.write(csv_line(header ? *header : last_header));
+  for (const auto& g : ranges) spool.copy(g.off, g.len, out);
+  out.commit();
+  return rows;
+}
+
+json write_json_by_clip(const fs::path& target, const std::vector<fs::path>& parts,
+                        const std::map<std::string, std::size_t>& index, const std::set<std::string>& first_wins,
+                        int indent, const std::function<void(json&)>& edit) {
+  if (parts.empty()) throw UsageError("no JSON files to merge");
+  struct Key {
+    bool clips = false;                          // an array of per-clip entries in some part
+    json first;                                  // the first part's value when not per clip (null: absent)
+    std::optional<std::size_t> differs, not_clip;  // the first part that differs from it / holds no clip entries
+    std::vector<Range> ranges;
+  };
+  std::map<std::string, Key> keys;  // sorted as nlohmann sorts an object's keys
+  json small = json::object();      // every value that is not per clip
+  Spool spool(target.parent_path());
+  const std::string pad(static_cast<std::size_t>(2 * indent), ' ');
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    json doc;  // one part parsed at a time
+    try {
+      doc = json::parse(read_text_file(parts[i], 1 << 28));
+    } catch (const json::exception& e) {
+      throw InputError::whole_file(parts[i].string(), std::string("not valid JSON: ") + e.what());
+    }
+    if (!doc.is_object()) throw InputError::whole_file(parts[i].string(), "is not a JSON object");
+    for (auto it = doc.begin(); it != doc.end(); ++it) keys[it.key()];
+    for (auto& [key, k] : keys) {
+      const auto found = doc.find(key);
+      const json* v = found == doc.end() ? nullptr : &*found;
+      if (first_wins.count(key)) {
+        if (i == 0 && v) small[key] = *v;
+        continue;
+      }
+      if (v && per_clip(*v)) {
+        k.clips = true;
+        for (const auto& e : *v) {
+          const auto at = index.find(e["clip"].get<std::string>());
+          if (at == index.end())
+            throw InputError::whole_file(parts[i].string(), "clip '" + e["clip"].get<std::string>() +
+                                                                "' is not in the shards' machine.json data");
+          spool_entry(spool, k.ranges, at->second, pad + dump_at(e, indent, 2), ",\n");
+        }
+        continue;
+      }
+      if (v && !(v->is_array() && v->empty()) && !k.not_clip) k.not_clip = i;
+      const json value = v ? *v : json();
+      if (i == 0) k.first = value;
+      else if (value != k.first && !k.differs) k.differs = i;
+    }
+  }
+  for (auto& [key, k] : keys) {
+    if (first_wins.count(key)) continue;
+    if (!k.clips) {
+      if (k.differs)
+        throw UsageError(fmt::format("{} and {} differ in '{}', which is not per clip", parts.front().string(),
+                                     parts[*k.differs].string(), key));
+      small[key] = k.first;
+    } else if (k.not_clip) {
+      throw InputError::whole_file(parts[*k.not_clip].string(), "an entry of '" + key + "' has no clip");
+    }
+  }
+  if (edit) edit(small);
+
+  // The document as nlohmann's dump(indent) writes it: keys sorted, per-clip entries from the spool.
+  std::map<std::string, const Key*> out_keys;
+  for (auto it = small.begin(); it != small.end(); ++it) out_keys[it.key()] = nullptr;
+  for (auto& [key, k] : keys)
+    if (k.clips && !small.contains(key)) {
+      sort_ranges(k.ranges);
+      out_keys[key] = &k;
+    }
+  StreamedFile out(target);
+  const std::string pad1(static_cast<std::size_t>(indent), ' ');
+  if (out_keys.empty()) out.write("{}");
+  else out.write("{\n");
+  std::size_t n = 0;
+  for (const auto& [key, k] : out_keys) {
+    out.write(pad1 + json(key).dump() + ": ");
+    if (!k) {
+      out.write(dump_at(small[key], indent, 1));
+    } else {
+      out.write("[\n");
+      for (std::size_t r = 0; r < k->ranges.size(); ++r) {
+        if (r) out.write(",\n");
+        spool.copy(k->ranges[r].off, k->ranges[r].len, out);
+      }
+      out.write("\n" + pad1 + "]");
+    }
+    out.write(++n < out_keys.size() ? ",\n" : "\n}");
+  }
+  out.write("\n");
+  out.commit();
+  return small;
 }
 
 namespace {
@@ -312,7 +509,7 @@ std::string tables_md(const std::vector<MergedFolder>& folders, const CsvTable& 
       std::vector<std::string> pics;
       for (const auto& p : fr.pictures) pics.push_back(fmt::format("{}/{}/{}", f.name, sub, p));
       o += '\n';
-      o += frontier_markdown(fr.points, fr.table, pics,
+      o += merged_frontier_markdown(fr, pics,
                              fmt::format("`{}/{}/`: the frontier of every clip (`frontier.csv`)", f.name, sub));
     }
   }
@@ -348,7 +545,7 @@ std::string merge_tables(const fs::path& out, const std::vector<ShardRun>& group
       for (const auto& s : group)
         if (fs::exists(s.dir / mf.name / sub / "frontier.csv")) parts.push_back(s.dir / mf.name / sub);
       if (parts.size() == group.size())
-        mf.frontiers.push_back({sub, merge_frontier(od / sub, parts, index, merged, opt.plots, commit)});
+        mf.frontiers.push_back({sub, merge_frontier(od / sub, parts, index, merged, opt.plots && drew_plots(group), commit)});
       else
         mf.not_merged.insert(sub);
     }
@@ -401,7 +598,7 @@ std::string merge_tables(const fs::path& out, const std::vector<ShardRun>& group
       if (name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0) {  // energy.json: cells per clip
         std::vector<fs::path> paths;
         for (const auto& part : parts) paths.push_back(part.second);
-        write_file_atomic(od / name, merge_json_by_clip(paths, index).dump(2) + "\n");
+        write_json_by_clip(od / name, paths, index, {}, 2);
         continue;
       }
       const auto bytes = read_binary_file(parts.front().second, kDefaultMaxFileBytes);
@@ -438,9 +635,11 @@ std::string merge_frontier_run(const fs::path& out, const std::vector<ShardRun>&
                                const MergeOptions& opt, const std::string& commit, std::vector<std::string>& pictures) {
   std::vector<fs::path> parts;
   for (const auto& s : group) parts.push_back(s.dir);
-  const MergedFrontier fr = merge_frontier(out, parts, index, merged, opt.plots, commit);
+  const MergedFrontier fr = merge_frontier(out, parts, index, merged, opt.plots && drew_plots(group), commit);
   pictures = fr.pictures;
-  return fmt::format("\n{}", frontier_markdown(fr.points, fr.table, fr.pictures, "The frontier of every clip")) +
+  const std::string no_pictures =
+      opt.plots && !drew_plots(group) ? "No pictures: the shards ran with `--no-plots`.\n\n" : "";
+  return fmt::format("\n{}", merged_frontier_markdown(fr, fr.pictures, "The frontier of every clip")) + no_pictures +
          "`frontier.csv`, `frontier.json` and `frontier_equal_error.csv` beside this page are those of one run, rows in "
          "corpus order; the Pareto flags and equal-error cells compare the points of one clip only, so each is the one "
          "its shard computed.\n";

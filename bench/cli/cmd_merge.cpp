@@ -27,7 +27,7 @@ const Registration reg(
           ->required()
           ->expected(1, -1)
           ->check(existing_dir("SHARD_DIR"));
-      sub.add_flag("!--no-plots", a->plots, "skip the distribution pictures (gnuplot)");
+      sub.add_flag("!--no-plots", a->plots, "skip the pictures (gnuplot): distributions and a frontier's per-clip ones (those are skipped anyway when every shard ran with --no-plots)");
       sub.add_flag("--force", a->force, "write into a folder that holds another commit's results");
       sub.footer(
           "Exit codes: 2 when the shards do not belong together (command, commit, options, corpus or shard set\n"

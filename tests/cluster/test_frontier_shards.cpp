@@ -2,6 +2,13 @@
 // deterministic column; merge refuses shards of other options or of another command; --keep-going.
 #include "cluster_util.h"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+
+#include "reports/merge.h"
+
 using namespace bap;
 namespace fs = std::filesystem;
 using test::quote;
@@ -136,4 +143,117 @@ TEST_CASE("frontier --keep-going skips a file that fails to parse with one line,
   const auto t = report::read_csv(out / "b" / "frontier.csv");
   REQUIRE(!t.rows().empty());
   for (std::size_t r = 0; r < t.rows().size(); ++r) CHECK(t.at(r, "clip") == "02_03");
+}
+
+namespace {
+
+// Two frontier shards of the three default clips, run with --no-plots (kOptions); made once per process.
+const fs::path& no_plot_shards() {
+  static const fs::path d = [] {
+    const fs::path dir = test::scratch_dir("frontier-shards-stream");
+    for (int k = 1; k <= 2; ++k) frontier(dir / ("s" + std::to_string(k)), " --shard " + std::to_string(k) + "/2");
+    return dir;
+  }();
+  return d;
+}
+
+std::vector<std::string> pictures_in(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string ext = e.path().extension().string();
+    if (ext == ".png" || ext == ".svg") out.push_back(e.path().filename().string());
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("merge of shards run with --no-plots draws no pictures, nor does merge --no-plots", "[merge][frontier]") {
+  const fs::path& d = no_plot_shards();
+  for (int k = 1; k <= 2; ++k)
+    REQUIRE(test::read_json(d / ("s" + std::to_string(k)) / "machine.json")["options"]["no-plots"]["value"] == true);
+  const std::string shards = " " + quote((d / "s1").string()) + " " + quote((d / "s2").string());
+  for (const std::string flag : {"", " --no-plots"}) {
+    const fs::path out = d / (flag.empty() ? "m-default" : "m-no-plots");
+    test::Result m = test::run_bapbench("merge" + flag + " " + quote(out.string()) + shards);
+    INFO(m.out);
+    REQUIRE(m.code == 0);
+    CHECK(m.out.find(", 0 pictures, summary.md") != std::string::npos);
+    CHECK(pictures_in(out).empty());
+    CHECK(report::read_csv(out / "frontier.csv").rows().size() > 20);  // the merge itself happened
+    const std::string md = read_text_file(out / "summary.md", 1 << 22);
+    CHECK(md.find("![") == std::string::npos);
+    // The merge's own --no-plots needs no excuse; without it, summary.md says why there are none.
+    CHECK((md.find("No pictures: the shards ran with `--no-plots`.") != std::string::npos) == flag.empty());
+  }
+}
+
+TEST_CASE("the streamed frontier merge writes the bytes of the in-memory merge of the same shards", "[merge][frontier]") {
+  const fs::path& d = no_plot_shards();
+  const fs::path out = d / "m-ref";
+  test::Result m = test::run_bapbench("merge " + quote(out.string()) + " " + quote((d / "s2").string()) + " " +
+                                      quote((d / "s1").string()));
+  INFO(m.out);
+  REQUIRE(m.code == 0);
+  // The corpus order, from the merged machine.json.
+  std::map<std::string, std::size_t> index;
+  const nlohmann::json mj = test::read_json(out / "machine.json");
+  for (const auto& e : mj["data"]) index[e["clip"].get<std::string>()] = e["index"].get<std::size_t>();
+  REQUIRE(index.size() == 3);
+  const std::vector<fs::path> parts = {d / "s1", d / "s2"};
+  auto files = [&](const char* name) {
+    std::vector<fs::path> f;
+    for (const auto& p : parts) f.push_back(p / name);
+    return f;
+  };
+  // CSVs: the whole tables held in memory and sorted (report::merge_rows_by_clip), written as CsvTable writes.
+  for (const char* name : {"frontier.csv", "frontier_equal_error.csv"}) {
+    INFO(name);
+    const std::string ref = report::merge_rows_by_clip(files(name), index).to_string();
+    CHECK(std::count(ref.begin(), ref.end(), '\n') > 10);
+    CHECK(read_text_file(out / name, 1 << 26) == ref);
+  }
+  // frontier.json: every shard parsed, per-clip arrays stable-sorted by clip, meta the first's plus
+  // the merge's note, dumped whole with indent 1 (what merge wrote before it streamed).
+  std::vector<nlohmann::json> docs;
+  for (const auto& f : files("frontier.json")) docs.push_back(test::read_json(f));
+  nlohmann::json ref = nlohmann::json::object();
+  for (const char* key : {"points", "equal_max_error"}) {
+    std::vector<std::pair<std::size_t, nlohmann::json>> rows;
+    for (const auto& doc : docs)
+      for (const auto& e : doc[key]) rows.push_back({index.at(e["clip"].get<std::string>()), e});
+    std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    ref[key] = nlohmann::json::array();
+    for (const auto& r : rows) ref[key].push_back(r.second);
+  }
+  REQUIRE(ref["points"].size() > 20);
+  const nlohmann::json merged = test::read_json(out / "frontier.json");
+  ref["meta"] = docs.front()["meta"];
+  ref["meta"]["merged"] = merged["meta"]["merged"];
+  CHECK(merged["meta"]["merged"]["shards"] == 2);
+  CHECK(read_text_file(out / "frontier.json", 1 << 26) == ref.dump(1) + "\n");
+  // Few clips: summary.md keeps each clip's equal-error table.
+  const std::string md = read_text_file(out / "summary.md", 1 << 22);
+  for (const auto& [clip, i] : index) CHECK(md.find("**" + clip + "** (Pareto set on max error:") != std::string::npos);
+}
+
+TEST_CASE("summary.md of a merged frontier of many clips gives the counts, not every clip's table", "[merge][frontier]") {
+  report::MergedFrontier fr;
+  for (std::size_t i = 0; i <= report::kMergeListedClips; ++i) fr.clips.push_back(fmt::format("{:02}_01", i));
+  fr.point_count = 420;
+  fr.pareto_count = 63;
+  fr.cell_count = 168;
+  fr.codec_points = {{"mpeg4-fast", 210}, {"zfp", 210}};
+  fr.rates = {33};
+  fr.corpus = true;
+  const std::string md = report::merged_frontier_markdown(fr, {}, "The frontier of every clip");
+  CHECK(md.find("21 clips at 33 fps: 420 points, 63 of them on their clip's Pareto set on max error") != std::string::npos);
+  CHECK(md.find("mpeg4-fast (210), zfp (210)") != std::string::npos);
+  CHECK(md.find("168 cells") != std::string::npos);
+  CHECK(md.find("`frontier.csv` has every point") != std::string::npos);
+  CHECK(md.find("`corpus.md`") != std::string::npos);
+  CHECK(md.find("Pareto set on max error:") == std::string::npos);  // no per-clip table
+  CHECK(md.find("| codec |") == std::string::npos);
+  fr.corpus = false;  // no corpus.md written: none named
+  CHECK(report::merged_frontier_markdown(fr, {}, "x").find("corpus.md") == std::string::npos);
 }
