@@ -153,70 +153,17 @@ std::uint64_t escape_saving(const std::uint32_t *z, std::uint32_t rows,
   return plain - best;
 }
 
-} // namespace
-
-Encoded encode(const Motion &m, const Params &p, EncodeReport *report) {
-  bounded::impl::check_max_error(p.max_error_cm, "bounded-pack");
-  if (p.block < 2 || p.block > static_cast<int>(impl::kMaxBlock))
-    throw UsageError(fmt::format("bounded-pack: block {} must be in [2, {}]",
-                                 p.block, impl::kMaxBlock));
-  bounded::impl::check_motion(m, "bounded-pack", impl::kMaxFrames,
-                              impl::kMaxDofs, impl::kMaxValues);
-  bounded::impl::ScaleReport sr;
-  const bounded::impl::VerifiedSteps s = bounded::impl::verified_steps(
-      m, p.max_error_cm, p.verify, "bounded-pack", sr, impl::kMaxAbsK,
-      bounded::impl::Arithmetic::f32_product);
+// The stream for these k: per column a predictor, a first-row range and per
+// block a width; rows packed LSB first, each starting on a byte.
+Encoded pack(const Motion &m, const Params &p, const std::vector<std::int32_t> &k,
+             const std::vector<std::uint8_t> &step_code, Header h,
+             EncodeReport &rep) {
   const auto n = static_cast<std::uint32_t>(m.frames()),
              cols = static_cast<std::uint32_t>(m.dofs());
-  std::vector<std::int32_t> k;
-  MotionMatrix recon;
-  bounded::impl::quantize(m.X, s.steps.step, recon, &k,
-                          bounded::impl::Arithmetic::f32_product);
-
-  Header h;
-  static_cast<bounded::impl::StreamHead &>(h) =
-      bounded::impl::head_of(m, p.max_error_cm, s.steps.base);
-  h.block = static_cast<std::uint32_t>(p.block);
-  h.blocks = impl::block_count(n, h.block);
-  h.column.resize(cols);
-  EncodeReport rep;
-  auto predict_order2 = [&](std::uint32_t c) {
-    return p.predictor == Predictor::order2 ||
-           (p.predictor == Predictor::automatic &&
-            residuals(k, n, cols, c, h, true).bits <
-                residuals(k, n, cols, c, h, false).bits);
-  };
-  if (p.narrow) {
-    std::vector<bool> order2(cols);
-    for (std::uint32_t c = 0; c < cols; ++c)
-      order2[c] = predict_order2(c);
-    const double mpu = m.skeleton.metres_per_unit;
-    const double target = p.max_error_cm / 100 / mpu * (1 - 1e-9);
-    impl::NarrowReport nr;
-    impl::narrow_blocks(m, s.steps.step, order2, h.block, target,
-                        impl::kMaxAbsK, k, nr);
-    rep.narrowed = nr.kept;
-    rep.narrow_tried = nr.tried;
-    // The guarantee is the measured error of what is written: FK once more
-    // over every frame, as the step search measured it.
-    for (std::uint32_t t = 0; t < n; ++t)
-      for (std::uint32_t c = 0; c < cols; ++c)
-        recon(t, c) = bounded::impl::value_of(
-            k[std::size_t{t} * cols + c], s.steps.step[c],
-            bounded::impl::Arithmetic::f32_product);
-    const ForwardKinematics fk(m.skeleton);
-    const double max_units =
-        distortion(fk.positions(m.X), fk.positions(recon), mpu).max_error;
-    if (max_units > target)
-      throw std::logic_error(fmt::format(
-          "bounded-pack: narrowing broke the bound on {} ({} > {} units)",
-          m.source, max_units, target));
-    sr.measured_max_cm = max_units * mpu * 100;
-  }
   std::vector<ColumnResiduals> res(cols);
   for (std::uint32_t c = 0; c < cols; ++c) {
     impl::Column &col = h.column[c];
-    col.step_code = s.steps.code[c];
+    col.step_code = step_code[c];
     // The first rows hold k − kmin: their range, not the whole column's.
     std::int32_t lo = k[c], hi = k[c];
     for (std::uint32_t t = 0; t < n; t += h.block) {
@@ -284,6 +231,84 @@ Encoded encode(const Motion &m, const Params &p, EncodeReport *report) {
           fmt::format("bounded-pack: a residual needs more than {} bits on {}",
                       impl::kMaxWidth, m.source));
   h.payload_bytes = static_cast<std::uint32_t>(payload.size());
+  return impl::write_container(h, payload, rep.width_bytes);
+}
+
+} // namespace
+
+Encoded encode(const Motion &m, const Params &p, EncodeReport *report) {
+  bounded::impl::check_max_error(p.max_error_cm, "bounded-pack");
+  if (p.block < 2 || p.block > static_cast<int>(impl::kMaxBlock))
+    throw UsageError(fmt::format("bounded-pack: block {} must be in [2, {}]",
+                                 p.block, impl::kMaxBlock));
+  bounded::impl::check_motion(m, "bounded-pack", impl::kMaxFrames,
+                              impl::kMaxDofs, impl::kMaxValues);
+  bounded::impl::ScaleReport sr;
+  const bounded::impl::VerifiedSteps s = bounded::impl::verified_steps(
+      m, p.max_error_cm, p.verify, "bounded-pack", sr, impl::kMaxAbsK,
+      bounded::impl::Arithmetic::f32_product);
+  const auto n = static_cast<std::uint32_t>(m.frames()),
+             cols = static_cast<std::uint32_t>(m.dofs());
+  std::vector<std::int32_t> k;
+  MotionMatrix recon;
+  bounded::impl::quantize(m.X, s.steps.step, recon, &k,
+                          bounded::impl::Arithmetic::f32_product);
+
+  Header h;
+  static_cast<bounded::impl::StreamHead &>(h) =
+      bounded::impl::head_of(m, p.max_error_cm, s.steps.base);
+  h.block = static_cast<std::uint32_t>(p.block);
+  h.blocks = impl::block_count(n, h.block);
+  h.column.resize(cols);
+  EncodeReport rep;
+  auto predict_order2 = [&](std::uint32_t c) {
+    return p.predictor == Predictor::order2 ||
+           (p.predictor == Predictor::automatic &&
+            residuals(k, n, cols, c, h, true).bits <
+                residuals(k, n, cols, c, h, false).bits);
+  };
+  const std::vector<std::int32_t> k_plain = p.narrow ? k : std::vector<std::int32_t>{};
+  const double plain_max_cm = sr.measured_max_cm;
+  if (p.narrow) {
+    std::vector<bool> order2(cols);
+    for (std::uint32_t c = 0; c < cols; ++c)
+      order2[c] = predict_order2(c);
+    const double mpu = m.skeleton.metres_per_unit;
+    const double target = p.max_error_cm / 100 / mpu * (1 - 1e-9);
+    impl::NarrowReport nr;
+    impl::narrow_blocks(m, s.steps.step, order2, h.block, target,
+                        impl::kMaxAbsK, k, nr);
+    rep.narrowed = nr.kept;
+    rep.narrow_tried = nr.tried;
+    // The guarantee is the measured error of what is written: FK once more
+    // over every frame, as the step search measured it.
+    for (std::uint32_t t = 0; t < n; ++t)
+      for (std::uint32_t c = 0; c < cols; ++c)
+        recon(t, c) = bounded::impl::value_of(
+            k[std::size_t{t} * cols + c], s.steps.step[c],
+            bounded::impl::Arithmetic::f32_product);
+    const ForwardKinematics fk(m.skeleton);
+    const double max_units =
+        distortion(fk.positions(m.X), fk.positions(recon), mpu).max_error;
+    if (max_units > target)
+      throw std::logic_error(fmt::format(
+          "bounded-pack: narrowing broke the bound on {} ({} > {} units)",
+          m.source, max_units, target));
+    sr.measured_max_cm = max_units * mpu * 100;
+  }
+  // Narrowing nearly always shrinks a stream, but a block's widths moving
+  // apart can cost more excess bits than the rows save: keep the smaller.
+  EncodeReport plain_rep = rep;
+  Encoded out = pack(m, p, k, s.steps.code, h, rep);
+  if (p.narrow) {
+    Encoded plain = pack(m, p, k_plain, s.steps.code, h, plain_rep);
+    if (plain.bytes.size() <= out.bytes.size()) {
+      out = std::move(plain);
+      rep = plain_rep;
+      rep.narrowed = 0;
+      sr.measured_max_cm = plain_max_cm;
+    }
+  }
   rep.bound_cm = sr.bound_cm;
   rep.measured_max_cm = sr.measured_max_cm;
   rep.final_scale = sr.final_scale;
@@ -291,7 +316,7 @@ Encoded encode(const Motion &m, const Params &p, EncodeReport *report) {
   rep.search_steps = sr.search_steps;
   if (report)
     *report = rep;
-  return impl::write_container(h, payload, rep.width_bytes);
+  return out;
 }
 
 } // namespace bap::bounded_pack

@@ -133,20 +133,28 @@ std::vector<int> ForwardKinematics::bones_below(int column) const {
   return out;
 }
 
+void ForwardKinematics::bone_frame(const double* xyz, const Eigen::Matrix3d* R, int b, Eigen::Vector3d& origin,
+                                   Eigen::Matrix3d& axes) const {
+  const Skeleton& s = *skeleton_;
+  const bool asf = s.convention == Skeleton::Convention::asf;
+  const std::size_t bi = static_cast<std::size_t>(b);
+  const int parent = s.bones[bi].parent;
+  const double* o = xyz + 3 * bi;
+  if (asf && parent >= 0) o = xyz + 3 * parent;
+  if (asf && parent < 0) o = xyz;  // the root: its position
+  origin = Eigen::Vector3d(o[0], o[1], o[2]);
+  axes = asf ? Eigen::Matrix3d(R[bi] * C_[bi]) : R[bi];
+}
+
 void ForwardKinematics::pose_frames(const float* row, double* out_xyz, double* out_origin,
                                     Eigen::Matrix3d* out_axes) const {
   pose(row, out_xyz);
-  const Skeleton& s = *skeleton_;
-  const bool asf = s.convention == Skeleton::Convention::asf;
-  for (std::size_t b = 0; b < s.bones.size(); ++b) {
-    const int parent = s.bones[b].parent;
-    const double* o = out_xyz + 3 * b;
-    if (asf && parent >= 0) o = out_xyz + 3 * parent;
-    if (asf && parent < 0) o = out_xyz;  // the root: its position
-    out_origin[3 * b] = o[0];
-    out_origin[3 * b + 1] = o[1];
-    out_origin[3 * b + 2] = o[2];
-    out_axes[b] = asf ? Eigen::Matrix3d(R_[b] * C_[b]) : R_[b];
+  for (std::size_t b = 0; b < skeleton_->bones.size(); ++b) {
+    Eigen::Vector3d o;
+    bone_frame(out_xyz, R_.data(), static_cast<int>(b), o, out_axes[b]);
+    out_origin[3 * b] = o.x();
+    out_origin[3 * b + 1] = o.y();
+    out_origin[3 * b + 2] = o.z();
   }
 }
 

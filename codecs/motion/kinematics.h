@@ -35,6 +35,9 @@ class ForwardKinematics {
   // bones_below gives them) from row; the arithmetic is pose()'s, so the positions are the same.
   void pose(const float* row, double* out_xyz, Eigen::Matrix3d* rotations) const;
   void repose(const float* row, const std::vector<int>& bones, double* out_xyz, Eigen::Matrix3d* rotations) const;
+  // Bone b's frame (pose_frames' definition) from a pose's positions and rotations.
+  void bone_frame(const double* xyz, const Eigen::Matrix3d* rotations, int b, Eigen::Vector3d& origin,
+                  Eigen::Matrix3d& axes) const;
   // The bone of column `column` and every bone below it, parents first: all whose positions it moves.
   std::vector<int> bones_below(int column) const;
 

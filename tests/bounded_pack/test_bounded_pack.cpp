@@ -11,6 +11,7 @@
 #include "bounded/bounded_test_util.h"
 #include "codecs/bounded/impl/verified_steps.h"
 #include "codecs/bounded_pack/bounded_pack.h"
+#include "codecs/motion/virtual_points.h"
 #include "codecs/bounded_pack/impl/format.h"
 
 using namespace bap;
@@ -76,6 +77,25 @@ TEST_CASE("bounded-pack: narrowing the residual ranges makes no stream larger, "
       INFO(name << " at " << bound << " cm: " << plain << " -> " << narrowed << " bytes");
       CHECK(narrowed <= plain);
       if (bound >= 1) CHECK(narrowed <= 0.9 * static_cast<double>(plain));
+    }
+  }
+}
+
+TEST_CASE("bounded-pack: narrowing keeps ACL's virtual-point error within the bound, or within the "
+          "unnarrowed stream's where that is above it, on every default clip",
+          "[bounded_pack][narrow]") {
+  for (const auto &name : default_clips()) {
+    const Motion &m = bounded_clip(name);
+    const ForwardKinematics fk(m.skeleton);
+    for (double bound : {0.1, 1.0}) {
+      auto vp = [&](bool narrow) {
+        const Encoded e = bounded_pack::encode(m, at(bound, 16, narrow));
+        return virtual_point_error(fk, m.X, pack_decode(e.bytes, bounded_pack::DecodePath::scalar),
+                                   m.skeleton.metres_per_unit).max_cm;
+      };
+      const double plain = vp(false), narrowed = vp(true);
+      INFO(name << " at " << bound << " cm: virtual points " << plain << " -> " << narrowed << " cm");
+      CHECK(narrowed <= std::max(bound, plain) * (1 + 1e-9));
     }
   }
 }

@@ -15,13 +15,18 @@ using bounded::impl::Arithmetic;
 using bounded::impl::value_of;
 constexpr int kTries = 3;
 
-// One block's frames: the original joint positions, the reconstruction as the
-// decoder computes it and its FK state (positions and each bone's rotation), so
-// that a change to one column re-evaluates only the bones below it.
+// One block's frames: the original joint positions and bone frames, the
+// reconstruction as the decoder computes it and its FK state (positions and
+// each bone's rotation), so that a change to one column re-evaluates only the
+// bones below it. A change must keep every joint within the bound and, since
+// the bound is on joints only, every virtual point (ACL's metric,
+// codecs/motion/virtual_points.h) within the bound or, where rounding already
+// put it above, within what rounding gave: a twist of a short bone moves no
+// joint but turns the bone's frame.
 class BlockCheck {
 public:
-  BlockCheck(const ForwardKinematics &fk, std::size_t cols, double target)
-      : fk_(fk), cols_(cols), bones_(static_cast<std::size_t>(fk.joints())), target_(target),
+  BlockCheck(const ForwardKinematics &fk, std::size_t cols, double target, double shell)
+      : fk_(fk), cols_(cols), bones_(static_cast<std::size_t>(fk.joints())), target_(target), shell_(shell),
         q_(3 * bones_), r_(bones_) {
     for (std::size_t c = 0; c < cols; ++c) below_.push_back(fk.bones_below(static_cast<int>(c)));
   }
@@ -30,19 +35,30 @@ public:
             const std::vector<std::int32_t> &k, const std::vector<double> &step) {
     rows_ = rows;
     p_.resize(rows * 3 * bones_);
+    raw_origin_.resize(rows * bones_);
+    raw_axes_.resize(rows * bones_);
+    vp_limit_.resize(rows * bones_);
     state_q_.resize(rows * 3 * bones_);
     state_r_.resize(rows * bones_);
     recon_.resize(rows * cols_);
+    std::vector<Eigen::Matrix3d> raw_r(bones_);
     for (std::uint32_t i = 0; i < rows; ++i) {
-      fk_.pose(X.data() + (first + i) * X.cols(), p_.data() + i * 3 * bones_);
+      double *p = p_.data() + i * 3 * bones_;
+      fk_.pose(X.data() + (first + i) * X.cols(), p, raw_r.data());
+      for (std::size_t b = 0; b < bones_; ++b)
+        fk_.bone_frame(p, raw_r.data(), static_cast<int>(b), raw_origin_[i * bones_ + b], raw_axes_[i * bones_ + b]);
       for (std::size_t c = 0; c < cols_; ++c)
         recon_[i * cols_ + c] = value_of(k[(first + i) * cols_ + c], step[c], Arithmetic::f32_product);
-      fk_.pose(recon_.data() + i * cols_, state_q_.data() + i * 3 * bones_, state_r_.data() + i * bones_);
+      double *q = state_q_.data() + i * 3 * bones_;
+      Eigen::Matrix3d *r = state_r_.data() + i * bones_;
+      fk_.pose(recon_.data() + i * cols_, q, r);
+      for (std::size_t b = 0; b < bones_; ++b)
+        vp_limit_[i * bones_ + b] = std::max(target_, vp_error(i, static_cast<int>(b), q, r));
     }
   }
   float &value(std::uint32_t row, std::size_t c) { return recon_[row * cols_ + c]; }
   // With column c's values changed (value()), every frame but the first
-  // (which narrowing leaves alone) within the bound; only c's bones can move.
+  // (which narrowing leaves alone) within the limits; only c's bones can move.
   bool meets(std::size_t c) {
     const std::vector<int> &bones = below_[c];
     for (std::uint32_t i = 1; i < rows_; ++i) {
@@ -54,6 +70,7 @@ public:
         const std::size_t j = 3 * static_cast<std::size_t>(b);
         const double dx = p[j] - q_[j], dy = p[j + 1] - q_[j + 1], dz = p[j + 2] - q_[j + 2];
         if (std::sqrt(dx * dx + dy * dy + dz * dz) > target_) return false;
+        if (vp_error(i, b, q_.data(), r_.data()) > vp_limit_[i * bones_ + static_cast<std::size_t>(b)]) return false;
       }
     }
     return true;
@@ -66,13 +83,27 @@ public:
   }
 
 private:
+  // virtual_points.cpp's sample error of bone b in row i: the larger of the two
+  // points' (shell along the frame's x and y axes) distances.
+  double vp_error(std::uint32_t i, int b, const double *q, const Eigen::Matrix3d *r) const {
+    Eigen::Vector3d o;
+    Eigen::Matrix3d a;
+    fk_.bone_frame(q, r, b, o, a);
+    const std::size_t s = i * bones_ + static_cast<std::size_t>(b);
+    const Eigen::Vector3d dt = o - raw_origin_[s];
+    double worst = 0;
+    for (int k = 0; k < 2; ++k) worst = std::max(worst, (dt + shell_ * (a.col(k) - raw_axes_[s].col(k))).norm());
+    return worst;
+  }
+
   const ForwardKinematics &fk_;
   std::size_t cols_, bones_;
-  double target_;
+  double target_, shell_;
   std::uint32_t rows_ = 0;
   std::vector<std::vector<int>> below_;  // per column: the bones it moves
-  std::vector<double> p_, state_q_, q_;
-  std::vector<Eigen::Matrix3d> state_r_, r_;
+  std::vector<double> p_, state_q_, q_, vp_limit_;
+  std::vector<Eigen::Vector3d> raw_origin_;
+  std::vector<Eigen::Matrix3d> raw_axes_, state_r_, r_;
   std::vector<float> recon_;
 };
 
@@ -98,7 +129,8 @@ void narrow_blocks(const Motion &m, const std::vector<double> &step, const std::
   const ForwardKinematics fk(m.skeleton);
   const auto n = static_cast<std::uint32_t>(m.frames());
   const auto cols = static_cast<std::size_t>(m.dofs());
-  BlockCheck check(fk, cols, target_units);
+  // ACL's 3 cm shell (codecs/motion/virtual_points.h), in length units.
+  BlockCheck check(fk, cols, target_units, 3.0 / (m.skeleton.metres_per_unit * 100));
   std::vector<int> width(cols);
   std::vector<std::size_t> order(cols);
   std::vector<std::int32_t> trial(block);
