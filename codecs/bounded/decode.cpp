@@ -229,17 +229,7 @@ bool have_neon() { return BAP_ARCH_AARCH64 != 0; }
 }  // namespace impl
 
 StreamInfo stream_info(std::span<const std::byte> bytes, const std::string& file) {
-  const Header h = parse_header(bytes, file);
-  StreamInfo info;
-  info.codec = "bounded-rans";
-  info.frames = h.frames;
-  info.dofs = h.dofs;
-  info.fps = h.fps;
-  info.skeleton_hash = h.skeleton_hash;
-  info.geometry_hash = h.geometry_hash;
-  info.geometry_hash_at = impl::kGeometryHashAt;
-  impl::geometry_info(bytes, h, info);
-  return info;
+  return impl::stream_info_of("bounded-rans", bytes, parse_header(bytes, file));
 }
 
 DecodePath best_decode_path() {

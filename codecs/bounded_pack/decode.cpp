@@ -93,17 +93,7 @@ bool decode_path_supported(DecodePath p) {
 }
 
 StreamInfo stream_info(std::span<const std::byte> bytes, const std::string &file) {
-  const Header h = parse_header(bytes, file);
-  StreamInfo info;
-  info.codec = "bounded-pack";
-  info.frames = h.frames;
-  info.dofs = h.dofs;
-  info.fps = h.fps;
-  info.skeleton_hash = h.skeleton_hash;
-  info.geometry_hash = h.geometry_hash;
-  info.geometry_hash_at = bounded::impl::kGeometryHashAt;
-  bounded::impl::geometry_info(bytes, h, info);
-  return info;
+  return bounded::impl::stream_info_of("bounded-pack", bytes, parse_header(bytes, file));
 }
 
 void decode(std::span<const std::byte> bytes, MotionMatrix &out,

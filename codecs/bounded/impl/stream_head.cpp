@@ -50,8 +50,16 @@ void skip_geometry(ByteReader &r, const StreamHead &h) {
   (void)r.get_bytes(std::size_t{h.bones} * kBoneRecordBytes, "bone records");
 }
 
-void geometry_info(std::span<const std::byte> bytes, const StreamHead &h,
-                   StreamInfo &info) {
+StreamInfo stream_info_of(const std::string &codec, std::span<const std::byte> bytes,
+                          const StreamHead &h) {
+  StreamInfo info;
+  info.codec = codec;
+  info.frames = h.frames;
+  info.dofs = h.dofs;
+  info.fps = h.fps;
+  info.skeleton_hash = h.skeleton_hash;
+  info.geometry_hash = h.geometry_hash;
+  info.geometry_hash_at = kGeometryHashAt;
   info.bones.resize(h.bones);  // parse checked they lie inside `bytes`
   for (std::uint32_t i = 0; i < h.bones; ++i) {
     const std::byte *rec = bytes.data() + h.bones_at + kBoneRecordBytes * i;
@@ -59,6 +67,7 @@ void geometry_info(std::span<const std::byte> bytes, const StreamHead &h,
   }
   info.bones_at = h.bones_at;
   info.bone_record_bytes = kBoneRecordBytes;
+  return info;
 }
 
 void write_head(ByteWriter &w, const HeadFormat &f, const StreamHead &h) {

@@ -63,8 +63,9 @@ void write_geometry(ByteWriter &w, const StreamHead &h);
 void read_bone_count(ByteReader &r, StreamHead &h, std::uint64_t room);
 // Skips the records read_bone_count sized.
 void skip_geometry(ByteReader &r, const StreamHead &h);
-// The records of a parsed head, for StreamInfo.
-void geometry_info(std::span<const std::byte> bytes, const StreamHead &h,
-                   StreamInfo &info);
+// StreamInfo from a parsed head (both bounded codecs' heads are this one):
+// sizes, rate, hashes and the bone records.
+StreamInfo stream_info_of(const std::string &codec, std::span<const std::byte> bytes,
+                          const StreamHead &h);
 
 } // namespace bap::bounded::impl
