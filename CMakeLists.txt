@@ -16,6 +16,12 @@ option(BAPBENCH_TESTS "Build the Catch2 tests" ON)
 option(BAPBENCH_MICRO "Build the Google Benchmark micro-benchmarks (bapbench_micro)" ON)
 
 add_compile_options(-Wall -Wextra)
+# Every function starts on a 64-byte line, so that code added elsewhere moves a decoder loop by whole lines
+# only: at GCC's 16 bytes, a change to the bounded codecs alone shifted BAP-Indexing's loops by 48 bytes
+# and its scalar packed decode ran 1.8x slower, its AVX-512 ones 1.12x (docs/results/duet.md, the CI gate).
+# scripts/ci-duet gives a base from before this line the same flag.
+set(BAPBENCH_CODE_ALIGNMENT -falign-functions=64)
+add_compile_options(${BAPBENCH_CODE_ALIGNMENT})
 
 # The target architecture (cmake/toolchain-aarch64.cmake sets CMAKE_SYSTEM_PROCESSOR when cross-compiling):
 # the AVX2/AVX-512 sources are built on x86_64 only, the NEON ones on aarch64 only (codecs/common/arch.h).
@@ -69,7 +75,7 @@ find_path(PFM_INCLUDE_DIR perfmon/pfmlib_perf_event.h REQUIRED)
 set(BAPBENCH_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 # Compile flags are recorded in machine.json and profile reports.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
-set(BAPBENCH_CXX_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
+set(BAPBENCH_CXX_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}} ${BAPBENCH_CODE_ALIGNMENT}")
 
 # The commit the binaries are built from, refreshed on every build (cmake/stamp_commit.cmake).
 set(BAPBENCH_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
